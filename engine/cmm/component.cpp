@@ -1,0 +1,25 @@
+#include "engine/cmm/component.h"
+
+#include <utility>
+
+#include "engine/core/error.h"
+
+namespace affmap::engine::cmm {
+
+Component make_component(core::Label label, std::vector<std::size_t> members,
+                         const std::vector<core::Feature>& features, double initial_variance) {
+  AFFMAP_CHECK(!members.empty());
+  std::vector<const core::Feature*> points;
+  points.reserve(members.size());
+  for (std::size_t index : members) {
+    AFFMAP_CHECK(index < features.size());
+    points.push_back(&features[index]);
+  }
+  Component component;
+  component.label = label;
+  component.gaussian = Gaussian::estimate(points, initial_variance);
+  component.members = std::move(members);
+  return component;
+}
+
+}  // namespace affmap::engine::cmm

@@ -1,0 +1,3 @@
+affmap_library(affmap_engine_core
+  SOURCES error.cpp label.cpp feature.cpp
+  LINKS Eigen3::Eigen)

@@ -1,0 +1,10 @@
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/server/version.h @ONLY)
+
+affmap_library(affmap_server
+  SOURCES cli/cmm_command.cpp cli/csv.cpp
+  LINKS affmap_engine_cmm CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+target_include_directories(affmap_server PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+add_executable(affmap main.cpp)
+target_link_libraries(affmap PRIVATE affmap_server affmap_warnings)
+set_target_properties(affmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,44 @@
+// affmap: the command-line entry point.
+
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "engine/core/error.h"
+#include "server/cli/cmm_command.h"
+#include "server/version.h"
+
+int main(int argc, char** argv) {
+  // Logs go to stderr so that stdout carries only results (CSV, JSON).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("affmap"));
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+
+  CLI::App app{"affmap: affordances maps by interactive perception"};
+  app.set_version_flag("--version",
+                       std::string("affmap ") + affmap::server::kVersion + " (" +
+                           affmap::server::kRevision + ")");
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
+  app.require_subcommand(1);
+  affmap::server::cli::add_cmm_command(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const affmap::Error& e) {
+    std::fprintf(stderr, "affmap: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "affmap: unexpected error: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}
