@@ -1,3 +1,3 @@
 affmap_library(affmap_engine_core
-  SOURCES error.cpp label.cpp feature.cpp
+  SOURCES error.cpp label.cpp feature.cpp cloud.cpp action.cpp
   LINKS Eigen3::Eigen)
