@@ -9,5 +9,4 @@ affmap_library(affmap_engine_cmm
     model.cpp
     model_json.cpp
     internal/mahalanobis_kernel.cpp
-    internal/rng.cpp
   LINKS affmap_engine_core Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json)

@@ -18,10 +18,10 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "engine/cmm/component.h"
-#include "engine/cmm/internal/rng.h"
 #include "engine/cmm/options.h"
 #include "engine/core/feature.h"
 #include "engine/core/label.h"
+#include "engine/core/rng.h"
 #include "engine/core/sample.h"
 
 namespace affmap::engine::cmm {
@@ -130,7 +130,7 @@ class Model {
   std::vector<core::Feature> features_;
   std::vector<core::Label> labels_;
   std::vector<Component> components_;
-  internal::Rng rng_;
+  core::Rng rng_;
   Statistics statistics_;
 };
 

@@ -1,7 +1,6 @@
 affmap_test(affmap_engine_cmm_test
   SOURCES
     options_test.cpp
-    rng_test.cpp
     gaussian_test.cpp
     intersection_test.cpp
     split_test.cpp

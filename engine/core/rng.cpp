@@ -1,11 +1,11 @@
-#include "engine/cmm/internal/rng.h"
+#include "engine/core/rng.h"
 
 #include <limits>
 #include <sstream>
 
 #include "engine/core/error.h"
 
-namespace affmap::engine::cmm::internal {
+namespace affmap::core {
 
 std::uint64_t Rng::uniform_index(std::uint64_t bound) {
   AFFMAP_CHECK(bound > 0);
@@ -14,6 +14,10 @@ std::uint64_t Rng::uniform_index(std::uint64_t bound) {
   std::uint64_t value = engine_();
   while (value > limit) value = engine_();
   return value % bound;
+}
+
+double Rng::uniform_real() {
+  return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
 }
 
 std::string Rng::state() const {
@@ -32,4 +36,4 @@ void Rng::set_state(const std::string& state) {
   engine_ = restored;
 }
 
-}  // namespace affmap::engine::cmm::internal
+}  // namespace affmap::core

@@ -1,13 +1,14 @@
 #pragma once
 /// @file
-/// The model's random generator, with a portable uniform draw and a textual
-/// state for exact save/restore.
+/// The seeded random generator every random choice goes through (the
+/// classifier's, the exploration's), with portable draws and a textual state
+/// for exact save/restore.
 
 #include <cstdint>
 #include <random>
 #include <string>
 
-namespace affmap::engine::cmm::internal {
+namespace affmap::core {
 
 class Rng {
  public:
@@ -17,6 +18,9 @@ class Rng {
   /// on every standard library (std::uniform_int_distribution is not).
   /// @param bound > 0
   std::uint64_t uniform_index(std::uint64_t bound);
+
+  /// Uniform double in [0, 1) with 53 random bits, identical everywhere.
+  double uniform_real();
 
   /// The engine's full state as text (std::mt19937_64's stream format).
   std::string state() const;
@@ -30,4 +34,4 @@ class Rng {
   std::mt19937_64 engine_;
 };
 
-}  // namespace affmap::engine::cmm::internal
+}  // namespace affmap::core

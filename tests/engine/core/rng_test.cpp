@@ -1,10 +1,10 @@
-#include "engine/cmm/internal/rng.h"
+#include "engine/core/rng.h"
 
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
 
-namespace affmap::engine::cmm::internal {
+namespace affmap::core {
 namespace {
 
 TEST(Rng, UniformIndexStaysInBoundsAndCoversThem) {
@@ -17,6 +17,18 @@ TEST(Rng, UniformIndexStaysInBoundsAndCoversThem) {
   }
   for (int count : seen) EXPECT_GT(count, 800);  // ~1000 each
   EXPECT_EQ(rng.uniform_index(1), 0u);
+}
+
+TEST(Rng, UniformRealIsInTheUnitInterval) {
+  Rng rng(3);
+  double sum = 0.0;
+  for (int i = 0; i < 10000; ++i) {
+    const double u = rng.uniform_real();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    sum += u;
+  }
+  EXPECT_NEAR(sum / 10000, 0.5, 0.02);
 }
 
 TEST(Rng, StateRoundTripContinuesTheSameSequence) {
@@ -37,4 +49,4 @@ TEST(Rng, GarbageStateIsRejectedAndStateKept) {
 }
 
 }  // namespace
-}  // namespace affmap::engine::cmm::internal
+}  // namespace affmap::core
