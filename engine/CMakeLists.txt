@@ -2,3 +2,5 @@
 # OpenCV) only; nothing from robot/, db/ or server/.
 add_subdirectory(core)
 add_subdirectory(cmm)
+add_subdirectory(perception)
+add_subdirectory(explore)

@@ -1,2 +1,4 @@
 add_subdirectory(core)
 add_subdirectory(cmm)
+add_subdirectory(perception)
+add_subdirectory(explore)

@@ -1,0 +1,8 @@
+affmap_library(affmap_engine_explore
+  SOURCES
+    affordance_spec.cpp
+    choice.cpp
+    exploration_options.cpp
+    explorer.cpp
+    metrics.cpp
+  LINKS affmap_engine_cmm affmap_engine_core Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -1,0 +1,3 @@
+affmap_test(affmap_engine_explore_test
+  SOURCES affordance_spec_test.cpp choice_test.cpp metrics_test.cpp explorer_test.cpp
+  LINKS affmap_engine_explore LABELS engine)

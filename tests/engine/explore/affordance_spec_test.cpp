@@ -1,0 +1,71 @@
+#include "engine/explore/affordance_spec.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+#include "engine/explore/exploration_options.h"
+
+namespace affmap::engine::explore {
+namespace {
+
+std::string error_of(const nlohmann::json& j) {
+  try {
+    affordance_from_json(j);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(AffordanceSpec, ParsesAndRoundTrips) {
+  const auto j = nlohmann::json::parse(R"({"name": "lift", "primitive": "lift",
+      "detector": "gripper", "requires": ["push"], "colour": "#3CB44B",
+      "bootstrap": {"min_per_class": 10, "choice": "required"}})");
+  const AffordanceSpec s = affordance_from_json(j);
+  EXPECT_EQ(s.name, "lift");
+  EXPECT_EQ(s.primitive, core::Primitive::lift);
+  EXPECT_EQ(s.detector, DetectorKind::gripper);
+  EXPECT_EQ(s.requires_, std::vector<std::string>{"push"});
+  EXPECT_EQ(s.colour.g, 0xb4);
+  EXPECT_EQ(s.bootstrap.min_per_class, 10);
+  EXPECT_EQ(s.bootstrap.choice, BootstrapChoice::required);
+  EXPECT_EQ(to_json(affordance_from_json(to_json(s))), to_json(s));
+  EXPECT_EQ(to_json(s)["colour"], "#3cb44b");
+}
+
+TEST(AffordanceSpec, ErrorsNameTheKey) {
+  EXPECT_EQ(error_of({{"primitive", "push"}}), "affordance.name is missing");
+  EXPECT_EQ(error_of({{"name", "push"}, {"primitve", "push"}}),
+            "unknown key affordance.primitve (expected name, primitive, detector, requires, "
+            "colour, bootstrap)");
+  EXPECT_EQ(error_of({{"name", "push"}, {"primitive", "kick"}}),
+            "affordance.primitive must be \"push\", \"press\" or \"lift\", got \"kick\"");
+  EXPECT_EQ(error_of({{"name", "push"}, {"detector", "magic"}}),
+            "affordance.detector must be \"change\", \"screen\", \"gripper\" or \"operator\", got "
+            "\"magic\"");
+  EXPECT_EQ(error_of({{"name", "Push!"}}),
+            "affordance.name must be 1-32 characters among a-z, 0-9, '_' and '-', got \"Push!\"");
+  EXPECT_EQ(error_of({{"name", "push"}, {"colour", "red"}}),
+            "affordance.colour must be \"#rrggbb\", got \"red\"");
+  EXPECT_EQ(error_of({{"name", "push"}, {"bootstrap", {{"min_per_class", -1}}}}),
+            "affordance.bootstrap.min_per_class must be in [0, 1000], got -1");
+  EXPECT_EQ(error_of({{"name", "push"}, {"requires", {"push"}}}),
+            "affordance push cannot require itself");
+  EXPECT_EQ(error_of({{"name", "push"}, {"bootstrap", {{"choice", "required"}}}}),
+            "affordance.bootstrap.choice \"required\" needs affordance.requires");
+}
+
+TEST(ExplorationOptions, ParsesAndRejects) {
+  EXPECT_EQ(exploration_from_json({{"strategy", "random"}}).strategy, Strategy::random);
+  EXPECT_THROW(exploration_from_json({{"strategy", "greedy"}}), Error);
+  try {
+    exploration_from_json({{"max_unreachable_per_scene", 0}});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "exploration.max_unreachable_per_scene must be in [1, 10000], got 0");
+  }
+}
+
+}  // namespace
+}  // namespace affmap::engine::explore

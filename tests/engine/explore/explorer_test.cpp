@@ -1,0 +1,302 @@
+// The Explorer against a scripted world: 12 supervoxels whose 2-d features
+// move slightly from scene to scene; supervoxels 6..11 afford the effect.
+// Spreads are small so that densities are well above 1 (see cmm::Model).
+
+#include "engine/explore/explorer.h"
+
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+
+namespace affmap::engine::explore {
+namespace {
+
+using core::Label;
+constexpr std::size_t kSegments = 12;
+
+bool truth_of(std::size_t i) { return i >= 6; }
+
+// The scene of observation k: one point per supervoxel, features with noise.
+Scene describe_scripted(core::Observation observation) {
+  std::mt19937 rng(static_cast<unsigned>(observation.stamp * 1000));
+  std::normal_distribution<float> noise(0.0f, 0.002f);
+  Scene scene;
+  scene.segmentation.segments.resize(kSegments);
+  scene.features.resize(2, kSegments);
+  for (std::size_t i = 0; i < kSegments; ++i) {
+    core::Segment& s = scene.segmentation.segments[i];
+    s.id = static_cast<std::uint32_t>(i);
+    s.centroid = Eigen::Vector3f(float(i), 0.0f, 1.0f);
+    s.point_indices = {static_cast<std::uint32_t>(i)};
+    // Clusters: the first feature tells the effect (i ≥ 6), the second tells
+    // the scripted "push" of the composite test (i % 3 == 0).
+    const float spread = 0.004f * float(i % 6);
+    scene.features(0, static_cast<Eigen::Index>(i)) = (truth_of(i) ? 0.8f : 0.2f) + spread + noise(rng);
+    scene.features(1, static_cast<Eigen::Index>(i)) = (i % 3 == 0 ? 0.8f : 0.2f) + spread + noise(rng);
+  }
+  scene.observation = std::move(observation);
+  return scene;
+}
+
+core::Observation observation(double stamp) {
+  core::Observation o;
+  o.stamp = stamp;
+  o.cloud.width = kSegments;
+  o.cloud.points.resize(kSegments);
+  return o;
+}
+
+// Labels from the script's truth (a test double: the real detectors only see clouds).
+class ScriptedDetector : public EffectDetector {
+ public:
+  std::optional<Label> detect(const EffectEvidence& e) override {
+    return truth_of(e.target.id) ? Label::effect : Label::no_effect;
+  }
+};
+
+AffordanceSpec spec(int bootstrap = 0) {
+  AffordanceSpec s;
+  s.name = "push";
+  s.bootstrap.min_per_class = bootstrap;
+  return s;
+}
+
+cmm::Options classifier() {
+  cmm::Options o;
+  o.initial_variance = 1e-4;
+  return o;
+}
+
+Explorer make(AffordanceSpec s = spec(), std::uint64_t seed = 1,
+              ExplorationOptions e = ExplorationOptions{},
+              std::unique_ptr<EffectDetector> d = std::make_unique<ScriptedDetector>(),
+              std::vector<Requirement> req = {}) {
+  return Explorer(std::move(s), e, classifier(), 2, describe_scripted, std::move(d), std::move(req), seed);
+}
+
+std::vector<Interaction> run(Explorer& explorer, int iterations, double first_stamp = 0) {
+  std::vector<Interaction> out;
+  double stamp = first_stamp;
+  explorer.observe(observation(stamp++));  // a new scene (replaces a current one)
+  while (static_cast<int>(out.size()) < iterations) {
+    const auto action = explorer.next_action();
+    EXPECT_TRUE(action);
+    EXPECT_EQ(explorer.phase(), Phase::acting);
+    core::Outcome outcome;
+    auto interaction = explorer.outcome(outcome, observation(stamp++));
+    EXPECT_TRUE(interaction);
+    EXPECT_EQ(explorer.phase(), Phase::ready);
+    out.push_back(*interaction);
+  }
+  return out;
+}
+
+TEST(Explorer, LearnsTheScriptedAffordance) {
+  Explorer explorer = make();
+  const auto interactions = run(explorer, 60);
+  EXPECT_EQ(explorer.iteration(), 60);
+  EXPECT_EQ(explorer.model().sample_count(), 60u);
+  for (std::size_t i = 0; i < interactions.size(); ++i) {
+    EXPECT_EQ(interactions[i].iteration, static_cast<std::int64_t>(i + 1));
+    ASSERT_TRUE(interactions[i].sample);
+    EXPECT_EQ(interactions[i].sample->label,
+              truth_of(interactions[i].action.segment_id) ? Label::effect : Label::no_effect);
+    EXPECT_EQ(interactions[i].sample->source, core::LabelSource::detector);
+    EXPECT_GT(interactions[i].choice_probability, 0.0);
+  }
+  std::vector<std::uint8_t> truth(kSegments);
+  for (std::size_t i = 0; i < kSegments; ++i) truth[i] = truth_of(i);
+  const Quality q = explorer.quality(truth);
+  ASSERT_TRUE(q.balanced_accuracy);
+  EXPECT_GT(*q.balanced_accuracy, 0.8);
+  EXPECT_NEAR(explorer.choice_distribution().sum(), 1.0, 1e-12);
+}
+
+TEST(Explorer, PhasesAreEnforcedWithClearMessages) {
+  Explorer explorer = make();
+  try {
+    explorer.next_action();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "next_action() needs the explorer to be ready, it is needs_observation");
+  }
+  explorer.observe(observation(0));
+  EXPECT_THROW(explorer.outcome(core::Outcome{}, observation(1)), Error);
+  explorer.next_action();
+  core::Outcome unreachable;
+  unreachable.status = core::OutcomeStatus::unreachable;
+  EXPECT_THROW(explorer.outcome(unreachable, observation(1)), Error);
+  EXPECT_THROW(explorer.label(Label::effect), Error);
+}
+
+TEST(Explorer, BootstrapChoosesUniformlyUntilEachClassHasEnough) {
+  Explorer explorer = make(spec(4));
+  const auto interactions = run(explorer, 40);
+  std::size_t effects = 0, others = 0;
+  for (const Interaction& i : interactions) {
+    const bool was_bootstrap = effects < 4 || others < 4;
+    EXPECT_EQ(i.bootstrap, was_bootstrap) << "iteration " << i.iteration;
+    EXPECT_EQ(i.sample->source,
+              was_bootstrap ? core::LabelSource::bootstrap : core::LabelSource::detector);
+    if (was_bootstrap) {
+      EXPECT_NEAR(i.choice_probability, 1.0 / kSegments, 1e-12);
+    }
+    (i.sample->label == Label::effect ? effects : others) += 1;
+  }
+  EXPECT_FALSE(explorer.bootstrapping());
+}
+
+TEST(Explorer, UnreachableTargetsAreExcludedFromTheScene) {
+  ExplorationOptions options;
+  options.max_unreachable_per_scene = 100;
+  Explorer explorer = make(spec(), 3, options);
+  explorer.observe(observation(0));
+  std::set<std::uint32_t> refused;
+  core::Outcome unreachable;
+  unreachable.status = core::OutcomeStatus::unreachable;
+  // Everything unreachable: each target is tried once, then nothing is left.
+  for (std::size_t k = 0; k < kSegments; ++k) {
+    const auto action = explorer.next_action();
+    ASSERT_TRUE(action);
+    EXPECT_TRUE(refused.insert(action->segment_id).second) << "chosen twice";
+    explorer.unreachable(unreachable);
+    EXPECT_EQ(explorer.choice_distribution()[action->segment_id], 0.0);
+  }
+  EXPECT_FALSE(explorer.next_action());
+  EXPECT_EQ(explorer.phase(), Phase::needs_observation);
+  EXPECT_EQ(explorer.iteration(), 0);  // no interaction happened
+}
+
+TEST(Explorer, TooManyUnreachableTargetsGiveUpTheScene) {
+  ExplorationOptions options;
+  options.max_unreachable_per_scene = 2;
+  Explorer explorer = make(spec(), 3, options);
+  explorer.observe(observation(0));
+  core::Outcome unreachable;
+  unreachable.status = core::OutcomeStatus::unreachable;
+  explorer.next_action();
+  explorer.unreachable(unreachable);
+  EXPECT_EQ(explorer.phase(), Phase::ready);
+  explorer.next_action();
+  explorer.unreachable(unreachable);
+  EXPECT_EQ(explorer.phase(), Phase::needs_observation);
+}
+
+TEST(Explorer, FailedActionsAreRecordedNotLearnt) {
+  Explorer explorer = make();
+  explorer.observe(observation(0));
+  explorer.next_action();
+  core::Outcome failed;
+  failed.status = core::OutcomeStatus::failed;
+  failed.reason = "planning failed";
+  const auto interaction = explorer.outcome(failed, observation(1));
+  ASSERT_TRUE(interaction);
+  EXPECT_EQ(interaction->iteration, 1);
+  EXPECT_FALSE(interaction->sample);
+  EXPECT_EQ(interaction->outcome.reason, "planning failed");
+  EXPECT_EQ(explorer.model().sample_count(), 0u);
+  EXPECT_EQ(explorer.phase(), Phase::ready);
+}
+
+TEST(Explorer, OperatorLabelsWaitForTheAnswer) {
+  Explorer explorer = make(spec(), 1, {}, std::make_unique<OperatorDetector>());
+  explorer.observe(observation(0));
+  const auto action = explorer.next_action();
+  EXPECT_FALSE(explorer.outcome(core::Outcome{}, observation(1)));
+  EXPECT_EQ(explorer.phase(), Phase::awaiting_label);
+  EXPECT_THROW(explorer.next_action(), Error);
+  const Interaction interaction = explorer.label(Label::effect);
+  EXPECT_EQ(interaction.iteration, 1);
+  EXPECT_EQ(interaction.action.segment_id, action->segment_id);
+  EXPECT_EQ(interaction.sample->label, Label::effect);
+  EXPECT_EQ(interaction.sample->source, core::LabelSource::operator_);
+  EXPECT_EQ(explorer.model().sample_count(Label::effect), 1u);
+  EXPECT_EQ(explorer.scene().observation.stamp, 1.0);  // the scene after the action
+}
+
+TEST(Explorer, CompositeAffordancesAreFilteredByTheirRequirements) {
+  // "push" is afforded only where the second feature is 0 (segments 0, 3, 6, 9).
+  cmm::Model push(2, classifier());
+  for (int k = 0; k < 5; ++k) {
+    const Scene s = describe_scripted(observation(100 + k));
+    for (std::size_t i = 0; i < kSegments; ++i) {
+      push.add(s.features.col(static_cast<Eigen::Index>(i)), i % 3 == 0 ? Label::effect : Label::no_effect);
+    }
+  }
+  AffordanceSpec lift = spec();
+  lift.name = "lift";
+  lift.primitive = core::Primitive::lift;
+  lift.requires_ = {"push"};
+  std::vector<Requirement> requirements;
+  requirements.push_back({"push", push});
+  Explorer explorer = make(lift, 1, {}, std::make_unique<ScriptedDetector>(), std::move(requirements));
+  run(explorer, 30);
+  // relevance = P(lift) · P(push); choice ∝ u(x)(1 − c(x)) · P(push).
+  const Scene& scene = explorer.scene();
+  const Eigen::VectorXd p_push = push.evaluate(scene.features).probability;
+  const cmm::Scores lift_scores = explorer.model().evaluate(scene.features);
+  const Eigen::VectorXd relevance = explorer.relevance();
+  EXPECT_TRUE(relevance.isApprox(lift_scores.probability.cwiseProduct(p_push), 1e-12));
+  const Eigen::VectorXd weights = lift_scores.choice_weight.cwiseProduct(p_push);
+  EXPECT_TRUE(explorer.choice_distribution().isApprox(weights / weights.sum(), 1e-12));
+  for (std::size_t i = 0; i < kSegments; ++i) {
+    if (i % 3 != 0) {
+      EXPECT_LT(relevance[static_cast<Eigen::Index>(i)], 0.05) << i;
+    }
+  }
+  EXPECT_GT(relevance[9], 0.5);  // pushable and afforded
+  EXPECT_EQ(explorer.spec().requires_.size(), 1u);
+  // A missing requirement is an error that names it.
+  try {
+    make(lift);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "affordance lift requires push: no push model was given");
+  }
+}
+
+TEST(Explorer, SameSeedSameRunOtherSeedOtherRun) {
+  Explorer a = make(spec(), 7), b = make(spec(), 7), c = make(spec(), 8);
+  const auto ra = run(a, 30), rb = run(b, 30), rc = run(c, 30);
+  bool differs = false;
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    EXPECT_EQ(ra[i].action.segment_id, rb[i].action.segment_id);
+    differs = differs || ra[i].action.segment_id != rc[i].action.segment_id;
+  }
+  EXPECT_EQ(a.model().to_json(), b.model().to_json());
+  EXPECT_TRUE(differs);
+}
+
+TEST(Explorer, RestoredExplorerContinuesIdentically) {
+  Explorer uninterrupted = make(spec(2), 21);
+  run(uninterrupted, 15);
+  const nlohmann::json saved = uninterrupted.state();
+  const auto tail = run(uninterrupted, 15, 1000);
+
+  Explorer resumed = make(spec(2), 999);  // another seed: the state carries the generator
+  resumed.restore(saved);
+  EXPECT_EQ(resumed.phase(), Phase::needs_observation);
+  const auto resumed_tail = run(resumed, 15, 1000);
+  for (std::size_t i = 0; i < tail.size(); ++i) {
+    EXPECT_EQ(resumed_tail[i].iteration, tail[i].iteration);
+    EXPECT_EQ(resumed_tail[i].action.segment_id, tail[i].action.segment_id);
+  }
+  EXPECT_EQ(resumed.model().to_json(), uninterrupted.model().to_json());
+  EXPECT_THROW(resumed.restore(nlohmann::json{{"iteration", 3}}), Error);
+}
+
+TEST(Explorer, RandomStrategyChoosesUniformly) {
+  ExplorationOptions options;
+  options.strategy = Strategy::random;
+  Explorer explorer = make(spec(), 5, options);
+  run(explorer, 30);
+  const Eigen::VectorXd d = explorer.choice_distribution();
+  for (Eigen::Index i = 0; i < d.size(); ++i) EXPECT_NEAR(d[i], 1.0 / kSegments, 1e-12);
+}
+
+}  // namespace
+}  // namespace affmap::engine::explore
