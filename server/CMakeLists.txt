@@ -1,8 +1,18 @@
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/server/version.h @ONLY)
 
 affmap_library(affmap_server
-  SOURCES cli/cmm_command.cpp cli/csv.cpp
-  LINKS affmap_engine_cmm CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+  SOURCES
+    cli/cmm_command.cpp
+    cli/csv.cpp
+    run/run.cpp
+    run/csv_outputs.cpp
+  LINKS
+    affmap_engine_cmm
+    affmap_engine_explore
+    affmap_robot
+    CLI11::CLI11
+    spdlog::spdlog
+    nlohmann_json::nlohmann_json)
 target_include_directories(affmap_server PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 add_executable(affmap main.cpp)

@@ -3,3 +3,7 @@ affmap_test(affmap_server_cli_test
   LINKS affmap_server LABELS server)
 target_compile_definitions(affmap_server_cli_test PRIVATE AFFMAP_BINARY="$<TARGET_FILE:affmap>")
 add_dependencies(affmap_server_cli_test affmap)
+
+affmap_test(affmap_server_run_test
+  SOURCES run/run_test.cpp
+  LINKS affmap_server LABELS server)

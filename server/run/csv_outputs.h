@@ -1,0 +1,35 @@
+#pragma once
+/// @file
+/// A run's files: metrics.csv (one row per iteration) and samples.csv (one
+/// row per interaction), written and flushed as iterations complete.
+
+#include <fstream>
+#include <string>
+
+#include "server/run/run.h"
+
+namespace affmap::server {
+
+/// metrics.csv columns:
+///   iteration, precision, recall, balanced_accuracy (empty when undefined),
+///   samples_effect, samples_no_effect, components_effect, components_no_effect,
+///   segments, describe_ms, score_ms, choose_ms, detect_ms, learn_ms,
+///   observe_ms, execute_ms
+/// samples.csv columns:
+///   iteration, segment, primitive, target_x, target_y, target_z,
+///   normal_x, normal_y, normal_z, outcome, reason, label (empty when the
+///   action failed), source, bootstrap, choice_probability, unreachable_before
+class CsvOutputs final : public RunListener {
+ public:
+  /// Creates (truncates) both files in `directory`, writing their headers.
+  /// @throw affmap::Error when a file cannot be created
+  explicit CsvOutputs(const std::string& directory);
+
+  void on_iteration(const IterationReport& report, const engine::explore::Explorer& explorer) override;
+
+ private:
+  std::ofstream metrics_;
+  std::ofstream samples_;
+};
+
+}  // namespace affmap::server

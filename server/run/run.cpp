@@ -1,0 +1,90 @@
+#include "server/run/run.h"
+
+#include <chrono>
+#include <utility>
+
+#include "engine/core/error.h"
+
+namespace affmap::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using engine::explore::Phase;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+Run::Run(std::unique_ptr<robot::Robot> robot, std::unique_ptr<engine::explore::Explorer> explorer,
+         TruthFunction truth, RunLimits limits)
+    : robot_(std::move(robot)), explorer_(std::move(explorer)), truth_(std::move(truth)), limits_(limits) {
+  AFFMAP_CHECK(robot_ && explorer_);
+  if (limits_.max_empty_scenes < 1 || limits_.max_empty_scenes > 1000) {
+    throw Error("run limit max_empty_scenes must be in [1, 1000], got " +
+                std::to_string(limits_.max_empty_scenes));
+  }
+}
+
+std::optional<IterationReport> Run::step() {
+  if (awaiting_label()) throw Error("the run awaits an operator's label");
+  unreachable_ = 0;
+  observe_ms_ = execute_ms_ = 0;
+  int empty_scenes = 0;
+  for (;;) {
+    if (explorer_->phase() == Phase::needs_observation) {
+      const auto start = Clock::now();
+      core::Observation observation = robot_->observe();
+      observe_ms_ += ms_since(start);
+      explorer_->observe(std::move(observation));
+    }
+    const std::optional<core::Action> action = explorer_->next_action();
+    if (!action) {
+      if (++empty_scenes >= limits_.max_empty_scenes) {
+        throw Error("no reachable target in " + std::to_string(empty_scenes) +
+                    " consecutive scenes (" + std::to_string(unreachable_) +
+                    " unreachable targets): check the workspace and the robot's reach");
+      }
+      continue;  // the explorer now needs a new observation
+    }
+    auto start = Clock::now();
+    const core::Outcome outcome = robot_->execute(*action);
+    execute_ms_ += ms_since(start);
+    if (outcome.status == core::OutcomeStatus::unreachable) {
+      ++unreachable_;
+      explorer_->unreachable(outcome);
+      continue;
+    }
+    start = Clock::now();
+    core::Observation after = robot_->observe();
+    observe_ms_ += ms_since(start);
+    const auto interaction = explorer_->outcome(outcome, std::move(after));
+    if (!interaction) return std::nullopt;  // awaiting an operator's label
+    return complete(*interaction);
+  }
+}
+
+IterationReport Run::label(core::Label answer) {
+  if (!awaiting_label()) throw Error("the run is not awaiting a label");
+  return complete(explorer_->label(answer));
+}
+
+IterationReport Run::complete(const engine::explore::Interaction& interaction) {
+  IterationReport report;
+  report.interaction = interaction;
+  const auto& model = explorer_->model();
+  report.samples_effect = model.sample_count(core::Label::effect);
+  report.samples_no_effect = model.sample_count(core::Label::no_effect);
+  report.components_effect = model.component_count(core::Label::effect);
+  report.components_no_effect = model.component_count(core::Label::no_effect);
+  report.unreachable_before = unreachable_;
+  report.times = explorer_->stage_times();
+  report.observe_ms = observe_ms_;
+  report.execute_ms = execute_ms_;
+  if (truth_) report.quality = explorer_->quality(truth_(explorer_->scene().observation.cloud));
+  for (RunListener* listener : listeners_) listener->on_iteration(report, *explorer_);
+  return report;
+}
+
+}  // namespace affmap::server

@@ -1,0 +1,92 @@
+#pragma once
+/// @file
+/// One run: the only place where a robot, the explorer and the listeners
+/// (store, files, broadcast) are wired together. A run is driven one
+/// iteration at a time by its owner's thread (the headless CLI, or the
+/// server's worker for that run); it is not thread-safe itself.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "engine/explore/explorer.h"
+#include "engine/explore/metrics.h"
+#include "robot/robot.h"
+
+namespace affmap::server {
+
+/// Per-point ground truth of the run's affordance on a cloud (the simulator's
+/// or a labelled replay's side door). Metrics only: never reaches the learner.
+using TruthFunction = std::function<std::vector<std::uint8_t>(const core::Cloud&)>;
+
+/// What one completed iteration produced, as listeners record it.
+struct IterationReport {
+  engine::explore::Interaction interaction;
+  /// Quality of the relevance map on the scene after the action; absent
+  /// without ground truth.
+  std::optional<engine::explore::Quality> quality;
+  std::size_t samples_effect = 0, samples_no_effect = 0;
+  std::size_t components_effect = 0, components_no_effect = 0;
+  /// Targets found unreachable before this one was acted on.
+  int unreachable_before = 0;
+  engine::explore::StageTimes times;
+  /// Robot time: observe and execute, milliseconds.
+  double observe_ms = 0, execute_ms = 0;
+};
+
+/// Receives every completed iteration before the next action starts (so a
+/// store listener makes it durable first).
+class RunListener {
+ public:
+  virtual ~RunListener() = default;
+  virtual void on_iteration(const IterationReport& report, const engine::explore::Explorer& explorer) = 0;
+};
+
+struct RunLimits {
+  /// Consecutive scenes with no target left (all unreachable, or empty)
+  /// before the run gives up with an error. Range [1, 1000].
+  int max_empty_scenes = 20;
+};
+
+class Run {
+ public:
+  /// @param robot owned; @param explorer owned; @param truth may be empty
+  Run(std::unique_ptr<robot::Robot> robot, std::unique_ptr<engine::explore::Explorer> explorer,
+      TruthFunction truth, RunLimits limits = {});
+
+  /// Adds a listener (not owned; must outlive the run).
+  void add_listener(RunListener* listener) { listeners_.push_back(listener); }
+
+  /// Runs one iteration: observe when needed, choose, act (choosing again on
+  /// unreachable targets), observe the result, detect and learn, then tell
+  /// the listeners.
+  /// @return the report, or nullopt when the run now awaits an operator's
+  ///         label (call label())
+  /// @throw affmap::Error from the robot, the perception or the detector, or
+  ///        when no target can be found in RunLimits::max_empty_scenes scenes
+  std::optional<IterationReport> step();
+
+  /// The operator's answer while awaiting a label: completes the iteration.
+  /// @throw affmap::Error when not awaiting a label
+  IterationReport label(core::Label answer);
+
+  bool awaiting_label() const { return explorer_->phase() == engine::explore::Phase::awaiting_label; }
+  const engine::explore::Explorer& explorer() const { return *explorer_; }
+  engine::explore::Explorer& explorer() { return *explorer_; }
+  robot::Robot& robot() { return *robot_; }
+
+ private:
+  IterationReport complete(const engine::explore::Interaction& interaction);
+
+  std::unique_ptr<robot::Robot> robot_;
+  std::unique_ptr<engine::explore::Explorer> explorer_;
+  TruthFunction truth_;
+  RunLimits limits_;
+  std::vector<RunListener*> listeners_;
+  int unreachable_ = 0;
+  double observe_ms_ = 0, execute_ms_ = 0;
+};
+
+}  // namespace affmap::server

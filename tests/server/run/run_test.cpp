@@ -1,0 +1,191 @@
+// The run's wiring against a fake robot and a scripted scene.
+
+#include "server/run/run.h"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "engine/core/error.h"
+#include "server/run/csv_outputs.h"
+#include "../cli/temp_dir.h"
+
+namespace affmap::server {
+namespace {
+
+using engine::explore::Scene;
+constexpr std::size_t kSegments = 10;
+
+// Segments 5..9 afford the effect; the first feature says so.
+Scene describe(core::Observation observation) {
+  Scene scene;
+  scene.segmentation.segments.resize(kSegments);
+  scene.features.resize(2, kSegments);
+  for (std::size_t i = 0; i < kSegments; ++i) {
+    auto& s = scene.segmentation.segments[i];
+    s.id = static_cast<std::uint32_t>(i);
+    s.centroid = Eigen::Vector3f(float(i), 0, 1);
+    s.point_indices = {static_cast<std::uint32_t>(i)};
+    scene.features(0, static_cast<Eigen::Index>(i)) = (i >= 5 ? 0.8f : 0.2f) + 0.003f * float(i);
+    scene.features(1, static_cast<Eigen::Index>(i)) = 0.5f + 0.002f * float(i);
+  }
+  scene.observation = std::move(observation);
+  return scene;
+}
+
+class FakeRobot final : public robot::Robot {
+ public:
+  std::set<std::uint32_t> unreachable;
+  int observations = 0, executions = 0;
+
+  core::Observation observe() override {
+    core::Observation o;
+    o.stamp = ++observations;
+    o.cloud.width = kSegments;
+    o.cloud.points.resize(kSegments);
+    return o;
+  }
+  core::Outcome execute(const core::Action& action) override {
+    ++executions;
+    core::Outcome out;
+    if (unreachable.count(action.segment_id)) {
+      out.status = core::OutcomeStatus::unreachable;
+      out.reason = "out of the arm's reach";
+    }
+    return out;
+  }
+  std::string name() const override { return "fake"; }
+};
+
+// Test double: reads the script's truth (real detectors see only clouds).
+class ScriptedDetector final : public engine::explore::EffectDetector {
+ public:
+  std::optional<core::Label> detect(const engine::explore::EffectEvidence& e) override {
+    return e.target.id >= 5 ? core::Label::effect : core::Label::no_effect;
+  }
+};
+
+std::vector<std::uint8_t> truth(const core::Cloud& cloud) {
+  std::vector<std::uint8_t> t(cloud.size());
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = i >= 5;
+  return t;
+}
+
+struct Fixture {
+  FakeRobot* robot = nullptr;
+  std::unique_ptr<Run> run;
+};
+
+Fixture make(std::unique_ptr<engine::explore::EffectDetector> detector = std::make_unique<ScriptedDetector>(),
+             std::set<std::uint32_t> unreachable = {}) {
+  auto robot = std::make_unique<FakeRobot>();
+  robot->unreachable = std::move(unreachable);
+  Fixture f;
+  f.robot = robot.get();
+  engine::explore::AffordanceSpec spec;
+  spec.name = "push";
+  engine::cmm::Options classifier;
+  classifier.initial_variance = 1e-4;
+  auto explorer = std::make_unique<engine::explore::Explorer>(
+      spec, engine::explore::ExplorationOptions{}, classifier, 2, describe, std::move(detector),
+      std::vector<engine::explore::Requirement>{}, 3);
+  f.run = std::make_unique<Run>(std::move(robot), std::move(explorer), truth);
+  return f;
+}
+
+class Recorder final : public RunListener {
+ public:
+  std::vector<std::int64_t> iterations;
+  void on_iteration(const IterationReport& r, const engine::explore::Explorer&) override {
+    iterations.push_back(r.interaction.iteration);
+  }
+};
+
+TEST(Run, StepsObserveActObserveAndTellListenersInOrder) {
+  Fixture f = make();
+  Recorder recorder;
+  f.run->add_listener(&recorder);
+  for (int i = 1; i <= 20; ++i) {
+    const auto report = f.run->step();
+    ASSERT_TRUE(report);
+    EXPECT_EQ(report->interaction.iteration, i);
+    EXPECT_EQ(report->samples_effect + report->samples_no_effect, static_cast<std::size_t>(i));
+    ASSERT_TRUE(report->quality);
+  }
+  EXPECT_EQ(recorder.iterations.size(), 20u);
+  EXPECT_EQ(recorder.iterations.back(), 20);
+  EXPECT_EQ(f.robot->executions, 20);
+  EXPECT_EQ(f.robot->observations, 21);  // the first scene, then one after each action
+}
+
+TEST(Run, UnreachableTargetsAreSkippedWithinTheIteration) {
+  Fixture f = make(std::make_unique<ScriptedDetector>(), {0, 1, 2, 3});
+  int skipped = 0;
+  for (int i = 0; i < 15; ++i) {
+    const auto report = f.run->step();
+    ASSERT_TRUE(report);
+    EXPECT_GE(report->interaction.action.segment_id, 4u);
+    skipped += report->unreachable_before;
+  }
+  EXPECT_EQ(f.robot->executions, 15 + skipped);
+}
+
+TEST(Run, NothingReachableIsAClearError) {
+  Fixture f = make(std::make_unique<ScriptedDetector>(), {0, 1, 2, 3, 4, 5, 6, 7, 8, 9});
+  try {
+    f.run->step();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("no reachable target in 20 consecutive scenes", 0), 0u)
+        << e.what();
+  }
+}
+
+TEST(Run, OperatorLabelledIterationsCompleteOnTheAnswer) {
+  Fixture f = make(std::make_unique<engine::explore::OperatorDetector>());
+  Recorder recorder;
+  f.run->add_listener(&recorder);
+  EXPECT_FALSE(f.run->step());
+  EXPECT_TRUE(f.run->awaiting_label());
+  EXPECT_TRUE(recorder.iterations.empty());
+  EXPECT_THROW(f.run->step(), Error);
+  const IterationReport report = f.run->label(core::Label::effect);
+  EXPECT_EQ(report.interaction.sample->source, core::LabelSource::operator_);
+  EXPECT_EQ(recorder.iterations, std::vector<std::int64_t>{1});
+  EXPECT_THROW(f.run->label(core::Label::effect), Error);
+}
+
+std::vector<std::string> lines_of(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+TEST(CsvOutputs, OneRowPerIterationWithHeaders) {
+  testing::TempDir dir;
+  Fixture f = make();
+  CsvOutputs outputs(dir.file("out"));
+  f.run->add_listener(&outputs);
+  for (int i = 0; i < 12; ++i) f.run->step();
+  const auto metrics = lines_of(dir.file("out/metrics.csv"));
+  const auto samples = lines_of(dir.file("out/samples.csv"));
+  ASSERT_EQ(metrics.size(), 13u);
+  ASSERT_EQ(samples.size(), 13u);
+  EXPECT_EQ(metrics[0].rfind("iteration,precision,recall,balanced_accuracy,", 0), 0u);
+  EXPECT_EQ(metrics[12].rfind("12,", 0), 0u);
+  EXPECT_EQ(samples[1].rfind("1,", 0), 0u);
+  // The label column holds the detector's label of the chosen segment.
+  std::stringstream row(samples[5]);
+  std::vector<std::string> cells;
+  for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+  ASSERT_GE(cells.size(), 13u);
+  EXPECT_EQ(cells[11], std::stoi(cells[1]) >= 5 ? "1" : "0");
+  EXPECT_EQ(cells[12], "detector");
+}
+
+}  // namespace
+}  // namespace affmap::server
