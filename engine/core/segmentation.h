@@ -27,6 +27,9 @@ struct Segment {
 struct Segmentation {
   /// Voxel centroids with their mean colour (unorganised cloud).
   Cloud voxels;
+  /// Unit normal of each voxel (same order as voxels.points), facing the
+  /// camera; empty when the segmenter does not estimate normals.
+  std::vector<Eigen::Vector3f> voxel_normals;
   std::vector<Segment> segments;
   /// adjacency[i]: ids of the segments adjacent to segment i, ascending.
   std::vector<std::vector<std::uint32_t>> adjacency;

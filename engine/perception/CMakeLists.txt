@@ -1,0 +1,22 @@
+# Perception: clouds in/out, supervoxels, features, maps, effect detectors.
+# PCL and OpenCV stay private: no public header of this folder includes them.
+find_package(PCL 1.12 REQUIRED COMPONENTS common io octree kdtree search features segmentation filters)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
+affmap_library(affmap_engine_perception
+  SOURCES
+    cloud_io.cpp
+    workspace.cpp
+    lab.cpp
+    supervoxel_options.cpp
+    supervoxels.cpp
+    features.cpp
+    internal/local_fpfh.cpp
+    internal/pcl_convert.cpp
+    internal/file_check.cpp
+  LINKS affmap_engine_core Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_include_directories(affmap_engine_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(affmap_engine_perception PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(affmap_engine_perception PRIVATE
+  pcl_common pcl_io pcl_octree pcl_kdtree pcl_search pcl_features pcl_segmentation pcl_filters
+  ${OpenCV_LIBS})

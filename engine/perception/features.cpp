@@ -1,0 +1,121 @@
+#include "engine/perception/features.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+#include "engine/perception/internal/local_fpfh.h"
+#include "engine/perception/internal/parallel.h"
+#include "engine/perception/lab.h"
+
+namespace affmap::engine::perception {
+namespace {
+
+std::string show(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+int bin_of(float value, float lo, float hi) {
+  const int bin = static_cast<int>(std::floor((value - lo) / (hi - lo) * kLabBins));
+  return std::clamp(bin, 0, static_cast<int>(kLabBins) - 1);
+}
+
+void check_fits(const core::Cloud& cloud, const core::Segmentation& segmentation) {
+  if (segmentation.voxel_normals.size() != segmentation.voxels.size()) {
+    throw Error("segmentation has " + std::to_string(segmentation.voxel_normals.size()) +
+                " voxel normals for " + std::to_string(segmentation.voxels.size()) +
+                " voxels; describe() needs VCCS normals");
+  }
+  if (segmentation.adjacency.size() != segmentation.segments.size()) {
+    throw Error("segmentation has an adjacency list for " +
+                std::to_string(segmentation.adjacency.size()) + " of " +
+                std::to_string(segmentation.segments.size()) + " segments");
+  }
+  for (const core::Segment& s : segmentation.segments) {
+    for (std::uint32_t i : s.point_indices) {
+      if (i >= cloud.size()) {
+        throw Error("segment " + std::to_string(s.id) + " has point index " + std::to_string(i) +
+                    " but the cloud has " + std::to_string(cloud.size()) + " points");
+      }
+    }
+    for (std::uint32_t v : s.voxel_indices) {
+      if (v >= segmentation.voxels.size()) {
+        throw Error("segment " + std::to_string(s.id) + " has voxel index " + std::to_string(v) +
+                    " out of range");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void FeatureOptions::validate() const {
+  if (!(fpfh_radius >= 0.005f && fpfh_radius <= 1.0f)) {
+    throw Error("feature option fpfh_radius must be in [0.005, 1], got " + show(fpfh_radius));
+  }
+  if (threads < 1 || threads > 64) {
+    throw Error("feature option threads must be in [1, 64], got " + std::to_string(threads));
+  }
+}
+
+nlohmann::json to_json(const FeatureOptions& o) {
+  return {{"fpfh_radius", o.fpfh_radius}, {"threads", o.threads}};
+}
+
+FeatureOptions feature_options_from_json(const nlohmann::json& json) {
+  if (!json.is_object()) throw Error("feature options must be a JSON object");
+  FeatureOptions o;
+  for (const auto& [key, value] : json.items()) {
+    if (key == "fpfh_radius") {
+      if (!value.is_number()) throw Error("feature option fpfh_radius must be a number");
+      o.fpfh_radius = value.get<float>();
+    } else if (key == "threads") {
+      if (!value.is_number_integer()) throw Error("feature option threads must be an integer");
+      o.threads = static_cast<int>(std::clamp<long long>(value.get<long long>(), -1, 1000));
+    } else {
+      throw Error("unknown feature option \"" + key + "\" (expected fpfh_radius, threads)");
+    }
+  }
+  o.validate();
+  return o;
+}
+
+Eigen::VectorXf lab_histogram(const core::Cloud& cloud, const std::vector<std::uint32_t>& indices) {
+  Eigen::VectorXf h = Eigen::VectorXf::Zero(3 * kLabBins);
+  const std::size_t n = indices.empty() ? cloud.size() : indices.size();
+  if (n == 0) return h;
+  for (std::size_t k = 0; k < n; ++k) {
+    const core::Point& p = cloud.points[indices.empty() ? k : indices[k]];
+    const Lab lab = srgb_to_lab(p.r, p.g, p.b);
+    h[bin_of(lab.l, 0.0f, 100.0f)] += 1.0f;
+    h[kLabBins + bin_of(lab.a, -128.0f, 127.0f)] += 1.0f;
+    h[2 * kLabBins + bin_of(lab.b, -128.0f, 127.0f)] += 1.0f;
+  }
+  return h / static_cast<float>(n);
+}
+
+Eigen::MatrixXf describe(const core::Cloud& cloud, const core::Segmentation& segmentation,
+                         const FeatureOptions& options) {
+  options.validate();
+  check_fits(cloud, segmentation);
+  const std::size_t n = segmentation.segments.size();
+  Eigen::MatrixXf features = Eigen::MatrixXf::Zero(kFeatureDimension, static_cast<Eigen::Index>(n));
+  internal::parallel_for(n, options.threads, [&] {
+    return [&](std::size_t i) {
+      const core::Segment& s = segmentation.segments[i];
+      features.col(static_cast<Eigen::Index>(i)).segment(kLabOffset, 3 * kLabBins) =
+          s.point_indices.empty() ? lab_histogram(segmentation.voxels, s.voxel_indices)
+                                  : lab_histogram(cloud, s.point_indices);
+    };
+  });
+  features.block(kFpfhOffset, 0, kFpfhSize, static_cast<Eigen::Index>(n)) =
+      internal::local_fpfh(segmentation, options.fpfh_radius, options.threads);
+  return features;
+}
+
+}  // namespace affmap::engine::perception

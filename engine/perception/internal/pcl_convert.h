@@ -1,0 +1,21 @@
+#pragma once
+/// @file
+/// Conversions between core::Cloud and PCL clouds (PCL headers: include from
+/// .cpp files only).
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "engine/core/cloud.h"
+
+namespace affmap::engine::perception::internal {
+
+/// Same size and organisation; invalid points stay NaN; alpha = 255.
+pcl::PointCloud<pcl::PointXYZRGBA>::Ptr to_pcl_rgba(const core::Cloud& cloud);
+
+/// Only the valid points, in order. indices (when not null) receives the
+/// index in `cloud` of each output point.
+pcl::PointCloud<pcl::PointXYZ>::Ptr to_pcl_xyz_valid(const core::Cloud& cloud,
+                                                     std::vector<int>* indices);
+
+}  // namespace affmap::engine::perception::internal

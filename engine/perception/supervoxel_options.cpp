@@ -1,0 +1,78 @@
+#include <cmath>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+#include "engine/perception/supervoxels.h"
+
+namespace affmap::engine::perception {
+namespace {
+
+std::string show(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+void check_range(const char* name, double value, double lo, double hi) {
+  if (!(value >= lo && value <= hi)) {
+    throw Error(std::string("supervoxel option ") + name + " must be in [" + show(lo) + ", " +
+                show(hi) + "], got " + show(value));
+  }
+}
+
+}  // namespace
+
+void SupervoxelOptions::validate() const {
+  check_range("voxel_resolution", voxel_resolution, 0.001, 0.1);
+  check_range("seed_resolution", seed_resolution, 2.0 * voxel_resolution, 1.0);
+  check_range("colour_importance", colour_importance, 0.0, 10.0);
+  check_range("spatial_importance", spatial_importance, 0.0, 10.0);
+  check_range("normal_importance", normal_importance, 0.0, 10.0);
+  if (colour_importance + spatial_importance + normal_importance <= 0.0f) {
+    throw Error("supervoxel options colour_importance, spatial_importance and normal_importance "
+                "cannot all be 0");
+  }
+  check_range("min_voxels", min_voxels, 1, 100000);
+}
+
+nlohmann::json to_json(const SupervoxelOptions& o) {
+  return {{"voxel_resolution", o.voxel_resolution},     {"seed_resolution", o.seed_resolution},
+          {"colour_importance", o.colour_importance},   {"spatial_importance", o.spatial_importance},
+          {"normal_importance", o.normal_importance},   {"min_voxels", o.min_voxels},
+          {"single_camera_transform", o.single_camera_transform}};
+}
+
+SupervoxelOptions supervoxel_options_from_json(const nlohmann::json& json) {
+  if (!json.is_object()) throw Error("supervoxel options must be a JSON object");
+  SupervoxelOptions o;
+  for (const auto& [key, value] : json.items()) {
+    float* target = key == "voxel_resolution"     ? &o.voxel_resolution
+                    : key == "seed_resolution"    ? &o.seed_resolution
+                    : key == "colour_importance"  ? &o.colour_importance
+                    : key == "spatial_importance" ? &o.spatial_importance
+                    : key == "normal_importance"  ? &o.normal_importance
+                                                  : nullptr;
+    if (target) {
+      if (!value.is_number()) throw Error("supervoxel option " + key + " must be a number");
+      *target = value.get<float>();
+    } else if (key == "min_voxels") {
+      if (!value.is_number_unsigned()) {
+        throw Error("supervoxel option min_voxels must be a non-negative integer");
+      }
+      o.min_voxels = value.get<std::uint32_t>();
+    } else if (key == "single_camera_transform") {
+      if (!value.is_boolean()) throw Error("supervoxel option single_camera_transform must be a boolean");
+      o.single_camera_transform = value.get<bool>();
+    } else {
+      throw Error("unknown supervoxel option \"" + key +
+                  "\" (expected voxel_resolution, seed_resolution, colour_importance, "
+                  "spatial_importance, normal_importance, min_voxels, single_camera_transform)");
+    }
+  }
+  o.validate();
+  return o;
+}
+
+}  // namespace affmap::engine::perception

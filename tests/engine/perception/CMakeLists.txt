@@ -1,0 +1,5 @@
+affmap_test(affmap_engine_perception_test
+  SOURCES
+    lab_test.cpp
+    cloud_io_test.cpp
+  LINKS affmap_engine_perception LABELS engine perception)
