@@ -180,7 +180,6 @@ std::optional<Interaction> Explorer::outcome(const core::Outcome& outcome, core:
     Interaction interaction{++iteration_, action_, outcome, std::nullopt, scene_bootstrap_,
                             action_probability_};
     phase_ = Phase::needs_observation;
-    observe(std::move(after));
     return interaction;
   }
   const auto start = Clock::now();
@@ -208,10 +207,11 @@ Interaction Explorer::learn(core::Label label, core::LabelSource source) {
   times_.learn_ms = ms_since(start);
   Interaction interaction{++iteration_, action_, pending_outcome_, std::move(sample),
                           scene_bootstrap_, action_probability_};
-  core::Observation after = std::move(*pending_after_);
   pending_after_.reset();
+  // The maps of this scene under the updated model (what metrics and the
+  // dashboard show); the next iteration observes a new scene.
+  score();
   phase_ = Phase::needs_observation;
-  observe(std::move(after));
   return interaction;
 }
 

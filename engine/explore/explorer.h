@@ -8,8 +8,13 @@
 ///   observe(scene) ──► next_action() ──► [robot acts] ──► outcome(out, after)
 ///        ▲                 │  unreachable(out): target excluded, choose again
 ///        │                 ▼
-///        └──── interaction learnt, `after` is the next scene
-///              (or awaiting_label until label(answer))
+///        └──── interaction learnt (or awaiting_label until label(answer));
+///              the maps are rescored, then a new scene is observed
+///
+/// The observation `after` serves the detector only: the next iteration
+/// starts from a fresh observation, so a scene reset between iterations (the
+/// simulator putting objects back, a replay moving to its next recording)
+/// never reaches a before/after comparison.
 
 #include <cstdint>
 #include <memory>
@@ -105,16 +110,16 @@ class Explorer {
   /// @throw affmap::Error when not acting
   void unreachable(const core::Outcome& outcome);
 
-  /// The robot acted (executed or failed) and `after` is what it sees now,
-  /// which becomes the next scene. A failed action is recorded without a
-  /// sample. An executed one is labelled by the detector and learnt.
+  /// The robot acted (executed or failed) and `after` is what it sees now.
+  /// A failed action is recorded without a sample. An executed one is
+  /// labelled by the detector from `after` and learnt, and the current
+  /// scene's maps are rescored. Then the explorer needs a new observation.
   /// @return the interaction, or nullopt when awaiting an operator's label
   /// @throw affmap::Error when not acting, for an unreachable outcome (use
-  ///        unreachable()), or from the detector or the describer
+  ///        unreachable()), or from the detector
   std::optional<Interaction> outcome(const core::Outcome& outcome, core::Observation after);
 
-  /// An operator's answer while awaiting_label: learnt, then the scene seen
-  /// after the action is taken.
+  /// An operator's answer while awaiting_label: learnt as outcome() learns.
   /// @throw affmap::Error when not awaiting a label
   Interaction label(core::Label answer);
 

@@ -24,8 +24,8 @@ using TruthFunction = std::function<std::vector<std::uint8_t>(const core::Cloud&
 /// What one completed iteration produced, as listeners record it.
 struct IterationReport {
   engine::explore::Interaction interaction;
-  /// Quality of the relevance map on the scene after the action; absent
-  /// without ground truth.
+  /// Quality of the relevance map (rescored with the updated model) on the
+  /// scene acted on; absent without ground truth.
   std::optional<engine::explore::Quality> quality;
   std::size_t samples_effect = 0, samples_no_effect = 0;
   std::size_t components_effect = 0, components_no_effect = 0;
@@ -59,9 +59,10 @@ class Run {
   /// Adds a listener (not owned; must outlive the run).
   void add_listener(RunListener* listener) { listeners_.push_back(listener); }
 
-  /// Runs one iteration: observe when needed, choose, act (choosing again on
+  /// Runs one iteration: observe the scene, choose, act (choosing again on
   /// unreachable targets), observe the result, detect and learn, then tell
-  /// the listeners.
+  /// the listeners. Robot calls per iteration: one observe() before acting,
+  /// one execute() per target tried, one observe() after acting.
   /// @return the report, or nullopt when the run now awaits an operator's
   ///         label (call label())
   /// @throw affmap::Error from the robot, the perception or the detector, or

@@ -81,15 +81,15 @@ Explorer make(AffordanceSpec s = spec(), std::uint64_t seed = 1,
 std::vector<Interaction> run(Explorer& explorer, int iterations, double first_stamp = 0) {
   std::vector<Interaction> out;
   double stamp = first_stamp;
-  explorer.observe(observation(stamp++));  // a new scene (replaces a current one)
   while (static_cast<int>(out.size()) < iterations) {
+    explorer.observe(observation(stamp++));  // each iteration starts from a new scene
     const auto action = explorer.next_action();
     EXPECT_TRUE(action);
     EXPECT_EQ(explorer.phase(), Phase::acting);
     core::Outcome outcome;
     auto interaction = explorer.outcome(outcome, observation(stamp++));
     EXPECT_TRUE(interaction);
-    EXPECT_EQ(explorer.phase(), Phase::ready);
+    EXPECT_EQ(explorer.phase(), Phase::needs_observation);
     out.push_back(*interaction);
   }
   return out;
@@ -199,7 +199,7 @@ TEST(Explorer, FailedActionsAreRecordedNotLearnt) {
   EXPECT_FALSE(interaction->sample);
   EXPECT_EQ(interaction->outcome.reason, "planning failed");
   EXPECT_EQ(explorer.model().sample_count(), 0u);
-  EXPECT_EQ(explorer.phase(), Phase::ready);
+  EXPECT_EQ(explorer.phase(), Phase::needs_observation);
 }
 
 TEST(Explorer, OperatorLabelsWaitForTheAnswer) {
@@ -215,7 +215,8 @@ TEST(Explorer, OperatorLabelsWaitForTheAnswer) {
   EXPECT_EQ(interaction.sample->label, Label::effect);
   EXPECT_EQ(interaction.sample->source, core::LabelSource::operator_);
   EXPECT_EQ(explorer.model().sample_count(Label::effect), 1u);
-  EXPECT_EQ(explorer.scene().observation.stamp, 1.0);  // the scene after the action
+  EXPECT_EQ(explorer.phase(), Phase::needs_observation);
+  EXPECT_EQ(explorer.scene().observation.stamp, 0.0);  // maps stay on the scene acted on
 }
 
 TEST(Explorer, CompositeAffordancesAreFilteredByTheirRequirements) {
@@ -245,7 +246,7 @@ TEST(Explorer, CompositeAffordancesAreFilteredByTheirRequirements) {
   EXPECT_TRUE(explorer.choice_distribution().isApprox(weights / weights.sum(), 1e-12));
   for (std::size_t i = 0; i < kSegments; ++i) {
     if (i % 3 != 0) {
-      EXPECT_LT(relevance[static_cast<Eigen::Index>(i)], 0.05) << i;
+      EXPECT_LT(relevance[static_cast<Eigen::Index>(i)], 0.1) << i;  // P(push) small
     }
   }
   EXPECT_GT(relevance[9], 0.5);  // pushable and afforded

@@ -118,7 +118,7 @@ TEST(Run, StepsObserveActObserveAndTellListenersInOrder) {
   EXPECT_EQ(recorder.iterations.size(), 20u);
   EXPECT_EQ(recorder.iterations.back(), 20);
   EXPECT_EQ(f.robot->executions, 20);
-  EXPECT_EQ(f.robot->observations, 21);  // the first scene, then one after each action
+  EXPECT_EQ(f.robot->observations, 40);  // before and after each action
 }
 
 TEST(Run, UnreachableTargetsAreSkippedWithinTheIteration) {
