@@ -37,6 +37,8 @@ std::optional<IterationReport> Run::step() {
       const auto start = Clock::now();
       core::Observation observation = robot_->observe();
       observe_ms_ += ms_since(start);
+      scene_labels_ = std::move(observation.cloud.labels);
+      observation.cloud.labels.clear();
       explorer_->observe(std::move(observation));
     }
     const std::optional<core::Action> action = explorer_->next_action();
@@ -59,6 +61,7 @@ std::optional<IterationReport> Run::step() {
     start = Clock::now();
     core::Observation after = robot_->observe();
     observe_ms_ += ms_since(start);
+    after.cloud.labels.clear();  // ground truth stays out of detection
     const auto interaction = explorer_->outcome(outcome, std::move(after));
     if (!interaction) return std::nullopt;  // awaiting an operator's label
     return complete(*interaction);
@@ -82,7 +85,9 @@ IterationReport Run::complete(const engine::explore::Interaction& interaction) {
   report.times = explorer_->stage_times();
   report.observe_ms = observe_ms_;
   report.execute_ms = execute_ms_;
-  if (truth_) report.quality = explorer_->quality(truth_(explorer_->scene().observation.cloud));
+  if (truth_) {
+    report.quality = explorer_->quality(truth_(explorer_->scene().observation.cloud, scene_labels_));
+  }
   for (RunListener* listener : listeners_) listener->on_iteration(report, *explorer_);
   return report;
 }

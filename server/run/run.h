@@ -17,9 +17,15 @@
 
 namespace affmap::server {
 
-/// Per-point ground truth of the run's affordance on a cloud (the simulator's
-/// or a labelled replay's side door). Metrics only: never reaches the learner.
-using TruthFunction = std::function<std::vector<std::uint8_t>(const core::Cloud&)>;
+/// Per-point ground truth of the run's affordance for an observed cloud (the
+/// simulator's or a labelled replay's side door), from the per-point labels
+/// the robot attached to it. Metrics only: the run moves Cloud::labels out of
+/// every observation before the explorer sees it, so labels never reach the
+/// learner or its detectors.
+/// @param cloud the observed cloud, without its labels
+/// @param labels its per-point labels (possibly empty)
+using TruthFunction = std::function<std::vector<std::uint8_t>(
+    const core::Cloud& cloud, const std::vector<std::uint32_t>& labels)>;
 
 /// What one completed iteration produced, as listeners record it.
 struct IterationReport {
@@ -86,6 +92,8 @@ class Run {
   TruthFunction truth_;
   RunLimits limits_;
   std::vector<RunListener*> listeners_;
+  /// Labels moved out of the scene the explorer acts on (for truth_).
+  std::vector<std::uint32_t> scene_labels_;
   int unreachable_ = 0;
   double observe_ms_ = 0, execute_ms_ = 0;
 };

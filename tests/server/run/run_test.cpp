@@ -46,6 +46,7 @@ class FakeRobot final : public robot::Robot {
     o.stamp = ++observations;
     o.cloud.width = kSegments;
     o.cloud.points.resize(kSegments);
+    for (std::size_t i = 0; i < kSegments; ++i) o.cloud.labels.push_back(i >= 5 ? 1 : 0);
     return o;
   }
   core::Outcome execute(const core::Action& action) override {
@@ -64,14 +65,17 @@ class FakeRobot final : public robot::Robot {
 class ScriptedDetector final : public engine::explore::EffectDetector {
  public:
   std::optional<core::Label> detect(const engine::explore::EffectEvidence& e) override {
+    EXPECT_TRUE(e.before.observation.cloud.labels.empty());
+    EXPECT_TRUE(e.after.cloud.labels.empty());
     return e.target.id >= 5 ? core::Label::effect : core::Label::no_effect;
   }
 };
 
-std::vector<std::uint8_t> truth(const core::Cloud& cloud) {
-  std::vector<std::uint8_t> t(cloud.size());
-  for (std::size_t i = 0; i < t.size(); ++i) t[i] = i >= 5;
-  return t;
+// Truth from the labels the fake robot attaches (1 = affords).
+std::vector<std::uint8_t> truth(const core::Cloud& cloud, const std::vector<std::uint32_t>& labels) {
+  EXPECT_TRUE(cloud.labels.empty());  // moved out before the explorer saw the cloud
+  EXPECT_EQ(labels.size(), cloud.size());
+  return std::vector<std::uint8_t>(labels.begin(), labels.end());
 }
 
 struct Fixture {
@@ -108,13 +112,17 @@ TEST(Run, StepsObserveActObserveAndTellListenersInOrder) {
   Fixture f = make();
   Recorder recorder;
   f.run->add_listener(&recorder);
+  std::optional<IterationReport> report;
   for (int i = 1; i <= 20; ++i) {
-    const auto report = f.run->step();
+    report = f.run->step();
     ASSERT_TRUE(report);
     EXPECT_EQ(report->interaction.iteration, i);
     EXPECT_EQ(report->samples_effect + report->samples_no_effect, static_cast<std::size_t>(i));
     ASSERT_TRUE(report->quality);
   }
+  // Truth from the robot's labels: segments 5..9. Learnt by now.
+  ASSERT_TRUE(report->quality->balanced_accuracy);
+  EXPECT_GT(*report->quality->balanced_accuracy, 0.8);
   EXPECT_EQ(recorder.iterations.size(), 20u);
   EXPECT_EQ(recorder.iterations.back(), 20);
   EXPECT_EQ(f.robot->executions, 20);
