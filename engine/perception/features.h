@@ -9,15 +9,21 @@
 /// | 0–4     | L* histogram, 5 bins of width 20 over [0, 100]              |
 /// | 5–9     | a* histogram, 5 bins of width 51 over [−128, 127]           |
 /// | 10–14   | b* histogram, 5 bins of width 51 over [−128, 127]           |
-/// | 15–47   | FPFH: 3 sub-histograms of 11 bins (f1 = α, f2 = φ, f3 = θ)  |
+/// | 15–25   | FPFH f1 = θ = atan2(w·n₂, u·n₂), 11 bins over [−π, π]      |
+/// | 26–36   | FPFH f2 = α = v·n₂, 11 bins over [−1, 1]                     |
+/// | 37–47   | FPFH f3 = φ = u·(p₂−p₁)/‖p₂−p₁‖, 11 bins over [−1, 1]        |
 ///
 /// Each Lab channel histogram counts the supervoxel's input points (its
 /// voxels when it has no point indices) and sums to 1; values outside a range
-/// go to the end bins. The FPFH is PCL's FPFHEstimation at the supervoxel
-/// centroid, over the voxels of the supervoxel and of its adjacent
-/// supervoxels, with the VCCS voxel normals, radius = the seed resolution;
-/// PCL's sub-histograms sum to 100, here divided by 100 so each sums to 1 and
-/// every value is in [0, 1]. A centroid without neighbours in the radius gets
+/// go to the end bins. The FPFH uses PCL's FPFHEstimation pieces (its SPFH
+/// and its 1/d² weighting; Darboux frame u = n₁, v = u × (p₂−p₁)/‖p₂−p₁‖,
+/// w = u × v) at the supervoxel centroid, over the voxels of the supervoxel
+/// and of its adjacent supervoxels, with the VCCS voxel normals, radius =
+/// the seed resolution. The SPFH of a voxel is computed once, over the voxels
+/// of its own supervoxel and that one's neighbours (see
+/// internal/local_fpfh.h). PCL's sub-histograms sum to 100; here they are
+/// divided by 100 so each sums to 1 and every value is in [0, 1]. A centroid
+/// without voxels within the radius gets
 /// an all-zero FPFH.
 
 #include <cstddef>

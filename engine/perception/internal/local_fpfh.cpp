@@ -1,5 +1,6 @@
 #include "engine/perception/internal/local_fpfh.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <pcl/features/fpfh.h>
@@ -77,7 +78,7 @@ Eigen::MatrixXf local_fpfh(const core::Segmentation& segmentation, float radius,
       if (found.empty()) return;
       estimator.weightPointSPFHSignature(f1, f2, f3, found, d2, h);
       for (int k = 0; k < 3 * kBins; ++k) {
-        out(k, static_cast<Eigen::Index>(i)) = std::isfinite(h[k]) ? h[k] / 100.0f : 0.0f;
+        out(k, static_cast<Eigen::Index>(i)) = std::isfinite(h[k]) ? std::min(h[k] / 100.0f, 1.0f) : 0.0f;
       }
     };
   });

@@ -2,4 +2,6 @@ affmap_test(affmap_engine_perception_test
   SOURCES
     lab_test.cpp
     cloud_io_test.cpp
+    supervoxels_test.cpp
+    features_test.cpp
   LINKS affmap_engine_perception LABELS engine perception)
