@@ -5,4 +5,5 @@ affmap_library(affmap_engine_explore
     exploration_options.cpp
     explorer.cpp
     metrics.cpp
-  LINKS affmap_engine_cmm affmap_engine_core Eigen3::Eigen nlohmann_json::nlohmann_json)
+    perception_pipeline.cpp
+  LINKS affmap_engine_perception affmap_engine_cmm affmap_engine_core Eigen3::Eigen nlohmann_json::nlohmann_json)
