@@ -2,4 +2,5 @@
 add_library(affmap_robot INTERFACE)
 target_include_directories(affmap_robot INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(affmap_robot INTERFACE affmap_engine_core)
+add_subdirectory(sim)
 add_subdirectory(replay)

@@ -1,0 +1,67 @@
+#pragma once
+/// @file
+/// The three primitives of the seed paper applied to the simulated world,
+/// with simple rigid-body rules (internal/motion.h).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/core/action.h"
+#include "robot/sim/arm_model.h"
+#include "robot/sim/internal/hash.h"
+#include "robot/sim/physics_options.h"
+#include "robot/sim/scene.h"
+
+namespace affmap::robot::sim {
+
+/// What a primitive did. The outcome fields go to the learner; the rest
+/// (contact, moved, reset, pressed) is the simulator's own account, for
+/// tests, the CLI and logs only.
+struct Effect {
+  core::Outcome outcome;
+  /// Object the fingertip or fingers touched first ("" for none).
+  std::string contact;
+  /// Objects whose pose changed, and those the experimenter put back.
+  std::vector<std::string> moved;
+  std::vector<std::string> reset;
+  /// Whether a button cap was activated.
+  bool pressed = false;
+};
+
+class Physics {
+ public:
+  /// @throw affmap::Error when the options do not validate
+  explicit Physics(const PhysicsOptions& options);
+
+  /// Applies a primitive at `target` with surface normal `normal` (world
+  /// frame, metres) at simulated time `time`; draws its perturbations from
+  /// `rng`. Unreachable targets change nothing.
+  Effect apply(Scene& scene, core::Primitive primitive, const Eigen::Vector3f& target,
+               const Eigen::Vector3f& normal, core::Arm arm, double time,
+               internal::Rng& rng) const;
+
+  const PhysicsOptions& options() const { return options_; }
+
+ private:
+  Effect push(Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,
+              core::Arm arm, internal::Rng& rng) const;
+  Effect press(Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,
+               core::Arm arm, double time, internal::Rng& rng) const;
+  Effect lift(Scene& scene, const Eigen::Vector3f& target, core::Arm arm,
+              internal::Rng& rng) const;
+  /// Moves object i by the rest of a stroke of direction d after contact.
+  void shove(Scene& scene, int i, const Eigen::Vector3f& contact, const Eigen::Vector2f& d,
+             float distance, internal::Rng& rng) const;
+  /// Fills duration and arm; returns false (with the outcome set) when no
+  /// arm reaches the waypoints.
+  bool plan(Effect& effect, core::Arm arm, const Eigen::Vector3f& target,
+            const std::vector<Eigen::Vector3f>& waypoints) const;
+
+  PhysicsOptions options_;
+  ArmModel arms_;
+};
+
+}  // namespace affmap::robot::sim

@@ -1,0 +1,70 @@
+#include "robot/sim/scene_object.h"
+
+namespace affmap::robot::sim {
+
+std::string_view to_string(Texture texture) {
+  switch (texture) {
+    case Texture::none: return "none";
+    case Texture::wood: return "wood";
+    case Texture::speckle: return "speckle";
+  }
+  return "none";
+}
+
+std::string_view to_string(PartRole role) {
+  switch (role) {
+    case PartRole::body: return "body";
+    case PartRole::cap: return "cap";
+    case PartRole::status: return "status";
+  }
+  return "body";
+}
+
+Eigen::AlignedBox3f transformed_box(const Shape& shape, const Eigen::Isometry3f& pose) {
+  const Eigen::Vector3f h = shape.half_extents();
+  Eigen::AlignedBox3f box;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3f c((corner & 1) ? h.x() : -h.x(), (corner & 2) ? h.y() : -h.y(),
+                            (corner & 4) ? h.z() : -h.z());
+    box.extend(pose * c);
+  }
+  return box;
+}
+
+Eigen::AlignedBox3f SceneObject::local_box() const {
+  Eigen::AlignedBox3f box;
+  for (const Part& part : parts) box.extend(transformed_box(part.shape, part.pose));
+  return box;
+}
+
+Eigen::AlignedBox3f SceneObject::world_box() const {
+  Eigen::AlignedBox3f box;
+  for (std::size_t i = 0; i < parts.size(); ++i) box.extend(part_world_box(i));
+  return box;
+}
+
+Eigen::AlignedBox3f SceneObject::part_world_box(std::size_t i) const {
+  return transformed_box(parts[i].shape, part_pose(i));
+}
+
+float SceneObject::signed_distance(const Eigen::Vector3f& world, std::size_t* part_index) const {
+  float best = Shape::kMiss;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const Eigen::Vector3f local = part_pose(i).inverse(Eigen::Isometry) * world;
+    const float d = parts[i].shape.signed_distance(local);
+    if (d < best) {
+      best = d;
+      if (part_index) *part_index = i;
+    }
+  }
+  return best;
+}
+
+bool SceneObject::has_cap() const {
+  for (const Part& part : parts) {
+    if (part.role == PartRole::cap) return true;
+  }
+  return false;
+}
+
+}  // namespace affmap::robot::sim

@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// Everything that configures a SimRobot besides its scene.
+
+#include <cstdint>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "robot/sim/kinect_options.h"
+#include "robot/sim/physics_options.h"
+
+namespace affmap::robot::sim {
+
+struct SimOptions {
+  /// Seed of the sensor noise and of the physics' perturbations.
+  std::uint64_t seed = 0;
+  /// Real-time pacing: execute() sleeps pacing × the motion's simulated
+  /// duration (0: as fast as the machine allows; 1: real time). [0, 10].
+  double pacing = 0.0;
+  /// Simulated time between two observe() calls, seconds (Kinect v2: 30 Hz).
+  double frame_period = 1.0 / 30.0;
+  KinectOptions kinect;
+  PhysicsOptions physics;
+
+  /// @throw affmap::Error naming the field and value when out of range
+  void validate() const;
+};
+
+/// Keys: seed, pacing, frame_period, kinect {…}, physics {…}.
+/// @throw affmap::Error on an unknown key, a wrong type or an out-of-range value
+SimOptions sim_options_from_json(const nlohmann::json& json);
+
+}  // namespace affmap::robot::sim

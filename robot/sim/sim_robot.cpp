@@ -1,0 +1,89 @@
+#include "robot/sim/sim_robot.h"
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+#include <utility>
+
+#include "engine/core/error.h"
+
+namespace affmap::robot::sim {
+namespace {
+
+constexpr float kTruthTolerance = 0.015f;  // metres from the nearest surface
+
+bool affords(std::string_view affordance, const SceneObject& object, std::size_t part) {
+  if (affordance == "push") return object.pushable;
+  if (affordance == "lift") return object.liftable;
+  return object.parts[part].role == PartRole::cap;  // press
+}
+
+}  // namespace
+
+SimRobot::SimRobot(Scene scene, const SimOptions& options)
+    : scene_(std::move(scene)),
+      options_(options),
+      kinect_((options.validate(), options.kinect)),
+      physics_(options.physics),
+      rng_(internal::mix64(options.seed ^ 0x5eed5eed5eedULL)) {}
+
+core::Observation SimRobot::observe() {
+  Frame frame = kinect_.render(scene_, time_, options_.seed, frame_++);
+  core::Observation observation;
+  observation.cloud = std::move(frame.cloud);
+  observation.rgb = std::move(frame.image);
+  observation.gripper_opening = last_opening_;
+  observation.stamp = time_;
+  time_ += options_.frame_period;
+  return observation;
+}
+
+core::Outcome SimRobot::execute(const core::Action& action) {
+  if (!action.target.allFinite() || !action.normal.allFinite()) {
+    throw Error("sim: the action's target and normal must be finite");
+  }
+  const Eigen::Vector3f target = world_from_camera() * action.target;
+  const Eigen::Vector3f normal = world_from_camera().linear() * action.normal;
+  last_effect_ = physics_.apply(scene_, action.primitive, target, normal, action.arm, time_, rng_);
+  last_opening_ = last_effect_.outcome.gripper_opening.value_or(0.0);
+  time_ += last_effect_.outcome.duration;
+  if (options_.pacing > 0.0) {
+    std::this_thread::sleep_for(
+        std::chrono::duration<double>(options_.pacing * last_effect_.outcome.duration));
+  }
+  return last_effect_.outcome;
+}
+
+std::vector<std::uint8_t> SimRobot::ground_truth(std::string_view affordance,
+                                                 const core::Cloud& cloud) const {
+  if (affordance != "push" && affordance != "press" && affordance != "lift") {
+    throw Error("ground truth: affordance must be \"push\", \"press\" or \"lift\", got \"" +
+                std::string(affordance) + "\"");
+  }
+  std::vector<Eigen::AlignedBox3f> boxes;
+  for (const SceneObject& object : scene_.objects) {
+    Eigen::AlignedBox3f box = object.world_box();
+    box.min().array() -= kTruthTolerance;
+    box.max().array() += kTruthTolerance;
+    boxes.push_back(box);
+  }
+  std::vector<std::uint8_t> truth(cloud.size(), 0);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const core::Point& p = cloud.points[i];
+    if (!p.valid()) continue;
+    const Eigen::Vector3f world = world_from_camera() * Eigen::Vector3f(p.x, p.y, p.z);
+    float best = kTruthTolerance;
+    for (std::size_t j = 0; j < scene_.objects.size(); ++j) {
+      if (!boxes[j].contains(world)) continue;
+      std::size_t part = 0;
+      const float d = std::abs(scene_.objects[j].signed_distance(world, &part));
+      if (d < best) {
+        best = d;
+        truth[i] = affords(affordance, scene_.objects[j], part) ? 1 : 0;
+      }
+    }
+  }
+  return truth;
+}
+
+}  // namespace affmap::robot::sim

@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// The built-in robot: a simulated PR2 with a Kinect v2 on its head, at a
+/// scene of composed primitives. The learner only gets observations and
+/// outcomes; the ground truth is a separate side door for the metrics.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "robot/ground_truth.h"
+#include "robot/robot.h"
+#include "robot/sim/internal/hash.h"
+#include "robot/sim/physics.h"
+#include "robot/sim/scene.h"
+#include "robot/sim/sim_options.h"
+#include "robot/sim/virtual_kinect.h"
+
+namespace affmap::robot::sim {
+
+/// Not thread-safe: one run's worker thread owns it.
+class SimRobot final : public Robot, public GroundTruth {
+ public:
+  /// @throw affmap::Error when the options do not validate
+  SimRobot(Scene scene, const SimOptions& options);
+
+  /// Renders a fresh frame (noise drawn for this frame), then advances the
+  /// simulated clock by one frame period. gripper_opening: the opening
+  /// measured at the end of the last grasp (0 when the last primitive did
+  /// not grasp or nothing was held).
+  core::Observation observe() override;
+  /// Target and normal in the camera frame. Advances the simulated clock by
+  /// the motion's duration (and sleeps pacing × that).
+  /// @throw affmap::Error when the target or normal is not finite
+  core::Outcome execute(const core::Action& action) override;
+  std::string name() const override { return "sim"; }
+
+  /// push: points on pushable objects; lift: on liftable objects; press: on
+  /// button caps. A point belongs to the part nearest to it within 1.5 cm.
+  std::vector<std::uint8_t> ground_truth(std::string_view affordance,
+                                         const core::Cloud& cloud) const override;
+
+  /// The simulator's own account of the last execute() (tests, CLI, logs).
+  const Effect& last_effect() const { return last_effect_; }
+  const Scene& scene() const { return scene_; }
+  /// Simulated time, seconds since construction.
+  double time() const { return time_; }
+  const VirtualKinect& kinect() const { return kinect_; }
+  /// Camera optical frame in the world (PR2 base) frame.
+  const Eigen::Isometry3f& world_from_camera() const { return kinect_.world_from_camera(); }
+
+ private:
+  Scene scene_;
+  SimOptions options_;
+  VirtualKinect kinect_;
+  Physics physics_;
+  internal::Rng rng_;
+  std::uint64_t frame_ = 0;
+  double time_ = 0.0;
+  double last_opening_ = 0.0;
+  Effect last_effect_;
+};
+
+}  // namespace affmap::robot::sim
