@@ -39,6 +39,7 @@ if(NOT AFFMAP_GIT_REVISION)
 endif()
 
 add_subdirectory(engine)
+add_subdirectory(db)
 add_subdirectory(robot)
 add_subdirectory(server)
 

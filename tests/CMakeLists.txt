@@ -1,5 +1,6 @@
 include(GoogleTest)
 add_subdirectory(engine)
+add_subdirectory(db)
 add_subdirectory(robot/replay)
 add_subdirectory(server)
 if(AFFMAP_BUILD_BENCH)
