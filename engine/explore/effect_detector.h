@@ -5,6 +5,8 @@
 
 #include <memory>
 #include <optional>
+#include <string>
+#include <utility>
 
 #include "engine/core/action.h"
 #include "engine/core/label.h"
@@ -22,6 +24,26 @@ struct EffectEvidence {
   const core::Observation& after;
 };
 
+/// A detector's decision.
+struct Detection {
+  enum class Kind {
+    labelled,      ///< `label` holds the answer
+    ask_operator,  ///< a person must answer (Explorer::label())
+    undecided      ///< the evidence does not say (e.g. the screen is hidden):
+                   ///< recorded with `reason`, not learnt
+  };
+  Kind kind = Kind::labelled;
+  core::Label label = core::Label::no_effect;
+  std::string reason;
+
+  static Detection of(core::Label label) { return {Kind::labelled, label, {}}; }
+  static Detection of(bool effect) { return of(effect ? core::Label::effect : core::Label::no_effect); }
+  static Detection operator_needed() { return {Kind::ask_operator, core::Label::no_effect, {}}; }
+  static Detection undecided(std::string why) {
+    return {Kind::undecided, core::Label::no_effect, std::move(why)};
+  }
+};
+
 class EffectDetector {
  public:
   EffectDetector() = default;
@@ -29,17 +51,15 @@ class EffectDetector {
   EffectDetector& operator=(const EffectDetector&) = delete;
   virtual ~EffectDetector() = default;
 
-  /// @return the label, or nullopt when a person must answer (the operator
-  ///         detector) — the exploration then waits for Explorer::label()
-  /// @throw affmap::Error when the evidence is unusable (e.g. no RGB image
-  ///        for a screen detector)
-  virtual std::optional<core::Label> detect(const EffectEvidence& evidence) = 0;
+  /// @throw affmap::Error when the evidence is unusable for this detector
+  ///        (e.g. the robot sends no RGB image to a screen detector)
+  virtual Detection detect(const EffectEvidence& evidence) = 0;
 };
 
 /// The detector of a run whose labels come from a person.
 class OperatorDetector final : public EffectDetector {
  public:
-  std::optional<core::Label> detect(const EffectEvidence&) override { return std::nullopt; }
+  Detection detect(const EffectEvidence&) override { return Detection::operator_needed(); }
 };
 
 }  // namespace affmap::engine::explore

@@ -185,14 +185,26 @@ std::optional<Interaction> Explorer::outcome(const core::Outcome& outcome, core:
   const auto start = Clock::now();
   const EffectEvidence evidence{scene_, scene_.segmentation.segments[action_.segment_id], action_,
                                 outcome, after};
-  const std::optional<core::Label> label = detector_->detect(evidence);
+  const Detection detection = detector_->detect(evidence);
   times_.detect_ms = ms_since(start);
-  pending_after_ = std::move(after);
-  if (!label) {
-    phase_ = Phase::awaiting_label;
-    return std::nullopt;
+  switch (detection.kind) {
+    case Detection::Kind::ask_operator:
+      pending_after_ = std::move(after);
+      phase_ = Phase::awaiting_label;
+      return std::nullopt;
+    case Detection::Kind::undecided: {
+      Interaction interaction{++iteration_, action_, outcome, std::nullopt, scene_bootstrap_,
+                              action_probability_};
+      interaction.outcome.reason = "effect undecided: " + detection.reason;
+      phase_ = Phase::needs_observation;
+      return interaction;
+    }
+    case Detection::Kind::labelled:
+      break;
   }
-  return learn(*label, scene_bootstrap_ ? core::LabelSource::bootstrap : core::LabelSource::detector);
+  pending_after_ = std::move(after);
+  return learn(detection.label,
+               scene_bootstrap_ ? core::LabelSource::bootstrap : core::LabelSource::detector);
 }
 
 Interaction Explorer::label(core::Label answer) {

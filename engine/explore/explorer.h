@@ -58,7 +58,8 @@ struct Interaction {
   std::int64_t iteration = 0;
   core::Action action;
   core::Outcome outcome;
-  /// The labelled sample; absent when the action failed (recorded, not learnt).
+  /// The labelled sample; absent when the action failed or the detector could
+  /// not decide (recorded, with the reason in outcome.reason, not learnt).
   std::optional<core::Sample> sample;
   /// Chosen during the bootstrap phase.
   bool bootstrap = false;

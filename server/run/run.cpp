@@ -37,7 +37,10 @@ std::optional<IterationReport> Run::step() {
       const auto start = Clock::now();
       core::Observation observation = robot_->observe();
       observe_ms_ += ms_since(start);
-      scene_labels_ = std::move(observation.cloud.labels);
+      // Truth is taken now, while the world is as observed; the labels
+      // then leave the observation.
+      scene_truth_.clear();
+      if (truth_) scene_truth_ = truth_(observation.cloud, observation.cloud.labels);
       observation.cloud.labels.clear();
       explorer_->observe(std::move(observation));
     }
@@ -85,9 +88,7 @@ IterationReport Run::complete(const engine::explore::Interaction& interaction) {
   report.times = explorer_->stage_times();
   report.observe_ms = observe_ms_;
   report.execute_ms = execute_ms_;
-  if (truth_) {
-    report.quality = explorer_->quality(truth_(explorer_->scene().observation.cloud, scene_labels_));
-  }
+  if (truth_) report.quality = explorer_->quality(scene_truth_);
   for (RunListener* listener : listeners_) listener->on_iteration(report, *explorer_);
   return report;
 }

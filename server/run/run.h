@@ -18,12 +18,12 @@
 namespace affmap::server {
 
 /// Per-point ground truth of the run's affordance for an observed cloud (the
-/// simulator's or a labelled replay's side door), from the per-point labels
-/// the robot attached to it. Metrics only: the run moves Cloud::labels out of
-/// every observation before the explorer sees it, so labels never reach the
-/// learner or its detectors.
-/// @param cloud the observed cloud, without its labels
-/// @param labels its per-point labels (possibly empty)
+/// simulator's or a labelled replay's side door), called right after the
+/// observation, while the world is as observed. Metrics only: the run then
+/// removes Cloud::labels from the observation before the explorer sees it,
+/// so labels never reach the learner or its detectors.
+/// @param cloud the observed cloud (with its labels, if the robot sent any)
+/// @param labels the same labels, for convenience (possibly empty)
 using TruthFunction = std::function<std::vector<std::uint8_t>(
     const core::Cloud& cloud, const std::vector<std::uint32_t>& labels)>;
 
@@ -92,8 +92,8 @@ class Run {
   TruthFunction truth_;
   RunLimits limits_;
   std::vector<RunListener*> listeners_;
-  /// Labels moved out of the scene the explorer acts on (for truth_).
-  std::vector<std::uint32_t> scene_labels_;
+  /// Per-point truth of the scene the explorer acts on, taken when observed.
+  std::vector<std::uint8_t> scene_truth_;
   int unreachable_ = 0;
   double observe_ms_ = 0, execute_ms_ = 0;
 };

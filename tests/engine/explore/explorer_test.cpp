@@ -53,8 +53,8 @@ core::Observation observation(double stamp) {
 // Labels from the script's truth (a test double: the real detectors only see clouds).
 class ScriptedDetector : public EffectDetector {
  public:
-  std::optional<Label> detect(const EffectEvidence& e) override {
-    return truth_of(e.target.id) ? Label::effect : Label::no_effect;
+  Detection detect(const EffectEvidence& e) override {
+    return Detection::of(truth_of(e.target.id));
   }
 };
 
@@ -198,6 +198,24 @@ TEST(Explorer, FailedActionsAreRecordedNotLearnt) {
   EXPECT_EQ(interaction->iteration, 1);
   EXPECT_FALSE(interaction->sample);
   EXPECT_EQ(interaction->outcome.reason, "planning failed");
+  EXPECT_EQ(explorer.model().sample_count(), 0u);
+  EXPECT_EQ(explorer.phase(), Phase::needs_observation);
+}
+
+class UndecidedDetector : public EffectDetector {
+ public:
+  Detection detect(const EffectEvidence&) override { return Detection::undecided("screen hidden"); }
+};
+
+TEST(Explorer, UndecidedEffectsAreRecordedNotLearnt) {
+  Explorer explorer = make(spec(), 1, {}, std::make_unique<UndecidedDetector>());
+  explorer.observe(observation(0));
+  explorer.next_action();
+  const auto interaction = explorer.outcome(core::Outcome{}, observation(1));
+  ASSERT_TRUE(interaction);
+  EXPECT_FALSE(interaction->sample);
+  EXPECT_EQ(interaction->outcome.status, core::OutcomeStatus::executed);
+  EXPECT_EQ(interaction->outcome.reason, "effect undecided: screen hidden");
   EXPECT_EQ(explorer.model().sample_count(), 0u);
   EXPECT_EQ(explorer.phase(), Phase::needs_observation);
 }

@@ -64,16 +64,15 @@ class FakeRobot final : public robot::Robot {
 // Test double: reads the script's truth (real detectors see only clouds).
 class ScriptedDetector final : public engine::explore::EffectDetector {
  public:
-  std::optional<core::Label> detect(const engine::explore::EffectEvidence& e) override {
+  engine::explore::Detection detect(const engine::explore::EffectEvidence& e) override {
     EXPECT_TRUE(e.before.observation.cloud.labels.empty());
     EXPECT_TRUE(e.after.cloud.labels.empty());
-    return e.target.id >= 5 ? core::Label::effect : core::Label::no_effect;
+    return engine::explore::Detection::of(e.target.id >= 5);
   }
 };
 
 // Truth from the labels the fake robot attaches (1 = affords).
 std::vector<std::uint8_t> truth(const core::Cloud& cloud, const std::vector<std::uint32_t>& labels) {
-  EXPECT_TRUE(cloud.labels.empty());  // moved out before the explorer saw the cloud
   EXPECT_EQ(labels.size(), cloud.size());
   return std::vector<std::uint8_t>(labels.begin(), labels.end());
 }
