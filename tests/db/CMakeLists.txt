@@ -14,3 +14,14 @@ affmap_test(affmap_db_test
     store_concurrency_test.cpp
   LINKS affmap_db SQLite::SQLite3 Threads::Threads
   LABELS db)
+
+# The crash test kills this driver with SIGKILL at random moments.
+add_executable(store_crash_driver store_crash_driver.cpp)
+target_link_libraries(store_crash_driver PRIVATE affmap_db affmap_warnings)
+affmap_test(affmap_db_crash_test
+  SOURCES store_crash_test.cpp
+  LINKS affmap_db SQLite::SQLite3
+  LABELS db)
+target_compile_definitions(affmap_db_crash_test PRIVATE
+  AFFMAP_CRASH_DRIVER="$<TARGET_FILE:store_crash_driver>")
+add_dependencies(affmap_db_crash_test store_crash_driver)
