@@ -110,11 +110,15 @@ CREATE TABLE samples (
   FOREIGN KEY (run_id, iteration) REFERENCES iterations (run_id, iteration) ON DELETE CASCADE
 );
 
--- Classifier states (cmm::Model::to_json(), exact: samples, components,
--- random generator). Written at the first iteration, every K iterations
--- (store option snapshot_every) and after each relabel; the state after any
--- iteration N is the newest snapshot (largest id) with iteration ≤ N, plus the
--- samples of the iterations after it learned in order.
+-- Classifier states: cmm::Model::to_json() (exact: labels, components,
+-- random generator, options) WITHOUT its "features" array, which is the
+-- features of the run's samples with iteration ≤ this one, in iteration
+-- order (samples.feature, exact float32, checked equal when the snapshot is
+-- written; affmap puts them back on load, and `affmap runs export` writes
+-- the complete model.json). Written at the first iteration, every K
+-- iterations (store option snapshot_every) and after each relabel; the state
+-- after iteration N is the newest snapshot (largest id) with iteration ≤ N,
+-- plus the samples of the iterations after it, learned in order.
 CREATE TABLE snapshots (
   id           INTEGER PRIMARY KEY,
   run_id       INTEGER NOT NULL,

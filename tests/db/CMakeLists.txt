@@ -25,3 +25,12 @@ affmap_test(affmap_db_crash_test
 target_compile_definitions(affmap_db_crash_test PRIVATE
   AFFMAP_CRASH_DRIVER="$<TARGET_FILE:store_crash_driver>")
 add_dependencies(affmap_db_crash_test store_crash_driver)
+
+# The store's benchmark (scripts/bench-store); its source sits with the
+# other benchmarks, the binary in build/tests/bench.
+if(AFFMAP_BUILD_BENCH)
+  add_executable(affmap_store_bench ${PROJECT_SOURCE_DIR}/tests/bench/store_bench.cpp)
+  target_link_libraries(affmap_store_bench PRIVATE affmap_db affmap_warnings)
+  set_target_properties(affmap_store_bench PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/bench)
+endif()

@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "db/records.h"
+#include "db/store.h"
 #include "engine/cmm/model.h"
 
 namespace affmap::db::testing {
