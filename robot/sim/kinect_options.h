@@ -31,7 +31,7 @@ struct KinectNoise {
   double flying_probability = 0.5;
   double grazing_start_deg = 75.0;
   double grazing_end_deg = 87.0;
-  double dark_luminance = 0.09;
+  double dark_luminance = 0.12;
   double colour_sigma = 2.0;
 
   /// A noise-free sensor (tests of the geometry).

@@ -46,7 +46,7 @@ struct PhysicsOptions {
   Eigen::Vector3d left_shoulder{-0.05, 0.188, 0.96};
   Eigen::Vector3d right_shoulder{-0.05, -0.188, 0.96};
   double min_reach = 0.25;
-  double max_reach = 0.86;
+  double max_reach = 0.92;
   /// Fingertip speed along paths and the fixed time per primitive (planning,
   /// gripper, settling).
   double arm_speed = 0.25;

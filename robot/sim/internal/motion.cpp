@@ -82,10 +82,36 @@ bool still_supported(const Scene& scene, int i) {
          xy.y() >= box.min().y() - 0.005f && xy.y() <= box.max().y() + 0.005f;
 }
 
+/// A movable object other than i's support and i's pile that i overlaps, or -1.
+int overlapped(const Scene& scene, int i) {
+  const std::vector<int> group = group_of(scene, i);
+  const Eigen::AlignedBox3f box = scene.objects[i].world_box();
+  for (std::size_t j = 0; j < scene.objects.size(); ++j) {
+    const int jj = static_cast<int>(j);
+    if (scene.objects[j].fixed || contains(group, jj) || scene.rests_on(i, jj)) continue;
+    const Eigen::AlignedBox3f common = box.intersection(scene.objects[j].world_box());
+    if (!common.isEmpty() && (common.sizes().array() > 0.003f).all()) return jj;
+  }
+  return -1;
+}
+
+/// What falls next to another object slides off it: i moves away in 5 mm
+/// steps (at most 20 cm) until it overlaps nothing.
+void separate(Scene& scene, int i) {
+  for (int step = 0; step < 40; ++step) {
+    const int j = overlapped(scene, i);
+    if (j < 0) return;
+    Eigen::Vector2f away = centre_xy(scene.objects[i]) - centre_xy(scene.objects[j]);
+    away = away.norm() > 1e-6f ? Eigen::Vector2f(away.normalized()) : Eigen::Vector2f::UnitX();
+    if (slide(scene, i, away * 0.005f, 0.0f) < 1.0f) return;  // against a fixed object
+  }
+}
+
 void drop(Scene& scene, int i) {
   const int s = support_under(scene, i);
   scene.objects[i].support = s;
   rest_at(scene, i, s >= 0 ? scene.objects[s].world_box().max().z() : 0.0f);
+  separate(scene, i);
 }
 
 bool overlaps_any(const Scene& scene, int i) {

@@ -1,0 +1,9 @@
+affmap_test(affmap_robot_sim_test
+  SOURCES
+    shape_test.cpp
+    scene_json_test.cpp
+    options_test.cpp
+    virtual_kinect_test.cpp
+    physics_test.cpp
+    sim_robot_test.cpp
+  LINKS affmap_robot_sim nlohmann_json::nlohmann_json LABELS robot)

@@ -1,0 +1,60 @@
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "robot/sim/kinect_options.h"
+#include "robot/sim/physics_options.h"
+#include "robot/sim/sim_options.h"
+#include "sim_fixtures.h"
+
+namespace affmap::robot::sim {
+namespace {
+
+using testing::message_of;
+
+TEST(SimOptions, DefaultsValidateAndAreAKinectV2) {
+  const SimOptions o;
+  EXPECT_NO_THROW(o.validate());
+  EXPECT_EQ(o.kinect.width, 512);
+  EXPECT_EQ(o.kinect.height, 424);
+  EXPECT_DOUBLE_EQ(o.kinect.noise.depth_sigma_at_1m, 0.0015);
+  EXPECT_DOUBLE_EQ(o.pacing, 0.0);
+}
+
+TEST(SimOptions, OutOfRangeValuesAreNamed) {
+  KinectOptions k;
+  k.fx = -1;
+  EXPECT_EQ(message_of([&] { k.validate(); }), "kinect option fx must be positive, got -1");
+  k = KinectOptions{};
+  k.noise.flying_probability = 2;
+  EXPECT_EQ(message_of([&] { k.validate(); }),
+            "kinect option noise.flying_probability must be in [0, 1], got 2");
+  PhysicsOptions p;
+  p.gripper_max_opening = 0.5;
+  EXPECT_EQ(message_of([&] { p.validate(); }),
+            "physics option gripper_max_opening must be in [0.01, 0.2], got 0.5");
+  SimOptions s;
+  s.pacing = -1;
+  EXPECT_EQ(message_of([&] { s.validate(); }), "sim option pacing must be in [0, 10], got -1");
+}
+
+TEST(SimOptions, JsonOverridesDefaultsAndRejectsUnknownKeys) {
+  const auto j = nlohmann::json::parse(
+      R"({"seed": 7, "kinect": {"width": 256, "cx": 127.5, "noise": {"colour_sigma": 0}},
+          "physics": {"push_travel": 0.1}})");
+  const SimOptions o = sim_options_from_json(j);
+  EXPECT_EQ(o.seed, 7u);
+  EXPECT_EQ(o.kinect.width, 256);
+  EXPECT_DOUBLE_EQ(o.kinect.noise.colour_sigma, 0.0);
+  EXPECT_DOUBLE_EQ(o.physics.push_travel, 0.1);
+  EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"sed": 1})")); }),
+            "unknown sim option \"sed\" (seed, pacing, frame_period, kinect, physics)");
+  EXPECT_EQ(message_of([] { kinect_options_from_json(nlohmann::json::parse(R"({"noise": {"sigma": 1}})")); }),
+            "unknown kinect option \"noise.sigma\"");
+  EXPECT_EQ(message_of([] { physics_options_from_json(nlohmann::json::parse(R"({"reach": 1})")); }),
+            "unknown physics option \"reach\"");
+  EXPECT_EQ(message_of([] { kinect_options_from_json(nlohmann::json::parse(R"({"width": 4})")); }),
+            "kinect option width must be in [8, 4096], got 4");
+}
+
+}  // namespace
+}  // namespace affmap::robot::sim

@@ -1,0 +1,236 @@
+// The primitives on the kitchen, through the robot port: targets are given
+// in the camera frame as the engine gives them.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "sim_fixtures.h"
+
+namespace affmap::robot::sim {
+namespace {
+
+using core::Primitive;
+using testing::action_at;
+using testing::object;
+
+constexpr double kLiftedThreshold = 0.005;  // the gripper detector: not fully closed
+
+Eigen::Vector3f position(const SimRobot& robot, const std::string& name) {
+  return object(robot, name).pose.translation();
+}
+
+bool moved(const Effect& e, const std::string& name) {
+  return std::find(e.moved.begin(), e.moved.end(), name) != e.moved.end();
+}
+
+/// The centre of the front face of a button cap (world), the cap's index in
+/// the panel's parts.
+Eigen::Vector3f cap_front(const SimRobot& robot, int cap) {
+  const SceneObject& panel = object(robot, "button_panel");
+  int seen = 0;
+  for (std::size_t i = 0; i < panel.parts.size(); ++i) {
+    if (panel.parts[i].role != PartRole::cap) continue;
+    if (seen++ == cap) {
+      const Eigen::AlignedBox3f box = panel.part_world_box(i);
+      return {box.min().x(), box.center().y(), box.center().z()};
+    }
+  }
+  throw Error("no such cap");
+}
+
+/// The status rectangle's colour in the RGB image.
+core::Rgb screen_colour(SimRobot& robot) {
+  const SceneObject& screen = object(robot, "screen");
+  const Eigen::Vector3f centre = screen.part_world_box(3).center();
+  const auto pixel = robot.kinect().project(robot.world_from_camera().inverse(Eigen::Isometry) * centre);
+  if (!pixel) throw Error("screen not in view");
+  return robot.observe().rgb->at(pixel->x(), pixel->y());
+}
+
+bool green(core::Rgb c) { return c.g > 120 && c.r < 90; }
+bool red(core::Rgb c) { return c.r > 120 && c.g < 90; }
+
+TEST(Physics, PushMovesAPushableObjectAlongThePush) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  const Eigen::Vector3f before = position(robot, "wooden_cube_2");
+  // The cube's face toward the robot, halfway up.
+  const core::Outcome outcome = robot.execute(action_at(
+      robot, Primitive::push, before + Eigen::Vector3f(-0.023f, 0.0f, 0.022f), -Eigen::Vector3f::UnitX()));
+  EXPECT_EQ(outcome.status, core::OutcomeStatus::executed);
+  EXPECT_EQ(outcome.arm, core::Arm::left);  // target at y = 0.02 ≥ 0
+  EXPECT_GT(outcome.duration, 2.0);
+  EXPECT_EQ(robot.last_effect().contact, "wooden_cube_2");
+  const Eigen::Vector3f after = position(robot, "wooden_cube_2");
+  EXPECT_GT(after.x() - before.x(), 0.06f);  // stroke past the target: 8 cm, minus the tip
+  EXPECT_LT(after.x() - before.x(), 0.11f);
+  EXPECT_NEAR(after.y(), before.y(), 0.02f);
+  EXPECT_NEAR(after.z(), before.z(), 1e-4f);  // still on the table
+  EXPECT_FALSE(moved(robot.last_effect(), "table"));
+}
+
+TEST(Physics, PushOnTheTableOrAButtonHousingMovesNothing) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  const float top = 0.72f;
+  robot.execute(action_at(robot, Primitive::push, {0.44f, -0.02f, top}, Eigen::Vector3f::UnitZ()));
+  EXPECT_EQ(robot.last_effect().outcome.status, core::OutcomeStatus::executed);
+  EXPECT_TRUE(robot.last_effect().moved.empty()) << robot.last_effect().moved.front();
+  // The white housing around the yellow cap, beside the cap.
+  const Eigen::Vector3f housing = cap_front(robot, 2) + Eigen::Vector3f(0.012f, 0.028f, 0.028f);
+  robot.execute(action_at(robot, Primitive::push, housing, -Eigen::Vector3f::UnitX()));
+  EXPECT_EQ(robot.last_effect().contact, "button_panel");
+  EXPECT_TRUE(robot.last_effect().moved.empty());
+  EXPECT_FALSE(robot.last_effect().pressed);
+}
+
+TEST(Physics, PushingTheTopBowlTakesThePileApart) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  const Scene& scene = robot.scene();
+  const Eigen::Vector3f bowl = position(robot, "bowl_3");
+  robot.execute(action_at(robot, Primitive::push, bowl + Eigen::Vector3f(-0.078f, 0.0f, 0.045f),
+                          -Eigen::Vector3f::UnitX()));
+  EXPECT_EQ(robot.last_effect().contact, "bowl_3");
+  EXPECT_TRUE(moved(robot.last_effect(), "bowl_3"));
+  EXPECT_EQ(scene.objects[scene.find("bowl_3")].support, scene.find("table"));
+  EXPECT_NEAR(position(robot, "bowl_3").z(), 0.72f, 1e-4f);  // fell onto the table
+  EXPECT_EQ(scene.objects[scene.find("bowl_2")].support, scene.find("bowl_1"));
+}
+
+TEST(Physics, PushingTheBottomMugMovesTheWholePile) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  const Eigen::Vector3f mug = position(robot, "mug_1");
+  const Eigen::Vector3f top = position(robot, "mug_3");
+  robot.execute(action_at(robot, Primitive::push, mug + Eigen::Vector3f(-0.04f, 0.0f, 0.04f),
+                          -Eigen::Vector3f::UnitX()));
+  EXPECT_EQ(robot.last_effect().contact, "mug_1");
+  EXPECT_GT((position(robot, "mug_1") - mug).norm(), 0.05f);
+  EXPECT_GT((position(robot, "mug_3") - top).norm(), 0.05f);
+  EXPECT_NEAR(position(robot, "mug_3").z(), top.z(), 1e-4f);
+}
+
+TEST(Physics, PressOnACapTurnsTheScreenGreenAndOnTheHousingDoesNot) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  EXPECT_TRUE(red(screen_colour(robot)));
+  robot.execute(action_at(robot, Primitive::press, cap_front(robot, 1) + Eigen::Vector3f(0, 0.004f, -0.003f),
+                          -Eigen::Vector3f::UnitX()));
+  EXPECT_EQ(robot.last_effect().outcome.status, core::OutcomeStatus::executed);
+  EXPECT_TRUE(robot.last_effect().pressed);
+  EXPECT_TRUE(green(screen_colour(robot)));
+  // The next primitive lasts longer than the screen stays green.
+  const Eigen::Vector3f housing = cap_front(robot, 2) + Eigen::Vector3f(0.012f, 0.028f, 0.028f);
+  robot.execute(action_at(robot, Primitive::press, housing, -Eigen::Vector3f::UnitX()));
+  EXPECT_EQ(robot.last_effect().contact, "button_panel");
+  EXPECT_FALSE(robot.last_effect().pressed);
+  EXPECT_TRUE(red(screen_colour(robot)));
+  // The square cap, pressed from above (the wrong axis), does nothing.
+  robot.execute(action_at(robot, Primitive::press, cap_front(robot, 4) + Eigen::Vector3f(0.006f, 0, 0.018f),
+                          Eigen::Vector3f::UnitZ()));
+  EXPECT_FALSE(robot.last_effect().pressed);
+  // Every cap activates when pressed square on.
+  for (int cap = 0; cap < 5; ++cap) {
+    robot.execute(action_at(robot, Primitive::press, cap_front(robot, cap), -Eigen::Vector3f::UnitX()));
+    EXPECT_TRUE(robot.last_effect().pressed) << "cap " << cap << ": " << robot.last_effect().outcome.reason;
+  }
+}
+
+TEST(Physics, LiftOnACubeReportsItsWidthAndOnTheBowlsNothing) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  const Eigen::Vector3f cube = position(robot, "wooden_cube_1");
+  const core::Outcome lifted =
+      robot.execute(action_at(robot, Primitive::lift, cube + Eigen::Vector3f(0, 0, 0.045f), Eigen::Vector3f::UnitZ()));
+  EXPECT_EQ(lifted.status, core::OutcomeStatus::executed);
+  ASSERT_TRUE(lifted.gripper_opening.has_value());
+  EXPECT_NEAR(*lifted.gripper_opening, 0.045, 1e-4);
+  EXPECT_GT(*lifted.gripper_opening, kLiftedThreshold);
+  EXPECT_NEAR(*robot.observe().gripper_opening, 0.045, 1e-6);
+  const Eigen::Vector3f after = position(robot, "wooden_cube_1");
+  EXPECT_LT((after - cube).head<2>().norm(), 0.05f);  // fell back nearby
+  EXPECT_NEAR(after.z(), cube.z(), 1e-4f);
+
+  const Eigen::Vector3f bowls = position(robot, "bowl_3") + Eigen::Vector3f(0.02f, 0.0f, 0.055f);
+  const core::Outcome pile = robot.execute(action_at(robot, Primitive::lift, bowls, Eigen::Vector3f::UnitZ()));
+  EXPECT_EQ(pile.status, core::OutcomeStatus::executed);
+  EXPECT_EQ(robot.last_effect().contact, "bowl_3");
+  EXPECT_LT(*pile.gripper_opening, kLiftedThreshold);
+  EXPECT_DOUBLE_EQ(*robot.observe().gripper_opening, 0.0);
+  // A mug fits between the fingers but is not liftable: it slips out.
+  const core::Outcome mug = robot.execute(action_at(
+      robot, Primitive::lift, position(robot, "mug_3") + Eigen::Vector3f(0, 0, 0.095f), Eigen::Vector3f::UnitZ()));
+  EXPECT_LT(*mug.gripper_opening, kLiftedThreshold);
+}
+
+TEST(Physics, FarTargetsAreUnreachableAndChangeNothing) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  const double t0 = robot.time();
+  const core::Outcome floor = robot.execute(
+      action_at(robot, Primitive::push, {1.6f, 0.3f, 0.0f}, Eigen::Vector3f::UnitZ()));
+  EXPECT_EQ(floor.status, core::OutcomeStatus::unreachable);
+  EXPECT_NE(floor.reason.find("left arm: waypoint"), std::string::npos) << floor.reason;
+  EXPECT_NE(floor.reason.find("right arm: waypoint"), std::string::npos) << floor.reason;
+  EXPECT_TRUE(robot.last_effect().moved.empty());
+  EXPECT_DOUBLE_EQ(robot.time(), t0);
+  // The far right corner of the table is out of the left arm's reach only.
+  core::Action corner = action_at(robot, Primitive::push, {0.55f, -0.55f, 0.72f}, Eigen::Vector3f::UnitZ());
+  corner.arm = core::Arm::left;
+  EXPECT_EQ(robot.execute(corner).status, core::OutcomeStatus::unreachable);
+  corner.arm = core::Arm::automatic;
+  const core::Outcome automatic = robot.execute(corner);
+  EXPECT_EQ(automatic.status, core::OutcomeStatus::executed);
+  EXPECT_EQ(automatic.arm, core::Arm::right);
+}
+
+/// A table, one cube near its left edge, pushes long enough to push it off.
+Scene edge_scene(ResetPolicy policy) {
+  auto j = nlohmann::json::parse(R"({"name": "edge", "workspace": {"min": [0.4, -0.48], "max": [0.7, 0.48]},
+    "objects": [
+      {"name": "floor", "fixed": true, "position": [0, 0, 0], "parts": [
+        {"shape": "box", "size": [6, 6, 0.02], "position": [0, 0, -0.01], "colour": [100, 100, 100]}]},
+      {"name": "table", "fixed": true, "position": [0.6, 0, 0], "parts": [
+        {"shape": "box", "size": [0.5, 1.0, 0.72], "position": [0, 0, 0.36], "colour": [180, 150, 110]}]},
+      {"name": "cube", "pushable": true, "liftable": true, "position": [0.5, 0.45, 0.72], "parts": [
+        {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [200, 160, 110]}]}]})");
+  j["reset"] = to_string(policy);
+  return scene_from_json(j);
+}
+
+TEST(Physics, ObjectsLeavingTheWorkspaceArePutBackByThePolicy) {
+  SimOptions options;
+  options.physics.push_travel = 0.15;
+  for (const ResetPolicy policy : {ResetPolicy::random_free, ResetPolicy::leave}) {
+    SimRobot robot(edge_scene(policy), options);
+    robot.execute(action_at(robot, Primitive::push, {0.5f, 0.43f, 0.74f}, -Eigen::Vector3f::UnitY()));
+    const SceneObject& cube = object(robot, "cube");
+    if (policy == ResetPolicy::random_free) {
+      ASSERT_EQ(robot.last_effect().reset, std::vector<std::string>{"cube"});
+      EXPECT_TRUE(robot.scene().workspace.contains(cube.pose.translation().head<2>()));
+      EXPECT_NEAR(cube.pose.translation().z(), 0.72f, 1e-4f);
+    } else {
+      EXPECT_TRUE(robot.last_effect().reset.empty());
+      EXPECT_NEAR(cube.pose.translation().z(), 0.0f, 1e-4f);  // on the floor
+      EXPECT_GT(cube.pose.translation().y(), 0.5f);
+    }
+  }
+}
+
+TEST(Physics, TheSameSeedReplaysTheSameWorld) {
+  SimOptions options;
+  options.seed = 42;
+  SimRobot a(testing::kitchen(), options), b(testing::kitchen(), options);
+  for (SimRobot* robot : {&a, &b}) {
+    robot->execute(action_at(*robot, Primitive::push, position(*robot, "locomotive_1") + Eigen::Vector3f(-0.07f, 0.02f, 0.03f),
+                             -Eigen::Vector3f::UnitX()));
+    robot->execute(action_at(*robot, Primitive::lift, position(*robot, "duplo_green") + Eigen::Vector3f(0, 0, 0.02f),
+                             Eigen::Vector3f::UnitZ()));
+  }
+  for (std::size_t i = 0; i < a.scene().objects.size(); ++i) {
+    EXPECT_TRUE(a.scene().objects[i].pose.isApprox(b.scene().objects[i].pose)) << a.scene().objects[i].name;
+  }
+  EXPECT_EQ(a.observe().cloud.points.size(), b.observe().cloud.points.size());
+  options.seed = 43;
+  SimRobot c(testing::kitchen(), options);
+  c.execute(action_at(c, Primitive::push, position(c, "locomotive_1") + Eigen::Vector3f(-0.07f, 0.02f, 0.03f),
+                      -Eigen::Vector3f::UnitX()));
+  EXPECT_FALSE(object(c, "locomotive_1").pose.isApprox(object(a, "locomotive_1").pose, 1e-6f));
+}
+
+}  // namespace
+}  // namespace affmap::robot::sim

@@ -1,0 +1,149 @@
+#include "robot/sim/scene_json.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "sim_fixtures.h"
+
+namespace affmap::robot::sim {
+namespace {
+
+using nlohmann::json;
+using testing::message_of;
+
+json table() {
+  return json::parse(R"({"name": "table", "fixed": true, "position": [0.6, 0, 0], "parts": [
+      {"shape": "box", "size": [0.5, 1.0, 0.7], "position": [0, 0, 0.35], "colour": [180, 150, 110]}]})");
+}
+
+json cube(const std::string& name, double x) {
+  json c = json::parse(R"({"pushable": true, "liftable": true, "position": [0.5, 0, 0.7], "parts": [
+      {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [200, 160, 110]}]})");
+  c["name"] = name;
+  c["position"][0] = x;
+  return c;
+}
+
+json scene_with(const json& extra) {
+  return json{{"name", "test"}, {"objects", json::array({table(), extra})}};
+}
+
+TEST(SceneJson, TheKitchenHasThePapersObjects) {
+  const Scene scene = testing::kitchen();
+  EXPECT_EQ(scene.name, "kitchen");
+  for (const char* name : {"table", "button_panel", "screen", "bowl_1", "bowl_2", "bowl_3", "mug_1",
+                           "mug_2", "mug_3", "locomotive_1", "locomotive_2", "duplo_green",
+                           "duplo_red", "duplo_purple", "duplo_orange", "duplo_yellow", "toy_car",
+                           "wooden_cube_1", "wooden_cube_2"}) {
+    EXPECT_GE(scene.find(name), 0) << name;
+  }
+  const auto& panel = scene.objects[scene.find("button_panel")];
+  int caps = 0;
+  for (const Part& part : panel.parts) caps += part.role == PartRole::cap;
+  EXPECT_EQ(caps, 5);
+  EXPECT_TRUE(panel.fixed);
+  const auto& bowl = scene.objects[scene.find("bowl_1")];
+  EXPECT_TRUE(bowl.pushable);
+  EXPECT_FALSE(bowl.liftable);
+  EXPECT_FALSE(scene.objects[scene.find("toy_car")].liftable);
+  EXPECT_TRUE(scene.objects[scene.find("locomotive_1")].liftable);
+  EXPECT_EQ(scene.objects[scene.find("bowl_3")].support, scene.find("bowl_2"));
+  EXPECT_TRUE(scene.rests_on(scene.find("mug_3"), scene.find("mug_1")));
+  EXPECT_EQ(scene.objects[scene.find("wooden_cube_1")].support, scene.find("table"));
+  EXPECT_EQ(scene.reset_policy, ResetPolicy::random_free);
+  EXPECT_DOUBLE_EQ(scene.screen.active_seconds, 5.0);
+}
+
+TEST(SceneJson, AnUnknownShapeIsNamed) {
+  json c = cube("cube", 0.5);
+  c["parts"][0]["shape"] = "cone";
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": part 0: unknown shape \"cone\" (box, cylinder or sphere)");
+}
+
+TEST(SceneJson, AMissingFieldIsNamed) {
+  json c = cube("cube", 0.5);
+  c.erase("position");
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": missing field \"position\"");
+  c = cube("cube", 0.5);
+  c["parts"][0].erase("colour");
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": part 0: missing field \"colour\"");
+  c = cube("cube", 0.5);
+  c["parts"][0] = json{{"shape", "cylinder"}, {"radius", 0.02}, {"colour", {1, 2, 3}}};
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": part 0: missing field \"height\"");
+}
+
+TEST(SceneJson, ANegativeSizeIsNamed) {
+  json c = cube("cube", 0.5);
+  c["parts"][0]["size"][1] = -0.04;
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": part 0: \"size\" must be positive, got -0.04");
+  c["parts"][0] = json{{"shape", "sphere"}, {"radius", -0.01}, {"colour", {1, 2, 3}}};
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": part 0: \"radius\" must be positive, got -0.01");
+}
+
+TEST(SceneJson, OverlappingObjectsAreNamed) {
+  json s = scene_with(cube("cube_a", 0.5));
+  s["objects"].push_back(cube("cube_b", 0.52));
+  EXPECT_EQ(message_of([&] { scene_from_json(s); }),
+            "objects \"cube_a\" and \"cube_b\" overlap (part 0 of \"cube_a\" and part 0 of "
+            "\"cube_b\"); move one of them or declare \"on\"");
+  s["objects"][2]["position"][0] = 0.545;  // 5 mm apart: fine
+  EXPECT_NO_THROW(scene_from_json(s));
+}
+
+TEST(SceneJson, OtherMistakesAreNamed) {
+  json c = cube("cube", 0.5);
+  c["colour"] = {1, 2, 3};
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }), "object \"cube\": unknown key \"colour\"");
+  c = cube("cube", 0.5);
+  c["position"][2] = 0.9;
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": \"position\" z = 0.9 rests on nothing; put it on a surface or declare \"on\"");
+  c = cube("cube", 0.5);
+  c["on"] = "shelf";
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": \"on\" names no other object: \"shelf\"");
+  c = cube("cube", 0.5);
+  c["parts"][0]["role"] = "knob";
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": part 0: \"role\" must be one of body, cap, status, got \"knob\"");
+  c = cube("cube", 0.5);
+  c["parts"][0]["colour"] = {300, 0, 0};
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": part 0: \"colour\" values must be in [0, 255], got 300");
+  c = cube("cube", 0.5);
+  c["fixed"] = true;
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": a fixed object cannot be pushable or liftable");
+  json s = scene_with(cube("table", 0.5));
+  EXPECT_EQ(message_of([&] { scene_from_json(s); }), "object \"table\": \"name\" is used twice");
+}
+
+TEST(SceneJson, FilesAreReadAndTheirErrorsNameThePath) {
+  EXPECT_EQ(message_of([] { load_scene("/nonexistent/scene.json"); }),
+            "cannot read scene file /nonexistent/scene.json");
+  const auto dir = std::filesystem::temp_directory_path() / ("affmap_scene_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "bad.json").string();
+  json c = cube("cube", 0.5);
+  c["parts"][0]["shape"] = "cone";
+  std::ofstream(path) << scene_with(c).dump();
+  EXPECT_EQ(message_of([&] { load_scene(path); }),
+            "scene file " + path + ": object \"cube\": part 0: unknown shape \"cone\" (box, cylinder or sphere)");
+  std::ofstream(path) << "{\"objects\": [";
+  EXPECT_NE(message_of([&] { load_scene(path); }).find("is not valid JSON"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace affmap::robot::sim

@@ -1,0 +1,44 @@
+#pragma once
+// Helpers shared by the simulator's tests.
+
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "engine/core/action.h"
+#include "engine/core/error.h"
+#include "robot/sim/scene_json.h"
+#include "robot/sim/sim_robot.h"
+
+namespace affmap::robot::sim::testing {
+
+inline Scene kitchen() { return load_scene(std::string(AFFMAP_SOURCE_DIR) + "/configs/scenes/kitchen.json"); }
+
+/// An action at a world point with a world normal, in the robot's camera frame.
+inline core::Action action_at(const SimRobot& robot, core::Primitive primitive,
+                              const Eigen::Vector3f& world, const Eigen::Vector3f& normal) {
+  core::Action action;
+  action.primitive = primitive;
+  const Eigen::Isometry3f camera_from_world = robot.world_from_camera().inverse(Eigen::Isometry);
+  action.target = camera_from_world * world;
+  action.normal = camera_from_world.linear() * normal;
+  return action;
+}
+
+inline const SceneObject& object(const SimRobot& robot, const std::string& name) {
+  const int i = robot.scene().find(name);
+  if (i < 0) throw Error("no object " + name);
+  return robot.scene().objects[i];
+}
+
+template <typename F>
+std::string message_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace affmap::robot::sim::testing

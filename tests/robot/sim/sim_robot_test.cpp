@@ -1,0 +1,100 @@
+#include "robot/sim/sim_robot.h"
+
+#include <gtest/gtest.h>
+
+#include "sim_fixtures.h"
+
+namespace affmap::robot::sim {
+namespace {
+
+using testing::object;
+
+/// The observed point at the pixel where a world point projects.
+core::Point observed_at(const SimRobot& robot, const core::Observation& obs, const Eigen::Vector3f& world) {
+  const auto pixel = robot.kinect().project(robot.world_from_camera().inverse(Eigen::Isometry) * world);
+  if (!pixel) throw Error("not in view");
+  return obs.cloud.points[static_cast<std::size_t>(pixel->y()) * obs.cloud.width + pixel->x()];
+}
+
+core::Cloud one_point(const core::Point& p) {
+  core::Cloud cloud;
+  cloud.width = 1;
+  cloud.points = {p};
+  return cloud;
+}
+
+TEST(SimRobot, ObservesAnOrganisedKinectFrameWithoutLabels) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  EXPECT_EQ(robot.name(), "sim");
+  const core::Observation first = robot.observe();
+  const core::Observation second = robot.observe();
+  EXPECT_EQ(first.cloud.width, 512u);
+  EXPECT_EQ(first.cloud.height, 424u);
+  EXPECT_NO_THROW(first.cloud.validate());
+  EXPECT_FALSE(first.cloud.has_labels());  // nothing but what a sensor gives
+  ASSERT_TRUE(first.rgb.has_value());
+  EXPECT_EQ(first.rgb->width, 512);
+  EXPECT_GT(first.cloud.valid_count(), first.cloud.size() * 9 / 10);
+  EXPECT_LT(first.cloud.valid_count(), first.cloud.size());  // dark wheels, screen frame
+  EXPECT_GT(second.stamp, first.stamp);
+  EXPECT_NE(first.cloud.points[100000].z, second.cloud.points[100000].z + 1.0f);
+  std::size_t same = 0, valid = 0;
+  for (std::size_t i = 0; i < first.cloud.size(); ++i) {
+    if (!first.cloud.points[i].valid() || !second.cloud.points[i].valid()) continue;
+    ++valid;
+    same += first.cloud.points[i].z == second.cloud.points[i].z;
+  }
+  EXPECT_LT(same, valid * 7 / 10);  // fresh noise every frame
+}
+
+TEST(SimRobot, GroundTruthMarksWhatAffordsEachPrimitive) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  const core::Observation obs = robot.observe();
+  const Eigen::Vector3f cube = object(robot, "wooden_cube_2").pose.translation() + Eigen::Vector3f(0, 0, 0.045f);
+  const core::Point on_cube = observed_at(robot, obs, cube);
+  const core::Point on_table = observed_at(robot, obs, {0.45f, -0.40f, 0.72f});
+  const core::Point on_car = observed_at(robot, obs, object(robot, "toy_car").pose.translation() + Eigen::Vector3f(0.04f, 0, 0.043f));
+  ASSERT_TRUE(on_cube.valid() && on_table.valid() && on_car.valid());
+  core::Cloud three;
+  three.width = 3;
+  three.points = {on_cube, on_table, on_car};
+  EXPECT_EQ(robot.ground_truth("push", three), (std::vector<std::uint8_t>{1, 0, 1}));
+  EXPECT_EQ(robot.ground_truth("lift", three), (std::vector<std::uint8_t>{1, 0, 0}));
+  EXPECT_EQ(robot.ground_truth("press", three), (std::vector<std::uint8_t>{0, 0, 0}));
+  EXPECT_EQ(robot.ground_truth("push", one_point(core::Point{})), std::vector<std::uint8_t>{0});
+
+  const std::vector<std::uint8_t> press = robot.ground_truth("press", obs.cloud);
+  const std::vector<std::uint8_t> push = robot.ground_truth("push", obs.cloud);
+  ASSERT_EQ(press.size(), obs.cloud.size());
+  std::size_t caps = 0, pushable = 0;
+  for (std::size_t i = 0; i < press.size(); ++i) caps += press[i], pushable += push[i];
+  EXPECT_GT(caps, 100u);     // five caps of ~4 cm at ~1 m: ~20 × 20 pixels each, partly seen
+  EXPECT_LT(caps, 2500u);
+  EXPECT_GT(pushable, 5000u);
+  EXPECT_EQ(testing::message_of([&] { robot.ground_truth("grasp", three); }),
+            "ground truth: affordance must be \"push\", \"press\" or \"lift\", got \"grasp\"");
+}
+
+TEST(SimRobot, GroundTruthFollowsTheObjectsWhenTheyMove) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  const Eigen::Vector3f start = object(robot, "wooden_cube_2").pose.translation();
+  const core::Point before = observed_at(robot, robot.observe(), start + Eigen::Vector3f(0, 0, 0.045f));
+  robot.execute(testing::action_at(robot, core::Primitive::push, start + Eigen::Vector3f(-0.023f, 0, 0.022f),
+                                   -Eigen::Vector3f::UnitX()));
+  EXPECT_EQ(robot.ground_truth("push", one_point(before)), std::vector<std::uint8_t>{0});
+}
+
+TEST(SimRobot, BadActionsAreRejected) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  core::Action action;
+  action.target = Eigen::Vector3f(NAN, 0, 1);
+  EXPECT_EQ(testing::message_of([&] { robot.execute(action); }),
+            "sim: the action's target and normal must be finite");
+  SimOptions bad;
+  bad.frame_period = 0;
+  EXPECT_EQ(testing::message_of([&] { SimRobot r(testing::kitchen(), bad); }),
+            "sim option frame_period must be in (0, 10], got 0");
+}
+
+}  // namespace
+}  // namespace affmap::robot::sim
