@@ -4,10 +4,12 @@ affmap_library(affmap_server
   SOURCES
     cli/cmm_command.cpp
     cli/csv.cpp
+    cli/runs_command.cpp
     run/run.cpp
     run/csv_outputs.cpp
   LINKS
     affmap_engine_cmm
+    affmap_db
     affmap_engine_explore
     affmap_robot
     CLI11::CLI11

@@ -34,3 +34,10 @@ if(AFFMAP_BUILD_BENCH)
   set_target_properties(affmap_store_bench PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/bench)
 endif()
+
+# `affmap runs` on its own (the whole affmap_server is not needed for it).
+find_package(CLI11 REQUIRED)
+affmap_test(affmap_db_runs_command_test
+  SOURCES runs_command_test.cpp ${PROJECT_SOURCE_DIR}/server/cli/runs_command.cpp
+  LINKS affmap_db CLI11::CLI11 SQLite::SQLite3
+  LABELS db)
