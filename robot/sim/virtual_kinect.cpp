@@ -94,6 +94,9 @@ std::uint8_t to_byte(float v) {
   return static_cast<std::uint8_t>(std::clamp(static_cast<int>(v + 0.5f), 0, 255));
 }
 
+/// Uniform in [0, 1) from the low 16 bits.
+float unit16(std::uint64_t bits) { return static_cast<float>(bits & 0xffffu) * (1.0f / 65536.0f); }
+
 /// Unit-variance triangular draw from 20 bits.
 float triangular_from(std::uint64_t bits) {
   const float u1 = static_cast<float>(bits & 0x3ffu) * (1.0f / 1024.0f);
@@ -179,12 +182,10 @@ Frame VirtualKinect::render(const Scene& scene, double time, std::uint64_t seed,
       const float cos_incidence = std::abs((p.part_from_camera.transpose() * normal_local).dot(ray)) /
                                   std::sqrt(a * a + b * b + 1.0f);
 
-      // Five independent draws per pixel: colour (3 × 20 bits), grazing and
-      // dark (2 × 24), flying and its mix (2 × 24), depth noise (64).
-      const std::uint64_t h = internal::mix64(key ^ pixel);
-      const std::uint64_t h_colour = internal::mix64(h + 1);
-      const std::uint64_t h_drop = internal::mix64(h + 2);
-      const std::uint64_t h_fly = internal::mix64(h + 3);
+      // Three hashes per pixel: colour (3 × 20 bits); grazing, dark, flying
+      // and its mix (4 × 16 bits); depth noise (64 bits).
+      const std::uint64_t h_colour = internal::mix64(key ^ pixel);
+      const std::uint64_t h_drop = internal::mix64(h_colour + 1);
       const core::Rgb base = p.part->role == PartRole::status ? status : p.part->colour;
       const float light = internal::texture_factor(p.part->texture, local) *
                           internal::shade(p.world_from_part * normal_local);
@@ -198,18 +199,18 @@ Frame VirtualKinect::render(const Scene& scene, double time, std::uint64_t seed,
       // Missing returns: out of range, grazing, dark.
       if (z_clean < n.min_range || z_clean > n.max_range) continue;
       const float p_graze = std::clamp((cos_start - cos_incidence) * graze_scale, 0.0f, 1.0f);
-      if (internal::unit_from(h_drop) < p_graze) continue;
+      if (unit16(h_drop) < p_graze) continue;
       const float luminance =
           (0.2126f * base.r + 0.7152f * base.g + 0.0722f * base.b) * light * (1.0f / 255.0f);
-      if (luminance < dark && internal::unit_from(h_drop << 24) < 1.0f - luminance * inv_dark) continue;
+      if (luminance < dark && unit16(h_drop >> 16) < 1.0f - luminance * inv_dark) continue;
 
       float z = z_clean;
       float jump = 0.0f;
       const float partner = edge_partner(depth, u, v, o.width, o.height, far, &jump);
-      if (jump > n.edge_jump && internal::unit_from(h_fly) < n.flying_probability) {
-        z += internal::unit_from(h_fly << 24) * (partner - z);
+      if (jump > n.edge_jump && unit16(h_drop >> 32) < n.flying_probability) {
+        z += unit16(h_drop >> 48) * (partner - z);
       }
-      z += sigma * z * z * internal::normal_from(internal::mix64(h + 4));
+      z += sigma * z * z * internal::normal_from(internal::mix64(h_colour + 2));
       if (q > 0.0f) z = internal::fast_floor(z * inv_q + 0.5f) * q;
       point.x = a * z, point.y = b * z, point.z = z;
     }

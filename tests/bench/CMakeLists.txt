@@ -2,3 +2,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(affmap_cmm_bench cmm_bench.cpp)
 target_link_libraries(affmap_cmm_bench PRIVATE affmap_engine_cmm benchmark::benchmark affmap_warnings)
+
+add_executable(affmap_sim_bench sim_bench.cpp)
+target_link_libraries(affmap_sim_bench PRIVATE affmap_robot_sim benchmark::benchmark affmap_warnings)
+target_compile_definitions(affmap_sim_bench PRIVATE AFFMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
