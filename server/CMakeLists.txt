@@ -4,6 +4,7 @@ affmap_library(affmap_server
   SOURCES
     cli/cmm_command.cpp
     cli/csv.cpp
+    cli/perception_commands.cpp
     cli/runs_command.cpp
     run/run.cpp
     run/csv_outputs.cpp
@@ -11,6 +12,7 @@ affmap_library(affmap_server
     affmap_engine_cmm
     affmap_db
     affmap_engine_explore
+    affmap_engine_perception
     affmap_robot
     CLI11::CLI11
     spdlog::spdlog

@@ -12,6 +12,13 @@ affmap_library(affmap_engine_perception
     supervoxels.cpp
     features.cpp
     internal/local_fpfh.cpp
+    relevance_map.cpp
+    affordances_map.cpp
+    display.cpp
+    change_detector.cpp
+    change_options.cpp
+    screen_detector.cpp
+    gripper_detector.cpp
     internal/pcl_convert.cpp
     internal/file_check.cpp
   LINKS affmap_engine_core Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -4,4 +4,7 @@ affmap_test(affmap_engine_perception_test
     cloud_io_test.cpp
     supervoxels_test.cpp
     features_test.cpp
+    change_detector_test.cpp
+    maps_test.cpp
+    detectors_test.cpp
   LINKS affmap_engine_perception LABELS engine perception)

@@ -1,0 +1,227 @@
+#include "engine/perception/change_detector.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/octree/octree_pointcloud_changedetector.h>
+
+#include "engine/core/error.h"
+#include "engine/perception/internal/pcl_convert.h"
+#include "engine/perception/lab.h"
+
+namespace affmap::engine::perception {
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+/// Indices (into `b`) of the points of `b` whose leaf has no point of `a`.
+pcl::Indices in_new_leaves(const Cloud::Ptr& a, const Cloud::Ptr& b, float resolution) {
+  pcl::octree::OctreePointCloudChangeDetector<pcl::PointXYZ> octree(resolution);
+  octree.setInputCloud(a);
+  octree.addPointsFromInputCloud();
+  octree.switchBuffers();
+  octree.setInputCloud(b);
+  octree.addPointsFromInputCloud();
+  pcl::Indices found;
+  octree.getPointIndicesFromNewVoxels(found);
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+/// The valid points of `cloud` among `indices`; out receives their indices.
+Cloud::Ptr subset(const core::Cloud& cloud, const std::vector<std::uint32_t>& indices, std::vector<int>* out) {
+  Cloud::Ptr c(new Cloud);
+  out->clear();
+  for (std::uint32_t i : indices) {
+    const core::Point& p = cloud.points[i];
+    if (!p.valid()) continue;
+    c->push_back(pcl::PointXYZ(p.x, p.y, p.z));
+    out->push_back(static_cast<int>(i));
+  }
+  return c;
+}
+
+/// The valid points of `cloud` inside the bounding box of `of` grown by `margin`.
+Cloud::Ptr near(const core::Cloud& cloud, const Cloud& of, float margin, std::vector<int>* out) {
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
+  for (const auto& p : of) lo = lo.cwiseMin(p.getVector3fMap()), hi = hi.cwiseMax(p.getVector3fMap());
+  lo.array() -= margin;
+  hi.array() += margin;
+  Cloud::Ptr c(new Cloud);
+  out->clear();
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const core::Point& p = cloud.points[i];
+    if (!p.valid() || p.x < lo.x() || p.y < lo.y() || p.z < lo.z() || p.x > hi.x() || p.y > hi.y() ||
+        p.z > hi.z()) {
+      continue;
+    }
+    c->push_back(pcl::PointXYZ(p.x, p.y, p.z));
+    out->push_back(static_cast<int>(i));
+  }
+  return c;
+}
+
+float delta_e(const core::Point& p, const core::Point& q) {
+  const Lab a = srgb_to_lab(p.r, p.g, p.b), b = srgb_to_lab(q.r, q.g, q.b);
+  return std::sqrt((a.l - b.l) * (a.l - b.l) + (a.a - b.a) * (a.a - b.a) + (a.b - b.b) * (a.b - b.b));
+}
+
+/// Before points (indices into `b`) that moved away or changed colour.
+pcl::Indices moved_or_recoloured(const Cloud::Ptr& a, const Cloud& b, const std::vector<int>& a_index,
+                                 const std::vector<int>& b_index, const core::Cloud& after,
+                                 const core::Cloud& before, const std::vector<std::uint8_t>& in_new_leaf,
+                                 const ChangeOptions& o) {
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(a);
+  constexpr int kColourNeighbours = 8;
+  pcl::Indices nn(kColourNeighbours), out;
+  std::vector<float> d2(kColourNeighbours);
+  const float limit = o.distance * o.distance;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if (!in_new_leaf[i] && o.colour_distance <= 0.0f) continue;
+    const int k = tree.nearestKSearch(b[i], o.colour_distance > 0.0f ? kColourNeighbours : 1, nn, d2);
+    if (k == 0 || d2[0] > limit) {
+      if (in_new_leaf[i]) out.push_back(static_cast<pcl::index_t>(i));
+      continue;
+    }
+    if (o.colour_distance <= 0.0f) continue;
+    // Replaced when no after point within `distance` has a similar colour
+    // (the best of the nearest few: jitter misaligns colour edges).
+    const core::Point& p = before.points[static_cast<std::size_t>(b_index[i])];
+    float best = std::numeric_limits<float>::max();
+    for (int j = 0; j < k && d2[static_cast<std::size_t>(j)] <= limit; ++j) {
+      const auto q = static_cast<std::size_t>(a_index[static_cast<std::size_t>(nn[static_cast<std::size_t>(j)])]);
+      best = std::min(best, delta_e(p, after.points[q]));
+    }
+    if (best > o.colour_distance) out.push_back(static_cast<pcl::index_t>(i));
+  }
+  return out;
+}
+
+/// Same camera grid: before point i is hidden behind something nearer.
+bool occluded(const core::Cloud& before, const core::Cloud& after, std::size_t i, float distance) {
+  if (!before.organised() || before.width != after.width || before.height != after.height) return false;
+  const core::Point& q = after.points[i];
+  return q.valid() && q.z < before.points[i].z - distance;
+}
+
+/// The members of `points` (indices into `b`) with ≥ k others within r.
+pcl::Indices without_outliers(const Cloud& b, const pcl::Indices& points, float r, int k) {
+  if (k <= 0 || points.empty()) return points;
+  Cloud::Ptr subset(new Cloud);
+  for (pcl::index_t i : points) subset->push_back(b[i]);
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(subset);
+  pcl::Indices nn, out;
+  std::vector<float> d2;
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    // radiusSearch counts the point itself.
+    if (tree.radiusSearch((*subset)[j], r, nn, d2, static_cast<unsigned>(k) + 1) > k) {
+      out.push_back(points[j]);
+    }
+  }
+  return out;
+}
+
+std::string show(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+void check_range(const char* name, double value, double lo, double hi, bool open_lo = false) {
+  if (!((open_lo ? value > lo : value >= lo) && value <= hi)) {
+    throw Error(std::string("change detector option ") + name + " must be in " + (open_lo ? "(" : "[") +
+                show(lo) + ", " + show(hi) + "], got " + show(value));
+  }
+}
+
+}  // namespace
+
+void ChangeOptions::validate() const {
+  check_range("resolution", resolution, 0.002, 0.2);
+  check_range("distance", distance, resolution / 2.0, 0.5);
+  check_range("outlier_radius", outlier_radius, 0.002, 0.5);
+  check_range("min_neighbours", min_neighbours, 0, 100);
+  check_range("min_fraction", min_fraction, 0.0, 1.0, true);
+  if (colour_distance != 0.0f) check_range("colour_distance", colour_distance, 5.0, 200.0);
+}
+
+ChangeDetector::ChangeDetector(ChangeOptions options) : options_(options) { options_.validate(); }
+
+std::vector<std::uint8_t> ChangeDetector::gone_points(const core::Cloud& before,
+                                                      const core::Cloud& after) const {
+  return states(before, after, nullptr);
+}
+
+std::vector<std::uint8_t> ChangeDetector::states(const core::Cloud& before, const core::Cloud& after,
+                                                 const std::vector<std::uint32_t>* only) const {
+  before.validate();
+  after.validate();
+  std::vector<std::uint8_t> gone(before.size(), kKept);
+  std::vector<int> b_index;
+  const Cloud::Ptr b = only ? subset(before, *only, &b_index) : internal::to_pcl_xyz_valid(before, &b_index);
+  if (b->empty()) return gone;
+  std::vector<int> a_index;
+  const Cloud::Ptr a = only ? near(after, *b, options_.distance + options_.resolution, &a_index)
+                            : internal::to_pcl_xyz_valid(after, &a_index);
+  if (a->empty()) {
+    for (int i : b_index) gone[static_cast<std::size_t>(i)] = kGone;
+  } else {
+    std::vector<std::uint8_t> in_new_leaf(b->size(), 0);
+    for (pcl::index_t i : in_new_leaves(a, b, options_.resolution)) in_new_leaf[static_cast<std::size_t>(i)] = 1;
+    const pcl::Indices changed = moved_or_recoloured(a, *b, a_index, b_index, after, before, in_new_leaf, options_);
+    for (pcl::index_t i : without_outliers(*b, changed, options_.outlier_radius, options_.min_neighbours)) {
+      gone[static_cast<std::size_t>(b_index[static_cast<std::size_t>(i)])] = kGone;
+    }
+  }
+  for (int i : b_index) {
+    if (occluded(before, after, static_cast<std::size_t>(i), options_.distance)) gone[static_cast<std::size_t>(i)] = kOccluded;
+  }
+  return gone;
+}
+
+ChangeResult ChangeDetector::decide(const core::Cloud& before, const std::vector<std::uint8_t>& gone,
+                                    const core::Segment& target) const {
+  ChangeResult r;
+  for (std::uint32_t i : target.point_indices) {
+    if (i >= gone.size() || i >= before.size()) {
+      throw Error("target segment " + std::to_string(target.id) + " has point index " +
+                  std::to_string(i) + " outside the before cloud (" + std::to_string(before.size()) +
+                  " points)");
+    }
+    if (!before.points[i].valid()) continue;
+    ++r.valid_points;
+    r.gone_points += gone[i] == kGone;
+    r.occluded_points += gone[i] == kOccluded;
+  }
+  const std::size_t visible = r.valid_points - r.occluded_points;
+  r.fraction = visible ? static_cast<float>(r.gone_points) / static_cast<float>(visible) : 0.0f;
+  r.changed = visible > 0 && r.fraction >= options_.min_fraction;
+  return r;
+}
+
+ChangeResult ChangeDetector::detect(const core::Cloud& before, const core::Cloud& after,
+                                    const core::Segment& target) const {
+  for (std::uint32_t i : target.point_indices) {
+    if (i >= before.size()) {
+      throw Error("target segment " + std::to_string(target.id) + " has point index " +
+                  std::to_string(i) + " outside the before cloud (" + std::to_string(before.size()) +
+                  " points)");
+    }
+  }
+  return decide(before, states(before, after, &target.point_indices), target);
+}
+
+std::vector<ChangeResult> ChangeDetector::detect_all(const core::Cloud& before, const core::Cloud& after,
+                                                     const core::Segmentation& segmentation) const {
+  const std::vector<std::uint8_t> gone = gone_points(before, after);
+  std::vector<ChangeResult> out;
+  out.reserve(segmentation.segments.size());
+  for (const core::Segment& s : segmentation.segments) out.push_back(decide(before, gone, s));
+  return out;
+}
+
+}  // namespace affmap::engine::perception

@@ -1,0 +1,39 @@
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+#include "engine/perception/change_detector.h"
+
+namespace affmap::engine::perception {
+
+nlohmann::json to_json(const ChangeOptions& o) {
+  return {{"resolution", o.resolution},         {"distance", o.distance},
+          {"outlier_radius", o.outlier_radius}, {"min_neighbours", o.min_neighbours},
+          {"colour_distance", o.colour_distance}, {"min_fraction", o.min_fraction}};
+}
+
+ChangeOptions change_options_from_json(const nlohmann::json& json) {
+  if (!json.is_object()) throw Error("change detector options must be a JSON object");
+  ChangeOptions o;
+  for (const auto& [key, value] : json.items()) {
+    float* target = key == "resolution"       ? &o.resolution
+                    : key == "distance"       ? &o.distance
+                    : key == "outlier_radius" ? &o.outlier_radius
+                    : key == "min_fraction"   ? &o.min_fraction
+                    : key == "colour_distance" ? &o.colour_distance
+                                              : nullptr;
+    if (target) {
+      if (!value.is_number()) throw Error("change detector option " + key + " must be a number");
+      *target = value.get<float>();
+    } else if (key == "min_neighbours") {
+      if (!value.is_number_integer()) throw Error("change detector option min_neighbours must be an integer");
+      o.min_neighbours = static_cast<int>(std::max<long long>(-1, std::min<long long>(value.get<long long>(), 1000)));
+    } else {
+      throw Error("unknown change detector option \"" + key +
+                  "\" (expected resolution, distance, outlier_radius, min_neighbours, colour_distance, min_fraction)");
+    }
+  }
+  o.validate();
+  return o;
+}
+
+}  // namespace affmap::engine::perception
