@@ -54,12 +54,7 @@ core::Outcome SimRobot::execute(const core::Action& action) {
   return last_effect_.outcome;
 }
 
-std::vector<std::uint8_t> SimRobot::ground_truth(std::string_view affordance,
-                                                 const core::Cloud& cloud) const {
-  if (affordance != "push" && affordance != "press" && affordance != "lift") {
-    throw Error("ground truth: affordance must be \"push\", \"press\" or \"lift\", got \"" +
-                std::string(affordance) + "\"");
-  }
+std::vector<std::pair<int, std::size_t>> SimRobot::nearest_parts(const core::Cloud& cloud) const {
   std::vector<Eigen::AlignedBox3f> boxes;
   for (const SceneObject& object : scene_.objects) {
     Eigen::AlignedBox3f box = object.world_box();
@@ -67,7 +62,7 @@ std::vector<std::uint8_t> SimRobot::ground_truth(std::string_view affordance,
     box.max().array() += kTruthTolerance;
     boxes.push_back(box);
   }
-  std::vector<std::uint8_t> truth(cloud.size(), 0);
+  std::vector<std::pair<int, std::size_t>> nearest(cloud.size(), {-1, 0});
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const core::Point& p = cloud.points[i];
     if (!p.valid()) continue;
@@ -79,11 +74,33 @@ std::vector<std::uint8_t> SimRobot::ground_truth(std::string_view affordance,
       const float d = std::abs(scene_.objects[j].signed_distance(world, &part));
       if (d < best) {
         best = d;
-        truth[i] = affords(affordance, scene_.objects[j], part) ? 1 : 0;
+        nearest[i] = {static_cast<int>(j), part};
       }
     }
   }
+  return nearest;
+}
+
+std::vector<std::uint8_t> SimRobot::ground_truth(std::string_view affordance,
+                                                 const core::Cloud& cloud) const {
+  if (affordance != "push" && affordance != "press" && affordance != "lift") {
+    throw Error("ground truth: affordance must be \"push\", \"press\" or \"lift\", got \"" +
+                std::string(affordance) + "\"");
+  }
+  const auto nearest = nearest_parts(cloud);
+  std::vector<std::uint8_t> truth(cloud.size(), 0);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto [object, part] = nearest[i];
+    if (object >= 0) truth[i] = affords(affordance, scene_.objects[object], part) ? 1 : 0;
+  }
   return truth;
+}
+
+std::vector<int> SimRobot::object_labels(const core::Cloud& cloud) const {
+  const auto nearest = nearest_parts(cloud);
+  std::vector<int> labels(cloud.size(), -1);
+  for (std::size_t i = 0; i < cloud.size(); ++i) labels[i] = nearest[i].first;
+  return labels;
 }
 
 }  // namespace affmap::robot::sim

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "robot/ground_truth.h"
@@ -41,6 +42,10 @@ class SimRobot final : public Robot, public GroundTruth {
   std::vector<std::uint8_t> ground_truth(std::string_view affordance,
                                          const core::Cloud& cloud) const override;
 
+  /// Ground truth too: the index in scene().objects of the object each point
+  /// lies on (nearest part within 1.5 cm), -1 for none and missing points.
+  std::vector<int> object_labels(const core::Cloud& cloud) const;
+
   /// The simulator's own account of the last execute() (tests, CLI, logs).
   const Effect& last_effect() const { return last_effect_; }
   const Scene& scene() const { return scene_; }
@@ -51,6 +56,9 @@ class SimRobot final : public Robot, public GroundTruth {
   const Eigen::Isometry3f& world_from_camera() const { return kinect_.world_from_camera(); }
 
  private:
+  /// (object, part) nearest to each point, object -1 for none.
+  std::vector<std::pair<int, std::size_t>> nearest_parts(const core::Cloud& cloud) const;
+
   Scene scene_;
   SimOptions options_;
   VirtualKinect kinect_;

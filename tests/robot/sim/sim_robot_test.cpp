@@ -62,6 +62,9 @@ TEST(SimRobot, GroundTruthMarksWhatAffordsEachPrimitive) {
   EXPECT_EQ(robot.ground_truth("lift", three), (std::vector<std::uint8_t>{1, 0, 0}));
   EXPECT_EQ(robot.ground_truth("press", three), (std::vector<std::uint8_t>{0, 0, 0}));
   EXPECT_EQ(robot.ground_truth("push", one_point(core::Point{})), std::vector<std::uint8_t>{0});
+  const Scene& scene = robot.scene();
+  EXPECT_EQ(robot.object_labels(three),
+            (std::vector<int>{scene.find("wooden_cube_2"), scene.find("table"), scene.find("toy_car")}));
 
   const std::vector<std::uint8_t> press = robot.ground_truth("press", obs.cloud);
   const std::vector<std::uint8_t> push = robot.ground_truth("push", obs.cloud);
