@@ -7,3 +7,8 @@ affmap_test(affmap_robot_sim_test
     physics_test.cpp
     sim_robot_test.cpp
   LINKS affmap_robot_sim nlohmann_json::nlohmann_json LABELS robot)
+
+# The engine's effect detectors on simulator observations.
+affmap_test(affmap_robot_sim_detector_test
+  SOURCES detector_agreement_test.cpp
+  LINKS affmap_robot_sim affmap_engine_perception LABELS robot)
