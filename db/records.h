@@ -43,7 +43,8 @@ struct RunInfo {
   std::vector<std::string> tags;
   std::string notes;
   std::string code_version;
-  /// Completed iterations (the next iteration's number).
+  /// Completed iterations (= the last iteration's number; iterations are
+  /// numbered from 1).
   std::int64_t iteration_count = 0;
   std::int64_t sample_count = 0;
 };
@@ -108,7 +109,8 @@ struct LabelCorrection {
 
 /// Everything one iteration adds, written in one transaction.
 struct IterationRecord {
-  /// Must be the run's iteration_count (iterations are numbered from 0).
+  /// Must be the run's iteration_count + 1: iterations are numbered from 1,
+  /// as the explorer numbers its interactions (Interaction::iteration).
   std::int64_t iteration = 0;
   /// The sample the model learned at this iteration; nullopt when the
   /// action could not be executed and nothing was learned.

@@ -10,7 +10,8 @@
 -- Conventions, for researchers who query the file with `sqlite3`:
 -- - Times are UTC text, ISO 8601 with milliseconds: 2026-12-14T06:03:21.417Z
 --   (sorts as text; julianday() and datetime() read it).
--- - Iterations are numbered from 0 within a run. An iteration is in the file
+-- - Iterations are numbered from 1 within a run (the explorer's interaction
+--   number, failed actions included). An iteration is in the file
 --   entirely (its iterations row with its sample, metrics, snapshot, scene)
 --   or not at all: each is written in one transaction.
 -- - Positions are metres in the camera frame of the run's observations;
@@ -63,7 +64,7 @@ CREATE INDEX runs_status ON runs (status);
 CREATE TABLE iterations (
   id           INTEGER PRIMARY KEY,
   run_id       INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
-  iteration    INTEGER NOT NULL CHECK (iteration >= 0),
+  iteration    INTEGER NOT NULL CHECK (iteration >= 1),
   committed_at TEXT NOT NULL,
   -- The run's own state after the iteration (JSON object: exploration
   -- random generator, counters, robot-side state), what a resume restores

@@ -41,8 +41,9 @@ class Connection;
 /// What a run needs to continue exactly where its last iteration ended.
 struct ResumeState {
   RunInfo run;
-  /// The number of the next iteration (= completed iterations).
-  std::int64_t next_iteration = 0;
+  /// The number of the next iteration (completed iterations + 1; the
+  /// first iteration is 1).
+  std::int64_t next_iteration = 1;
   /// The classifier after the last iteration (last snapshot + the samples
   /// since, learned in order: equal to_json() to the model that was
   /// appended); nullopt when no iteration is stored (build it from the

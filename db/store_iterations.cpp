@@ -125,9 +125,9 @@ IterationAck Store::append_iteration(RunId id, const IterationRecord& r,
                             ", not running");
   }
   require_owner(run, "append an iteration to");
-  if (r.iteration != run.iteration_count) {
+  if (r.iteration != run.iteration_count + 1) {
     internal::throw_invalid(where + ": the store expects iteration " +
-                            std::to_string(run.iteration_count) + " next");
+                            std::to_string(run.iteration_count + 1) + " next");
   }
   check_model(*connection_, id, r, model, where);
 
@@ -155,7 +155,7 @@ IterationAck Store::append_iteration(RunId id, const IterationRecord& r,
     e.iteration = r.iteration;
     internal::insert_event(*connection_, id, e, now);
   }
-  if (r.scene && options_.scene_every > 0 && r.iteration % options_.scene_every == 0) {
+  if (r.scene && options_.scene_every > 0 && (r.iteration - 1) % options_.scene_every == 0) {
     const auto stride = static_cast<std::size_t>(options_.scene_point_stride);
     const std::string points = internal::encode_points(*r.scene, stride);
     Query q(*connection_, kInsertScene, "storing the scene of " + where);

@@ -22,7 +22,8 @@ struct StoreOptions {
   /// JSON and point blobs longer than this many bytes are zlib-compressed.
   /// Range [0, 1e9].
   std::int64_t compress_above = 4096;
-  /// Keep the observed cloud of every this-many-th iteration (0: never).
+  /// Keep the observed cloud of iterations 1, 1 + n, 1 + 2n, ... for n =
+  /// scene_every (0: never).
   /// Range [0, 100000].
   int scene_every = 1;
   /// In a kept scene, keep every this-many-th valid point. Range [1, 1000000].

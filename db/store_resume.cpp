@@ -30,9 +30,9 @@ ResumeState Store::load_resume(RunId id) {
   internal::ReadTransaction read(*connection_, "loading run " + std::to_string(id));
   ResumeState r;
   r.run = internal::require_run(*connection_, id);
-  r.next_iteration = r.run.iteration_count;
-  if (r.next_iteration == 0) return r;
-  r.state = iteration_state(id, r.next_iteration - 1);
+  r.next_iteration = r.run.iteration_count + 1;
+  if (r.run.iteration_count == 0) return r;
+  r.state = iteration_state(id, r.run.iteration_count);
   const std::string what = "run " + std::to_string(id);
   auto snapshot = internal::load_last_snapshot(*connection_, id);
   if (!snapshot) corrupt(what + " has iterations but no classifier snapshot");
@@ -86,7 +86,7 @@ engine::cmm::Model Store::relabel_sample(RunId id, SampleId sample, core::Label 
     q.bind(1, sample).bind(2, static_cast<std::int64_t>(core::to_int(label)));
     q.run();
   }
-  const std::int64_t last = run.iteration_count - 1;
+  const std::int64_t last = run.iteration_count;
   {
     Query q(*connection_, kInsertLabel, "recording the correction of " + what);
     q.bind(1, id).bind(2, sample).bind(3, old_label);

@@ -86,7 +86,7 @@ ResumeState Store::begin_run(RunId id, const std::string& origin) {
     internal::insert_event(*connection_, id,
                            {origin, kind,
                             {{"from", to_string(run.status)},
-                             {"iteration", run.iteration_count},
+                             {"iterations_done", run.iteration_count},
                              {"process", internal::this_process_token()}},
                             std::nullopt},
                            now);

@@ -104,7 +104,7 @@ TEST_F(RunsCommand, CsvExportIsExact) {
   EXPECT_EQ(split(samples[3])[3], "operator");  // the corrected one
   const auto metrics = lines_of(affmap::testing::read_text(base + "metrics.csv"));
   ASSERT_EQ(metrics.size(), 1u + 12u * 3u);
-  EXPECT_EQ(metrics[3], "0,undefined,");
+  EXPECT_EQ(metrics[3], "1,undefined,");
   const auto labels = lines_of(affmap::testing::read_text(base + "labels.csv"));
   ASSERT_EQ(labels.size(), 2u);
   EXPECT_NE(labels[1].find(",operator:ana,\"slid, back \"\"in\"\" place\","), std::string::npos)

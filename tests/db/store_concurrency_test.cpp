@@ -55,7 +55,7 @@ TEST(StoreConcurrency, ReaderThreadsAndAWriterThreadRunTogether) {
       while (!done) {
         try {
           const ResumeState state = reader->load_resume(id);  // one consistent read
-          const std::int64_t n = state.next_iteration;
+          const std::int64_t n = state.run.iteration_count;
           if (n < last || (n > 0 && !state.model) ||
               (state.model && state.model->sample_count() !=
                                   static_cast<std::size_t>(state.run.sample_count))) {

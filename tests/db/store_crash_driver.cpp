@@ -2,7 +2,7 @@
 // CMM model on the seeded synthetic 48-d stream of synthetic_run.h, appends
 // each iteration to the store, and prints "ack N" once iteration N is
 // committed. Started again on the same file, it resumes the run from the
-// store and continues to the requested count.
+// store and continues to the requested count (iterations 1..N).
 //
 //   store_crash_driver --db FILE --iterations N --seed S
 //                      [--snapshot-every K] [--dump FILE]
@@ -71,7 +71,7 @@ int drive(const Args& a) {
           : db::testing::SyntheticRun(a.seed, store->begin_run(id, "driver"));
   std::printf("resume %lld\n", static_cast<long long>(run.next_iteration()));
   std::fflush(stdout);
-  while (run.next_iteration() < a.iterations) {
+  while (run.next_iteration() <= a.iterations) {
     const db::IterationAck ack = store->append_iteration(id, run.step(), run.model());
     std::printf("ack %lld\n", static_cast<long long>(ack.iteration));
     std::fflush(stdout);

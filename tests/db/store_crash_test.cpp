@@ -119,28 +119,28 @@ void check_file(const std::string& path, std::int64_t acknowledged, std::int64_t
     ASSERT_EQ(raw.text("PRAGMA integrity_check"), "ok");
     ASSERT_EQ(raw.text("SELECT count(*) FROM pragma_foreign_key_check"), "0");
     if (raw.integer("SELECT count(*) FROM runs") == 0) {
-      ASSERT_EQ(acknowledged, -1);
+      ASSERT_EQ(acknowledged, 0);
       *committed = 0;
       return;
     }
     const long long n = raw.integer("SELECT count(*) FROM iterations");
     *committed = n;
     // Every acknowledged iteration; at most the one being acknowledged more.
-    ASSERT_GE(n, acknowledged + 1);
-    ASSERT_LE(n, acknowledged + 2);
+    ASSERT_GE(n, acknowledged);
+    ASSERT_LE(n, acknowledged + 1);
     if (n > 0) {
-      ASSERT_EQ(raw.integer("SELECT max(iteration) FROM iterations"), n - 1);
+      ASSERT_EQ(raw.integer("SELECT max(iteration) FROM iterations"), n);
     }
     // Whole iterations only: 3 metrics each, a sample unless i % 7 == 6,
     // a snapshot every 5.
     ASSERT_EQ(raw.integer("SELECT count(*) FROM metrics"), 3 * n);
-    ASSERT_EQ(raw.integer("SELECT count(*) FROM samples"), n - n / 7);
+    ASSERT_EQ(raw.integer("SELECT count(*) FROM samples"), n - (n + 1) / 7);
     ASSERT_EQ(raw.integer("SELECT count(*) FROM samples WHERE iteration % 7 = 6"), 0);
     ASSERT_EQ(raw.integer("SELECT count(*) FROM snapshots"), (n + 4) / 5);
   }
   auto reader = Store::open_reader(path);
   const ResumeState state = reader->load_resume(reader->list_runs().at(0).id);
-  ASSERT_EQ(state.next_iteration, *committed);
+  ASSERT_EQ(state.next_iteration, *committed + 1);
   SyntheticRun reference(kSeed);
   for (std::int64_t i = 0; i < *committed; ++i) reference.step();
   if (*committed > 0) {
@@ -156,7 +156,7 @@ TEST(StoreCrash, SigkillAtRandomMomentsLosesNothingAcknowledgedAndResumesExactly
   const int kills = kills_requested();
   const std::int64_t iterations = 30 + 3 * kills;
   std::mt19937 rng(20261214);
-  std::int64_t acknowledged = -1;  // highest acknowledged iteration
+  std::int64_t acknowledged = 0;  // highest acknowledged iteration (0: none)
   int killed = 0, unacknowledged_commits = 0;
   while (killed < kills) {
     Driver driver(path, iterations, "");
@@ -189,8 +189,8 @@ TEST(StoreCrash, SigkillAtRandomMomentsLosesNothingAcknowledgedAndResumesExactly
       FAIL() << "after kill " << killed << " (acknowledged " << acknowledged << ")";
     }
     // Killed between the commit and the "ack" line: durable, not yet told.
-    if (committed == acknowledged + 2) ++unacknowledged_commits;
-    acknowledged = committed - 1;  // the next driver resumes after what is in the file
+    if (committed == acknowledged + 1) ++unacknowledged_commits;
+    acknowledged = committed;  // the next driver resumes after what is in the file
   }
   EXPECT_GE(killed, std::min(kills, 10));
   std::printf("killed %d times; %d kills fell between a commit and its ack\n", killed,
@@ -205,7 +205,7 @@ TEST(StoreCrash, SigkillAtRandomMomentsLosesNothingAcknowledgedAndResumesExactly
   SyntheticRun reference(kSeed);
   for (std::int64_t i = 0; i < iterations; ++i) reference.step();
   const nlohmann::json final = nlohmann::json::parse(affmap::testing::read_text(dump));
-  EXPECT_EQ(final["next_iteration"], iterations);
+  EXPECT_EQ(final["next_iteration"], iterations + 1);
   EXPECT_EQ(final["model"], reference.model().to_json());
   EXPECT_EQ(final["explorer"], testing::rng_state(reference.explorer()));
   auto store = Store::open_reader(path);

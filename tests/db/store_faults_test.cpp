@@ -169,7 +169,7 @@ TEST(StoreFaults, ALockedDatabaseTimesOutClearlyThenTheSameIterationGoesIn) {
     } catch (const StoreError& e) {
       EXPECT_EQ(e.kind(), StoreErrorKind::locked);
       EXPECT_EQ(std::string(e.what()),
-                path + ": appending iteration 1 of run 1 failed (database is locked): another "
+                path + ": appending iteration 2 of run 1 failed (database is locked): another "
                        "connection held the database lock for more than 100 ms: is another "
                        "affmap (or a sqlite3 shell with an open transaction) writing it?");
     }
@@ -223,7 +223,7 @@ TEST(StoreFaults, AFullStoreKeepsEveryAcknowledgedIterationAndContinuesWhenThere
     const RunId id = store->create_run(testing::new_run(), "test");
     store->begin_run(id, "test");
     fill_until_full(*store, id, run, &refused);
-    acknowledged = refused.iteration;
+    acknowledged = refused.iteration - 1;
     EXPECT_GT(acknowledged, 0);
     EXPECT_EQ(store->run(id).iteration_count, acknowledged);
     EXPECT_EQ(store->integrity_check(), "ok");
@@ -232,7 +232,7 @@ TEST(StoreFaults, AFullStoreKeepsEveryAcknowledgedIterationAndContinuesWhenThere
   EXPECT_EQ(raw.integer("SELECT count(*) FROM iterations"), acknowledged);
   EXPECT_EQ(raw.integer("SELECT count(*) FROM scenes"), acknowledged);
   EXPECT_EQ(raw.integer("SELECT count(*) FROM metrics"), acknowledged * 3);
-  EXPECT_EQ(raw.integer("SELECT count(*) FROM samples WHERE iteration >= " +
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM samples WHERE iteration > " +
                         std::to_string(acknowledged)),
             0);
   options.max_page_count = 0;  // room again
@@ -263,7 +263,7 @@ TEST(StoreFaults, AFullDiskLikewise) {
     SyntheticRun run(10);
     IterationRecord refused;
     fill_until_full(*store, id, run, &refused);
-    acknowledged = refused.iteration;
+    acknowledged = refused.iteration - 1;
     EXPECT_EQ(store->run(id).iteration_count, acknowledged);
   }
   {

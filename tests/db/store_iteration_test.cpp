@@ -42,7 +42,7 @@ TEST(StoreIteration, SampleMetricsEventsAndStateRoundTripExactly) {
   for (int i = 0; i < 8; ++i) {
     written.push_back(run.step());
     const IterationAck ack = store->append_iteration(id, written.back(), run.model());
-    EXPECT_EQ(ack.iteration, i);
+    EXPECT_EQ(ack.iteration, i + 1);
     EXPECT_EQ(ack.snapshot_written, i == 0 || i == 4);
   }
   const auto samples = store->samples(id);
@@ -87,7 +87,7 @@ TEST(StoreIteration, SnapshotsAreWrittenEveryKIterationsAndTheFileStaysSmall) {
   SyntheticRun run(5);
   for (int i = 0; i < 45; ++i) store->append_iteration(id, run.step(), run.model());
   RawDb raw(dir.file("a.db"));
-  EXPECT_EQ(raw.text("SELECT group_concat(iteration) FROM snapshots"), "0,10,20,30,40");
+  EXPECT_EQ(raw.text("SELECT group_concat(iteration) FROM snapshots"), "1,11,21,31,41");
   // The states (> 4 KiB: the generator alone is 6 KiB) are compressed, in
   // the layout sqlite3's sqlar_uncompress() reads.
   EXPECT_EQ(raw.integer("SELECT count(*) FROM snapshots WHERE length(state) < size"), 5);
@@ -124,8 +124,8 @@ TEST(StoreIteration, ScenesAreKeptEveryNIterationsDownsampled) {
     r.scene = cloud;
     EXPECT_EQ(store->append_iteration(id, r, run.model()).scene_written, i % 2 == 0);
   }
-  EXPECT_FALSE(store->scene(id, 1).has_value());
-  const auto scene = store->scene(id, 2);
+  EXPECT_FALSE(store->scene(id, 2).has_value());
+  const auto scene = store->scene(id, 3);
   ASSERT_TRUE(scene.has_value());
   ASSERT_EQ(scene->size(), 25u);
   EXPECT_EQ(scene->points[3].x, cloud.points[12].x);
@@ -160,32 +160,32 @@ TEST(StoreIteration, RefusedAppendsWriteNothing) {
   };
   IterationRecord wrong = r;
   wrong.iteration = 5;
-  expect_invalid(wrong, run.model(), "iteration 5 of run 1: the store expects iteration 1 next");
+  expect_invalid(wrong, run.model(), "iteration 5 of run 1: the store expects iteration 2 next");
   engine::cmm::Model stale = SyntheticRun(3).model();
   expect_invalid(r, stale,
-                 "iteration 1 of run 1: the model does not match the stored samples (sample 0 "
+                 "iteration 2 of run 1: the model does not match the stored samples (sample 0 "
                  "differs or is missing; was a relabel not applied to the run's model?)");
   IterationRecord nan_metric = r;
   nan_metric.metrics.push_back({"recall", std::nan("")});
   expect_invalid(nan_metric, run.model(),
-                 "iteration 1 of run 1: metric \"recall\" is not finite (give no value for an "
+                 "iteration 2 of run 1: metric \"recall\" is not finite (give no value for an "
                  "undefined metric)");
   IterationRecord twice = r;
   twice.metrics.push_back(twice.metrics.front());
-  expect_invalid(twice, run.model(), "iteration 1 of run 1: metric \"positives\" given twice");
+  expect_invalid(twice, run.model(), "iteration 2 of run 1: metric \"positives\" given twice");
   IterationRecord other_sample = r;
   other_sample.sample->sample.feature[0] += 1.0f;
   expect_invalid(other_sample, run.model(),
-                 "iteration 1 of run 1: the model's last sample is not this iteration's sample");
+                 "iteration 2 of run 1: the model's last sample is not this iteration's sample");
   IterationRecord bad_state = r;
   bad_state.state = 3;
-  expect_invalid(bad_state, run.model(), "iteration 1 of run 1: state must be a JSON object");
+  expect_invalid(bad_state, run.model(), "iteration 2 of run 1: state must be a JSON object");
 
   store->append_iteration(id, r, run.model());  // the right one still goes in
   store->set_status(id, RunStatus::paused, "test");
   before = counts();
   const IterationRecord next = run.step();
-  expect_invalid(next, run.model(), "iteration 2 of run 1: the run is paused, not running");
+  expect_invalid(next, run.model(), "iteration 3 of run 1: the run is paused, not running");
 }
 
 }  // namespace

@@ -43,14 +43,14 @@ TEST(StoreResume, EveryStopPointResumesToTheUninterruptedModel) {
     ASSERT_EQ(store->interrupted_at_open(), std::vector<RunId>{id});
     EXPECT_EQ(store->run(id).status, RunStatus::interrupted);
     const ResumeState resume = store->begin_run(id, "test");
-    ASSERT_EQ(resume.next_iteration, stop);
+    ASSERT_EQ(resume.next_iteration, stop + 1);
     EXPECT_EQ(resume.model.has_value(), stop > 0);
     if (stop > 0) {
-      EXPECT_EQ(resume.snapshot_iteration, ((stop - 1) / 4) * 4) << stop;
+      EXPECT_EQ(resume.snapshot_iteration, 1 + ((stop - 1) / 4) * 4) << stop;
       EXPECT_EQ(resume.model->to_json(), uninterrupted(11, stop).model().to_json()) << stop;
     }
     SyntheticRun run(11, resume);
-    while (run.next_iteration() < 20) store->append_iteration(id, run.step(), run.model());
+    while (run.next_iteration() <= 20) store->append_iteration(id, run.step(), run.model());
     EXPECT_EQ(run.model().to_json(), reference.model().to_json()) << "stopped at " << stop;
     EXPECT_TRUE(run.explorer() == reference.explorer());
     EXPECT_EQ(store->load_resume(id).model->to_json(), reference.model().to_json());
@@ -113,7 +113,7 @@ TEST(StoreResume, RelabelKeepsHistoryAndRebuildsFromTheCorrectedSamples) {
   EXPECT_EQ(history[0].old_source, target.record.sample.source);
   EXPECT_EQ(history[0].who, "operator:ana");
   EXPECT_EQ(history[0].reason, "the box slid back");
-  EXPECT_EQ(history[0].at_iteration, 9);
+  EXPECT_EQ(history[0].at_iteration, 10);
 
   // The old model is refused; the rebuilt one continues, and resumes exactly.
   IterationRecord next = run.step();

@@ -78,7 +78,7 @@ TEST(Store, StatusFollowsTheRunLifeAndRecordsEachChange) {
   const RunId id = store->create_run(testing::new_run(), "cli");
   EXPECT_THROW(store->set_status(id, RunStatus::paused, "cli"), StoreError);  // not running
   const ResumeState begun = store->begin_run(id, "cli");
-  EXPECT_EQ(begun.next_iteration, 0);
+  EXPECT_EQ(begun.next_iteration, 1);
   EXPECT_FALSE(begun.model.has_value());
   RunInfo info = store->run(id);
   EXPECT_EQ(info.status, RunStatus::running);

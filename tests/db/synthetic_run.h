@@ -57,7 +57,7 @@ class SyntheticRun {
       : SyntheticRun(seed) {
     next_ = resume.next_iteration;
     if (resume.model) model_ = *resume.model;
-    if (resume.next_iteration > 0) {
+    if (resume.next_iteration > 1) {
       explorer_ = rng_from_state(resume.state.at("explorer_rng").get<std::string>());
       positives_ = resume.state.at("positives").get<std::int64_t>();
     }
@@ -107,7 +107,7 @@ class SyntheticRun {
   std::uint64_t seed_;
   engine::cmm::Model model_;
   std::mt19937_64 explorer_;
-  std::int64_t next_ = 0;
+  std::int64_t next_ = 1;
   std::int64_t positives_ = 0;
   core::Label scratch_ = core::Label::no_effect;
 };
