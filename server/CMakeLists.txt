@@ -4,20 +4,28 @@ affmap_library(affmap_server
   SOURCES
     cli/cmm_command.cpp
     cli/csv.cpp
-    cli/perception_commands.cpp
     cli/runs_command.cpp
+    cli/progress.cpp
+    cli/run_command.cpp
+    robot_factory.cpp
+    cli/perception_commands.cpp
     run/run.cpp
     run/csv_outputs.cpp
+    run/run_builder.cpp
+    run/run_files.cpp
   LINKS
     affmap_engine_cmm
     affmap_db
     affmap_engine_explore
     affmap_engine_perception
     affmap_robot
+    affmap_robot_sim
+    affmap_robot_replay
     CLI11::CLI11
     spdlog::spdlog
     nlohmann_json::nlohmann_json)
 target_include_directories(affmap_server PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(affmap_server PRIVATE AFFMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(affmap main.cpp)
 target_link_libraries(affmap PRIVATE affmap_server affmap_warnings)

@@ -10,8 +10,9 @@
 
 #include "engine/core/error.h"
 #include "server/cli/cmm_command.h"
-#include "server/cli/perception_commands.h"
 #include "server/cli/runs_command.h"
+#include "server/cli/run_command.h"
+#include "server/cli/perception_commands.h"
 #include "server/version.h"
 
 int main(int argc, char** argv) {
@@ -30,8 +31,9 @@ int main(int argc, char** argv) {
   app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
   app.require_subcommand(1);
   affmap::server::cli::add_cmm_command(app);
-  affmap::server::cli::add_perception_commands(app);
   affmap::server::cli::add_runs_command(app);
+  affmap::server::cli::add_run_command(app);
+  affmap::server::cli::add_perception_commands(app);
 
   try {
     app.parse(argc, argv);

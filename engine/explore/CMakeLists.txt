@@ -2,6 +2,8 @@ affmap_library(affmap_engine_explore
   SOURCES
     affordance_spec.cpp
     choice.cpp
+    effect_detectors.cpp
+    experiment_config.cpp
     exploration_options.cpp
     explorer.cpp
     metrics.cpp

@@ -1,0 +1,124 @@
+#include "engine/explore/effect_detectors.h"
+
+#include <cstdio>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+
+namespace affmap::engine::explore {
+namespace {
+
+perception::GripperOptions gripper_from_json(const nlohmann::json& json) {
+  if (!json.is_object()) throw Error("must be an object");
+  perception::GripperOptions options;
+  for (const auto& [key, value] : json.items()) {
+    if (key != "closed_opening") throw Error("unknown key " + key + " (expected closed_opening)");
+    if (!value.is_number()) throw Error("closed_opening must be a number");
+    options.closed_opening = value.get<double>();
+  }
+  options.validate();
+  return options;
+}
+
+template <typename Parse>
+auto section(const nlohmann::json& value, const std::string& key, Parse&& parse) {
+  try {
+    return parse(value);
+  } catch (const Error& e) {
+    throw Error("detectors." + key + ": " + e.what());
+  }
+}
+
+std::string percent(float v) {
+  char text[16];
+  std::snprintf(text, sizeof text, "%.0f%%", 100.0 * v);
+  return text;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const DetectorOptions& options) {
+  return {{"change", perception::to_json(options.change)},
+          {"screen", perception::to_json(options.screen)},
+          {"gripper", {{"closed_opening", options.gripper.closed_opening}}}};
+}
+
+DetectorOptions detectors_from_json(const nlohmann::json& json) {
+  if (!json.is_object()) throw Error("detectors must be an object");
+  DetectorOptions options;
+  for (const auto& [key, value] : json.items()) {
+    if (key == "change") {
+      options.change = section(value, key, perception::change_options_from_json);
+    } else if (key == "screen") {
+      options.screen = section(value, key, perception::screen_options_from_json);
+    } else if (key == "gripper") {
+      options.gripper = section(value, key, gripper_from_json);
+    } else {
+      throw Error("unknown key detectors." + key + " (expected change, screen, gripper)");
+    }
+  }
+  return options;
+}
+
+ChangeEffectDetector::ChangeEffectDetector(perception::ChangeOptions options,
+                                           perception::WorkspaceBox workspace)
+    : detector_(std::move(options)), workspace_(std::move(workspace)) {
+  workspace_.validate();
+}
+
+Detection ChangeEffectDetector::detect(const EffectEvidence& e) {
+  const core::Cloud after = perception::crop(e.after.cloud, workspace_);
+  return Detection::of(detector_.detect(e.before.observation.cloud, after, e.target).changed);
+}
+
+ScreenEffectDetector::ScreenEffectDetector(perception::ScreenOptions options)
+    : options_(std::move(options)) {
+  options_.validate();
+}
+
+Detection ScreenEffectDetector::detect(const EffectEvidence& e) {
+  if (!e.before.observation.rgb || !e.after.rgb) {
+    throw Error("the screen detector needs the camera's RGB image, and the robot sent none");
+  }
+  using perception::ScreenState;
+  const perception::ScreenReading before = perception::read_screen(*e.before.observation.rgb, options_);
+  if (before.state != ScreenState::red) {
+    return Detection::undecided("the screen read " + std::string(perception::to_string(before.state)) +
+                                " before the press, not red");
+  }
+  const perception::ScreenReading after = perception::read_screen(*e.after.rgb, options_);
+  if (after.state == ScreenState::unknown) {
+    return Detection::undecided("the screen read unknown after the press (red " + percent(after.red) +
+                                ", green " + percent(after.green) + ")");
+  }
+  return Detection::of(after.state == ScreenState::green);
+}
+
+GripperEffectDetector::GripperEffectDetector(perception::GripperOptions options)
+    : options_(options) {
+  options_.validate();
+}
+
+Detection GripperEffectDetector::detect(const EffectEvidence& e) {
+  const std::optional<double> opening =
+      e.outcome.gripper_opening ? e.outcome.gripper_opening : e.after.gripper_opening;
+  if (!opening) return Detection::undecided("the robot reported no gripper opening");
+  return Detection::of(perception::lifted(*opening, options_));
+}
+
+std::unique_ptr<EffectDetector> make_detector(DetectorKind kind, const DetectorOptions& options,
+                                              const perception::WorkspaceBox& workspace) {
+  switch (kind) {
+    case DetectorKind::change:
+      return std::make_unique<ChangeEffectDetector>(options.change, workspace);
+    case DetectorKind::screen: return std::make_unique<ScreenEffectDetector>(options.screen);
+    case DetectorKind::gripper: return std::make_unique<GripperEffectDetector>(options.gripper);
+    case DetectorKind::operator_: return std::make_unique<OperatorDetector>();
+  }
+  AFFMAP_CHECK(false);
+  return nullptr;
+}
+
+}  // namespace affmap::engine::explore

@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// The effect detectors of the seed paper as EffectDetector implementations,
+/// over the perception engine's pure detectors.
+
+#include <memory>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "engine/explore/affordance_spec.h"
+#include "engine/explore/effect_detector.h"
+#include "engine/perception/change_detector.h"
+#include "engine/perception/gripper_detector.h"
+#include "engine/perception/screen_detector.h"
+#include "engine/perception/workspace.h"
+
+namespace affmap::engine::explore {
+
+/// Options of every detector kind (only the run's kind is used).
+struct DetectorOptions {
+  perception::ChangeOptions change;
+  perception::ScreenOptions screen;
+  perception::GripperOptions gripper;
+};
+
+/// {"change": {...}, "screen": {...}, "gripper": {"closed_opening": …}}
+nlohmann::json to_json(const DetectorOptions& options);
+/// @throw affmap::Error on an unknown key or a bad value, naming it ("detectors.<kind>...")
+DetectorOptions detectors_from_json(const nlohmann::json& json);
+
+/// Push: the target supervoxel changed between the clouds before and after
+/// (both cropped to the same workspace).
+class ChangeEffectDetector final : public EffectDetector {
+ public:
+  ChangeEffectDetector(perception::ChangeOptions options, perception::WorkspaceBox workspace);
+  Detection detect(const EffectEvidence& evidence) override;
+
+ private:
+  perception::ChangeDetector detector_;
+  perception::WorkspaceBox workspace_;
+};
+
+/// Press: the status screen turned green. It must read red before the press
+/// (a screen still green from an earlier press proves nothing) and red or
+/// green after; anything else is undecided.
+class ScreenEffectDetector final : public EffectDetector {
+ public:
+  explicit ScreenEffectDetector(perception::ScreenOptions options);
+  /// @throw affmap::Error when an observation has no RGB image
+  Detection detect(const EffectEvidence& evidence) override;
+
+ private:
+  perception::ScreenOptions options_;
+};
+
+/// Lift: the gripper did not close fully (the outcome's opening, else the
+/// after observation's). Undecided when neither reports one.
+class GripperEffectDetector final : public EffectDetector {
+ public:
+  explicit GripperEffectDetector(perception::GripperOptions options);
+  Detection detect(const EffectEvidence& evidence) override;
+
+ private:
+  perception::GripperOptions options_;
+};
+
+/// The detector an affordance asks for.
+/// @param workspace the perception's crop, for the change detector
+std::unique_ptr<EffectDetector> make_detector(DetectorKind kind, const DetectorOptions& options,
+                                              const perception::WorkspaceBox& workspace);
+
+}  // namespace affmap::engine::explore

@@ -1,0 +1,84 @@
+#include "server/cli/run_command.h"
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "engine/core/error.h"
+#include "server/cli/progress.h"
+#include "server/run/csv_outputs.h"
+#include "server/run/run_builder.h"
+#include "server/run/run_files.h"
+
+namespace affmap::server::cli {
+namespace {
+
+struct RunArgs {
+  std::string config;
+  std::string robot = "sim";
+  std::int64_t iterations = 0;
+  std::int64_t seed = -1;
+  std::string out;
+};
+
+void run_headless(const RunArgs& args) {
+  engine::explore::ExperimentConfig config = engine::explore::load_experiment(args.config);
+  if (args.iterations > 0) config.iterations = args.iterations;
+  if (args.seed >= 0) {
+    config.seed = static_cast<std::uint64_t>(args.seed);
+    config.classifier.seed = config.seed_for("classifier");
+  }
+  config.validate();
+  const RobotChoice robot = parse_robot_choice(args.robot);
+  const std::string base = std::filesystem::path(args.config).parent_path().string();
+  BuiltRun built = build_run(config, robot, load_requirements(config, base));
+  Run& run = *built.run;
+
+  CsvOutputs csv(args.out);
+  Progress progress(config.name, config.iterations);
+  run.add_listener(&csv);
+  run.add_listener(&progress);
+  spdlog::info("{}: {} iterations on the {} robot, seed {}, output in {}", config.name,
+               config.iterations, run.robot().name(), config.seed, args.out);
+  try {
+    while (run.explorer().iteration() < config.iterations) {
+      if (!run.step()) {
+        throw Error("the run awaits an operator's label, and a headless run has no operator: "
+                    "use the operator detector with affmap serve");
+      }
+    }
+  } catch (const Error& e) {
+    write_run_json(args.out, run_record(config, built.description, "failed", e.what(), run));
+    throw;
+  }
+  write_run_json(args.out, run_record(config, built.description, "finished", "", run));
+  write_maps(args.out, run);
+  plot_curves(args.out + "/metrics.png", {args.out});
+  spdlog::info("{}: finished {} iterations; files in {}", config.name, run.explorer().iteration(),
+               args.out);
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Run one replication of an experiment headless: metrics.csv, samples.csv, run.json, "
+             "maps and plots in --out");
+  cmd->add_option("--config", args->config, "experiment preset (configs/experiments/*.json)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--robot", args->robot, "sim, or replay:DIR (a folder of labelled PCD files)")
+      ->capture_default_str();
+  cmd->add_option("--iterations", args->iterations, "interactions (default: the config's)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--seed", args->seed, "seed of the run (default: the config's)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--out", args->out, "output folder (created)")->required();
+  cmd->callback([args] { run_headless(*args); });
+}
+
+}  // namespace affmap::server::cli

@@ -1,0 +1,136 @@
+#include "server/robot_factory.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+#include "engine/perception/cloud_io.h"
+#include "robot/replay/replay_robot.h"
+#include "robot/sim/scene_json.h"
+#include "robot/sim/sim_robot.h"
+
+namespace affmap::server {
+namespace {
+
+const nlohmann::json& sub(const nlohmann::json& settings, const char* key) {
+  static const nlohmann::json empty = nlohmann::json::object();
+  const auto it = settings.find(key);
+  if (it == settings.end()) return empty;
+  if (!it->is_object()) throw Error(std::string("robot.") + key + " must be an object");
+  return *it;
+}
+
+BuiltRobot build_sim(const nlohmann::json& settings, const std::string& affordance,
+                     std::uint64_t seed) {
+  std::string scene = "kitchen";
+  robot::sim::SimOptions options;
+  for (const auto& [key, value] : settings.items()) {
+    if (key == "scene") {
+      if (!value.is_string()) throw Error("robot.sim.scene must be a string");
+      scene = value.get<std::string>();
+    } else if (key == "options") {
+      try {
+        options = robot::sim::sim_options_from_json(value);
+      } catch (const Error& e) {
+        throw Error(std::string("robot.sim.options: ") + e.what());
+      }
+    } else {
+      throw Error("unknown key robot.sim." + key + " (expected scene, options)");
+    }
+  }
+  options.seed = seed;
+  // A name from configs/scenes, or a path to a scene file.
+  const bool is_path = scene.find('/') != std::string::npos ||
+                       (scene.size() > 5 && scene.compare(scene.size() - 5, 5, ".json") == 0);
+  const std::string path = is_path ? scene : robot::sim::scene_path(scene);
+  auto sim = std::make_unique<robot::sim::SimRobot>(robot::sim::load_scene(path), options);
+  robot::sim::SimRobot* truth_source = sim.get();
+  if (affordance != "push" && affordance != "press" && affordance != "lift") {
+    throw Error("the simulator knows the ground truth of push, press and lift, not " + affordance);
+  }
+  BuiltRobot built;
+  built.truth = [truth_source, affordance](const core::Cloud& cloud, const std::vector<std::uint32_t>&) {
+    return truth_source->ground_truth(affordance, cloud);
+  };
+  built.description = {{"kind", "sim"}, {"scene", path}, {"seed", seed}};
+  built.robot = std::move(sim);
+  return built;
+}
+
+std::vector<std::string> pcd_files(const std::string& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) throw Error("replay folder " + dir + " does not exist");
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() == ".pcd") files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw Error("replay folder " + dir + " has no .pcd file");
+  return files;
+}
+
+BuiltRobot build_replay(const nlohmann::json& settings, std::string dir,
+                        const std::string& affordance, std::uint64_t seed) {
+  robot::replay::ReplayOptions options;
+  options.seed = seed;
+  for (const auto& [key, value] : settings.items()) {
+    if (key == "dir") {
+      if (!value.is_string()) throw Error("robot.replay.dir must be a string");
+      if (dir.empty()) dir = value.get<std::string>();
+    } else if (key == "order") {
+      const std::string order = value.is_string() ? value.get<std::string>() : "";
+      if (order != "sequential" && order != "random") {
+        throw Error("robot.replay.order must be \"sequential\" or \"random\"");
+      }
+      options.order = order == "random" ? robot::replay::ReplayOptions::Order::random
+                                        : robot::replay::ReplayOptions::Order::sequential;
+    } else if (key == "push_distance" || key == "target_radius" || key == "reach") {
+      if (!value.is_number()) throw Error("robot.replay." + key + " must be a number");
+      const auto v = value.get<float>();
+      (key == "push_distance" ? options.push_distance
+                              : key == "target_radius" ? options.target_radius : options.reach) = v;
+    } else {
+      throw Error("unknown key robot.replay." + key +
+                  " (expected dir, order, push_distance, target_radius, reach)");
+    }
+  }
+  if (dir.empty()) throw Error("the replay robot needs a folder: --robot replay:DIR or robot.replay.dir");
+  if (affordance != "push") throw Error("the replay robot replays push only, not " + affordance);
+  std::vector<core::Cloud> scenes;
+  const std::vector<std::string> files = pcd_files(dir);
+  for (const std::string& file : files) scenes.push_back(engine::perception::load_cloud(file));
+  auto replay = std::make_unique<robot::replay::ReplayRobot>(std::move(scenes), options);
+  const robot::replay::ReplayRobot* source = replay.get();
+  BuiltRobot built;
+  built.truth = [source](const core::Cloud&, const std::vector<std::uint32_t>& labels) {
+    return source->push_truth(labels);
+  };
+  built.description = {{"kind", "replay"}, {"dir", dir}, {"files", files}, {"seed", seed}};
+  built.robot = std::move(replay);
+  return built;
+}
+
+}  // namespace
+
+RobotChoice parse_robot_choice(const std::string& text) {
+  if (text == "sim") return {RobotChoice::Kind::sim, ""};
+  if (text == "replay") return {RobotChoice::Kind::replay, ""};
+  if (text.rfind("replay:", 0) == 0 && text.size() > 7) return {RobotChoice::Kind::replay, text.substr(7)};
+  throw Error("robot must be \"sim\", \"replay\" or \"replay:DIR\", got \"" + text + "\"");
+}
+
+BuiltRobot build_robot(const RobotChoice& choice, const nlohmann::json& settings,
+                       const std::string& affordance, std::uint64_t seed) {
+  if (!settings.is_object()) throw Error("robot must be an object");
+  for (const auto& [key, value] : settings.items()) {
+    if (key != "sim" && key != "replay" && key != "ros") {
+      throw Error("unknown key robot." + key + " (expected sim, replay, ros)");
+    }
+  }
+  if (choice.kind == RobotChoice::Kind::sim) return build_sim(sub(settings, "sim"), affordance, seed);
+  return build_replay(sub(settings, "replay"), choice.path, affordance, seed);
+}
+
+}  // namespace affmap::server

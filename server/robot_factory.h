@@ -1,0 +1,49 @@
+#pragma once
+/// @file
+/// Builds the robot a run asks for, with its ground-truth side door.
+///
+/// The experiment's "robot" section holds each adapter's settings:
+///   "robot": {
+///     "sim":    {"scene": "kitchen" | "path/to/scene.json", "options": {SimOptions}},
+///     "replay": {"dir": "path/to/pcds", "order": "sequential"|"random",
+///                "push_distance": 0.05, "target_radius": 0.015, "reach": 1.6}
+///   }
+/// and the command line picks one: "sim" or "replay[:DIR]".
+
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "robot/robot.h"
+#include "server/run/run.h"
+
+namespace affmap::server {
+
+struct RobotChoice {
+  enum class Kind { sim, replay };
+  Kind kind = Kind::sim;
+  /// replay: the folder of PCD files (overrides robot.replay.dir).
+  std::string path;
+};
+
+/// "sim", "replay" or "replay:DIR".
+/// @throw affmap::Error naming the text otherwise
+RobotChoice parse_robot_choice(const std::string& text);
+
+struct BuiltRobot {
+  std::unique_ptr<robot::Robot> robot;
+  /// Ground truth of `affordance` on observed clouds (metrics only).
+  TruthFunction truth;
+  /// What was built, for run.json (scene name, files, seed...).
+  nlohmann::json description;
+};
+
+/// @param settings the experiment's "robot" section
+/// @param affordance the run's affordance name (for ground truth)
+/// @param seed the robot's seed (sensor noise, physics, replay order)
+/// @throw affmap::Error on unknown keys, missing files or bad values, naming them
+BuiltRobot build_robot(const RobotChoice& choice, const nlohmann::json& settings,
+                       const std::string& affordance, std::uint64_t seed);
+
+}  // namespace affmap::server

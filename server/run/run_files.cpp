@@ -1,0 +1,71 @@
+#include "server/run/run_files.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "engine/core/error.h"
+#include "engine/perception/affordances_map.h"
+#include "engine/perception/cloud_io.h"
+#include "engine/perception/display.h"
+
+namespace affmap::server {
+namespace {
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+void write_run_json(const std::string& dir, const nlohmann::json& record) {
+  const std::filesystem::path final_path = std::filesystem::path(dir) / "run.json";
+  const std::filesystem::path temporary = std::filesystem::path(dir) / "run.json.tmp";
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    if (!out) throw Error(temporary.string() + ": cannot create");
+    out << record.dump(1) << '\n';
+    out.close();
+    if (!out) throw Error(temporary.string() + ": write failed (disk full?)");
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, final_path, ec);
+  if (ec) throw Error(final_path.string() + ": cannot replace: " + ec.message());
+}
+
+void write_maps(const std::string& dir, const Run& run) {
+  namespace perception = engine::perception;
+  const auto& explorer = run.explorer();
+  const auto& scene = explorer.scene();
+  if (scene.size() == 0) return;
+  const Eigen::VectorXf relevance = explorer.relevance().cast<float>();
+  const core::Cloud& cloud = scene.observation.cloud;
+  const std::filesystem::path base(dir);
+  const core::Cloud coloured = perception::colour_by_weight(cloud, scene.segmentation, relevance);
+  perception::save_cloud((base / "relevance.ply").string(), coloured);
+  perception::write_png((base / "relevance.png").string(), perception::top_view(coloured));
+  const perception::AffordancesMap map = perception::merge(
+      {{explorer.spec().name, relevance, explorer.spec().colour}}, perception::AffordancesMapOptions{});
+  perception::write_png((base / "affordances.png").string(),
+                        perception::top_view(perception::colour_by_map(cloud, scene.segmentation, map)));
+}
+
+bool plot_curves(const std::string& png, const std::vector<std::string>& run_dirs) {
+  const std::string script = std::string(AFFMAP_SOURCE_DIR) + "/scripts/plot_run.py";
+  std::string command = "/usr/bin/python3 " + quoted(script) + " curves " + quoted(png);
+  for (const std::string& d : run_dirs) command += " " + quoted(d);
+  command += " 2>&1";
+  const int status = std::system(command.c_str());
+  if (status != 0) {
+    spdlog::warn("plotting {} failed (exit {}): is python3-matplotlib installed?", png, status);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace affmap::server

@@ -1,0 +1,139 @@
+#include "engine/explore/effect_detectors.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+
+namespace affmap::engine::explore {
+namespace {
+
+// A 60 × 60 cm table at 1 m (2 mm grid would be heavy: 1 cm) with a 10 cm
+// box; `box_x` moves the box.
+core::Cloud table(float box_x) {
+  core::Cloud c;
+  for (int i = 0; i < 60; ++i) {
+    for (int j = 0; j < 60; ++j) {
+      core::Point p;
+      p.x = -0.3f + 0.01f * float(i);
+      p.y = -0.3f + 0.01f * float(j);
+      const bool box = std::abs(p.x - box_x) < 0.05f && std::abs(p.y) < 0.05f;
+      p.z = box ? 0.9f : 1.0f;
+      p.r = box ? 200 : 120;
+      p.g = p.b = 120;
+      c.points.push_back(p);
+    }
+  }
+  c.width = 60;
+  c.height = 60;
+  return c;
+}
+
+core::Segment segment_where(const core::Cloud& c, bool on_box) {
+  core::Segment s;
+  for (std::uint32_t i = 0; i < c.size(); ++i) {
+    const bool box = c.points[i].z < 0.95f;
+    if (box == on_box && std::abs(c.points[i].y) < 0.03f && s.point_indices.size() < 30) {
+      s.point_indices.push_back(i);
+    }
+  }
+  return s;
+}
+
+Detection run_detector(EffectDetector& d, const Scene& before, const core::Segment& target,
+                       const core::Observation& after, const core::Outcome& outcome = {}) {
+  const core::Action action;
+  return d.detect(EffectEvidence{before, target, action, outcome, after});
+}
+
+TEST(ChangeEffectDetector, TheMovedBoxChangedTheTableDidNot) {
+  Scene before;
+  before.observation.cloud = table(0.0f);
+  core::Observation after;
+  after.cloud = table(0.2f);
+  ChangeEffectDetector detector({}, {});
+  const Detection box = run_detector(detector, before, segment_where(before.observation.cloud, true), after);
+  EXPECT_EQ(box.kind, Detection::Kind::labelled);
+  EXPECT_EQ(box.label, core::Label::effect);
+  core::Segment far_table;
+  for (std::uint32_t i = 0; i < 60; ++i) far_table.point_indices.push_back(i);  // the x = −0.3 m row
+  EXPECT_EQ(run_detector(detector, before, far_table, after).label, core::Label::no_effect);
+  core::Observation same;
+  same.cloud = table(0.0f);
+  EXPECT_EQ(run_detector(detector, before, segment_where(before.observation.cloud, true), same).label,
+            core::Label::no_effect);
+}
+
+core::Image screen(core::Rgb colour) {
+  core::Image image(64, 48);
+  for (int y = 0; y < 48; ++y) {
+    for (int x = 0; x < 64; ++x) image.set(x, y, {40, 40, 40});
+  }
+  for (int y = 10; y < 30; ++y) {
+    for (int x = 20; x < 44; ++x) image.set(x, y, colour);
+  }
+  return image;
+}
+
+TEST(ScreenEffectDetector, RedToGreenIsAnEffect) {
+  perception::ScreenOptions options;
+  options.region = {20, 10, 24, 20};
+  ScreenEffectDetector detector(options);
+  const core::Rgb red{220, 30, 30}, green{30, 200, 40}, grey{128, 128, 128};
+  Scene before;
+  before.observation.rgb = screen(red);
+  core::Observation after;
+  after.rgb = screen(green);
+  const core::Segment target;
+  EXPECT_EQ(run_detector(detector, before, target, after).label, core::Label::effect);
+  after.rgb = screen(red);
+  EXPECT_EQ(run_detector(detector, before, target, after).label, core::Label::no_effect);
+  after.rgb = screen(grey);
+  const Detection hidden = run_detector(detector, before, target, after);
+  EXPECT_EQ(hidden.kind, Detection::Kind::undecided);
+  EXPECT_EQ(hidden.reason.rfind("the screen read unknown after the press", 0), 0u) << hidden.reason;
+  before.observation.rgb = screen(green);
+  after.rgb = screen(green);
+  const Detection still = run_detector(detector, before, target, after);
+  EXPECT_EQ(still.kind, Detection::Kind::undecided);
+  EXPECT_EQ(still.reason, "the screen read green before the press, not red");
+  after.rgb.reset();
+  EXPECT_THROW(run_detector(detector, before, target, after), Error);
+}
+
+TEST(GripperEffectDetector, AnOpenGripperHoldsSomething) {
+  GripperEffectDetector detector({});
+  const Scene before;
+  const core::Segment target;
+  core::Observation after;
+  core::Outcome outcome;
+  outcome.gripper_opening = 0.03;
+  EXPECT_EQ(run_detector(detector, before, target, after, outcome).label, core::Label::effect);
+  outcome.gripper_opening = 0.001;
+  EXPECT_EQ(run_detector(detector, before, target, after, outcome).label, core::Label::no_effect);
+  outcome.gripper_opening.reset();
+  after.gripper_opening = 0.04;  // from the after observation when the outcome has none
+  EXPECT_EQ(run_detector(detector, before, target, after, outcome).label, core::Label::effect);
+  after.gripper_opening.reset();
+  EXPECT_EQ(run_detector(detector, before, target, after, outcome).kind, Detection::Kind::undecided);
+}
+
+TEST(DetectorOptions, ParseAndNameErrors) {
+  DetectorOptions o = detectors_from_json(nlohmann::json::parse(
+      R"({"change": {"resolution": 0.02, "distance": 0.02}, "gripper": {"closed_opening": 0.01}})"));
+  o.screen.region = {10, 10, 20, 10};  // the screen has no default region
+  EXPECT_FLOAT_EQ(o.change.resolution, 0.02f);
+  EXPECT_DOUBLE_EQ(o.gripper.closed_opening, 0.01);
+  EXPECT_EQ(detectors_from_json(to_json(o)).change.resolution, o.change.resolution);
+  try {
+    detectors_from_json({{"gripper", {{"closed", 1}}}});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "detectors.gripper: unknown key closed (expected closed_opening)");
+  }
+  EXPECT_THROW(detectors_from_json({{"sonar", {}}}), Error);
+  EXPECT_NE(dynamic_cast<OperatorDetector*>(make_detector(DetectorKind::operator_, o, {}).get()), nullptr);
+}
+
+}  // namespace
+}  // namespace affmap::engine::explore
