@@ -19,6 +19,7 @@ affmap_library(affmap_engine_perception
     change_options.cpp
     screen_detector.cpp
     gripper_detector.cpp
+    reference_features.cpp
     internal/pcl_convert.cpp
     internal/file_check.cpp
   LINKS affmap_engine_core Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -39,7 +39,8 @@ float hue_distance(float a, float b) {
 }  // namespace
 
 void ScreenOptions::validate() const {
-  if (region.width <= 0 || region.height <= 0 || region.x < 0 || region.y < 0) {
+  const bool unset = region.x == 0 && region.y == 0 && region.width == 0 && region.height == 0;
+  if (!unset && (region.width <= 0 || region.height <= 0 || region.x < 0 || region.y < 0)) {
     throw Error("screen detector option region must have x, y >= 0 and a positive size, got " +
                 describe(region));
   }
@@ -69,6 +70,10 @@ ScreenReading read_screen(const core::Image& image, const ScreenOptions& options
     throw Error("screen detector needs an RGB image, got an empty or inconsistent one");
   }
   const ScreenRegion& r = options.region;
+  if (r.width == 0 && r.height == 0) {
+    throw Error("screen detector option region is not set: give the status rectangle's "
+                "{x, y, width, height} in image pixels");
+  }
   if (r.x + r.width > image.width || r.y + r.height > image.height) {
     throw Error("screen region " + describe(r) + " is not inside the " + std::to_string(image.width) +
                 "x" + std::to_string(image.height) + " image");

@@ -24,7 +24,9 @@ struct ScreenRegion {
 };
 
 struct ScreenOptions {
-  /// Where the status rectangle is in the image (from the config).
+  /// Where the status rectangle is in the image (from the config). The
+  /// default, all zeros, means "not configured": it validates, but
+  /// read_screen() refuses it.
   ScreenRegion region;
   /// A pixel is coloured when its HSV saturation and value (both in [0, 1])
   /// reach these. Ranges [0, 1].
@@ -61,8 +63,8 @@ struct ScreenReading {
   float red = 0, green = 0;
 };
 
-/// @throw affmap::Error when the options are invalid, the image is empty or
-///        the region is not inside the image (naming both)
+/// @throw affmap::Error when the options are invalid, the region is not set,
+///        the image is empty or the region is not inside the image (naming both)
 ScreenReading read_screen(const core::Image& image, const ScreenOptions& options);
 
 }  // namespace affmap::engine::perception

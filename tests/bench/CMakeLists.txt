@@ -6,3 +6,7 @@ target_link_libraries(affmap_cmm_bench PRIVATE affmap_engine_cmm benchmark::benc
 add_executable(affmap_sim_bench sim_bench.cpp)
 target_link_libraries(affmap_sim_bench PRIVATE affmap_robot_sim benchmark::benchmark affmap_warnings)
 target_compile_definitions(affmap_sim_bench PRIVATE AFFMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(affmap_perception_bench perception_bench.cpp)
+target_link_libraries(affmap_perception_bench PRIVATE affmap_engine_perception affmap_engine_cmm affmap_warnings)
+target_compile_definitions(affmap_perception_bench PRIVATE AFFMAP_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/real")

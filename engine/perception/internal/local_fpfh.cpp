@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include <pcl/features/fpfh.h>
+#include <pcl/features/pfh_tools.h>
 
 #include "engine/perception/internal/parallel.h"
 
@@ -12,6 +14,7 @@ namespace {
 
 using Estimator = pcl::FPFHEstimation<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33>;
 constexpr int kBins = 11;
+constexpr int kSpfh = 3 * kBins;
 
 /// Voxels of segment i and of its adjacent segments.
 pcl::Indices local_voxels(const core::Segmentation& s, std::size_t i) {
@@ -24,15 +27,66 @@ pcl::Indices local_voxels(const core::Segmentation& s, std::size_t i) {
   return out;
 }
 
+int bin(float value, float lo, float hi) {
+  const int b = static_cast<int>(std::floor(kBins * ((value - lo) / (hi - lo))));
+  return std::clamp(b, 0, kBins - 1);
+}
+
+/// SPFH pair counts: per voxel, 33 bin counts and the neighbour count. Integer
+/// counts make the sum over threads exact and order-independent.
+struct Counts {
+  std::vector<std::uint32_t> bins;       // voxel-major, kSpfh per voxel
+  std::vector<std::uint32_t> neighbours;
+  explicit Counts(std::size_t voxels) : bins(voxels * kSpfh, 0), neighbours(voxels, 0) {}
+  void add(const Counts& o) {
+    for (std::size_t k = 0; k < bins.size(); ++k) bins[k] += o.bins[k];
+    for (std::size_t k = 0; k < neighbours.size(); ++k) neighbours[k] += o.neighbours[k];
+  }
+};
+
+/// Counts every unordered voxel pair (v, u), v in segment i, u in its local
+/// set with u > v, within the radius, for both ends. PCL's pair features are
+/// symmetric (computePairFeatures orders the pair by its normals' angles), so
+/// one evaluation serves the SPFH of v and of u; and u is in v's local set
+/// exactly when v is in u's, adjacency being symmetric.
+void count_segment(const core::Segmentation& s, std::size_t i, float radius, Counts& c) {
+  const pcl::Indices local = local_voxels(s, i);
+  const float r2 = radius * radius;
+  for (std::uint32_t v : s.segments[i].voxel_indices) {
+    const core::Point& pv = s.voxels.points[v];
+    const Eigen::Vector4f p1(pv.x, pv.y, pv.z, 0.0f);
+    const Eigen::Vector4f n1(s.voxel_normals[v].x(), s.voxel_normals[v].y(), s.voxel_normals[v].z(), 0.0f);
+    for (pcl::index_t ui : local) {
+      const auto u = static_cast<std::uint32_t>(ui);
+      if (u <= v) continue;
+      const core::Point& pu = s.voxels.points[u];
+      const Eigen::Vector4f p2(pu.x, pu.y, pu.z, 0.0f);
+      if ((p2 - p1).squaredNorm() > r2) continue;
+      ++c.neighbours[v];
+      ++c.neighbours[u];
+      const Eigen::Vector4f n2(s.voxel_normals[u].x(), s.voxel_normals[u].y(), s.voxel_normals[u].z(), 0.0f);
+      float f1, f2, f3, f4;
+      if (!pcl::computePairFeatures(p1, n1, p2, n2, f1, f2, f3, f4)) continue;
+      const int b1 = bin(f1, -static_cast<float>(M_PI), static_cast<float>(M_PI));
+      const int b2 = kBins + bin(f2, -1.0f, 1.0f);
+      const int b3 = 2 * kBins + bin(f3, -1.0f, 1.0f);
+      for (std::uint32_t w : {v, u}) {
+        std::uint32_t* row = &c.bins[static_cast<std::size_t>(w) * kSpfh];
+        ++row[b1], ++row[b2], ++row[b3];
+      }
+    }
+  }
+}
+
 /// The members of `candidates` within `radius` of `at`, with squared distances.
-void within(const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::Indices& candidates,
-            const Eigen::Vector3f& at, float radius, pcl::Indices& found, std::vector<float>& d2) {
+void within(const core::Segmentation& s, const pcl::Indices& candidates, const Eigen::Vector3f& at,
+            float radius, pcl::Indices& found, std::vector<float>& d2) {
   found.clear();
   d2.clear();
-  const float r2 = radius * radius;
   for (pcl::index_t u : candidates) {
-    const float d = (cloud[u].getVector3fMap() - at).squaredNorm();
-    if (d <= r2) {
+    const core::Point& p = s.voxels.points[static_cast<std::size_t>(u)];
+    const float d = (Eigen::Vector3f(p.x, p.y, p.z) - at).squaredNorm();
+    if (d <= radius * radius) {
       found.push_back(u);
       d2.push_back(d);
     }
@@ -44,40 +98,38 @@ void within(const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::Indices& can
 Eigen::MatrixXf local_fpfh(const core::Segmentation& segmentation, float radius, int threads) {
   const std::size_t n = segmentation.segments.size();
   const std::size_t v_count = segmentation.voxels.size();
-  pcl::PointCloud<pcl::PointXYZ> voxels;
-  pcl::PointCloud<pcl::Normal> normals;
-  voxels.resize(v_count);
-  normals.resize(v_count);
-  for (std::size_t v = 0; v < v_count; ++v) {
-    const core::Point& p = segmentation.voxels.points[v];
-    const Eigen::Vector3f& nv = segmentation.voxel_normals[v];
-    voxels[v] = pcl::PointXYZ(p.x, p.y, p.z);
-    normals[v] = pcl::Normal(nv.x(), nv.y(), nv.z());
-  }
-  // SPFH rows: voxel v's row is v. Each segment writes only its own voxels' rows.
+  // Pass 1: SPFH pair counts, one Counts per worker, summed exactly.
+  std::vector<std::unique_ptr<Counts>> partial;
+  parallel_for(n, threads, [&] {
+    partial.push_back(std::make_unique<Counts>(v_count));
+    Counts* mine = partial.back().get();
+    return [&, mine](std::size_t i) { count_segment(segmentation, i, radius, *mine); };
+  });
+  Counts& total = *partial.front();
+  for (std::size_t t = 1; t < partial.size(); ++t) total.add(*partial[t]);
+  // PCL's SPFH scale: each pair adds 100 / (neighbours) to its bins.
   Eigen::MatrixXf f1 = Eigen::MatrixXf::Zero(static_cast<Eigen::Index>(v_count), kBins);
   Eigen::MatrixXf f2 = f1, f3 = f1;
-  parallel_for(n, threads, [&] {
-    return [&, estimator = Estimator(), found = pcl::Indices(), d2 = std::vector<float>()](
-               std::size_t i) mutable {
-      const pcl::Indices local = local_voxels(segmentation, i);
-      for (std::uint32_t v : segmentation.segments[i].voxel_indices) {
-        within(voxels, local, voxels[v].getVector3fMap(), radius, found, d2);
-        if (found.size() < 2) continue;
-        estimator.computePointSPFHSignature(voxels, normals, static_cast<pcl::index_t>(v),
-                                            static_cast<int>(v), found, f1, f2, f3);
-      }
-    };
-  });
-  Eigen::MatrixXf out = Eigen::MatrixXf::Zero(3 * kBins, static_cast<Eigen::Index>(n));
+  for (std::size_t v = 0; v < v_count; ++v) {
+    if (total.neighbours[v] == 0) continue;
+    const float incr = 100.0f / static_cast<float>(total.neighbours[v]);
+    const std::uint32_t* row = &total.bins[v * kSpfh];
+    for (int k = 0; k < kBins; ++k) {
+      f1(static_cast<Eigen::Index>(v), k) = incr * static_cast<float>(row[k]);
+      f2(static_cast<Eigen::Index>(v), k) = incr * static_cast<float>(row[kBins + k]);
+      f3(static_cast<Eigen::Index>(v), k) = incr * static_cast<float>(row[2 * kBins + k]);
+    }
+  }
+  // Pass 2: PCL's 1/d² weighting of the SPFHs around each centroid.
+  Eigen::MatrixXf out = Eigen::MatrixXf::Zero(kSpfh, static_cast<Eigen::Index>(n));
   parallel_for(n, threads, [&] {
     return [&, estimator = Estimator(), found = pcl::Indices(), d2 = std::vector<float>(),
             h = Eigen::VectorXf()](std::size_t i) mutable {
-      within(voxels, local_voxels(segmentation, i), segmentation.segments[i].centroid, radius,
+      within(segmentation, local_voxels(segmentation, i), segmentation.segments[i].centroid, radius,
              found, d2);
       if (found.empty()) return;
       estimator.weightPointSPFHSignature(f1, f2, f3, found, d2, h);
-      for (int k = 0; k < 3 * kBins; ++k) {
+      for (int k = 0; k < kSpfh; ++k) {
         out(k, static_cast<Eigen::Index>(i)) = std::isfinite(h[k]) ? std::min(h[k] / 100.0f, 1.0f) : 0.0f;
       }
     };

@@ -84,6 +84,10 @@ TEST(ScreenDetector, BadRegionAndOptionsAreNamed) {
   o.region = {0, 0, 0, 10};
   EXPECT_EQ(message_of([&] { o.validate(); }),
             "screen detector option region must have x, y >= 0 and a positive size, got x 0, y 0, 0x10");
+  EXPECT_NO_THROW(ScreenOptions{}.validate()) << "an unset region validates";
+  EXPECT_EQ(message_of([&] { read_screen(panel({0, 0, 0}), ScreenOptions{}); }),
+            "screen detector option region is not set: give the status rectangle's "
+            "{x, y, width, height} in image pixels");
   EXPECT_EQ(message_of([&] { read_screen(core::Image{}, options()); }),
             "screen detector needs an RGB image, got an empty or inconsistent one");
   const ScreenOptions back = screen_options_from_json(to_json(options()));

@@ -1,0 +1,148 @@
+// The perception pipeline's per-frame cost on the real mOSD Kinect frames
+// (640×480): median time of each stage over repetitions, per frame, and the
+// naive PCL route measured in the same run (see
+// engine/perception/reference_features.h). Prints a table; --json FILE
+// writes the figures.
+//
+//   affmap_perception_bench [--data DIR] [--repetitions N] [--json FILE]
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/cmm/model.h"
+#include "engine/core/error.h"
+#include "engine/perception/cloud_io.h"
+#include "engine/perception/features.h"
+#include "engine/perception/reference_features.h"
+#include "engine/perception/relevance_map.h"
+#include "engine/perception/supervoxels.h"
+#include "engine/perception/workspace.h"
+
+namespace {
+
+using namespace affmap;
+namespace perception = engine::perception;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+template <typename F>
+double time_ms(F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// A CMM trained on this frame's supervoxels: effect = mostly an object
+/// (mOSD label >= 10), every third supervoxel a sample.
+engine::cmm::Model train(const core::Cloud& cloud, const core::Segmentation& s, const Eigen::MatrixXf& f) {
+  engine::cmm::Model model(perception::kFeatureDimension);
+  for (const core::Segment& seg : s.segments) {
+    if (seg.id % 3) continue;
+    std::size_t objects = 0;
+    for (std::uint32_t i : seg.point_indices) objects += cloud.labels[i] >= 10;
+    model.add(f.col(seg.id), 2 * objects > seg.point_indices.size() ? core::Label::effect : core::Label::no_effect);
+  }
+  return model;
+}
+
+struct Frame {
+  std::string name;
+  std::map<std::string, double> ms;  // stage → median
+  std::size_t supervoxels = 0, voxels = 0;
+};
+
+Frame bench_frame(const std::string& path, int repetitions) {
+  Frame frame;
+  frame.name = std::filesystem::path(path).stem().string();
+  const core::Cloud cloud = perception::load_cloud(path);
+  const perception::WorkspaceBox box;
+  const perception::SupervoxelOptions sv;
+  perception::FeatureOptions fo;
+  fo.fpfh_radius = sv.seed_resolution;
+  std::map<std::string, std::vector<double>> t;
+  core::Cloud cropped;
+  core::Segmentation s;
+  Eigen::MatrixXf f, naive;
+  for (int r = 0; r < repetitions; ++r) {
+    t["crop"].push_back(time_ms([&] { cropped = perception::crop(cloud, box); }));
+    t["supervoxels"].push_back(time_ms([&] { s = perception::segment(cropped, sv); }));
+    t["features"].push_back(time_ms([&] { f = perception::describe(cropped, s, fo); }));
+    t["naive_features"].push_back(time_ms([&] { naive = perception::describe_naive(cropped, s, fo); }));
+  }
+  const engine::cmm::Model model = train(cloud, s, f);
+  const perception::BatchScorer scorer = [&](const Eigen::MatrixXf& x) { return model.evaluate(x).probability; };
+  for (int r = 0; r < repetitions; ++r) {
+    t["scoring"].push_back(time_ms([&] { perception::relevance_map(f, scorer); }));
+  }
+  for (const auto& [stage, v] : t) frame.ms[stage] = median(v);
+  frame.ms["total"] = frame.ms["crop"] + frame.ms["supervoxels"] + frame.ms["features"] + frame.ms["scoring"];
+  frame.ms["naive_total"] = frame.ms["crop"] + frame.ms["supervoxels"] + frame.ms["naive_features"] + frame.ms["scoring"];
+  frame.supervoxels = s.segments.size();
+  frame.voxels = s.voxels.size();
+  return frame;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string data = AFFMAP_SHARED_DATA_DIR "/mosd", json_out;
+  int repetitions = 5;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--data")) data = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--repetitions")) repetitions = std::max(1, std::atoi(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--json")) json_out = argv[i + 1];
+    else {
+      std::fprintf(stderr, "usage: %s [--data DIR] [--repetitions N] [--json FILE]\n", argv[0]);
+      return 2;
+    }
+  }
+  if (!std::filesystem::is_directory(data)) {
+    std::fprintf(stderr, "perception bench: no mOSD frames at %s (the shared real data is absent)\n", data.c_str());
+    return 1;
+  }
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(data)) {
+    if (e.path().extension() == ".pcd") files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  const char* stages[] = {"crop", "supervoxels", "features", "scoring", "total", "naive_features", "naive_total"};
+  std::printf("median ms over %d repetitions per frame (2 feature threads)\n", repetitions);
+  std::printf("%-8s %5s %6s", "frame", "svx", "voxels");
+  for (const char* s : stages) std::printf(" %14s", s);
+  std::printf(" %8s\n", "naive/x");
+  nlohmann::json out = nlohmann::json::array();
+  std::map<std::string, std::vector<double>> all;
+  try {
+    for (const std::string& path : files) {
+      const Frame f = bench_frame(path, repetitions);
+      std::printf("%-8s %5zu %6zu", f.name.c_str(), f.supervoxels, f.voxels);
+      for (const char* s : stages) std::printf(" %14.1f", f.ms.at(s)), all[s].push_back(f.ms.at(s));
+      std::printf(" %8.2f\n", f.ms.at("naive_total") / f.ms.at("total"));
+      std::fflush(stdout);
+      out.push_back({{"frame", f.name}, {"supervoxels", f.supervoxels}, {"voxels", f.voxels}, {"median_ms", f.ms}});
+    }
+  } catch (const Error& e) {
+    std::fprintf(stderr, "perception bench: %s\n", e.what());
+    return 1;
+  }
+  std::printf("%-8s %5s %6s", "median", "", "");
+  for (const char* s : stages) std::printf(" %14.1f", median(all[s]));
+  std::printf(" %8.2f\n", median(all["naive_total"]) / median(all["total"]));
+  std::printf("features alone: naive / ours = %.2f\n", median(all["naive_features"]) / median(all["features"]));
+  if (!json_out.empty()) std::ofstream(json_out) << out.dump(2) << "\n";
+  return 0;
+}
