@@ -1,5 +1,8 @@
 #include "db/store.h"
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <utility>
 
 #include "db/internal/connection.h"
@@ -40,6 +43,28 @@ void configure(Connection& c, const StoreOptions& options, bool read_only) {
   }
 }
 
+/// A read-only connection with the file's schema checked; for a file in a
+/// folder no one can write (an archive) and without a -wal file, an
+/// immutable one (WAL readers otherwise need to create the -shm file).
+std::unique_ptr<Connection> open_checked_reader(const std::string& path, const StoreOptions& options,
+                                                int* version) {
+  auto c = std::make_unique<Connection>(path, Connection::Mode::read_only);
+  c->set_busy_timeout(options.busy_timeout_ms);
+  try {
+    *version = internal::check_schema(*c, internal::migrations());
+    return c;
+  } catch (const StoreError& e) {
+    const std::string folder = std::filesystem::path(path).parent_path().string();
+    std::error_code ec;
+    const bool archive = access(folder.empty() ? "." : folder.c_str(), W_OK) != 0 &&
+                         !std::filesystem::exists(path + "-wal", ec);
+    if (e.kind() != StoreErrorKind::read_only || !archive) throw;
+  }
+  c = std::make_unique<Connection>(path, Connection::Mode::immutable);
+  *version = internal::check_schema(*c, internal::migrations());
+  return c;
+}
+
 }  // namespace
 
 Store::Store(std::unique_ptr<Connection> connection, const StoreOptions& options, bool read_only)
@@ -60,11 +85,11 @@ std::unique_ptr<Store> Store::open(const std::string& path, const StoreOptions& 
   return store;
 }
 
+
 std::unique_ptr<Store> Store::open_reader(const std::string& path, const StoreOptions& options) {
   options.validate();
-  auto c = std::make_unique<Connection>(path, Connection::Mode::read_only);
-  c->set_busy_timeout(options.busy_timeout_ms);
-  const int version = internal::check_schema(*c, internal::migrations());
+  int version = 0;
+  auto c = open_checked_reader(path, options, &version);
   const int latest = internal::migrations().back().version;
   if (version == 0) {
     throw StoreError(StoreErrorKind::not_a_database,

@@ -1,5 +1,6 @@
 #include "db/internal/connection.h"
 
+#include <cstdio>
 #include <utility>
 
 #include <sqlite3.h>
@@ -53,13 +54,32 @@ std::string advice(StoreErrorKind kind, const Connection& c) {
   }
 }
 
+std::string uri_escape(const std::string& path) {
+  std::string out;
+  for (unsigned char c : path) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x20) {
+      char hex[4];
+      std::snprintf(hex, sizeof(hex), "%%%02X", c);
+      out += hex;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Connection::Connection(const std::string& path, Mode mode) : path_(path), mode_(mode) {
-  const int flags = (mode == Mode::read_only ? SQLITE_OPEN_READONLY
-                                             : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) |
-                    SQLITE_OPEN_NOMUTEX;
-  const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
+  int flags = (mode == Mode::read_write_create ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
+                                               : SQLITE_OPEN_READONLY) |
+              SQLITE_OPEN_NOMUTEX;
+  std::string name = path;
+  if (mode == Mode::immutable) {
+    flags |= SQLITE_OPEN_URI;
+    name = "file:" + uri_escape(path) + "?immutable=1";
+  }
+  const int rc = sqlite3_open_v2(name.c_str(), &db_, flags, nullptr);
   if (rc != SQLITE_OK) {
     // The handle carries the message; fail() reads it before we close it.
     try {

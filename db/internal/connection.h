@@ -16,7 +16,9 @@ namespace affmap::db::internal {
 
 class Connection {
  public:
-  enum class Mode { read_write_create, read_only };
+  /// immutable: read-only for a file no one can write (a read-only folder
+  /// without a -wal file): no lock and no -shm are needed.
+  enum class Mode { read_write_create, read_only, immutable };
 
   /// Opens the file (no pragma set, nothing read yet).
   /// @throw StoreError (cannot_open, read_only, ...) naming the path

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -112,6 +113,48 @@ std::string as_nobody(const std::function<std::string()>& body) {
   return out;
 }
 
+TEST(StoreFaults, AMissingFolderIsAClearError) {
+  TempDir dir;
+  const std::string path = dir.file("no/such/folder/a.db");
+  const StoreError e = open_error(path);
+  EXPECT_EQ(e.kind(), StoreErrorKind::cannot_open);
+  EXPECT_EQ(std::string(e.what()), path + ": opening failed (unable to open database file): check "
+                                          "that the folder exists and that this user may read and "
+                                          "write it");
+}
+
+TEST(StoreFaults, ADamagedFileIsReportedNotCrashedOn) {
+  TempDir dir;
+  const std::string path = dir.file("a.db");
+  {
+    auto store = Store::open(path, testing::test_options());
+    const RunId id = store->create_run(testing::new_run(), "test");
+    store->begin_run(id, "test");
+    SyntheticRun run(12);
+    for (int i = 0; i < 30; ++i) store->append_iteration(id, run.step(), run.model());
+  }
+  ASSERT_FALSE(std::filesystem::exists(path + "-wal"));  // checkpointed at close
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(4096 * 6);
+    const std::string garbage(4096 * 3, '\xab');
+    f.write(garbage.data(), static_cast<std::streamsize>(garbage.size()));
+  }
+  try {
+    auto store = Store::open_reader(path);
+    EXPECT_NE(store->integrity_check(), "ok");
+    try {
+      store->load_resume(1);
+    } catch (const StoreError& e) {
+      EXPECT_TRUE(e.kind() == StoreErrorKind::corrupt || e.kind() == StoreErrorKind::not_found)
+          << e.what();
+    }
+  } catch (const StoreError& e) {
+    EXPECT_TRUE(e.kind() == StoreErrorKind::corrupt || e.kind() == StoreErrorKind::not_a_database)
+        << e.what();
+  }
+}
+
 TEST(StoreFaults, AReadOnlyFileOrFolderIsAClearErrorAndReadersStillRead) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root to switch to an unprivileged user";
   TempDir dir;
@@ -127,13 +170,11 @@ TEST(StoreFaults, AReadOnlyFileOrFolderIsAClearErrorAndReadersStillRead) {
             "read_only: " + path +
                 ": the file is read-only for this user: check its permissions, or open it for "
                 "reading only");
-  chmod(folder.c_str(), 0555);  // no -shm can be created either
+  chmod(folder.c_str(), 0555);  // an archive: no -wal or -shm can be created
   const std::string read = as_nobody([&] {
     return std::string("read ") + Store::open_reader(path)->list_runs().at(0).name;
   });
-  EXPECT_TRUE(read == "read push-boxes" || read.rfind("cannot_open: ", 0) == 0 ||
-              read.rfind("read_only: ", 0) == 0)
-      << read;
+  EXPECT_EQ(read, "read push-boxes");  // an archive: read without -shm
   chmod(path.c_str(), 0666);  // a writable file in a read-only folder: no -wal possible
   const std::string write = as_nobody([&] {
     auto store = Store::open(path);
