@@ -101,7 +101,6 @@ void Physics::shove(Scene& scene, int i, const Eigen::Vector3f& contact, const E
   const Eigen::Vector2f side(-d.y(), d.x());
   const Eigen::Vector2f delta = d * distance + side * static_cast<float>(rng.normal() * options_.push_scatter);
   internal::slide(scene, i, delta, yaw);
-  internal::knock_neighbours(scene, i);
 }
 
 Effect Physics::push(Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,

@@ -42,6 +42,40 @@ bool blocked(const Scene& scene, const std::vector<int>& group) {
   return false;
 }
 
+/// Whether a part of `a` penetrates a part of `b` (bounding boxes, by more
+/// than kPenetration on every axis).
+bool penetrates(const SceneObject& a, const SceneObject& b) {
+  if (!a.world_box().intersects(b.world_box())) return false;
+  for (std::size_t p = 0; p < a.parts.size(); ++p) {
+    const Eigen::AlignedBox3f box = a.part_world_box(p);
+    for (std::size_t q = 0; q < b.parts.size(); ++q) {
+      const Eigen::AlignedBox3f common = box.intersection(b.part_world_box(q));
+      if (!common.isEmpty() && (common.sizes().array() > kPenetration).all()) return true;
+    }
+  }
+  return false;
+}
+
+/// Movable objects (not of i's group, not under i) that the group
+/// penetrates, except those in `ignore`.
+std::vector<int> movables_touched(const Scene& scene, int i, const std::vector<int>& group,
+                                  const std::vector<int>& ignore = {}) {
+  std::vector<int> out;
+  for (std::size_t j = 0; j < scene.objects.size(); ++j) {
+    const int jj = static_cast<int>(j);
+    if (scene.objects[j].fixed || contains(group, jj) || contains(ignore, jj) || scene.rests_on(i, jj)) {
+      continue;
+    }
+    for (const int g : group) {
+      if (penetrates(scene.objects[g], scene.objects[j])) {
+        out.push_back(jj);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
 Eigen::Vector2f centre_xy(const SceneObject& object) {
   return object.world_box().center().head<2>();
 }
@@ -84,15 +118,8 @@ bool still_supported(const Scene& scene, int i) {
 
 /// A movable object other than i's support and i's pile that i overlaps, or -1.
 int overlapped(const Scene& scene, int i) {
-  const std::vector<int> group = group_of(scene, i);
-  const Eigen::AlignedBox3f box = scene.objects[i].world_box();
-  for (std::size_t j = 0; j < scene.objects.size(); ++j) {
-    const int jj = static_cast<int>(j);
-    if (scene.objects[j].fixed || contains(group, jj) || scene.rests_on(i, jj)) continue;
-    const Eigen::AlignedBox3f common = box.intersection(scene.objects[j].world_box());
-    if (!common.isEmpty() && (common.sizes().array() > 0.003f).all()) return jj;
-  }
-  return -1;
+  const std::vector<int> touched = movables_touched(scene, i, group_of(scene, i));
+  return touched.empty() ? -1 : touched.front();
 }
 
 /// What falls next to another object slides off it: i moves away in 5 mm
@@ -103,7 +130,7 @@ void separate(Scene& scene, int i) {
     if (j < 0) return;
     Eigen::Vector2f away = centre_xy(scene.objects[i]) - centre_xy(scene.objects[j]);
     away = away.norm() > 1e-6f ? Eigen::Vector2f(away.normalized()) : Eigen::Vector2f::UnitX();
-    if (slide(scene, i, away * 0.005f, 0.0f) < 1.0f) return;  // against a fixed object
+    if (slide(scene, i, away * 0.005f, 0.0f, 0) < 1.0f) return;  // against a fixed object
   }
 }
 
@@ -194,51 +221,43 @@ float footprint_radius(const SceneObject& object) {
   return 0.25f * (size.x() + size.y());
 }
 
-float slide(Scene& scene, int i, const Eigen::Vector2f& delta, float yaw) {
+float slide(Scene& scene, int i, const Eigen::Vector2f& delta, float yaw, int knock_depth) {
   const std::vector<int> group = group_of(scene, i);
   std::vector<Eigen::Isometry3f> start;
   for (const int g : group) start.push_back(scene.objects[g].pose);
   const Eigen::Vector3f pivot = scene.objects[i].pose.translation();
   const int steps = std::max({1, static_cast<int>(std::ceil(delta.norm() / kSlideStep)),
                               static_cast<int>(std::ceil(std::abs(yaw) / 0.05f))});
+  auto place = [&](float f) {
+    const Eigen::Isometry3f motion =
+        Eigen::Translation3f(pivot + Eigen::Vector3f(delta.x(), delta.y(), 0.0f) * f) *
+        Eigen::AngleAxisf(yaw * f, Eigen::Vector3f::UnitZ()) * Eigen::Translation3f(-pivot);
+    for (std::size_t g = 0; g < group.size(); ++g) scene.objects[group[g]].pose = motion * start[g];
+  };
+  // Objects already in contact at the start (resting side by side) do not
+  // stop the motion.
+  const std::vector<int> resting = movables_touched(scene, i, group);
   for (int k = 1; k <= steps; ++k) {
     const float f = static_cast<float>(k) / static_cast<float>(steps);
-    const Eigen::Isometry3f motion = Eigen::Translation3f(pivot + Eigen::Vector3f(delta.x(), delta.y(), 0.0f) * f) *
-                                     Eigen::AngleAxisf(yaw * f, Eigen::Vector3f::UnitZ()) *
-                                     Eigen::Translation3f(-pivot);
-    for (std::size_t g = 0; g < group.size(); ++g) scene.objects[group[g]].pose = motion * start[g];
+    const float back = static_cast<float>(k - 1) / static_cast<float>(steps);
+    place(f);
     if (blocked(scene, group)) {
-      const float back = static_cast<float>(k - 1) / static_cast<float>(steps);
-      const Eigen::Isometry3f last = Eigen::Translation3f(pivot + Eigen::Vector3f(delta.x(), delta.y(), 0.0f) * back) *
-                                     Eigen::AngleAxisf(yaw * back, Eigen::Vector3f::UnitZ()) *
-                                     Eigen::Translation3f(-pivot);
-      for (std::size_t g = 0; g < group.size(); ++g) scene.objects[group[g]].pose = last * start[g];
+      place(back);
+      return back;
+    }
+    const std::vector<int> hit = movables_touched(scene, i, group, resting);
+    if (hit.empty()) continue;
+    // The neighbour is knocked along with the rest of the motion, then this
+    // object follows as far as the neighbour went.
+    place(back);
+    if (knock_depth > 0) slide(scene, hit.front(), delta * (1.0f - back), 0.0f, knock_depth - 1);
+    place(f);
+    if (!movables_touched(scene, i, group, resting).empty()) {
+      place(back);
       return back;
     }
   }
   return 1.0f;
-}
-
-void knock_neighbours(Scene& scene, int i, int depth) {
-  if (depth <= 0) return;
-  const std::vector<int> group = group_of(scene, i);
-  const Eigen::AlignedBox3f box = scene.objects[i].world_box();
-  const Eigen::Vector2f ci = centre_xy(scene.objects[i]);
-  const float ri = footprint_radius(scene.objects[i]);
-  for (std::size_t j = 0; j < scene.objects.size(); ++j) {
-    const int jj = static_cast<int>(j);
-    const SceneObject& other = scene.objects[j];
-    if (other.fixed || contains(group, jj) || scene.rests_on(i, jj)) continue;
-    const Eigen::AlignedBox3f ob = other.world_box();
-    const float z_overlap = std::min(box.max().z(), ob.max().z()) - std::max(box.min().z(), ob.min().z());
-    if (z_overlap < 0.002f) continue;
-    const Eigen::Vector2f gap = centre_xy(other) - ci;
-    const float overlap = ri + footprint_radius(other) - gap.norm();
-    if (overlap <= 0.0f) continue;
-    const Eigen::Vector2f away = gap.norm() > 1e-6f ? Eigen::Vector2f(gap.normalized()) : Eigen::Vector2f::UnitX();
-    slide(scene, jj, away * (overlap + 0.001f), 0.0f);
-    knock_neighbours(scene, jj, depth - 1);
-  }
 }
 
 void topple(Scene& scene, int i, const Eigen::Vector2f& direction) {

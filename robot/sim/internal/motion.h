@@ -34,13 +34,12 @@ float fixed_surface_below(const Scene& scene, const Eigen::Vector2f& xy, float z
 float footprint_radius(const SceneObject& object);
 
 /// Slides object i and what rests on it by `delta` (world xy) while turning
-/// it by `yaw` (radians) about its base centre, stopping before a fixed
-/// object's part is penetrated. Returns the fraction of the motion done.
-float slide(Scene& scene, int i, const Eigen::Vector2f& delta, float yaw);
-
-/// Pushes apart movable objects that overlap object i after it moved (the
-/// neighbours it knocks), recursively to `depth` levels.
-void knock_neighbours(Scene& scene, int i, int depth = 3);
+/// it by `yaw` (radians) about its base centre, in 4 mm steps. It stops
+/// before a fixed object's part is penetrated; a movable object in the way
+/// is knocked along with the rest of the motion (recursively, `knock_depth`
+/// objects deep; at depth 0 it stops the motion like a fixed one). Returns
+/// the fraction of the motion done.
+float slide(Scene& scene, int i, const Eigen::Vector2f& delta, float yaw, int knock_depth = 3);
 
 /// Tips object i over by 90° about the horizontal axis normal to
 /// `direction` (its riders fall with it).

@@ -98,36 +98,56 @@ core::Action camera_action(Primitive primitive, const Eigen::Vector3f& target, c
   return action;
 }
 
+/// Push targets (world): the top and the robot-facing side of every movable
+/// object as the scene starts, and a grid over the bare table.
+std::vector<Eigen::Vector3f> push_targets(const Scene& scene) {
+  std::vector<Eigen::Vector3f> targets;
+  for (const SceneObject& object : scene.objects) {
+    if (object.fixed) continue;
+    const Eigen::AlignedBox3f box = object.world_box();
+    targets.emplace_back(box.center().x(), box.center().y(), box.max().z() - 0.003f);
+    targets.emplace_back(box.min().x() + 0.003f, box.center().y(), box.center().z());
+  }
+  for (float x = 0.45f; x < 0.7f; x += 0.1f) {
+    for (float y = -0.5f; y <= 0.5f; y += 0.2f) targets.emplace_back(x, y, 0.72f);
+  }
+  return targets;
+}
+
 TEST(DetectorAgreement, ChangeDetectorAgreesWithWhatMovedOnAPushSweep) {
   SimOptions options;
   options.seed = 3;
   SimRobot robot(testing::kitchen(), options);
   const perception::ChangeDetector detector;
+  const Eigen::Isometry3f camera_from_world = robot.world_from_camera().inverse(Eigen::Isometry);
   Tally tally;
-  for (int v = 150; v <= 300; v += 25) {
-    for (int u = 60; u <= 450; u += 30) {
-      const core::Observation before = robot.observe();
-      const auto normal = normal_at(before.cloud, u, v);
-      if (!at(before.cloud, u, v).valid() || !normal) continue;
-      const core::Segment target = segment_around(before.cloud, u, v);
-      if (target.point_indices.size() < 20) continue;
-      const int object = majority(robot.object_labels(before.cloud), target);
-      if (object < 0) continue;
-      const std::string name = robot.scene().objects[object].name;
-      const core::Outcome outcome =
-          robot.execute(camera_action(Primitive::push, xyz(at(before.cloud, u, v)), *normal));
-      if (outcome.status != core::OutcomeStatus::executed) continue;
-      const auto& moved = robot.last_effect().moved;
-      const bool truth = std::find(moved.begin(), moved.end(), name) != moved.end();
-      const bool detected = detector.detect(before.cloud, robot.observe().cloud, target).changed;
-      tally.add(detected, truth);
-      if (detected != truth) std::printf("push at (%d, %d) on %s: detected %d, moved %d\n", u, v, name.c_str(), detected, truth);
+  for (const Eigen::Vector3f& world : push_targets(robot.scene())) {
+    const core::Observation before = robot.observe();
+    const auto pixel = robot.kinect().project(camera_from_world * world);
+    if (!pixel) continue;
+    const int u = pixel->x(), v = pixel->y();
+    const auto normal = normal_at(before.cloud, u, v);
+    if (!at(before.cloud, u, v).valid() || !normal) continue;
+    const core::Segment target = segment_around(before.cloud, u, v);
+    if (target.point_indices.size() < 20) continue;
+    const int object = majority(robot.object_labels(before.cloud), target);
+    if (object < 0) continue;
+    const std::string name = robot.scene().objects[object].name;
+    const core::Outcome outcome =
+        robot.execute(camera_action(Primitive::push, xyz(at(before.cloud, u, v)), *normal));
+    if (outcome.status != core::OutcomeStatus::executed) continue;
+    const auto& moved = robot.last_effect().moved;
+    const bool truth = std::find(moved.begin(), moved.end(), name) != moved.end();
+    const bool detected = detector.detect(before.cloud, robot.observe().cloud, target).changed;
+    tally.add(detected, truth);
+    if (detected != truth) {
+      std::printf("push at pixel (%d, %d) on %s: detected %d, moved %d\n", u, v, name.c_str(), detected, truth);
     }
   }
   std::printf("change detector vs ground truth: %d / %d pushes agree (%.1f %%), %d moved the target\n",
               tally.agree, tally.total, 100.0 * tally.rate(), tally.positives);
-  EXPECT_GE(tally.total, 40);
-  EXPECT_GE(tally.positives, 8);
+  EXPECT_GE(tally.total, 30);
+  EXPECT_GE(tally.positives, 10);
   EXPECT_GE(tally.rate(), 0.9);
 }
 

@@ -211,6 +211,42 @@ TEST(Physics, ObjectsLeavingTheWorkspaceArePutBackByThePolicy) {
   }
 }
 
+/// A table with a tall narrow box and two cubes in a row.
+Scene tabletop() {
+  return scene_from_json(nlohmann::json::parse(R"({"name": "tabletop", "objects": [
+      {"name": "table", "fixed": true, "position": [0.6, 0, 0], "parts": [
+        {"shape": "box", "size": [0.5, 1.0, 0.72], "position": [0, 0, 0.36], "colour": [180, 150, 110]}]},
+      {"name": "post", "pushable": true, "position": [0.55, 0.2, 0.72], "parts": [
+        {"shape": "box", "size": [0.03, 0.03, 0.15], "position": [0, 0, 0.075], "colour": [200, 60, 60]}]},
+      {"name": "cube_a", "pushable": true, "position": [0.5, -0.1, 0.72], "parts": [
+        {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [200, 160, 110]}]},
+      {"name": "cube_b", "pushable": true, "position": [0.56, -0.1, 0.72], "parts": [
+        {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [200, 160, 110]}]}]})"));
+}
+
+TEST(Physics, ATallObjectPushedHighTopplesAlongThePush) {
+  SimRobot robot(tabletop(), SimOptions{});
+  robot.execute(action_at(robot, Primitive::push, {0.535f, 0.2f, 0.84f}, -Eigen::Vector3f::UnitX()));
+  EXPECT_EQ(robot.last_effect().contact, "post");
+  const Eigen::AlignedBox3f box = object(robot, "post").world_box();
+  EXPECT_NEAR(box.sizes().z(), 0.03f, 1e-3f);   // lying down
+  EXPECT_NEAR(box.sizes().x(), 0.15f, 1e-3f);   // along the push (+x)
+  EXPECT_NEAR(box.min().z(), 0.72f, 1e-4f);
+  EXPECT_GT(box.center().x(), 0.6f);
+}
+
+TEST(Physics, APushedObjectKnocksItsNeighbour) {
+  SimRobot robot(tabletop(), SimOptions{});
+  const Eigen::Vector3f b = position(robot, "cube_b");
+  robot.execute(action_at(robot, Primitive::push, {0.48f, -0.1f, 0.74f}, -Eigen::Vector3f::UnitX()));
+  EXPECT_EQ(robot.last_effect().contact, "cube_a");
+  EXPECT_TRUE(moved(robot.last_effect(), "cube_b"));
+  EXPECT_GT(position(robot, "cube_b").x() - b.x(), 0.03f);
+  // Their footprints no longer overlap.
+  const auto common = object(robot, "cube_a").world_box().intersection(object(robot, "cube_b").world_box());
+  EXPECT_TRUE(common.isEmpty() || common.sizes().x() < 0.01f);
+}
+
 TEST(Physics, TheSameSeedReplaysTheSameWorld) {
   SimOptions options;
   options.seed = 42;
