@@ -53,13 +53,13 @@ void ExperimentConfig::validate() const {
   }
   if (!robot.is_object()) throw Error("robot must be an object");
   if (!requirements.is_object()) throw Error("requirements must be an object");
-  for (const std::string& required : affordance.requires_) {
-    if (!requirements.contains(required)) {
-      throw Error("affordance " + affordance.name + " requires " + required +
-                  ": say where its model comes from in requirements." + required);
+  if (affordance.detector == DetectorKind::screen) {
+    try {
+      detectors.screen.validate();
+    } catch (const Error& e) {
+      throw Error(std::string("detectors.screen: ") + e.what());
     }
   }
-  if (affordance.detector == DetectorKind::screen) detectors.screen.validate();
 }
 
 nlohmann::json to_json(const ExperimentConfig& c) {

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -22,6 +23,7 @@ struct RunArgs {
   std::int64_t iterations = 0;
   std::int64_t seed = -1;
   std::string out;
+  std::vector<std::string> requires_;
 };
 
 void run_headless(const RunArgs& args) {
@@ -30,6 +32,15 @@ void run_headless(const RunArgs& args) {
   if (args.seed >= 0) {
     config.seed = static_cast<std::uint64_t>(args.seed);
     config.classifier.seed = config.seed_for("classifier");
+  }
+  for (const std::string& r : args.requires_) {
+    const auto eq = r.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == r.size()) {
+      throw Error("--require takes NAME=FILE, got \"" + r + "\"");
+    }
+    // Relative to where the command runs, not to the config.
+    config.requirements[r.substr(0, eq)] = {
+        {"model", std::filesystem::absolute(r.substr(eq + 1)).string()}};
   }
   config.validate();
   const RobotChoice robot = parse_robot_choice(args.robot);
@@ -78,6 +89,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "seed of the run (default: the config's)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", args->out, "output folder (created)")->required();
+  cmd->add_option("--require", args->requires_,
+                  "model of a required affordance, NAME=FILE (model state or run.json); e.g. "
+                  "--require push=runs/push/run.json for lift");
   cmd->callback([args] { run_headless(*args); });
 }
 

@@ -28,6 +28,11 @@ std::vector<engine::explore::Requirement> load_requirements(
   std::vector<engine::explore::Requirement> out;
   for (const std::string& name : config.affordance.requires_) {
     const std::string what = "requirements." + name;
+    if (!config.requirements.contains(name)) {
+      throw Error("affordance " + config.affordance.name + " requires " + name +
+                  ": give its model with --require " + name + "=FILE (a model state or a run.json) "
+                  "or in the config's requirements." + name + ".model");
+    }
     const nlohmann::json& source = config.requirements.at(name);
     if (!source.is_object() || !source.contains("model") || !source["model"].is_string()) {
       throw Error(what + " must be {\"model\": \"path to a model or run.json\"}");

@@ -1,0 +1,75 @@
+#include "engine/explore/experiment_config.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/core/error.h"
+
+namespace affmap::engine::explore {
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    experiment_from_json(nlohmann::json::parse(text));
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(ExperimentConfig, ThePresetsParseAndValidate) {
+  for (const char* name : {"push", "press", "lift"}) {
+    const std::string path = std::string(AFFMAP_SOURCE_DIR) + "/configs/experiments/" + name + ".json";
+    const ExperimentConfig c = load_experiment(path);
+    EXPECT_EQ(c.affordance.name, name);
+    EXPECT_EQ(c.name, name);
+    // Every default made explicit survives a round trip.
+    EXPECT_EQ(to_json(experiment_from_json(to_json(c))), to_json(c));
+  }
+}
+
+TEST(ExperimentConfig, MinimalConfigGetsDefaults) {
+  const ExperimentConfig c = experiment_from_json(nlohmann::json::parse(R"({"affordance": {"name": "push"}})"));
+  EXPECT_EQ(c.name, "push");
+  EXPECT_EQ(c.iterations, 300);
+  EXPECT_EQ(c.classifier.k_max, 4);
+  EXPECT_EQ(c.classifier.seed, c.seed_for("classifier"));
+  EXPECT_NE(c.seed_for("explorer"), c.seed_for("robot"));
+  ExperimentConfig other = c;
+  other.seed = 2;
+  EXPECT_NE(other.seed_for("explorer"), c.seed_for("explorer"));
+}
+
+TEST(ExperimentConfig, ErrorsNameTheKeyPath) {
+  EXPECT_EQ(error_of(R"({"iterations": 10})"), "affordance is missing");
+  EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "iteration": 10})"),
+            "unknown key iteration (expected name, affordance, classifier, exploration, "
+            "perception, detectors, iterations, seed, robot, requirements)");
+  EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "classifier": {"alpha": 2}})"),
+            "classifier: cmm option alpha must be in (0, 1), got 2");
+  EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "classifier": {"seed": 2}})"),
+            "classifier.seed is not set here: the run's \"seed\" seeds every generator");
+  EXPECT_EQ(error_of(R"({"affordance": {"name": "push", "detector": "x"}})"),
+            "affordance.detector must be \"change\", \"screen\", \"gripper\" or \"operator\", got \"x\"");
+  EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "iterations": 0})"),
+            "iterations must be in [1, 100000], got 0");
+  EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "seed": -3})"),
+            "seed must be a non-negative integer");
+  EXPECT_EQ(error_of(R"({"affordance": {"name": "press", "detector": "screen"}})").rfind(
+                "detectors.screen: screen detector option region", 0),
+            0u);
+  EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "perception": {"supervoxels": {"seed_resolution": 5}}})")
+                .rfind("perception.supervoxels: ", 0),
+            0u);
+}
+
+TEST(ExperimentConfig, FileErrorsNameTheFile) {
+  try {
+    load_experiment("/nonexistent/push.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/push.json: cannot open the experiment config");
+  }
+}
+
+}  // namespace
+}  // namespace affmap::engine::explore
