@@ -1,6 +1,7 @@
 affmap_test(affmap_engine_perception_test
   SOURCES
     lab_test.cpp
+    workspace_test.cpp
     cloud_io_test.cpp
     supervoxels_test.cpp
     features_test.cpp

@@ -7,6 +7,7 @@
 
 #include "engine/core/error.h"
 #include "engine/perception/cloud_io.h"
+#include "engine/perception/reference_features.h"
 #include "engine/perception/supervoxels.h"
 #include "tests/engine/perception/real_data.h"
 
@@ -121,6 +122,26 @@ TEST(Features, FpfhSeparatesTheDomeFromThePlane) {
   EXPECT_GT(plane[22 + 5], 0.9f);
   EXPECT_LT(dome[22 + 5], 0.6f);
   EXPECT_GT((plane - dome).norm(), 0.3f);
+}
+
+TEST(Features, LocalFpfhAgreesWithPclsWholeCloudRouteAwayFromEdges) {
+  // On the flat part of the plane both routes see the same neighbourhood and
+  // (nearly) the same normals, so the FPFHs must match closely; describe()
+  // differs only in searching locally and in reusing the VCCS normals.
+  const core::Cloud c = plane_with_dome();
+  const core::Segmentation s = segment(c, SupervoxelOptions{});
+  const Eigen::MatrixXf local = describe(c, s, FeatureOptions{});
+  const Eigen::MatrixXf naive = describe_naive(c, s, FeatureOptions{});
+  int compared = 0;
+  for (const core::Segment& seg : s.segments) {
+    const float r = seg.centroid.head<2>().norm();
+    if (r < 0.10f || std::abs(seg.centroid.x()) > 0.09f || std::abs(seg.centroid.y()) > 0.09f) continue;
+    ++compared;
+    EXPECT_EQ(local.col(seg.id).head(15), naive.col(seg.id).head(15));
+    const float l1 = (local.col(seg.id).tail(33) - naive.col(seg.id).tail(33)).cwiseAbs().sum();
+    EXPECT_LT(l1, 0.3f) << "segment " << seg.id << " (of a total mass of 3)";
+  }
+  EXPECT_GT(compared, 2);
 }
 
 TEST(Features, ResultDoesNotDependOnTheThreadCount) {
