@@ -55,7 +55,7 @@ TEST(ExperimentConfig, ErrorsNameTheKeyPath) {
   EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "seed": -3})"),
             "seed must be a non-negative integer");
   EXPECT_EQ(error_of(R"({"affordance": {"name": "press", "detector": "screen"}})").rfind(
-                "detectors.screen: screen detector option region", 0),
+                "detectors.screen.region must be set for the screen detector", 0),
             0u);
   EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "perception": {"supervoxels": {"seed_resolution": 5}}})")
                 .rfind("perception.supervoxels: ", 0),
