@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "engine/core/error.h"
+#include "robot/sim/scene_json.h"
 
 namespace affmap::robot::sim {
 namespace {
@@ -101,6 +102,11 @@ std::vector<int> SimRobot::object_labels(const core::Cloud& cloud) const {
   std::vector<int> labels(cloud.size(), -1);
   for (std::size_t i = 0; i < cloud.size(); ++i) labels[i] = nearest[i].first;
   return labels;
+}
+
+std::unique_ptr<SimRobot> make_sim_robot(const std::string& scene, const SimOptions& options) {
+  const bool is_path = scene.size() > 5 && scene.compare(scene.size() - 5, 5, ".json") == 0;
+  return std::make_unique<SimRobot>(load_scene(is_path ? scene : scene_path(scene)), options);
 }
 
 }  // namespace affmap::robot::sim

@@ -5,6 +5,7 @@
 /// outcomes; the ground truth is a separate side door for the metrics.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -69,5 +70,10 @@ class SimRobot final : public Robot, public GroundTruth {
   double last_opening_ = 0.0;
   Effect last_effect_;
 };
+
+/// A SimRobot at a scene given by name ("kitchen": configs/scenes/kitchen.json,
+/// see scene_path()) or by the path of a .json file.
+/// @throw affmap::Error when the scene cannot be loaded or the options do not validate
+std::unique_ptr<SimRobot> make_sim_robot(const std::string& scene, const SimOptions& options = {});
 
 }  // namespace affmap::robot::sim

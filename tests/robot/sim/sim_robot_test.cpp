@@ -87,6 +87,15 @@ TEST(SimRobot, GroundTruthFollowsTheObjectsWhenTheyMove) {
   EXPECT_EQ(robot.ground_truth("push", one_point(before)), std::vector<std::uint8_t>{0});
 }
 
+TEST(SimRobot, IsMadeFromASceneNameOrPath) {
+  const auto by_name = make_sim_robot("kitchen");
+  EXPECT_GE(by_name->scene().find("button_panel"), 0);
+  const auto by_path = make_sim_robot(std::string(AFFMAP_SOURCE_DIR) + "/configs/scenes/kitchen.json");
+  EXPECT_EQ(by_path->scene().objects.size(), by_name->scene().objects.size());
+  EXPECT_EQ(testing::message_of([] { make_sim_robot("attic"); }),
+            "cannot read scene file " + std::string(AFFMAP_SOURCE_DIR) + "/configs/scenes/attic.json");
+}
+
 TEST(SimRobot, BadActionsAreRejected) {
   SimRobot robot(testing::kitchen(), SimOptions{});
   core::Action action;
