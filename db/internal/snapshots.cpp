@@ -2,6 +2,8 @@
 
 #include "db/internal/codec.h"
 
+#include <cstring>
+
 #include <nlohmann/json.hpp>
 #include "db/internal/connection.h"
 #include "db/store_error.h"
@@ -29,6 +31,20 @@ std::vector<Bytes> stored_features(Connection& c, RunId id, std::int64_t iterati
   return out;
 }
 
+/// Bit for bit, without building a blob.
+bool same_feature(const core::Feature& feature, const Bytes& blob) {
+  if (blob.size() != static_cast<std::size_t>(feature.size()) * 4) return false;
+  for (Eigen::Index d = 0; d < feature.size(); ++d) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &feature[d], 4);
+    const std::uint8_t* b = &blob[static_cast<std::size_t>(d) * 4];
+    const std::uint32_t stored = static_cast<std::uint32_t>(b[0]) | static_cast<std::uint32_t>(b[1]) << 8 |
+                                 static_cast<std::uint32_t>(b[2]) << 16 | static_cast<std::uint32_t>(b[3]) << 24;
+    if (bits != stored) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 void insert_snapshot(Connection& c, RunId id, std::int64_t iteration, const char* reason,
@@ -39,7 +55,7 @@ void insert_snapshot(Connection& c, RunId id, std::int64_t iteration, const char
   const std::vector<Bytes> stored = stored_features(c, id, iteration);
   const auto& features = model.features();
   bool same = stored.size() == features.size();
-  for (std::size_t i = 0; same && i < stored.size(); ++i) same = encode_feature(features[i]) == stored[i];
+  for (std::size_t i = 0; same && i < stored.size(); ++i) same = same_feature(features[i], stored[i]);
   if (!same) {
     throw StoreError(StoreErrorKind::invalid,
                      "run " + std::to_string(id) + " iteration " + std::to_string(iteration) +

@@ -30,7 +30,7 @@ add_dependencies(affmap_db_crash_test store_crash_driver)
 # other benchmarks, the binary in build/tests/bench.
 if(AFFMAP_BUILD_BENCH)
   add_executable(affmap_store_bench ${PROJECT_SOURCE_DIR}/tests/bench/store_bench.cpp)
-  target_link_libraries(affmap_store_bench PRIVATE affmap_db affmap_warnings)
+  target_link_libraries(affmap_store_bench PRIVATE affmap_db SQLite::SQLite3 affmap_warnings)
   set_target_properties(affmap_store_bench PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/bench)
 endif()
