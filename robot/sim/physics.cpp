@@ -32,6 +32,21 @@ Eigen::Vector3f cap_axis(const SceneObject& object, std::size_t part) {
   return object.part_pose(part).linear().col(axis);
 }
 
+/// What the fingers close on: the narrowest side of the object's box among
+/// its (nearly) horizontal axes — the wrist turns to grasp across it.
+double grasp_width(const SceneObject& object) {
+  if (object.fixed) {
+    const Eigen::Vector3f size = object.world_box().sizes();
+    return std::min(size.x(), size.y());
+  }
+  const Eigen::Vector3f size = object.local_box().sizes();
+  double width = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(object.pose.linear().col(k).z()) < 0.7f) width = std::min<double>(width, size[k]);
+  }
+  return width;
+}
+
 bool same_pose(const Eigen::Isometry3f& a, const Eigen::Isometry3f& b) {
   return (a.translation() - b.translation()).norm() < 5e-4f &&
          (a.linear() - b.linear()).cwiseAbs().maxCoeff() < 1e-3f;
@@ -176,8 +191,7 @@ Effect Physics::lift(Scene& scene, const Eigen::Vector3f& target, core::Arm arm,
   if (held < 0) return effect;  // closed on air
   SceneObject& object = scene.objects[held];
   effect.contact = object.name;
-  const Eigen::Vector3f size = object.fixed ? object.world_box().sizes() : object.local_box().sizes();
-  const double width = std::min(size.x(), size.y());
+  const double width = grasp_width(object);
   if (width > options_.gripper_max_opening - 0.002) return effect;  // fingers land on top of it
   if (object.fixed) {
     effect.outcome.status = core::OutcomeStatus::failed;

@@ -216,7 +216,7 @@ Scene tabletop() {
   return scene_from_json(nlohmann::json::parse(R"({"name": "tabletop", "objects": [
       {"name": "table", "fixed": true, "position": [0.6, 0, 0], "parts": [
         {"shape": "box", "size": [0.5, 1.0, 0.72], "position": [0, 0, 0.36], "colour": [180, 150, 110]}]},
-      {"name": "post", "pushable": true, "position": [0.55, 0.2, 0.72], "parts": [
+      {"name": "post", "pushable": true, "liftable": true, "position": [0.55, 0.2, 0.72], "parts": [
         {"shape": "box", "size": [0.03, 0.03, 0.15], "position": [0, 0, 0.075], "colour": [200, 60, 60]}]},
       {"name": "cube_a", "pushable": true, "position": [0.5, -0.1, 0.72], "parts": [
         {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [200, 160, 110]}]},
@@ -233,6 +233,11 @@ TEST(Physics, ATallObjectPushedHighTopplesAlongThePush) {
   EXPECT_NEAR(box.sizes().x(), 0.15f, 1e-3f);   // along the push (+x)
   EXPECT_NEAR(box.min().z(), 0.72f, 1e-4f);
   EXPECT_GT(box.center().x(), 0.6f);
+  // Lying down it is still grasped across its 3 cm side.
+  const core::Outcome lift =
+      robot.execute(action_at(robot, Primitive::lift, box.center() + Eigen::Vector3f(0, 0, 0.015f), Eigen::Vector3f::UnitZ()));
+  EXPECT_EQ(robot.last_effect().contact, "post");
+  EXPECT_NEAR(lift.gripper_opening.value_or(0.0), 0.03, 1e-4);
 }
 
 TEST(Physics, APushedObjectKnocksItsNeighbour) {
