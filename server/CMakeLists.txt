@@ -1,3 +1,5 @@
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/server/version.h @ONLY)
 
 affmap_library(affmap_server
@@ -7,12 +9,15 @@ affmap_library(affmap_server
     cli/runs_command.cpp
     cli/progress.cpp
     cli/run_command.cpp
+    cli/experiment_command.cpp
     robot_factory.cpp
     cli/perception_commands.cpp
     run/run.cpp
     run/csv_outputs.cpp
     run/run_builder.cpp
     run/run_files.cpp
+    run/headless.cpp
+    run/affordances_figure.cpp
   LINKS
     affmap_engine_cmm
     affmap_db
@@ -23,7 +28,9 @@ affmap_library(affmap_server
     affmap_robot_replay
     CLI11::CLI11
     spdlog::spdlog
-    nlohmann_json::nlohmann_json)
+    nlohmann_json::nlohmann_json
+    opencv_imgproc
+    opencv_imgcodecs)
 target_include_directories(affmap_server PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(affmap_server PRIVATE AFFMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

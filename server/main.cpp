@@ -12,6 +12,7 @@
 #include "server/cli/cmm_command.h"
 #include "server/cli/runs_command.h"
 #include "server/cli/run_command.h"
+#include "server/cli/experiment_command.h"
 #include "server/cli/perception_commands.h"
 #include "server/version.h"
 
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   affmap::server::cli::add_cmm_command(app);
   affmap::server::cli::add_runs_command(app);
   affmap::server::cli::add_run_command(app);
+  affmap::server::cli::add_experiment_command(app);
   affmap::server::cli::add_perception_commands(app);
 
   try {

@@ -20,11 +20,11 @@ std::string duration(double seconds) {
 
 }  // namespace
 
-Progress::Progress(std::string label, std::int64_t total, std::int64_t every)
+Progress::Progress(std::string label, std::int64_t total, std::int64_t every, bool plain)
     : label_(std::move(label)),
       total_(total),
       every_(every),
-      terminal_(isatty(STDERR_FILENO) != 0),
+      terminal_(!plain && isatty(STDERR_FILENO) != 0),
       start_(std::chrono::steady_clock::now()) {}
 
 Progress::~Progress() {

@@ -15,7 +15,8 @@ class Progress final : public RunListener {
  public:
   /// @param label shown before the bar (e.g. the run's name)
   /// @param total iterations requested
-  Progress(std::string label, std::int64_t total, std::int64_t every = 10);
+  /// @param plain lines even on a terminal (when several runs share stderr)
+  Progress(std::string label, std::int64_t total, std::int64_t every = 10, bool plain = false);
   ~Progress() override;
 
   void on_iteration(const IterationReport& report, const engine::explore::Explorer& explorer) override;

@@ -9,10 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "engine/core/error.h"
-#include "server/cli/progress.h"
-#include "server/run/csv_outputs.h"
-#include "server/run/run_builder.h"
-#include "server/run/run_files.h"
+#include "server/run/headless.h"
 
 namespace affmap::server::cli {
 namespace {
@@ -45,31 +42,11 @@ void run_headless(const RunArgs& args) {
   config.validate();
   const RobotChoice robot = parse_robot_choice(args.robot);
   const std::string base = std::filesystem::path(args.config).parent_path().string();
-  BuiltRun built = build_run(config, robot, load_requirements(config, base));
-  Run& run = *built.run;
-
-  CsvOutputs csv(args.out);
-  Progress progress(config.name, config.iterations);
-  run.add_listener(&csv);
-  run.add_listener(&progress);
-  spdlog::info("{}: {} iterations on the {} robot, seed {}, output in {}", config.name,
-               config.iterations, run.robot().name(), config.seed, args.out);
-  try {
-    while (run.explorer().iteration() < config.iterations) {
-      if (!run.step()) {
-        throw Error("the run awaits an operator's label, and a headless run has no operator: "
-                    "use the operator detector with affmap serve");
-      }
-    }
-  } catch (const Error& e) {
-    write_run_json(args.out, run_record(config, built.description, "failed", e.what(), run));
-    throw;
-  }
-  write_run_json(args.out, run_record(config, built.description, "finished", "", run));
-  write_maps(args.out, run);
-  plot_curves(args.out + "/metrics.png", {args.out});
-  spdlog::info("{}: finished {} iterations; files in {}", config.name, run.explorer().iteration(),
-               args.out);
+  spdlog::info("{}: {} iterations, seed {}, output in {}", config.name, config.iterations,
+               config.seed, args.out);
+  const ReplicationResult result = run_to_folder(config, robot, base, args.out, HeadlessOptions{});
+  if (result.status != "finished") throw Error(result.error);
+  spdlog::info("{}: finished {} iterations; files in {}", config.name, result.iterations, args.out);
 }
 
 }  // namespace
