@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "robot/sim/internal/hash.h"
+#include "robot/sim/internal/pixel_noise.h"
 #include "robot/sim/internal/surface.h"
 
 namespace affmap::robot::sim {
@@ -13,7 +14,6 @@ namespace {
 
 constexpr float kNear = 0.02f;  // metres; nothing is rendered closer
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr float kPi = 3.14159265358979f;
 
 /// One part in the camera's terms: rays are cast in the part's frame.
 struct PreparedPart {
@@ -90,20 +90,6 @@ void cast(const PreparedPart& p, const KinectOptions& o, std::vector<float>& dep
   }
 }
 
-std::uint8_t to_byte(float v) {
-  return static_cast<std::uint8_t>(std::clamp(static_cast<int>(v + 0.5f), 0, 255));
-}
-
-/// Uniform in [0, 1) from the low 16 bits.
-float unit16(std::uint64_t bits) { return static_cast<float>(bits & 0xffffu) * (1.0f / 65536.0f); }
-
-/// Unit-variance triangular draw from 20 bits.
-float triangular_from(std::uint64_t bits) {
-  const float u1 = static_cast<float>(bits & 0x3ffu) * (1.0f / 1024.0f);
-  const float u2 = static_cast<float>((bits >> 10) & 0x3ffu) * (1.0f / 1024.0f);
-  return (u1 + u2 - 1.0f) * 2.4494897f;
-}
-
 /// The largest clean-depth jump to a 4-neighbour (a missing neighbour counts
 /// as the far end of the range) and that neighbour's depth.
 float edge_partner(const std::vector<float>& depth, int u, int v, int w, int h, float far,
@@ -140,7 +126,6 @@ std::optional<Eigen::Vector2i> VirtualKinect::project(const Eigen::Vector3f& p) 
 Frame VirtualKinect::render(const Scene& scene, double time, std::uint64_t seed,
                             std::uint64_t frame_index) const {
   const KinectOptions& o = options_;
-  const KinectNoise& n = o.noise;
   const std::size_t size = static_cast<std::size_t>(o.width) * o.height;
   const std::vector<PreparedPart> parts = prepare(scene, o, world_from_camera_);
   std::vector<float> depth(size, kInf);
@@ -152,66 +137,38 @@ Frame VirtualKinect::render(const Scene& scene, double time, std::uint64_t seed,
   frame.cloud.height = static_cast<std::uint32_t>(o.height);
   frame.cloud.points.resize(size);
   frame.image = core::Image(o.width, o.height);
+  const internal::PixelNoise noise(o.noise);
   const core::Rgb status = scene.status_colour(time);
-  const float cos_start = std::cos(static_cast<float>(n.grazing_start_deg) * kPi / 180.0f);
-  const float cos_end = std::cos(static_cast<float>(n.grazing_end_deg) * kPi / 180.0f);
-  const float far = static_cast<float>(n.max_range);
-
   const float inv_fx = static_cast<float>(1.0 / o.fx), inv_fy = static_cast<float>(1.0 / o.fy);
-  const float graze_scale = 1.0f / (cos_start - cos_end);
-  const float dark = static_cast<float>(n.dark_luminance);
-  const float inv_dark = dark > 0.0f ? 1.0f / dark : 0.0f;
-  const float q = static_cast<float>(n.quantisation);
-  const float inv_q = q > 0.0f ? 1.0f / q : 0.0f;
-  const float sigma = static_cast<float>(n.depth_sigma_at_1m);
-  const float cs = static_cast<float>(n.colour_sigma);
   const std::uint64_t key = internal::mix64(seed ^ internal::mix64(frame_index));
-
   for (int v = 0; v < o.height; ++v) {
     const float b = (static_cast<float>(v) - static_cast<float>(o.cy)) * inv_fy;
     for (int u = 0; u < o.width; ++u) {
       const std::size_t pixel = static_cast<std::size_t>(v) * o.width + u;
-      const int id = owner[pixel];
-      if (id < 0) continue;  // nothing along the ray: black, missing
-      const PreparedPart& p = parts[id];
+      if (owner[pixel] < 0) continue;  // nothing along the ray: black, missing
+      const PreparedPart& p = parts[owner[pixel]];
       const float a = (static_cast<float>(u) - static_cast<float>(o.cx)) * inv_fx;
       const Eigen::Vector3f ray(a, b, 1.0f);
       const float z_clean = depth[pixel];
       const Eigen::Vector3f local = p.camera_in_part + z_clean * (p.part_from_camera * ray);
-      const Eigen::Vector3f normal_local = p.part->shape.normal_at(local);
-      const float cos_incidence = std::abs((p.part_from_camera.transpose() * normal_local).dot(ray)) /
-                                  std::sqrt(a * a + b * b + 1.0f);
-
-      // Three hashes per pixel: colour (3 × 20 bits); grazing, dark, flying
-      // and its mix (4 × 16 bits); depth noise (64 bits).
+      const Eigen::Vector3f normal = p.part->shape.normal_at(local);
+      const float cos_incidence =
+          std::abs((p.part_from_camera.transpose() * normal).dot(ray)) / std::sqrt(a * a + b * b + 1.0f);
+      // Three hashes per pixel: colour; the missing/flying decisions; depth noise.
       const std::uint64_t h_colour = internal::mix64(key ^ pixel);
       const std::uint64_t h_drop = internal::mix64(h_colour + 1);
       const core::Rgb base = p.part->role == PartRole::status ? status : p.part->colour;
       const float light = internal::texture_factor(p.part->texture, local) *
-                          internal::shade(p.world_from_part * normal_local);
-      const core::Rgb colour{to_byte(base.r * light + cs * triangular_from(h_colour)),
-                             to_byte(base.g * light + cs * triangular_from(h_colour >> 20)),
-                             to_byte(base.b * light + cs * triangular_from(h_colour >> 40))};
+                          internal::shade(p.world_from_part * normal);
+      const core::Rgb colour = noise.colour(base, light, h_colour);
       frame.image.set(u, v, colour);
       core::Point& point = frame.cloud.points[pixel];
       point.r = colour.r, point.g = colour.g, point.b = colour.b;
-
-      // Missing returns: out of range, grazing, dark.
-      if (z_clean < n.min_range || z_clean > n.max_range) continue;
-      const float p_graze = std::clamp((cos_start - cos_incidence) * graze_scale, 0.0f, 1.0f);
-      if (unit16(h_drop) < p_graze) continue;
-      const float luminance =
-          (0.2126f * base.r + 0.7152f * base.g + 0.0722f * base.b) * light * (1.0f / 255.0f);
-      if (luminance < dark && unit16(h_drop >> 16) < 1.0f - luminance * inv_dark) continue;
-
-      float z = z_clean;
+      const float luminance = (0.2126f * base.r + 0.7152f * base.g + 0.0722f * base.b) * light / 255.0f;
+      if (noise.missing(z_clean, cos_incidence, luminance, h_drop)) continue;
       float jump = 0.0f;
-      const float partner = edge_partner(depth, u, v, o.width, o.height, far, &jump);
-      if (jump > n.edge_jump && unit16(h_drop >> 32) < n.flying_probability) {
-        z += unit16(h_drop >> 48) * (partner - z);
-      }
-      z += sigma * z * z * internal::normal_from(internal::mix64(h_colour + 2));
-      if (q > 0.0f) z = internal::fast_floor(z * inv_q + 0.5f) * q;
+      const float partner = edge_partner(depth, u, v, o.width, o.height, noise.max_range(), &jump);
+      const float z = noise.depth(z_clean, partner, jump, h_drop, internal::mix64(h_colour + 2));
       point.x = a * z, point.y = b * z, point.z = z;
     }
   }
