@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <Eigen/Geometry>
@@ -54,6 +55,30 @@ bool same_pose(const Eigen::Isometry3f& a, const Eigen::Isometry3f& b) {
 
 }  // namespace
 
+std::string to_string(core::Primitive primitive, const Effect& effect) {
+  const core::Outcome& o = effect.outcome;
+  std::string text = std::string(core::to_string(primitive)) + " " + std::string(core::to_string(o.status));
+  if (o.status == core::OutcomeStatus::unreachable) return text + ": " + o.reason;
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, " by the %s arm in %.1f s", std::string(core::to_string(o.arm)).c_str(),
+                o.duration);
+  text += buffer;
+  if (!o.reason.empty()) text += " (" + o.reason + ")";
+  if (o.gripper_opening) {
+    std::snprintf(buffer, sizeof buffer, "; gripper opening %.3f m", *o.gripper_opening);
+    text += buffer;
+  }
+  text += effect.contact.empty() ? "; touched nothing" : "; touched " + effect.contact;
+  if (effect.pressed) text += "; a button was pressed";
+  for (std::size_t i = 0; i < effect.moved.size(); ++i) {
+    const Eigen::Vector3f& d = effect.moved_by[i];
+    std::snprintf(buffer, sizeof buffer, " by (%+.3f, %+.3f, %+.3f) m", d.x(), d.y(), d.z());
+    text += (i == 0 ? "; moved " : ", ") + effect.moved[i] + buffer;
+  }
+  for (std::size_t i = 0; i < effect.reset.size(); ++i) text += (i == 0 ? "; put back " : ", ") + effect.reset[i];
+  return text;
+}
+
 Physics::Physics(const PhysicsOptions& options) : options_(options), arms_(options) {
   options_.validate();
 }
@@ -90,7 +115,9 @@ Effect Physics::apply(Scene& scene, core::Primitive primitive, const Eigen::Vect
   std::vector<int> reset;
   internal::settle(scene, rng, &reset);
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    if (!same_pose(before[i], scene.objects[i].pose)) effect.moved.push_back(scene.objects[i].name);
+    if (same_pose(before[i], scene.objects[i].pose)) continue;
+    effect.moved.push_back(scene.objects[i].name);
+    effect.moved_by.push_back(scene.objects[i].pose.translation() - before[i].translation());
   }
   for (const int r : reset) effect.reset.push_back(scene.objects[r].name);
   return effect;

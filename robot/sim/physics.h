@@ -24,12 +24,18 @@ struct Effect {
   core::Outcome outcome;
   /// Object the fingertip or fingers touched first ("" for none).
   std::string contact;
-  /// Objects whose pose changed, and those the experimenter put back.
+  /// Objects whose pose changed, with the displacement of their base
+  /// (world frame, metres; same order), and those the experimenter put back.
   std::vector<std::string> moved;
+  std::vector<Eigen::Vector3f> moved_by;
   std::vector<std::string> reset;
   /// Whether a button cap was activated.
   bool pressed = false;
 };
+
+/// One line for people: "push executed by the left arm in 5.2 s; touched
+/// wooden_cube_2; moved wooden_cube_2 by (+0.085, +0.002, +0.000) m".
+std::string to_string(core::Primitive primitive, const Effect& effect);
 
 class Physics {
  public:

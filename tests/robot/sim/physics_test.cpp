@@ -66,6 +66,11 @@ TEST(Physics, PushMovesAPushableObjectAlongThePush) {
   EXPECT_NEAR(after.y(), before.y(), 0.02f);
   EXPECT_NEAR(after.z(), before.z(), 1e-4f);  // still on the table
   EXPECT_FALSE(moved(robot.last_effect(), "table"));
+  ASSERT_EQ(robot.last_effect().moved_by.size(), robot.last_effect().moved.size());
+  EXPECT_TRUE(robot.last_effect().moved_by[0].isApprox(after - before));
+  const std::string text = to_string(Primitive::push, robot.last_effect());
+  EXPECT_EQ(text.rfind("push executed by the left arm in ", 0), 0u) << text;
+  EXPECT_NE(text.find("; touched wooden_cube_2; moved wooden_cube_2 by (+0.0"), std::string::npos) << text;
 }
 
 TEST(Physics, PushOnTheTableOrAButtonHousingMovesNothing) {
@@ -167,6 +172,7 @@ TEST(Physics, FarTargetsAreUnreachableAndChangeNothing) {
   EXPECT_NE(floor.reason.find("left arm: waypoint"), std::string::npos) << floor.reason;
   EXPECT_NE(floor.reason.find("right arm: waypoint"), std::string::npos) << floor.reason;
   EXPECT_TRUE(robot.last_effect().moved.empty());
+  EXPECT_EQ(to_string(Primitive::push, robot.last_effect()), "push unreachable: " + floor.reason);
   EXPECT_DOUBLE_EQ(robot.time(), t0);
   // The far right corner of the table is out of the left arm's reach only.
   core::Action corner = action_at(robot, Primitive::push, {0.55f, -0.55f, 0.72f}, Eigen::Vector3f::UnitZ());
