@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -39,10 +40,16 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+/// Process CPU time of the last time_ms() call, all threads, ms: on a shared
+/// machine it shows the work a stage needs whatever the other load.
+double last_cpu_ms = 0;
+
 template <typename F>
 double time_ms(F&& f) {
+  const std::clock_t c0 = std::clock();
   const auto t0 = std::chrono::steady_clock::now();
   f();
+  last_cpu_ms = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -80,8 +87,11 @@ Frame bench_frame(const std::string& path, int repetitions) {
   for (int r = 0; r < repetitions; ++r) {
     t["crop"].push_back(time_ms([&] { cropped = perception::crop(cloud, box); }));
     t["supervoxels"].push_back(time_ms([&] { s = perception::segment(cropped, sv); }));
+    t["cpu_supervoxels"].push_back(last_cpu_ms);
     t["features"].push_back(time_ms([&] { f = perception::describe(cropped, s, fo); }));
+    t["cpu_features"].push_back(last_cpu_ms);
     t["naive_features"].push_back(time_ms([&] { naive = perception::describe_naive(cropped, s, fo); }));
+    t["cpu_naive_features"].push_back(last_cpu_ms);
   }
   const engine::cmm::Model model = train(cloud, s, f);
   const perception::BatchScorer scorer = [&](const Eigen::MatrixXf& x) { return model.evaluate(x).probability; };
@@ -119,10 +129,12 @@ int main(int argc, char** argv) {
     if (e.path().extension() == ".pcd") files.push_back(e.path().string());
   }
   std::sort(files.begin(), files.end());
-  const char* stages[] = {"crop", "supervoxels", "features", "scoring", "total", "naive_features", "naive_total"};
-  std::printf("median ms over %d repetitions per frame (2 feature threads)\n", repetitions);
+  const char* stages[] = {"crop", "supervoxels", "features", "scoring", "total", "naive_features",
+                          "naive_total", "cpu_supervoxels", "cpu_features", "cpu_naive_features"};
+  std::printf("median wall-clock ms over %d repetitions per frame (2 feature threads);\n"
+              "cpu_*: process CPU ms of the stage, all threads\n", repetitions);
   std::printf("%-8s %5s %6s", "frame", "svx", "voxels");
-  for (const char* s : stages) std::printf(" %14s", s);
+  for (const char* s : stages) std::printf(" %s", s);
   std::printf(" %8s\n", "naive/x");
   nlohmann::json out = nlohmann::json::array();
   std::map<std::string, std::vector<double>> all;
@@ -130,7 +142,10 @@ int main(int argc, char** argv) {
     for (const std::string& path : files) {
       const Frame f = bench_frame(path, repetitions);
       std::printf("%-8s %5zu %6zu", f.name.c_str(), f.supervoxels, f.voxels);
-      for (const char* s : stages) std::printf(" %14.1f", f.ms.at(s)), all[s].push_back(f.ms.at(s));
+      for (const char* s : stages) {
+        std::printf(" %*.1f", static_cast<int>(std::strlen(s)), f.ms.at(s));
+        all[s].push_back(f.ms.at(s));
+      }
       std::printf(" %8.2f\n", f.ms.at("naive_total") / f.ms.at("total"));
       std::fflush(stdout);
       out.push_back({{"frame", f.name}, {"supervoxels", f.supervoxels}, {"voxels", f.voxels}, {"median_ms", f.ms}});
@@ -140,9 +155,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("%-8s %5s %6s", "median", "", "");
-  for (const char* s : stages) std::printf(" %14.1f", median(all[s]));
+  for (const char* s : stages) std::printf(" %*.1f", static_cast<int>(std::strlen(s)), median(all[s]));
   std::printf(" %8.2f\n", median(all["naive_total"]) / median(all["total"]));
-  std::printf("features alone: naive / ours = %.2f\n", median(all["naive_features"]) / median(all["features"]));
+  std::printf("features alone: naive / ours = %.2f wall, %.2f CPU\n",
+              median(all["naive_features"]) / median(all["features"]),
+              median(all["cpu_naive_features"]) / median(all["cpu_features"]));
   if (!json_out.empty()) std::ofstream(json_out) << out.dump(2) << "\n";
   return 0;
 }

@@ -4,13 +4,16 @@
 /// neighbourhood of a supervoxel is its own voxels and its adjacent
 /// supervoxels' voxels, never the rest of the frame.
 ///
-/// Two passes with PCL's FPFHEstimation building blocks: (1) the SPFH of each
-/// voxel v of supervoxel j over the voxels of j and its neighbours within the
-/// radius, with the VCCS normals; (2) the FPFH at the centroid of supervoxel
-/// i, PCL's 1/d² weighting of the SPFHs of the voxels of i and its neighbours
-/// within the radius. Each SPFH is computed once and shared by every
-/// supervoxel that sees it, which is what makes this faster than running
-/// FPFHEstimation per supervoxel.
+/// Two passes: (1) the SPFH of every voxel v of supervoxel j, over the voxels
+/// of j and of its neighbours within the radius, with the VCCS normals —
+/// PCL's pcl::computePairFeatures and FPFHEstimation's binning and 100/k
+/// scale, each unordered pair evaluated once for both of its voxels (PCL's
+/// pair features are symmetric by construction) and counted in integers, so
+/// the result is exact whatever the thread count; (2) the FPFH at the
+/// centroid of supervoxel i: FPFHEstimation::weightPointSPFHSignature (1/d²
+/// weights) over the SPFHs of the voxels of i and its neighbours within the
+/// radius. Each SPFH is computed once and shared by every supervoxel that sees
+/// it, and nothing searches the whole frame.
 
 #include <Eigen/Core>
 
