@@ -7,3 +7,7 @@ add_dependencies(affmap_server_cli_test affmap)
 affmap_test(affmap_server_run_test
   SOURCES run/run_test.cpp
   LINKS affmap_server LABELS server)
+
+affmap_test(affmap_server_headless_test
+  SOURCES run/headless_test.cpp
+  LINKS affmap_server LABELS server)

@@ -1,0 +1,98 @@
+// Whole runs, perception and simulator included, as `affmap run` does them.
+
+#include "server/run/headless.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../cli/temp_dir.h"
+
+namespace affmap::server {
+namespace {
+
+const std::string kConfigs = std::string(AFFMAP_SOURCE_DIR) + "/configs/experiments";
+
+engine::explore::ExperimentConfig preset(const std::string& name, std::int64_t iterations) {
+  engine::explore::ExperimentConfig c = engine::explore::load_experiment(kConfigs + "/" + name + ".json");
+  c.iterations = iterations;
+  return c;
+}
+
+std::vector<std::string> lines_of(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+HeadlessOptions quiet() {
+  HeadlessOptions o;
+  o.plain_progress = true;
+  o.plots = false;
+  return o;
+}
+
+// Measured: balanced accuracy 0.73 after 60 interactions with seed 1 (the
+// curve keeps rising; see the README for full runs). The bound leaves room
+// for the small changes of a different machine's rounding.
+TEST(HeadlessRun, ShortSimPushRunLearns) {
+  testing::TempDir dir;
+  const auto result = run_to_folder(preset("push", 60), RobotChoice{}, kConfigs, dir.file("push"), quiet());
+  ASSERT_EQ(result.status, "finished") << result.error;
+  EXPECT_EQ(result.iterations, 60);
+  ASSERT_EQ(result.balanced_accuracy.size(), 60u);
+  ASSERT_TRUE(result.balanced_accuracy.back());
+  EXPECT_GE(*result.balanced_accuracy.back(), 0.65);
+  EXPECT_EQ(lines_of(dir.file("push/metrics.csv")).size(), 61u);
+  EXPECT_EQ(lines_of(dir.file("push/samples.csv")).size(), 61u);
+  std::ifstream in(dir.file("push/run.json"));
+  const nlohmann::json record = nlohmann::json::parse(in);
+  EXPECT_EQ(record["status"], "finished");
+  EXPECT_EQ(record["iterations"], 60);
+  EXPECT_EQ(record["model"]["format"], "affmap.cmm.model");
+  EXPECT_TRUE(std::filesystem::exists(dir.file("push/relevance.ply")));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("push/affordances.png")));
+}
+
+TEST(HeadlessRun, SameSeedSameRun) {
+  testing::TempDir dir;
+  run_to_folder(preset("push", 4), RobotChoice{}, kConfigs, dir.file("a"), quiet());
+  run_to_folder(preset("push", 4), RobotChoice{}, kConfigs, dir.file("b"), quiet());
+  const auto a = lines_of(dir.file("a/samples.csv")), b = lines_of(dir.file("b/samples.csv"));
+  ASSERT_EQ(a.size(), 5u);
+  EXPECT_EQ(a, b);
+}
+
+TEST(HeadlessRun, ReplayOnRealScenes) {
+  const std::string mosd = std::string(AFFMAP_SHARED_DATA_DIR) + "/mosd";
+  if (!std::filesystem::exists(mosd)) GTEST_SKIP() << "no shared data at " << mosd;
+  testing::TempDir dir;
+  auto config = preset("push", 8);
+  config.perception.workspace.max.z() = 1.6f;
+  const auto result = run_to_folder(config, parse_robot_choice("replay:" + mosd), kConfigs,
+                                    dir.file("replay"), quiet());
+  ASSERT_EQ(result.status, "finished") << result.error;
+  EXPECT_EQ(result.iterations, 8);
+  ASSERT_TRUE(result.balanced_accuracy.back());
+}
+
+TEST(HeadlessRun, AFailingRunLeavesItsRecord) {
+  testing::TempDir dir;
+  auto config = preset("push", 3);
+  // A workspace with nothing in it: no target can ever be found.
+  config.perception.workspace.min = Eigen::Vector3f(5, 5, 5);
+  config.perception.workspace.max = Eigen::Vector3f(6, 6, 6);
+  const auto result = run_to_folder(config, RobotChoice{}, kConfigs, dir.file("f"), quiet());
+  EXPECT_EQ(result.status, "failed");
+  EXPECT_EQ(result.error.rfind("no reachable target in", 0), 0u) << result.error;
+  std::ifstream in(dir.file("f/run.json"));
+  const nlohmann::json record = nlohmann::json::parse(in);
+  EXPECT_EQ(record["status"], "failed");
+  EXPECT_EQ(record["error"], result.error);
+}
+
+}  // namespace
+}  // namespace affmap::server
