@@ -110,8 +110,44 @@ void insert_sample(Connection& c, RunId id, std::int64_t iteration, const Sample
   q.run();
 }
 
-}  // namespace
+void insert_iteration_row(Connection& c, RunId id, const IterationRecord& r, const std::string& now,
+                          std::size_t compress_above) {
+  const std::string where = at(id, r.iteration);
+  const std::string state =
+      internal::dump_json(r.state.is_null() ? nlohmann::json::object() : r.state, where + " state");
+  Query q(c, kInsertIteration, "storing " + where);
+  q.bind(1, id).bind(2, r.iteration).bind(3, now);
+  q.bind_blob(4, internal::pack(state, compress_above));
+  q.bind(5, static_cast<std::int64_t>(state.size()));
+  q.run();
+}
 
+void insert_metrics_and_events(Connection& c, RunId id, const IterationRecord& r,
+                               const std::string& now) {
+  for (const Metric& m : r.metrics) {
+    Query q(c, kInsertMetric, "storing metric \"" + m.name + "\" of " + at(id, r.iteration));
+    q.bind(1, id).bind(2, r.iteration).bind(3, m.name).bind(4, m.value);
+    q.run();
+  }
+  for (Event e : r.events) {
+    e.iteration = r.iteration;
+    internal::insert_event(c, id, e, now);
+  }
+}
+
+void insert_scene(Connection& c, RunId id, std::int64_t iteration, const core::Cloud& scene,
+                  std::size_t stride, std::size_t compress_above) {
+  const std::string points = internal::encode_points(scene, stride);
+  Query q(c, kInsertScene, "storing the scene of " + at(id, iteration));
+  q.bind(1, id).bind(2, iteration).bind(3, scene.frame_id);
+  q.bind(4, static_cast<std::int64_t>(stride));
+  q.bind(5, static_cast<std::int64_t>(points.size() / 15));
+  q.bind_blob(6, internal::pack(points, compress_above));
+  q.bind(7, static_cast<std::int64_t>(points.size()));
+  q.run();
+}
+
+}  // namespace
 
 IterationAck Store::append_iteration(RunId id, const IterationRecord& r,
                                      const engine::cmm::Model& model) {
@@ -131,54 +167,29 @@ IterationAck Store::append_iteration(RunId id, const IterationRecord& r,
   }
   check_model(*connection_, id, r, model, where);
 
-  IterationAck ack;
-  ack.iteration = r.iteration;
-  ack.committed_at = internal::utc_now();
+  IterationAck ack{r.iteration, false, false, internal::utc_now()};
   const std::string& now = ack.committed_at;
   const auto compress_above = static_cast<std::size_t>(options_.compress_above);
-  {
-    const std::string state = internal::dump_json(r.state.is_null() ? nlohmann::json::object() : r.state,
-                                                  where + " state");
-    Query q(*connection_, kInsertIteration, "storing " + where);
-    q.bind(1, id).bind(2, r.iteration).bind(3, now);
-    q.bind_blob(4, internal::pack(state, compress_above));
-    q.bind(5, static_cast<std::int64_t>(state.size()));
-    q.run();
-  }
+  insert_iteration_row(*connection_, id, r, now, compress_above);
   if (r.sample) insert_sample(*connection_, id, r.iteration, *r.sample, now);
-  for (const Metric& m : r.metrics) {
-    Query q(*connection_, kInsertMetric, "storing metric \"" + m.name + "\" of " + where);
-    q.bind(1, id).bind(2, r.iteration).bind(3, m.name).bind(4, m.value);
-    q.run();
-  }
-  for (Event e : r.events) {
-    e.iteration = r.iteration;
-    internal::insert_event(*connection_, id, e, now);
-  }
+  insert_metrics_and_events(*connection_, id, r, now);
   if (r.scene && options_.scene_every > 0 && (r.iteration - 1) % options_.scene_every == 0) {
-    const auto stride = static_cast<std::size_t>(options_.scene_point_stride);
-    const std::string points = internal::encode_points(*r.scene, stride);
-    Query q(*connection_, kInsertScene, "storing the scene of " + where);
-    q.bind(1, id).bind(2, r.iteration).bind(3, r.scene->frame_id);
-    q.bind(4, static_cast<std::int64_t>(stride));
-    q.bind(5, static_cast<std::int64_t>(points.size() / 15));
-    q.bind_blob(6, internal::pack(points, compress_above));
-    q.bind(7, static_cast<std::int64_t>(points.size()));
-    q.run();
+    insert_scene(*connection_, id, r.iteration, *r.scene,
+                 static_cast<std::size_t>(options_.scene_point_stride), compress_above);
     ack.scene_written = true;
   }
-  const std::optional<std::int64_t> last_snapshot = internal::last_snapshot_iteration(*connection_, id);
+  const auto last_snapshot = internal::last_snapshot_iteration(*connection_, id);
   if (!last_snapshot || r.iteration - *last_snapshot >= options_.snapshot_every) {
     internal::insert_snapshot(*connection_, id, r.iteration, "periodic", model,
                               options_.compress_above, now);
     ack.snapshot_written = true;
   }
   {
-    Query q(*connection_, kTouchRun, "recording the heartbeat of run " + std::to_string(id));
-    q.bind(1, id).bind(2, now);
-    q.run();
+    Query touch(*connection_, kTouchRun, "recording the heartbeat of run " + std::to_string(id));
+    touch.bind(1, id).bind(2, now);
+    touch.run();
   }
-  tx.commit();
+  tx.commit();  // durable from here: the caller may acknowledge the iteration
   return ack;
 }
 

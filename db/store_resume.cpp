@@ -24,6 +24,42 @@ constexpr char kInsertLabel[] =
   throw StoreError(StoreErrorKind::corrupt, what);
 }
 
+struct Correction {
+  std::int64_t iteration = 0;
+  std::int64_t old_label = 0;
+};
+
+/// Sets the sample's label (source operator) and records the correction.
+Correction correct_label(internal::Connection& c, RunId id, SampleId sample, core::Label label,
+                         const std::string& who, const std::string& reason, std::int64_t last,
+                         const std::string& now) {
+  const std::string what = "sample " + std::to_string(sample) + " of run " + std::to_string(id);
+  Correction done;
+  std::string old_source;
+  {
+    Query q(c, kSampleLabel, "reading " + what);
+    q.bind(1, sample).bind(2, id);
+    if (!q.step()) internal::throw_not_found("no " + what);
+    done.iteration = q.integer(0);
+    done.old_label = q.integer(1);
+    old_source = q.text(2);
+  }
+  if (done.old_label == core::to_int(label)) {
+    internal::throw_invalid(what + " already has label " + std::string(core::to_string(label)));
+  }
+  {
+    Query q(c, kSetLabel, "relabelling " + what);
+    q.bind(1, sample).bind(2, static_cast<std::int64_t>(core::to_int(label)));
+    q.run();
+  }
+  Query q(c, kInsertLabel, "recording the correction of " + what);
+  q.bind(1, id).bind(2, sample).bind(3, done.old_label);
+  q.bind(4, static_cast<std::int64_t>(core::to_int(label))).bind(5, old_source);
+  q.bind(6, who).bind(7, reason).bind(8, now).bind(9, last);
+  q.run();
+  return done;
+}
+
 }  // namespace
 
 ResumeState Store::load_resume(RunId id) {
@@ -67,33 +103,9 @@ engine::cmm::Model Store::relabel_sample(RunId id, SampleId sample, core::Label 
                             std::string(to_string(run.status)) + " in process " + *run.owner +
                             ", which holds its classifier: relabel through it");
   }
-  std::int64_t iteration = 0, old_label = 0;
-  std::string old_source;
-  {
-    Query q(*connection_, kSampleLabel, "reading " + what);
-    q.bind(1, sample).bind(2, id);
-    if (!q.step()) internal::throw_not_found("no " + what);
-    iteration = q.integer(0);
-    old_label = q.integer(1);
-    old_source = q.text(2);
-  }
-  if (old_label == core::to_int(label)) {
-    internal::throw_invalid(what + " already has label " + std::string(core::to_string(label)));
-  }
   const std::string now = internal::utc_now();
-  {
-    Query q(*connection_, kSetLabel, "relabelling " + what);
-    q.bind(1, sample).bind(2, static_cast<std::int64_t>(core::to_int(label)));
-    q.run();
-  }
   const std::int64_t last = run.iteration_count;
-  {
-    Query q(*connection_, kInsertLabel, "recording the correction of " + what);
-    q.bind(1, id).bind(2, sample).bind(3, old_label);
-    q.bind(4, static_cast<std::int64_t>(core::to_int(label))).bind(5, old_source);
-    q.bind(6, who).bind(7, reason).bind(8, now).bind(9, last);
-    q.run();
-  }
+  const Correction done = correct_label(*connection_, id, sample, label, who, reason, last, now);
   auto snapshot = internal::load_last_snapshot(*connection_, id);
   if (!snapshot) corrupt("run " + std::to_string(id) + " has samples but no classifier snapshot");
   std::vector<core::Sample> corrected;
@@ -104,8 +116,8 @@ engine::cmm::Model Store::relabel_sample(RunId id, SampleId sample, core::Label 
   internal::insert_event(*connection_, id,
                          {who, "relabel",
                           {{"sample_id", sample},
-                           {"sample_iteration", iteration},
-                           {"old", old_label},
+                           {"sample_iteration", done.iteration},
+                           {"old", done.old_label},
                            {"new", core::to_int(label)},
                            {"reason", reason}},
                           last},
