@@ -87,6 +87,19 @@ TEST(VirtualKinect, AKnownBoxAppearsAtTheRightPixelsAndDepth) {
   EXPECT_LT(frame.image.at(215, 211).g, 60);
   EXPECT_EQ(kinect.project(Eigen::Vector3f(at(215, 211).x, at(215, 211).y, at(215, 211).z)),
             Eigen::Vector2i(215, 211));
+  // With the sensor's noise, inside the box's outline every return is within
+  // 4 σ (σ = 1.5 mm · 0.9²) plus half a quantisation step of 0.9 m.
+  const Frame noisy = VirtualKinect(level_camera(KinectNoise{})).render(scene, 0.0, 9, 0);
+  int inside = 0;
+  for (int v = 174; v <= 249; ++v) {
+    for (int u = 177; u <= 253; ++u) {
+      const core::Point& p = noisy.cloud.points[static_cast<std::size_t>(v) * 512 + u];
+      ASSERT_TRUE(p.valid());
+      EXPECT_NEAR(p.z, 0.9f, 4 * 0.0015f * 0.81f + 0.0005f + 1e-5f);
+      ++inside;
+    }
+  }
+  EXPECT_EQ(inside, 76 * 77);
 }
 
 TEST(VirtualKinect, DepthNoiseFollowsTheStatedModel) {
