@@ -23,11 +23,13 @@ struct StoreOptions {
   /// Range [0, 1e9].
   std::int64_t compress_above = 4096;
   /// Keep the observed cloud of iterations 1, 1 + n, 1 + 2n, ... for n =
-  /// scene_every (0: never).
+  /// scene_every (0: never). A Kinect v2 frame (~180k valid points) at
+  /// stride 16 is ~11k points, 170 kB before compression: every 5th
+  /// iteration of a 400-iteration run adds ~14 MB at most.
   /// Range [0, 100000].
-  int scene_every = 1;
+  int scene_every = 5;
   /// In a kept scene, keep every this-many-th valid point. Range [1, 1000000].
-  int scene_point_stride = 8;
+  int scene_point_stride = 16;
   /// Cap of the file's size in pages of 4096 bytes (0: no cap); a write
   /// past it fails as on a full disk. Range [0, 2^31).
   std::int64_t max_page_count = 0;

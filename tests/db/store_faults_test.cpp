@@ -253,6 +253,7 @@ TEST(StoreFaults, AFullStoreKeepsEveryAcknowledgedIterationAndContinuesWhenThere
   TempDir dir;
   const std::string path = dir.file("a.db");
   StoreOptions options = testing::test_options();
+  options.scene_every = 1;
   options.scene_point_stride = 1;
   options.compress_above = 1000000000;  // scenes uncompressed: fills quickly
   options.max_page_count = 400;          // 1.6 MB
@@ -296,6 +297,7 @@ TEST(StoreFaults, AFullDiskLikewise) {
   std::int64_t acknowledged = 0;
   {
     StoreOptions options = testing::test_options();
+    options.scene_every = 1;
     options.scene_point_stride = 1;
     options.compress_above = 1000000000;
     auto store = Store::open(path, options);
