@@ -14,6 +14,7 @@ affmap_library(affmap_robot_sim
     physics.cpp
     sim_options.cpp
     sim_robot.cpp
+    sim_state.cpp
   LINKS affmap_robot affmap_engine_core Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_definitions(affmap_robot_sim PRIVATE
   AFFMAP_SCENES_DIR="${PROJECT_SOURCE_DIR}/configs/scenes")

@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "robot/ground_truth.h"
 #include "robot/robot.h"
 #include "robot/sim/internal/hash.h"
@@ -46,6 +48,16 @@ class SimRobot final : public Robot, public GroundTruth {
   /// Ground truth too: the index in scene().objects of the object each point
   /// lies on (nearest part within 1.5 cm), -1 for none and missing points.
   std::vector<int> object_labels(const core::Cloud& cloud) const;
+
+  /// Everything that changes while the robot runs — object poses and
+  /// supports, the screen, the clocks, the generator — so that a run
+  /// resumed from it continues exactly as the uninterrupted one (same
+  /// frames, same physics). Poses are stored as full 3 × 4 matrices so the
+  /// round trip is exact.
+  nlohmann::json state_to_json() const;
+  /// @throw affmap::Error when the state does not fit this robot's scene
+  ///        (object names), naming the field
+  void restore_state(const nlohmann::json& state);
 
   /// The simulator's own account of the last execute() (tests, CLI, logs).
   const Effect& last_effect() const { return last_effect_; }

@@ -1,0 +1,77 @@
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "sim_fixtures.h"
+
+namespace affmap::robot::sim {
+namespace {
+
+using core::Primitive;
+using testing::action_at;
+
+/// The i-th action of a fixed little exploration.
+core::Action step(const SimRobot& robot, int i) {
+  const auto& objects = robot.scene().objects;
+  const char* names[] = {"wooden_cube_2", "bowl_3", "duplo_green", "mug_2", "locomotive_1"};
+  const Eigen::Vector3f base = objects[robot.scene().find(names[i % 5])].world_box().center();
+  const Primitive primitive = i % 3 == 2 ? Primitive::lift : Primitive::push;
+  return action_at(robot, primitive, base + Eigen::Vector3f(-0.02f, 0.0f, 0.01f),
+                   primitive == Primitive::lift ? Eigen::Vector3f(Eigen::Vector3f::UnitZ())
+                                                : Eigen::Vector3f(-Eigen::Vector3f::UnitX()));
+}
+
+TEST(SimState, AResumedRobotContinuesExactlyAsTheUninterruptedOne) {
+  SimOptions options;
+  options.seed = 21;
+  SimRobot straight(testing::kitchen(), options);
+  for (int i = 0; i < 3; ++i) {
+    straight.observe();
+    straight.execute(step(straight, i));
+  }
+  const nlohmann::json saved = nlohmann::json::parse(straight.state_to_json().dump());  // through text
+  SimRobot resumed(testing::kitchen(), options);
+  resumed.restore_state(saved);
+  EXPECT_DOUBLE_EQ(resumed.time(), straight.time());
+  std::size_t moves = 0;
+  for (int i = 3; i < 6; ++i) {
+    const core::Outcome a = straight.execute(step(straight, i));
+    const core::Outcome b = resumed.execute(step(resumed, i));
+    EXPECT_EQ(a.gripper_opening, b.gripper_opening);
+    EXPECT_EQ(straight.last_effect().moved, resumed.last_effect().moved);
+    moves += straight.last_effect().moved.size();
+  }
+  EXPECT_GE(moves, 2u);  // the continuation does move things
+  for (std::size_t i = 0; i < straight.scene().objects.size(); ++i) {
+    EXPECT_EQ(straight.scene().objects[i].pose.matrix(), resumed.scene().objects[i].pose.matrix())
+        << straight.scene().objects[i].name;
+    EXPECT_EQ(straight.scene().objects[i].support, resumed.scene().objects[i].support);
+  }
+  const core::Observation x = straight.observe(), y = resumed.observe();
+  EXPECT_EQ(x.rgb->rgb, y.rgb->rgb);
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < x.cloud.size(); ++i) {
+    same += x.cloud.points[i].valid() == y.cloud.points[i].valid() &&
+            (!x.cloud.points[i].valid() || x.cloud.points[i].z == y.cloud.points[i].z);
+  }
+  EXPECT_EQ(same, x.cloud.size());
+  EXPECT_EQ(x.stamp, y.stamp);
+}
+
+TEST(SimState, AStateOfAnotherSceneIsRejected) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  nlohmann::json state = robot.state_to_json();
+  state["objects"][3]["name"] = "fridge";
+  EXPECT_EQ(testing::message_of([&] { robot.restore_state(state); }),
+            "sim state: object 3 must be \"screen\", got \"fridge\"");
+  state = robot.state_to_json();
+  state["objects"].erase(0);
+  EXPECT_EQ(testing::message_of([&] { robot.restore_state(state); }),
+            "sim state: \"objects\" must list the scene's 20 objects");
+  state = robot.state_to_json();
+  state.erase("rng");
+  EXPECT_EQ(testing::message_of([&] { robot.restore_state(state); }), "sim state: missing field \"rng\"");
+  EXPECT_TRUE(robot.state_to_json()["screen_active_until"].is_null());
+}
+
+}  // namespace
+}  // namespace affmap::robot::sim
