@@ -17,6 +17,7 @@ affmap_library(affmap_server
     run/run_builder.cpp
     run/run_files.cpp
     run/headless.cpp
+    run/holdout_evaluation.cpp
     run/affordances_figure.cpp
   LINKS
     affmap_engine_cmm

@@ -75,6 +75,7 @@ BuiltRobot build_replay(const nlohmann::json& settings, std::string dir,
                         const std::string& affordance, std::uint64_t seed) {
   robot::replay::ReplayOptions options;
   options.seed = seed;
+  std::vector<std::string> holdout;
   for (const auto& [key, value] : settings.items()) {
     if (key == "dir") {
       if (!value.is_string()) throw Error("robot.replay.dir must be a string");
@@ -86,6 +87,12 @@ BuiltRobot build_replay(const nlohmann::json& settings, std::string dir,
       }
       options.order = order == "random" ? robot::replay::ReplayOptions::Order::random
                                         : robot::replay::ReplayOptions::Order::sequential;
+    } else if (key == "holdout") {
+      if (!value.is_array()) throw Error("robot.replay.holdout must be an array of file names");
+      for (const auto& name : value) {
+        if (!name.is_string()) throw Error("robot.replay.holdout must be an array of file names");
+        holdout.push_back(name.get<std::string>());
+      }
     } else if (key == "push_distance" || key == "target_radius" || key == "reach") {
       if (!value.is_number()) throw Error("robot.replay." + key + " must be a number");
       const auto v = value.get<float>();
@@ -93,21 +100,34 @@ BuiltRobot build_replay(const nlohmann::json& settings, std::string dir,
                               : key == "target_radius" ? options.target_radius : options.reach) = v;
     } else {
       throw Error("unknown key robot.replay." + key +
-                  " (expected dir, order, push_distance, target_radius, reach)");
+                  " (expected dir, order, push_distance, target_radius, reach, holdout)");
     }
   }
   if (dir.empty()) throw Error("the replay robot needs a folder: --robot replay:DIR or robot.replay.dir");
   if (affordance != "push") throw Error("the replay robot replays push only, not " + affordance);
   std::vector<core::Cloud> scenes;
-  const std::vector<std::string> files = pcd_files(dir);
-  for (const std::string& file : files) scenes.push_back(engine::perception::load_cloud(file));
+  std::vector<std::string> files;
+  BuiltRobot built;
+  for (const std::string& file : pcd_files(dir)) {
+    const std::string name = std::filesystem::path(file).filename().string();
+    if (std::find(holdout.begin(), holdout.end(), name) != holdout.end()) {
+      built.held_out.push_back({name, engine::perception::load_cloud(file), {}});
+    } else {
+      files.push_back(file);
+      scenes.push_back(engine::perception::load_cloud(file));
+    }
+  }
+  if (built.held_out.size() != holdout.size()) {
+    throw Error("robot.replay.holdout names a file that is not in " + dir);
+  }
   auto replay = std::make_unique<robot::replay::ReplayRobot>(std::move(scenes), options);
   const robot::replay::ReplayRobot* source = replay.get();
-  BuiltRobot built;
+  for (auto& h : built.held_out) h.truth = source->push_truth(h.cloud.labels);
   built.truth = [source](const core::Cloud&, const std::vector<std::uint32_t>& labels) {
     return source->push_truth(labels);
   };
-  built.description = {{"kind", "replay"}, {"dir", dir}, {"files", files}, {"seed", seed}};
+  built.description = {{"kind", "replay"}, {"dir", dir}, {"files", files}, {"holdout", holdout},
+                       {"seed", seed}};
   built.robot = std::move(replay);
   return built;
 }

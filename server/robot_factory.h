@@ -6,7 +6,8 @@
 ///   "robot": {
 ///     "sim":    {"scene": "kitchen" | "path/to/scene.json", "options": {SimOptions}},
 ///     "replay": {"dir": "path/to/pcds", "order": "sequential"|"random",
-///                "push_distance": 0.05, "target_radius": 0.015, "reach": 1.6}
+///                "push_distance": 0.05, "target_radius": 0.015, "reach": 1.6,
+///                "holdout": ["learn33.pcd", ...]}   // never acted on: evaluation only
 ///   }
 /// and the command line picks one: "sim" or "replay[:DIR]".
 
@@ -37,6 +38,14 @@ struct BuiltRobot {
   TruthFunction truth;
   /// What was built, for run.json (scene name, files, seed...).
   nlohmann::json description;
+  /// Recorded scenes kept out of the robot for evaluation, with the
+  /// per-point truth of the affordance (replay "holdout").
+  struct HeldOut {
+    std::string name;
+    core::Cloud cloud;
+    std::vector<std::uint8_t> truth;
+  };
+  std::vector<HeldOut> held_out;
 };
 
 /// @param settings the experiment's "robot" section

@@ -127,6 +127,12 @@ void Explorer::score() {
   times_.score_ms = ms_since(start);
 }
 
+Eigen::VectorXd Explorer::score(const Eigen::MatrixXf& features) const {
+  Eigen::VectorXd p = model_.evaluate(features).probability;
+  for (const Requirement& r : requirements_) p.array() *= r.model.evaluate(features).probability.array();
+  return p;
+}
+
 Eigen::VectorXd Explorer::choice_distribution() const {
   Eigen::VectorXd d = choice_weights_;
   for (std::size_t i = 0; i < allowed_.size(); ++i) {

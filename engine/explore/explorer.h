@@ -128,6 +128,10 @@ class Explorer {
   /// @throw affmap::Error when its dimension differs
   void replace_model(cmm::Model model);
 
+  /// The relevance the current model gives any features (one column each):
+  /// P(affordance | x) times the requirements' probabilities, as relevance().
+  Eigen::VectorXd score(const Eigen::MatrixXf& features) const;
+
   /// The current scene and its maps, one value per supervoxel.
   const Scene& scene() const { return scene_; }
   /// P(affordance | x), multiplied by the requirements' probabilities.

@@ -5,6 +5,7 @@
 #include "engine/core/error.h"
 #include "server/cli/progress.h"
 #include "server/run/csv_outputs.h"
+#include "server/run/holdout_evaluation.h"
 #include "server/run/run_builder.h"
 #include "server/run/run_files.h"
 
@@ -31,6 +32,11 @@ ReplicationResult run_to_folder(const engine::explore::ExperimentConfig& config,
   cli::Progress progress(config.name + " seed " + std::to_string(config.seed), config.iterations,
                          10, options.plain_progress);
   AccuracyLog accuracy;
+  std::unique_ptr<HoldoutEvaluation> holdout;
+  if (!built.held_out.empty()) {
+    holdout = std::make_unique<HoldoutEvaluation>(std::move(built.held_out), dir);
+    run.add_listener(holdout.get());
+  }
   run.add_listener(&csv);
   run.add_listener(&progress);
   run.add_listener(&accuracy);
@@ -51,6 +57,7 @@ ReplicationResult run_to_folder(const engine::explore::ExperimentConfig& config,
   }
   result.iterations = run.explorer().iteration();
   result.balanced_accuracy = std::move(accuracy.values);
+  if (holdout) result.holdout_balanced_accuracy = holdout->last().balanced_accuracy;
   write_run_json(dir, run_record(config, built.description, result.status, result.error, run));
   if (result.status == "finished") write_maps(dir, run);
   if (options.plots) plot_curves(dir + "/metrics.png", {dir});

@@ -19,6 +19,8 @@ struct ReplicationResult {
   std::int64_t iterations = 0;
   /// Balanced accuracy per iteration (nullopt where undefined).
   std::vector<std::optional<double>> balanced_accuracy;
+  /// On the held-out scenes after the last iteration (replay holdout).
+  std::optional<double> holdout_balanced_accuracy;
 };
 
 struct HeadlessOptions {

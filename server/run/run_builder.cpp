@@ -66,6 +66,17 @@ BuiltRun build_run(const engine::explore::ExperimentConfig& config, const RobotC
                        {"explorer", config.seed_for("explorer")},
                        {"classifier", config.classifier.seed},
                        {"robot", config.seed_for("robot")}}}};
+  if (!built.held_out.empty()) {
+    const SceneDescriber describe = make_describer(config.perception);
+    for (BuiltRobot::HeldOut& h : built.held_out) {
+      core::Observation observation;
+      observation.cloud = std::move(h.cloud);
+      observation.cloud.labels.clear();
+      Scene scene = describe(std::move(observation));
+      std::vector<bool> truth = segment_truth(scene.segmentation, h.truth);
+      out.held_out.push_back({h.name, std::move(scene), std::move(truth)});
+    }
+  }
   out.run = std::make_unique<Run>(std::move(built.robot), std::move(explorer), std::move(built.truth));
   return out;
 }

@@ -12,6 +12,7 @@
 
 #include "engine/explore/experiment_config.h"
 #include "server/robot_factory.h"
+#include "server/run/holdout_evaluation.h"
 #include "server/run/run.h"
 
 namespace affmap::server {
@@ -29,6 +30,8 @@ struct BuiltRun {
   std::unique_ptr<Run> run;
   /// What was built: robot description, seeds (for run.json).
   nlohmann::json description;
+  /// Held-out recorded scenes for evaluation (replay), described already.
+  std::vector<HeldOutScene> held_out;
 };
 
 /// @throw affmap::Error from any part, naming it
