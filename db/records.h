@@ -56,7 +56,7 @@ struct SampleRecord {
   core::Sample sample;
   core::Action action;
   core::Outcome outcome;
-  /// Detector-specific evidence (a JSON object).
+  /// Detector-specific evidence (a JSON object; null is stored as {}).
   nlohmann::json details = nlohmann::json::object();
 };
 

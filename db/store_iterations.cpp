@@ -58,7 +58,10 @@ void validate_record(const IterationRecord& r, const engine::cmm::Model& model, 
   } catch (const Error& e) {
     internal::throw_invalid(e.what());
   }
-  if (!r.sample->details.is_object()) internal::throw_invalid(where + ": sample details must be a JSON object");
+  const nlohmann::json& details = r.sample->details;
+  if (!details.is_object() && !details.is_null()) {
+    internal::throw_invalid(where + ": sample details must be a JSON object");
+  }
 }
 
 /// The model must be the stored samples plus this one, learned in order:
@@ -105,7 +108,8 @@ void insert_sample(Connection& c, RunId id, std::int64_t iteration, const Sample
   q.bind(14, core::to_string(s.action.arm)).bind(15, static_cast<std::int64_t>(s.action.segment_id));
   q.bind(16, core::to_string(s.outcome.status)).bind(17, s.outcome.reason);
   q.bind(18, core::to_string(s.outcome.arm)).bind(19, s.outcome.gripper_opening);
-  q.bind(20, s.outcome.duration).bind(21, internal::dump_json(s.details, "sample details"));
+  const nlohmann::json details = s.details.is_null() ? nlohmann::json::object() : s.details;
+  q.bind(20, s.outcome.duration).bind(21, internal::dump_json(details, "sample details"));
   q.bind(22, now);
   q.run();
 }

@@ -41,3 +41,9 @@ affmap_test(affmap_db_runs_command_test
   SOURCES runs_command_test.cpp ${PROJECT_SOURCE_DIR}/server/cli/runs_command.cpp
   LINKS affmap_db CLI11::CLI11 SQLite::SQLite3
   LABELS db)
+
+# The store with the real Explorer, wired as the run wires it.
+affmap_test(affmap_db_explorer_test
+  SOURCES store_explorer_test.cpp
+  LINKS affmap_db affmap_engine_explore SQLite::SQLite3
+  LABELS db)
