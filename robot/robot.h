@@ -7,6 +7,8 @@
 #include <memory>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/core/action.h"
 #include "engine/core/observation.h"
 
@@ -31,6 +33,16 @@ class Robot {
 
   /// A short human-readable name ("sim", "ros", "replay").
   virtual std::string name() const = 0;
+
+  /// What a resumed run needs of the robot to continue exactly as if it had
+  /// never stopped (a simulator's world and generators, a replay's position
+  /// in its recordings), taken between iterations; an empty object for a
+  /// real robot, whose state is the world itself.
+  virtual nlohmann::json state() const { return nlohmann::json::object(); }
+
+  /// Takes back a state() of the same kind of robot.
+  /// @throw affmap::Error on a state this robot cannot take
+  virtual void restore_state(const nlohmann::json& state) { (void)state; }
 };
 
 }  // namespace affmap::robot

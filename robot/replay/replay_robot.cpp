@@ -117,6 +117,31 @@ core::Outcome ReplayRobot::execute(const core::Action& action) {
   return outcome;
 }
 
+nlohmann::json ReplayRobot::state() const {
+  return {{"index", index_}, {"started", started_}, {"clock", clock_}, {"rng", rng_.state()}};
+}
+
+void ReplayRobot::restore_state(const nlohmann::json& state) {
+  if (!state.is_object() || !state.contains("index") || !state["index"].is_number_unsigned() ||
+      !state.contains("started") || !state["started"].is_boolean() || !state.contains("clock") ||
+      !state["clock"].is_number() || !state.contains("rng") || !state["rng"].is_string()) {
+    throw Error("replay robot state must be {\"index\", \"started\", \"clock\", \"rng\"}");
+  }
+  const auto index = state["index"].get<std::size_t>();
+  if (index >= scenes_.size()) {
+    throw Error("replay robot state: scene " + std::to_string(index) + " of " +
+                std::to_string(scenes_.size()) + " scenes");
+  }
+  core::Rng rng = rng_;
+  rng.set_state(state["rng"].get<std::string>());
+  rng_ = rng;
+  index_ = index;
+  started_ = state["started"].get<bool>();
+  clock_ = state["clock"].get<double>();
+  after_pending_ = false;
+  if (started_) current_ = scenes_[index_];
+}
+
 std::vector<std::uint8_t> ReplayRobot::push_truth(const std::vector<std::uint32_t>& labels) const {
   std::vector<std::uint8_t> truth(labels.size());
   for (std::size_t i = 0; i < labels.size(); ++i) truth[i] = labels[i] >= options_.object_label_min;

@@ -56,6 +56,11 @@ class ReplayRobot final : public Robot {
 
   std::string name() const override { return "replay"; }
 
+  /// {"index", "started", "clock", "rng"}: where the replay is in its scenes.
+  nlohmann::json state() const override;
+  /// @throw affmap::Error on a malformed state or an index beyond the scenes
+  void restore_state(const nlohmann::json& state) override;
+
   /// Per-point truth of "push" from a replayed cloud's labels: objects afford it.
   std::vector<std::uint8_t> push_truth(const std::vector<std::uint32_t>& labels) const;
 

@@ -133,6 +133,25 @@ TEST(ReplayRobot, TruthAndBadInput) {
   }
 }
 
+TEST(ReplayRobot, StateRestoresThePositionInTheRecordings) {
+  ReplayOptions random;
+  random.order = ReplayOptions::Order::random;
+  random.seed = 9;
+  const std::vector<core::Cloud> scenes = {table_scene(10), table_scene(20), table_scene(30)};
+  ReplayRobot a(scenes, random);
+  for (int i = 0; i < 5; ++i) a.observe();
+  const nlohmann::json saved = a.state();
+  ReplayRobot b(scenes, random);
+  b.restore_state(saved);
+  for (int i = 0; i < 10; ++i) {
+    const core::Observation oa = a.observe(), ob = b.observe();
+    EXPECT_EQ(oa.cloud.points[0].r, ob.cloud.points[0].r);
+    EXPECT_EQ(oa.stamp, ob.stamp);
+  }
+  EXPECT_THROW(b.restore_state({{"index", 7}, {"started", true}, {"clock", 1.0}, {"rng", saved["rng"]}}), Error);
+  EXPECT_THROW(b.restore_state(nlohmann::json::object()), Error);
+}
+
 TEST(ReplayRobot, ReplaysARealMosdScene) {
   const std::string path = std::string(AFFMAP_SHARED_DATA_DIR) + "/mosd/learn6.pcd";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "no shared data at " << path;
