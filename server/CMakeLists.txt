@@ -18,6 +18,7 @@ affmap_library(affmap_server
     run/run_files.cpp
     run/headless.cpp
     run/holdout_evaluation.cpp
+    run/store_listener.cpp
     run/affordances_figure.cpp
   LINKS
     affmap_engine_cmm

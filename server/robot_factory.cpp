@@ -141,6 +141,11 @@ RobotChoice parse_robot_choice(const std::string& text) {
   throw Error("robot must be \"sim\", \"replay\" or \"replay:DIR\", got \"" + text + "\"");
 }
 
+std::string to_string(const RobotChoice& choice) {
+  if (choice.kind == RobotChoice::Kind::sim) return "sim";
+  return choice.path.empty() ? "replay" : "replay:" + choice.path;
+}
+
 BuiltRobot build_robot(const RobotChoice& choice, const nlohmann::json& settings,
                        const std::string& affordance, std::uint64_t seed) {
   if (!settings.is_object()) throw Error("robot must be an object");

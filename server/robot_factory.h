@@ -31,6 +31,8 @@ struct RobotChoice {
 /// "sim", "replay" or "replay:DIR".
 /// @throw affmap::Error naming the text otherwise
 RobotChoice parse_robot_choice(const std::string& text);
+/// The text parse_robot_choice() reads back.
+std::string to_string(const RobotChoice& choice);
 
 struct BuiltRobot {
   std::unique_ptr<robot::Robot> robot;

@@ -21,9 +21,23 @@ struct RunArgs {
   std::int64_t seed = -1;
   std::string out;
   std::vector<std::string> requires_;
+  std::string db;
+  std::vector<std::string> tags;
+  std::int64_t resume = 0;
 };
 
 void run_headless(const RunArgs& args) {
+  HeadlessOptions options;
+  options.db_path = args.db;
+  options.tags = args.tags;
+  if (args.resume > 0) {
+    if (args.db.empty()) throw Error("--resume needs --db, the store the run is in");
+    const ReplicationResult result = resume_run(args.db, args.resume, args.iterations, args.out, options);
+    if (result.status != "finished") throw Error(result.error);
+    spdlog::info("run {}: finished at iteration {}; files in {}", args.resume, result.iterations, args.out);
+    return;
+  }
+  if (args.config.empty()) throw Error("--config is required (or --resume ID with --db)");
   engine::explore::ExperimentConfig config = engine::explore::load_experiment(args.config);
   if (args.iterations > 0) config.iterations = args.iterations;
   if (args.seed >= 0) {
@@ -44,7 +58,7 @@ void run_headless(const RunArgs& args) {
   const std::string base = std::filesystem::path(args.config).parent_path().string();
   spdlog::info("{}: {} iterations, seed {}, output in {}", config.name, config.iterations,
                config.seed, args.out);
-  const ReplicationResult result = run_to_folder(config, robot, base, args.out, HeadlessOptions{});
+  const ReplicationResult result = run_to_folder(config, robot, base, args.out, options);
   if (result.status != "finished") throw Error(result.error);
   spdlog::info("{}: finished {} iterations; files in {}", config.name, result.iterations, args.out);
 }
@@ -57,7 +71,6 @@ void add_run_command(CLI::App& app) {
       "run", "Run one replication of an experiment headless: metrics.csv, samples.csv, run.json, "
              "maps and plots in --out");
   cmd->add_option("--config", args->config, "experiment preset (configs/experiments/*.json)")
-      ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--robot", args->robot, "sim, or replay:DIR (a folder of labelled PCD files)")
       ->capture_default_str();
@@ -69,6 +82,10 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--require", args->requires_,
                   "model of a required affordance, NAME=FILE (model state or run.json); e.g. "
                   "--require push=runs/push/run.json for lift");
+  cmd->add_option("--db", args->db, "record the run in this store (SQLite; created if absent)");
+  cmd->add_option("--tag", args->tags, "tag of the run in the store (repeatable)");
+  cmd->add_option("--resume", args->resume, "continue stored run ID from --db (to --iterations in all)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([args] { run_headless(*args); });
 }
 

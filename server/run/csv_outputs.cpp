@@ -17,8 +17,8 @@ std::string number(double v) {
 
 std::string optional_number(const std::optional<double>& v) { return v ? number(*v) : ""; }
 
-std::ofstream open(const std::filesystem::path& path) {
-  std::ofstream out(path, std::ios::trunc);
+std::ofstream open(const std::filesystem::path& path, bool append) {
+  std::ofstream out(path, append ? std::ios::app : std::ios::trunc);
   if (!out) throw Error(path.string() + ": cannot create");
   return out;
 }
@@ -33,12 +33,16 @@ std::string cell(const std::string& text) {
 
 }  // namespace
 
-CsvOutputs::CsvOutputs(const std::string& directory) {
+CsvOutputs::CsvOutputs(const std::string& directory, bool append) {
   std::error_code ec;
   std::filesystem::create_directories(directory, ec);
   if (ec) throw Error(directory + ": cannot create the output folder: " + ec.message());
-  metrics_ = open(std::filesystem::path(directory) / "metrics.csv");
-  samples_ = open(std::filesystem::path(directory) / "samples.csv");
+  const std::filesystem::path metrics = std::filesystem::path(directory) / "metrics.csv";
+  const std::filesystem::path samples = std::filesystem::path(directory) / "samples.csv";
+  const bool headers = !append || !std::filesystem::exists(metrics) || !std::filesystem::exists(samples);
+  metrics_ = open(metrics, append && !headers);
+  samples_ = open(samples, append && !headers);
+  if (!headers) return;
   metrics_ << "iteration,precision,recall,balanced_accuracy,samples_effect,samples_no_effect,"
               "components_effect,components_no_effect,segments,describe_ms,score_ms,choose_ms,"
               "detect_ms,learn_ms,observe_ms,execute_ms\n";

@@ -21,9 +21,10 @@ namespace affmap::server {
 ///   action failed), source, bootstrap, choice_probability, unreachable_before
 class CsvOutputs final : public RunListener {
  public:
-  /// Creates (truncates) both files in `directory`, writing their headers.
+  /// Creates (truncates) both files in `directory`, writing their headers;
+  /// with `append`, adds to existing files instead (a resumed run).
   /// @throw affmap::Error when a file cannot be created
-  explicit CsvOutputs(const std::string& directory);
+  explicit CsvOutputs(const std::string& directory, bool append = false);
 
   void on_iteration(const IterationReport& report, const engine::explore::Explorer& explorer) override;
 

@@ -1,16 +1,23 @@
 #include "server/run/headless.h"
 
+#include <filesystem>
+
 #include <spdlog/spdlog.h>
 
+#include "db/store.h"
 #include "engine/core/error.h"
 #include "server/cli/progress.h"
 #include "server/run/csv_outputs.h"
 #include "server/run/holdout_evaluation.h"
 #include "server/run/run_builder.h"
 #include "server/run/run_files.h"
+#include "server/run/store_listener.h"
+#include "server/version.h"
 
 namespace affmap::server {
 namespace {
+
+using engine::explore::ExperimentConfig;
 
 /// Keeps the balanced accuracy of every iteration for the summary.
 class AccuracyLog final : public RunListener {
@@ -21,18 +28,36 @@ class AccuracyLog final : public RunListener {
   }
 };
 
-}  // namespace
+/// A stored run's "config": everything needed to rebuild it, including the
+/// required models themselves (a resume must not depend on other files).
+nlohmann::json stored_config(const ExperimentConfig& config, const RobotChoice& robot,
+                             const std::vector<engine::explore::Requirement>& requirements) {
+  nlohmann::json models = nlohmann::json::object();
+  for (const auto& r : requirements) models[r.name] = r.model.to_json();
+  return {{"experiment", engine::explore::to_json(config)},
+          {"robot", to_string(robot)},
+          {"required_models", models}};
+}
 
-ReplicationResult run_to_folder(const engine::explore::ExperimentConfig& config,
-                                const RobotChoice& robot, const std::string& config_dir,
-                                const std::string& dir, const HeadlessOptions& options) {
-  BuiltRun built = build_run(config, robot, load_requirements(config, config_dir));
+struct Store {
+  std::unique_ptr<db::Store> store;
+  db::RunId id = 0;
+};
+
+// Runs `built` up to config.iterations, recording into files and the store.
+ReplicationResult drive(const ExperimentConfig& config, BuiltRun& built, const std::string& dir,
+                        const HeadlessOptions& options, Store* store, bool append) {
   Run& run = *built.run;
-  CsvOutputs csv(dir);
+  CsvOutputs csv(dir, append);
   cli::Progress progress(config.name + " seed " + std::to_string(config.seed), config.iterations,
                          10, options.plain_progress);
   AccuracyLog accuracy;
   std::unique_ptr<HoldoutEvaluation> holdout;
+  std::unique_ptr<StoreListener> durable;
+  if (store) {
+    durable = std::make_unique<StoreListener>(*store->store, store->id, run.robot());
+    run.add_listener(durable.get());  // first: nothing is shown before it is durable
+  }
   if (!built.held_out.empty()) {
     holdout = std::make_unique<HoldoutEvaluation>(std::move(built.held_out), dir);
     run.add_listener(holdout.get());
@@ -43,6 +68,7 @@ ReplicationResult run_to_folder(const engine::explore::ExperimentConfig& config,
   ReplicationResult result;
   result.dir = dir;
   result.status = "finished";
+  if (store) result.run_id = store->id;
   try {
     while (run.explorer().iteration() < config.iterations) {
       if (!run.step()) {
@@ -55,13 +81,79 @@ ReplicationResult run_to_folder(const engine::explore::ExperimentConfig& config,
     result.error = e.what();
     spdlog::error("{} seed {}: {}", config.name, config.seed, e.what());
   }
+  if (store) {
+    try {
+      store->store->set_status(store->id, result.status == "finished" ? db::RunStatus::finished
+                                                                       : db::RunStatus::failed,
+                               "cli", result.error);
+    } catch (const Error& e) {
+      spdlog::error("run {}: could not record its end in the store: {}", store->id, e.what());
+    }
+  }
   result.iterations = run.explorer().iteration();
   result.balanced_accuracy = std::move(accuracy.values);
   if (holdout) result.holdout_balanced_accuracy = holdout->last().balanced_accuracy;
-  write_run_json(dir, run_record(config, built.description, result.status, result.error, run));
+  nlohmann::json record = run_record(config, built.description, result.status, result.error, run);
+  if (store) record["run_id"] = store->id;
+  write_run_json(dir, record);
   if (result.status == "finished") write_maps(dir, run);
   if (options.plots) plot_curves(dir + "/metrics.png", {dir});
   return result;
+}
+
+}  // namespace
+
+ReplicationResult run_to_folder(const ExperimentConfig& config, const RobotChoice& robot,
+                                const std::string& config_dir, const std::string& dir,
+                                const HeadlessOptions& options) {
+  std::vector<engine::explore::Requirement> requirements = load_requirements(config, config_dir);
+  std::optional<Store> store;
+  if (!options.db_path.empty()) {
+    store.emplace();
+    store->store = db::Store::open(options.db_path);
+    db::NewRun run;
+    run.name = config.name;
+    run.config = stored_config(config, robot, requirements);
+    run.tags = options.tags;
+    run.code_version = std::string(kVersion) + " (" + kRevision + ")";
+    store->id = store->store->create_run(run, "cli");
+    store->store->begin_run(store->id, "cli");
+    spdlog::info("{}: run {} in {}", config.name, store->id, options.db_path);
+  }
+  BuiltRun built = build_run(config, robot, std::move(requirements));
+  return drive(config, built, dir, options, store ? &*store : nullptr, false);
+}
+
+ReplicationResult resume_run(const std::string& db_path, db::RunId id, std::int64_t iterations,
+                             const std::string& dir, const HeadlessOptions& options) {
+  Store store;
+  store.store = db::Store::open(db_path);
+  store.id = id;
+  const db::RunInfo info = store.store->run(id);
+  const nlohmann::json& stored = info.config;
+  if (!stored.is_object() || !stored.contains("experiment") || !stored.contains("robot")) {
+    throw Error("run " + std::to_string(id) + " was not recorded by a headless run (no experiment config)");
+  }
+  ExperimentConfig config = engine::explore::experiment_from_json(stored["experiment"]);
+  if (iterations > 0) config.iterations = iterations;
+  std::vector<engine::explore::Requirement> requirements;
+  if (stored.contains("required_models")) {
+    for (const auto& [name, model] : stored["required_models"].items()) {
+      requirements.push_back({name, engine::cmm::Model::from_json(model)});
+    }
+  }
+  const RobotChoice robot = parse_robot_choice(stored["robot"].get<std::string>());
+  BuiltRun built = build_run(config, robot, std::move(requirements));
+  const db::ResumeState resume = store.store->begin_run(id, "cli");
+  if (resume.model) {
+    nlohmann::json explorer = resume.state.at("explorer");
+    explorer["model"] = resume.model->to_json();
+    built.run->explorer().restore(explorer);
+    built.run->robot().restore_state(resume.state.at("robot"));
+  }
+  spdlog::info("{}: resuming run {} at iteration {} of {}", config.name, id, resume.next_iteration,
+               config.iterations);
+  return drive(config, built, dir, options, &store, true);
 }
 
 }  // namespace affmap::server

@@ -1,12 +1,14 @@
 #pragma once
 /// @file
-/// One replication run to completion into a folder, as `affmap run` and
-/// `affmap experiment` do it.
+/// One replication run to completion into a folder (and, with a store, into
+/// its database), as `affmap run`, `affmap runs resume` and `affmap
+/// experiment` do it.
 
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "db/records.h"
 #include "engine/explore/experiment_config.h"
 #include "server/robot_factory.h"
 
@@ -17,10 +19,12 @@ struct ReplicationResult {
   std::string status;  ///< "finished" or "failed"
   std::string error;
   std::int64_t iterations = 0;
-  /// Balanced accuracy per iteration (nullopt where undefined).
+  /// Balanced accuracy per iteration run in this call (nullopt where undefined).
   std::vector<std::optional<double>> balanced_accuracy;
   /// On the held-out scenes after the last iteration (replay holdout).
   std::optional<double> holdout_balanced_accuracy;
+  /// The run's id in the store, when one was used.
+  std::optional<db::RunId> run_id;
 };
 
 struct HeadlessOptions {
@@ -28,16 +32,29 @@ struct HeadlessOptions {
   bool plain_progress = false;
   /// Draw the plots (needs python3-matplotlib).
   bool plots = true;
+  /// The store to record the run in (empty: files only). Every iteration is
+  /// committed before the next action starts.
+  std::string db_path;
+  std::vector<std::string> tags;
 };
 
 /// Builds the run, runs config.iterations interactions, writes metrics.csv,
-/// samples.csv, run.json, the maps and the plot into `dir`.
+/// samples.csv, run.json, the maps and the plot into `dir` (and the store).
 /// A run that fails leaves run.json with status "failed" and the error, and
 /// returns it (it does not throw for errors of the run itself).
 /// @throw affmap::Error when the run cannot be built (bad config, missing
-///        files) or its folder cannot be written
+///        files) or its folder or store cannot be written
 ReplicationResult run_to_folder(const engine::explore::ExperimentConfig& config,
                                 const RobotChoice& robot, const std::string& config_dir,
                                 const std::string& dir, const HeadlessOptions& options);
+
+/// Continues a stored run from its last durable iteration — classifier,
+/// exploration generator, counters and robot state restored — up to
+/// `iterations` in all (0: the run's own count). Files go to `dir`
+/// (appended to when they exist).
+/// @throw affmap::Error / db::StoreError when the run cannot be resumed
+///        (finished, owned by a live process, unknown id...)
+ReplicationResult resume_run(const std::string& db_path, db::RunId id, std::int64_t iterations,
+                             const std::string& dir, const HeadlessOptions& options);
 
 }  // namespace affmap::server
