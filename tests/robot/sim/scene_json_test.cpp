@@ -59,6 +59,15 @@ TEST(SceneJson, TheKitchenHasThePapersObjects) {
   EXPECT_DOUBLE_EQ(scene.screen.active_seconds, 5.0);
 }
 
+TEST(SceneJson, TheSmallTabletopSceneHasOneButton) {
+  const Scene scene = load_scene(scene_path("tabletop"));
+  EXPECT_EQ(scene.objects.size(), 8u);
+  int caps = 0;
+  for (const Part& part : scene.objects[scene.find("button_panel")].parts) caps += part.role == PartRole::cap;
+  EXPECT_EQ(caps, 1);
+  EXPECT_EQ(scene.objects[scene.find("bowl_1")].support, scene.find("table"));
+}
+
 TEST(SceneJson, AnUnknownShapeIsNamed) {
   json c = cube("cube", 0.5);
   c["parts"][0]["shape"] = "cone";
