@@ -54,10 +54,10 @@ class SimRobot final : public Robot, public GroundTruth {
   /// resumed from it continues exactly as the uninterrupted one (same
   /// frames, same physics). Poses are stored as full 3 × 4 matrices so the
   /// round trip is exact.
-  nlohmann::json state_to_json() const;
+  nlohmann::json state() const override;
   /// @throw affmap::Error when the state does not fit this robot's scene
   ///        (object names), naming the field
-  void restore_state(const nlohmann::json& state);
+  void restore_state(const nlohmann::json& state) override;
 
   /// The simulator's own account of the last execute() (tests, CLI, logs).
   const Effect& last_effect() const { return last_effect_; }

@@ -42,7 +42,7 @@ const json& field(const json& j, const char* key) {
 
 }  // namespace
 
-json SimRobot::state_to_json() const {
+json SimRobot::state() const {
   json objects = json::array();
   for (const SceneObject& object : scene_.objects) {
     objects.push_back({{"name", object.name},

@@ -28,9 +28,11 @@ TEST(SimState, AResumedRobotContinuesExactlyAsTheUninterruptedOne) {
     straight.observe();
     straight.execute(step(straight, i));
   }
-  const nlohmann::json saved = nlohmann::json::parse(straight.state_to_json().dump());  // through text
+  // Through the robot port, as the run does, and through text, as the store does.
+  const Robot& port = straight;
+  const nlohmann::json saved = nlohmann::json::parse(port.state().dump());
   SimRobot resumed(testing::kitchen(), options);
-  resumed.restore_state(saved);
+  static_cast<Robot&>(resumed).restore_state(saved);
   EXPECT_DOUBLE_EQ(resumed.time(), straight.time());
   std::size_t moves = 0;
   for (int i = 3; i < 6; ++i) {
@@ -59,18 +61,18 @@ TEST(SimState, AResumedRobotContinuesExactlyAsTheUninterruptedOne) {
 
 TEST(SimState, AStateOfAnotherSceneIsRejected) {
   SimRobot robot(testing::kitchen(), SimOptions{});
-  nlohmann::json state = robot.state_to_json();
+  nlohmann::json state = robot.state();
   state["objects"][3]["name"] = "fridge";
   EXPECT_EQ(testing::message_of([&] { robot.restore_state(state); }),
             "sim state: object 3 must be \"screen\", got \"fridge\"");
-  state = robot.state_to_json();
+  state = robot.state();
   state["objects"].erase(0);
   EXPECT_EQ(testing::message_of([&] { robot.restore_state(state); }),
             "sim state: \"objects\" must list the scene's 20 objects");
-  state = robot.state_to_json();
+  state = robot.state();
   state.erase("rng");
   EXPECT_EQ(testing::message_of([&] { robot.restore_state(state); }), "sim state: missing field \"rng\"");
-  EXPECT_TRUE(robot.state_to_json()["screen_active_until"].is_null());
+  EXPECT_TRUE(robot.state()["screen_active_until"].is_null());
 }
 
 }  // namespace
