@@ -12,6 +12,7 @@ affmap_library(affmap_engine_perception
     supervoxels.cpp
     features.cpp
     internal/local_fpfh.cpp
+    internal/pair_bins.cpp
     relevance_map.cpp
     affordances_map.cpp
     display.cpp
@@ -28,3 +29,6 @@ target_compile_definitions(affmap_engine_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(affmap_engine_perception PRIVATE
   pcl_common pcl_io pcl_octree pcl_kdtree pcl_search pcl_features pcl_segmentation pcl_filters
   ${OpenCV_LIBS})
+# The pair-feature kernel must round as PCL's compiled code does: no fused
+# multiply-add in any of its clones.
+set_source_files_properties(internal/pair_bins.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -4,7 +4,9 @@
 // engine/perception/reference_features.h). Prints a table; --json FILE
 // writes the figures.
 //
-//   affmap_perception_bench [--data DIR] [--repetitions N] [--json FILE]
+//   affmap_perception_bench [--data DIR] [--repetitions N] [--json FILE] [--naive 0|1]
+//
+// --naive 0 skips the naive route (its columns read 0), e.g. under a profiler.
 
 #include <algorithm>
 #include <chrono>
@@ -72,7 +74,7 @@ struct Frame {
   std::size_t supervoxels = 0, voxels = 0;
 };
 
-Frame bench_frame(const std::string& path, int repetitions) {
+Frame bench_frame(const std::string& path, int repetitions, bool with_naive) {
   Frame frame;
   frame.name = std::filesystem::path(path).stem().string();
   const core::Cloud cloud = perception::load_cloud(path);
@@ -90,8 +92,9 @@ Frame bench_frame(const std::string& path, int repetitions) {
     t["cpu_supervoxels"].push_back(last_cpu_ms);
     t["features"].push_back(time_ms([&] { f = perception::describe(cropped, s, fo); }));
     t["cpu_features"].push_back(last_cpu_ms);
-    t["naive_features"].push_back(time_ms([&] { naive = perception::describe_naive(cropped, s, fo); }));
-    t["cpu_naive_features"].push_back(last_cpu_ms);
+    t["naive_features"].push_back(
+        with_naive ? time_ms([&] { naive = perception::describe_naive(cropped, s, fo); }) : 0.0);
+    t["cpu_naive_features"].push_back(with_naive ? last_cpu_ms : 0.0);
   }
   const engine::cmm::Model model = train(cloud, s, f);
   const perception::BatchScorer scorer = [&](const Eigen::MatrixXf& x) { return model.evaluate(x).probability; };
@@ -111,12 +114,14 @@ Frame bench_frame(const std::string& path, int repetitions) {
 int main(int argc, char** argv) {
   std::string data = AFFMAP_SHARED_DATA_DIR "/mosd", json_out;
   int repetitions = 5;
+  bool with_naive = true;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--data")) data = argv[i + 1];
     else if (!std::strcmp(argv[i], "--repetitions")) repetitions = std::max(1, std::atoi(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--json")) json_out = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--naive")) with_naive = std::strcmp(argv[i + 1], "0") != 0;
     else {
-      std::fprintf(stderr, "usage: %s [--data DIR] [--repetitions N] [--json FILE]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--data DIR] [--repetitions N] [--json FILE] [--naive 0|1]\n", argv[0]);
       return 2;
     }
   }
@@ -140,7 +145,7 @@ int main(int argc, char** argv) {
   std::map<std::string, std::vector<double>> all;
   try {
     for (const std::string& path : files) {
-      const Frame f = bench_frame(path, repetitions);
+      const Frame f = bench_frame(path, repetitions, with_naive);
       std::printf("%-8s %5zu %6zu", f.name.c_str(), f.supervoxels, f.voxels);
       for (const char* s : stages) {
         std::printf(" %*.1f", static_cast<int>(std::strlen(s)), f.ms.at(s));

@@ -5,8 +5,7 @@
 #include <memory>
 
 #include <pcl/features/fpfh.h>
-#include <pcl/features/pfh_tools.h>
-
+#include "engine/perception/internal/pair_bins.h"
 #include "engine/perception/internal/parallel.h"
 
 namespace affmap::engine::perception::internal {
@@ -27,11 +26,6 @@ pcl::Indices local_voxels(const core::Segmentation& s, std::size_t i) {
   return out;
 }
 
-int bin(float value, float lo, float hi) {
-  const int b = static_cast<int>(std::floor(kBins * ((value - lo) / (hi - lo))));
-  return std::clamp(b, 0, kBins - 1);
-}
-
 /// SPFH pair counts: per voxel, 33 bin counts and the neighbour count. Integer
 /// counts make the sum over threads exact and order-independent.
 struct Counts {
@@ -48,31 +42,36 @@ struct Counts {
 /// set with u > v, within the radius, for both ends. PCL's pair features are
 /// symmetric (computePairFeatures orders the pair by its normals' angles), so
 /// one evaluation serves the SPFH of v and of u; and u is in v's local set
-/// exactly when v is in u's, adjacency being symmetric.
-void count_segment(const core::Segmentation& s, std::size_t i, float radius, Counts& c) {
+/// exactly when v is in u's, adjacency being symmetric. The bins are PCL's
+/// (see pair_bins.h).
+void count_segment(const core::Segmentation& s, std::size_t i, float radius, Counts& c,
+                   PairCandidates& candidates, std::vector<std::uint32_t>& ends,
+                   std::vector<PairBin>& bins) {
   const pcl::Indices local = local_voxels(s, i);
   const float r2 = radius * radius;
   for (std::uint32_t v : s.segments[i].voxel_indices) {
     const core::Point& pv = s.voxels.points[v];
-    const Eigen::Vector4f p1(pv.x, pv.y, pv.z, 0.0f);
-    const Eigen::Vector4f n1(s.voxel_normals[v].x(), s.voxel_normals[v].y(), s.voxel_normals[v].z(), 0.0f);
+    candidates.clear();
+    ends.clear();
     for (pcl::index_t ui : local) {
       const auto u = static_cast<std::uint32_t>(ui);
       if (u <= v) continue;
       const core::Point& pu = s.voxels.points[u];
-      const Eigen::Vector4f p2(pu.x, pu.y, pu.z, 0.0f);
-      if ((p2 - p1).squaredNorm() > r2) continue;
+      const float dx = pu.x - pv.x, dy = pu.y - pv.y, dz = pu.z - pv.z;
+      // Eigen's Vector4f squaredNorm, lane order included.
+      if ((dx * dx + dz * dz) + (dy * dy + 0.0f) > r2) continue;
+      candidates.push(pu.x, pu.y, pu.z, s.voxel_normals[u]);
+      ends.push_back(u);
+    }
+    pair_bins(Eigen::Vector3f(pv.x, pv.y, pv.z), s.voxel_normals[v], candidates, bins);
+    for (std::size_t k = 0; k < ends.size(); ++k) {
+      const std::uint32_t u = ends[k];
       ++c.neighbours[v];
       ++c.neighbours[u];
-      const Eigen::Vector4f n2(s.voxel_normals[u].x(), s.voxel_normals[u].y(), s.voxel_normals[u].z(), 0.0f);
-      float f1, f2, f3, f4;
-      if (!pcl::computePairFeatures(p1, n1, p2, n2, f1, f2, f3, f4)) continue;
-      const int b1 = bin(f1, -static_cast<float>(M_PI), static_cast<float>(M_PI));
-      const int b2 = kBins + bin(f2, -1.0f, 1.0f);
-      const int b3 = 2 * kBins + bin(f3, -1.0f, 1.0f);
+      if (!bins[k].valid) continue;
       for (std::uint32_t w : {v, u}) {
         std::uint32_t* row = &c.bins[static_cast<std::size_t>(w) * kSpfh];
-        ++row[b1], ++row[b2], ++row[b3];
+        ++row[bins[k].theta], ++row[kBins + bins[k].alpha], ++row[2 * kBins + bins[k].phi];
       }
     }
   }
@@ -103,7 +102,10 @@ Eigen::MatrixXf local_fpfh(const core::Segmentation& segmentation, float radius,
   parallel_for(n, threads, [&] {
     partial.push_back(std::make_unique<Counts>(v_count));
     Counts* mine = partial.back().get();
-    return [&, mine](std::size_t i) { count_segment(segmentation, i, radius, *mine); };
+    return [&, mine, candidates = PairCandidates(), ends = std::vector<std::uint32_t>(),
+            bins = std::vector<PairBin>()](std::size_t i) mutable {
+      count_segment(segmentation, i, radius, *mine, candidates, ends, bins);
+    };
   });
   Counts& total = *partial.front();
   for (std::size_t t = 1; t < partial.size(); ++t) total.add(*partial[t]);

@@ -5,6 +5,7 @@ affmap_test(affmap_engine_perception_test
     cloud_io_test.cpp
     supervoxels_test.cpp
     features_test.cpp
+    pair_bins_test.cpp
     change_detector_test.cpp
     maps_test.cpp
     detectors_test.cpp

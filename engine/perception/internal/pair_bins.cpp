@@ -1,0 +1,141 @@
+#include "engine/perception/internal/pair_bins.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <pcl/features/pfh_tools.h>
+
+namespace affmap::engine::perception::internal {
+namespace {
+
+constexpr int kBins = 11;
+constexpr float kPi = static_cast<float>(M_PI);
+/// |t − nearest integer| below this (t = θ's bin coordinate in [0, 11]) goes
+/// to PCL: ~5.7e-4 rad, hundreds of times the polynomial's error (< 1e-6 rad).
+constexpr float kEdgeMargin = 1e-3f;
+/// ||n₁·d| − |n₂·d|| below this goes to PCL. acos has slope ≤ −1, so a larger
+/// gap orders acosf's results (≤ 1 ulp ≈ 1.2e-7 off) the same way.
+constexpr float kTieMargin = 1e-5f;
+/// |n·d| above this goes to PCL (acosf(> 1) is NaN, which never swaps).
+constexpr float kUnitMargin = 1.0f - 1e-4f;
+
+/// The binning of local_fpfh, in float.
+int bin_of(float value, float lo, float hi) {
+  const int b = static_cast<int>(std::floor(kBins * ((value - lo) / (hi - lo))));
+  return std::clamp(b, 0, kBins - 1);
+}
+
+/// Eigen's Vector4f dot product with the 4th lanes 0, as PCL's library computes it.
+inline float dot(float ax, float ay, float az, float bx, float by, float bz) {
+  return (ax * bx + az * bz) + (ay * by + 0.0f);
+}
+
+/// atan2 to ~1e-7 rad (Cephes' atanf polynomial on [0, tan π/8] after
+/// reduction), branch-free so that it vectorises.
+inline float fast_atan2(float y, float x) {
+  const float ax = std::fabs(x), ay = std::fabs(y);
+  const float hi = std::max(ax, ay), lo = std::min(ax, ay);
+  const float a = hi > 0.0f ? lo / hi : 0.0f;
+  const bool reduce = a > 0.41421356f;
+  const float r = reduce ? (a - 1.0f) / (a + 1.0f) : a;
+  const float z = r * r;
+  float t = (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f) * z * r + r;
+  t = reduce ? t + 0.25f * kPi : t;
+  t = ay > ax ? 0.5f * kPi - t : t;
+  t = x < 0.0f ? kPi - t : t;
+  return y < 0.0f ? -t : t;
+}
+
+enum Status : std::uint8_t { kOk = 0, kInvalid = 1, kExact = 2 };
+
+/// The vectorisable part: every float below is computed as PCL computes it,
+/// except θ (its bin is kept only away from the edges).
+__attribute__((target_clones("avx2", "default")))
+void kernel(const float* __restrict p1, const float* __restrict n1, const float* __restrict x,
+            const float* __restrict y, const float* __restrict z, const float* __restrict nx,
+            const float* __restrict ny, const float* __restrict nz, std::size_t m,
+            std::int32_t* __restrict b_theta, std::int32_t* __restrict b_alpha,
+            std::int32_t* __restrict b_phi, std::uint8_t* __restrict status) {
+  for (std::size_t k = 0; k < m; ++k) {
+    const float dx = x[k] - p1[0], dy = y[k] - p1[1], dz = z[k] - p1[2];
+    const float f4 = std::sqrt(dot(dx, dy, dz, dx, dy, dz));
+    const float a1 = dot(n1[0], n1[1], n1[2], dx, dy, dz) / f4;
+    const float a2 = dot(nx[k], ny[k], nz[k], dx, dy, dz) / f4;
+    const float m1 = std::fabs(a1), m2 = std::fabs(a2);
+    const bool swap = m1 < m2;  // acos|a1| > acos|a2|
+    const bool risky = std::fabs(m1 - m2) < kTieMargin || std::max(m1, m2) > kUnitMargin;
+    const float ux = swap ? nx[k] : n1[0], uy = swap ? ny[k] : n1[1], uz = swap ? nz[k] : n1[2];
+    const float qx = swap ? n1[0] : nx[k], qy = swap ? n1[1] : ny[k], qz = swap ? n1[2] : nz[k];
+    const float ex = swap ? -dx : dx, ey = swap ? -dy : dy, ez = swap ? -dz : dz;
+    const float phi = swap ? -a2 : a1;
+    float vx = ey * uz - ez * uy, vy = ez * ux - ex * uz, vz = ex * uy - ey * ux;
+    const float vn = std::sqrt(dot(vx, vy, vz, vx, vy, vz));
+    vx /= vn, vy /= vn, vz /= vn;
+    const float wx = uy * vz - uz * vy, wy = uz * vx - ux * vz, wz = ux * vy - uy * vx;
+    const float alpha = dot(vx, vy, vz, qx, qy, qz);
+    const float theta = fast_atan2(dot(wx, wy, wz, qx, qy, qz), dot(ux, uy, uz, qx, qy, qz));
+    const float t = kBins * ((theta + kPi) / (2.0f * kPi));
+    const bool edge = std::fabs(t - std::floor(t + 0.5f)) < kEdgeMargin;
+    const bool invalid = f4 == 0.0f || (!risky && vn == 0.0f);
+    const bool ok = !invalid && !risky && !edge && t == t && alpha == alpha;
+    status[k] = invalid ? kInvalid : ok ? kOk : kExact;
+    b_theta[k] = ok ? static_cast<std::int32_t>(t) : 0;
+    const float ta = kBins * ((alpha + 1.0f) / 2.0f), tp = kBins * ((phi + 1.0f) / 2.0f);
+    b_alpha[k] = ok ? static_cast<std::int32_t>(std::floor(ta)) : 0;
+    b_phi[k] = ok ? static_cast<std::int32_t>(std::floor(tp)) : 0;
+  }
+}
+
+std::uint8_t clamp_bin(std::int32_t b) { return static_cast<std::uint8_t>(std::clamp(b, 0, kBins - 1)); }
+
+}  // namespace
+
+float approx_atan2(float y, float x) { return fast_atan2(y, x); }
+
+void PairCandidates::clear() {
+  for (auto* v : {&x, &y, &z, &nx, &ny, &nz}) v->clear();
+}
+
+void PairCandidates::push(float px, float py, float pz, const Eigen::Vector3f& n) {
+  x.push_back(px), y.push_back(py), z.push_back(pz);
+  nx.push_back(n.x()), ny.push_back(n.y()), nz.push_back(n.z());
+}
+
+PairBin exact_pair_bin(const Eigen::Vector3f& p1, const Eigen::Vector3f& n1, const Eigen::Vector3f& p2,
+                       const Eigen::Vector3f& n2) {
+  float f1, f2, f3, f4;
+  PairBin out;
+  out.valid = pcl::computePairFeatures(Eigen::Vector4f(p1.x(), p1.y(), p1.z(), 0.0f),
+                                       Eigen::Vector4f(n1.x(), n1.y(), n1.z(), 0.0f),
+                                       Eigen::Vector4f(p2.x(), p2.y(), p2.z(), 0.0f),
+                                       Eigen::Vector4f(n2.x(), n2.y(), n2.z(), 0.0f), f1, f2, f3, f4);
+  if (!out.valid) return out;
+  out.theta = static_cast<std::uint8_t>(bin_of(f1, -kPi, kPi));
+  out.alpha = static_cast<std::uint8_t>(bin_of(f2, -1.0f, 1.0f));
+  out.phi = static_cast<std::uint8_t>(bin_of(f3, -1.0f, 1.0f));
+  return out;
+}
+
+void pair_bins(const Eigen::Vector3f& p1, const Eigen::Vector3f& n1, const PairCandidates& c,
+               std::vector<PairBin>& out) {
+  const std::size_t m = c.size();
+  thread_local std::vector<std::int32_t> theta, alpha, phi;
+  thread_local std::vector<std::uint8_t> status;
+  theta.resize(m), alpha.resize(m), phi.resize(m), status.resize(m);
+  kernel(p1.data(), n1.data(), c.x.data(), c.y.data(), c.z.data(), c.nx.data(), c.ny.data(), c.nz.data(), m,
+         theta.data(), alpha.data(), phi.data(), status.data());
+  out.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    if (status[k] == kExact) {
+      out[k] = exact_pair_bin(p1, n1, Eigen::Vector3f(c.x[k], c.y[k], c.z[k]),
+                              Eigen::Vector3f(c.nx[k], c.ny[k], c.nz[k]));
+      continue;
+    }
+    out[k].valid = status[k] == kOk;
+    out[k].theta = clamp_bin(theta[k]);
+    out[k].alpha = clamp_bin(alpha[k]);
+    out[k].phi = clamp_bin(phi[k]);
+  }
+}
+
+}  // namespace affmap::engine::perception::internal
