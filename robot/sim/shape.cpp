@@ -103,8 +103,9 @@ float Shape::intersect(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir
 Eigen::Vector3f Shape::normal_at(const Eigen::Vector3f& p) const {
   switch (kind_) {
     case ShapeKind::box: {
+      // The face the point is on (or nearest outside of): the largest |p| − h.
       Eigen::Vector3f::Index axis = 0;
-      p.cwiseQuotient(half_).cwiseAbs().maxCoeff(&axis);
+      (p.cwiseAbs() - half_).maxCoeff(&axis);
       Eigen::Vector3f n = Eigen::Vector3f::Zero();
       n[axis] = p[axis] >= 0.0f ? 1.0f : -1.0f;
       return n;
