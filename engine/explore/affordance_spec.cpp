@@ -1,12 +1,11 @@
 #include "engine/explore/affordance_spec.h"
 
 #include <algorithm>
-#include <cctype>
-#include <cstdio>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/perception/affordances_map.h"
 
 namespace affmap::engine::explore {
 namespace {
@@ -97,37 +96,12 @@ void AffordanceSpec::validate() const {
   }
 }
 
-core::Rgb parse_colour(const std::string& text) {
-  auto hex = [](char c) -> int {
-    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    return -1;
-  };
-  if (text.size() == 7 && text[0] == '#') {
-    int v[6];
-    bool ok = true;
-    for (int i = 0; i < 6; ++i) ok = ok && (v[i] = hex(text[static_cast<std::size_t>(i) + 1])) >= 0;
-    if (ok) {
-      return {static_cast<std::uint8_t>(v[0] * 16 + v[1]), static_cast<std::uint8_t>(v[2] * 16 + v[3]),
-              static_cast<std::uint8_t>(v[4] * 16 + v[5])};
-    }
-  }
-  throw Error("colour must be \"#rrggbb\", got \"" + text + "\"");
-}
-
-std::string format_colour(core::Rgb colour) {
-  char text[8];
-  std::snprintf(text, sizeof text, "#%02x%02x%02x", colour.r, colour.g, colour.b);
-  return text;
-}
-
 nlohmann::json to_json(const AffordanceSpec& spec) {
   return {{"name", spec.name},
           {"primitive", core::to_string(spec.primitive)},
           {"detector", to_string(spec.detector)},
           {"requires", spec.requires_},
-          {"colour", format_colour(spec.colour)},
+          {"colour", perception::to_string(spec.colour)},
           {"bootstrap",
            {{"min_per_class", spec.bootstrap.min_per_class},
             {"choice", to_string(spec.bootstrap.choice)}}}};
@@ -153,7 +127,7 @@ AffordanceSpec affordance_from_json(const nlohmann::json& json) {
       for (const auto& r : value) spec.requires_.push_back(string_field(r, "requires[]"));
     } else if (key == "colour") {
       try {
-        spec.colour = parse_colour(string_field(value, key));
+        spec.colour = perception::parse_colour(string_field(value, key));
       } catch (const Error& e) {
         throw Error(std::string("affordance.") + e.what());
       }

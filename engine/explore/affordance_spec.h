@@ -58,9 +58,4 @@ nlohmann::json to_json(const AffordanceSpec& spec);
 ///        invalid value, naming the key ("affordance.<key>")
 AffordanceSpec affordance_from_json(const nlohmann::json& json);
 
-/// "#rrggbb" (case-insensitive)
-/// @throw affmap::Error naming the text otherwise
-core::Rgb parse_colour(const std::string& text);
-std::string format_colour(core::Rgb colour);
-
 }  // namespace affmap::engine::explore

@@ -47,7 +47,7 @@ TEST(AffordanceSpec, ErrorsNameTheKey) {
   EXPECT_EQ(error_of({{"name", "Push!"}}),
             "affordance.name must be 1-32 characters among a-z, 0-9, '_' and '-', got \"Push!\"");
   EXPECT_EQ(error_of({{"name", "push"}, {"colour", "red"}}),
-            "affordance.colour must be \"#rrggbb\", got \"red\"");
+            "affordance.colour \"red\" must be \"#rrggbb\" (6 hex digits)");
   EXPECT_EQ(error_of({{"name", "push"}, {"bootstrap", {{"min_per_class", -1}}}}),
             "affordance.bootstrap.min_per_class must be in [0, 1000], got -1");
   EXPECT_EQ(error_of({{"name", "push"}, {"requires", {"push"}}}),
