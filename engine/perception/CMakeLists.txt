@@ -30,5 +30,6 @@ target_link_libraries(affmap_engine_perception PRIVATE
   pcl_common pcl_io pcl_octree pcl_kdtree pcl_search pcl_features pcl_segmentation pcl_filters
   ${OpenCV_LIBS})
 # The pair-feature kernel must round as PCL's compiled code does: no fused
-# multiply-add in any of its clones.
-set_source_files_properties(internal/pair_bins.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# multiply-add in any of its clones. No errno and no trap semantics (neither
+# changes a value) let its branch-free loop vectorise.
+set_source_files_properties(internal/pair_bins.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")

@@ -35,9 +35,12 @@ inline float dot(float ax, float ay, float az, float bx, float by, float bz) {
 inline float fast_atan2(float y, float x) {
   const float ax = std::fabs(x), ay = std::fabs(y);
   const float hi = std::max(ax, ay), lo = std::min(ax, ay);
-  const float a = hi > 0.0f ? lo / hi : 0.0f;
+  // Divisions unconditional, selects after: a branch-free loop body.
+  const float q = lo / hi;
+  const float a = hi > 0.0f ? q : 0.0f;
   const bool reduce = a > 0.41421356f;
-  const float r = reduce ? (a - 1.0f) / (a + 1.0f) : a;
+  const float reduced = (a - 1.0f) / (a + 1.0f);
+  const float r = reduce ? reduced : a;
   const float z = r * r;
   float t = (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f) * z * r + r;
   t = reduce ? t + 0.25f * kPi : t;
@@ -46,26 +49,28 @@ inline float fast_atan2(float y, float x) {
   return y < 0.0f ? -t : t;
 }
 
-enum Status : std::uint8_t { kOk = 0, kInvalid = 1, kExact = 2 };
+enum Status : std::int32_t { kOk = 0, kInvalid = 1, kExact = 2 };
 
 /// The vectorisable part: every float below is computed as PCL computes it,
-/// except θ (its bin is kept only away from the edges).
+/// except θ (its bin is kept only away from the edges). Flags are combined
+/// with & and | so that the loop has no branch.
 __attribute__((target_clones("avx2", "default")))
 void kernel(const float* __restrict p1, const float* __restrict n1, const float* __restrict x,
             const float* __restrict y, const float* __restrict z, const float* __restrict nx,
             const float* __restrict ny, const float* __restrict nz, std::size_t m,
             std::int32_t* __restrict b_theta, std::int32_t* __restrict b_alpha,
-            std::int32_t* __restrict b_phi, std::uint8_t* __restrict status) {
+            std::int32_t* __restrict b_phi, std::int32_t* __restrict status) {
+  const float px = p1[0], py = p1[1], pz = p1[2], n1x = n1[0], n1y = n1[1], n1z = n1[2];
   for (std::size_t k = 0; k < m; ++k) {
-    const float dx = x[k] - p1[0], dy = y[k] - p1[1], dz = z[k] - p1[2];
+    const float dx = x[k] - px, dy = y[k] - py, dz = z[k] - pz;
     const float f4 = std::sqrt(dot(dx, dy, dz, dx, dy, dz));
-    const float a1 = dot(n1[0], n1[1], n1[2], dx, dy, dz) / f4;
+    const float a1 = dot(n1x, n1y, n1z, dx, dy, dz) / f4;
     const float a2 = dot(nx[k], ny[k], nz[k], dx, dy, dz) / f4;
     const float m1 = std::fabs(a1), m2 = std::fabs(a2);
     const bool swap = m1 < m2;  // acos|a1| > acos|a2|
-    const bool risky = std::fabs(m1 - m2) < kTieMargin || std::max(m1, m2) > kUnitMargin;
-    const float ux = swap ? nx[k] : n1[0], uy = swap ? ny[k] : n1[1], uz = swap ? nz[k] : n1[2];
-    const float qx = swap ? n1[0] : nx[k], qy = swap ? n1[1] : ny[k], qz = swap ? n1[2] : nz[k];
+    const bool risky = (std::fabs(m1 - m2) < kTieMargin) | (m1 > kUnitMargin) | (m2 > kUnitMargin);
+    const float ux = swap ? nx[k] : n1x, uy = swap ? ny[k] : n1y, uz = swap ? nz[k] : n1z;
+    const float qx = swap ? n1x : nx[k], qy = swap ? n1y : ny[k], qz = swap ? n1z : nz[k];
     const float ex = swap ? -dx : dx, ey = swap ? -dy : dy, ez = swap ? -dz : dz;
     const float phi = swap ? -a2 : a1;
     float vx = ey * uz - ez * uy, vy = ez * ux - ex * uz, vz = ex * uy - ey * ux;
@@ -75,14 +80,15 @@ void kernel(const float* __restrict p1, const float* __restrict n1, const float*
     const float alpha = dot(vx, vy, vz, qx, qy, qz);
     const float theta = fast_atan2(dot(wx, wy, wz, qx, qy, qz), dot(ux, uy, uz, qx, qy, qz));
     const float t = kBins * ((theta + kPi) / (2.0f * kPi));
-    const bool edge = std::fabs(t - std::floor(t + 0.5f)) < kEdgeMargin;
-    const bool invalid = f4 == 0.0f || (!risky && vn == 0.0f);
-    const bool ok = !invalid && !risky && !edge && t == t && alpha == alpha;
-    status[k] = invalid ? kInvalid : ok ? kOk : kExact;
-    b_theta[k] = ok ? static_cast<std::int32_t>(t) : 0;
     const float ta = kBins * ((alpha + 1.0f) / 2.0f), tp = kBins * ((phi + 1.0f) / 2.0f);
-    b_alpha[k] = ok ? static_cast<std::int32_t>(std::floor(ta)) : 0;
-    b_phi[k] = ok ? static_cast<std::int32_t>(std::floor(tp)) : 0;
+    const bool edge = !(std::fabs(t - std::floor(t + 0.5f)) >= kEdgeMargin);  // NaN: edge
+    const bool finite = (ta == ta) & (tp == tp);
+    const bool invalid = (f4 == 0.0f) | (!risky & (vn == 0.0f));
+    const bool ok = !invalid & !risky & !edge & finite;
+    status[k] = invalid ? kInvalid : ok ? kOk : kExact;
+    b_theta[k] = static_cast<std::int32_t>(ok ? t : 0.0f);
+    b_alpha[k] = static_cast<std::int32_t>(std::floor(ok ? ta : 0.0f));
+    b_phi[k] = static_cast<std::int32_t>(std::floor(ok ? tp : 0.0f));
   }
 }
 
@@ -119,8 +125,7 @@ PairBin exact_pair_bin(const Eigen::Vector3f& p1, const Eigen::Vector3f& n1, con
 void pair_bins(const Eigen::Vector3f& p1, const Eigen::Vector3f& n1, const PairCandidates& c,
                std::vector<PairBin>& out) {
   const std::size_t m = c.size();
-  thread_local std::vector<std::int32_t> theta, alpha, phi;
-  thread_local std::vector<std::uint8_t> status;
+  thread_local std::vector<std::int32_t> theta, alpha, phi, status;
   theta.resize(m), alpha.resize(m), phi.resize(m), status.resize(m);
   kernel(p1.data(), n1.data(), c.x.data(), c.y.data(), c.z.data(), c.nx.data(), c.ny.data(), c.nz.data(), m,
          theta.data(), alpha.data(), phi.data(), status.data());
