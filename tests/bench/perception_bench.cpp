@@ -1,8 +1,9 @@
 // The perception pipeline's per-frame cost on the real mOSD Kinect frames
 // (640×480): median time of each stage over repetitions, per frame, and the
 // naive PCL route measured in the same run (see
-// engine/perception/reference_features.h). Prints a table; --json FILE
-// writes the figures.
+// engine/perception/reference_features.h). Prints a table with a digest of
+// each frame's segmentation and features (equal digests across two builds:
+// bit-identical results); --json FILE writes the figures.
 //
 //   affmap_perception_bench [--data DIR] [--repetitions N] [--json FILE] [--naive 0|1]
 //
@@ -72,7 +73,37 @@ struct Frame {
   std::string name;
   std::map<std::string, double> ms;  // stage → median
   std::size_t supervoxels = 0, voxels = 0;
+  std::uint64_t digest = 0;
 };
+
+/// FNV-1a over the bytes of a few arrays: equal digests across two builds
+/// mean bit-identical segmentations and features.
+struct Digest {
+  std::uint64_t h = 1469598103934665603ull;
+  void add(const void* data, std::size_t bytes) {
+    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ static_cast<const unsigned char*>(data)[i]) * 1099511628211ull;
+  }
+  template <typename T>
+  void add(const std::vector<T>& v) { add(v.data(), v.size() * sizeof(T)); }
+};
+
+std::uint64_t digest_of(const core::Segmentation& s, const Eigen::MatrixXf& f) {
+  Digest d;
+  for (const core::Segment& seg : s.segments) {
+    d.add(seg.point_indices);
+    d.add(seg.voxel_indices);
+    d.add(seg.centroid.data(), 3 * sizeof(float));
+    d.add(seg.normal.data(), 3 * sizeof(float));
+  }
+  for (const auto& list : s.adjacency) d.add(list);
+  for (const core::Point& p : s.voxels.points) {
+    d.add(&p.x, sizeof(float)), d.add(&p.y, sizeof(float)), d.add(&p.z, sizeof(float));
+    d.add(&p.r, 3);
+  }
+  for (const Eigen::Vector3f& n : s.voxel_normals) d.add(n.data(), 3 * sizeof(float));
+  d.add(f.data(), static_cast<std::size_t>(f.size()) * sizeof(float));
+  return d.h;
+}
 
 Frame bench_frame(const std::string& path, int repetitions, bool with_naive) {
   Frame frame;
@@ -106,6 +137,7 @@ Frame bench_frame(const std::string& path, int repetitions, bool with_naive) {
   frame.ms["naive_total"] = frame.ms["crop"] + frame.ms["supervoxels"] + frame.ms["naive_features"] + frame.ms["scoring"];
   frame.supervoxels = s.segments.size();
   frame.voxels = s.voxels.size();
+  frame.digest = digest_of(s, f);
   return frame;
 }
 
@@ -140,7 +172,7 @@ int main(int argc, char** argv) {
               "cpu_*: process CPU ms of the stage, all threads\n", repetitions);
   std::printf("%-8s %5s %6s", "frame", "svx", "voxels");
   for (const char* s : stages) std::printf(" %s", s);
-  std::printf(" %8s\n", "naive/x");
+  std::printf(" %8s %16s\n", "naive/x", "digest");
   nlohmann::json out = nlohmann::json::array();
   std::map<std::string, std::vector<double>> all;
   try {
@@ -151,9 +183,13 @@ int main(int argc, char** argv) {
         std::printf(" %*.1f", static_cast<int>(std::strlen(s)), f.ms.at(s));
         all[s].push_back(f.ms.at(s));
       }
-      std::printf(" %8.2f\n", f.ms.at("naive_total") / f.ms.at("total"));
+      std::printf(" %8.2f %016llx\n", f.ms.at("naive_total") / f.ms.at("total"),
+                  static_cast<unsigned long long>(f.digest));
       std::fflush(stdout);
-      out.push_back({{"frame", f.name}, {"supervoxels", f.supervoxels}, {"voxels", f.voxels}, {"median_ms", f.ms}});
+      char hex[17];
+      std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.digest));
+      out.push_back({{"frame", f.name}, {"supervoxels", f.supervoxels}, {"voxels", f.voxels},
+                     {"median_ms", f.ms}, {"digest", hex}});
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "perception bench: %s\n", e.what());
