@@ -69,7 +69,11 @@ core::Segmentation segment(const core::Cloud& cloud, const SupervoxelOptions& op
   vccs.setColorImportance(options.colour_importance);
   vccs.setSpatialImportance(options.spatial_importance);
   vccs.setNormalImportance(options.normal_importance);
-  vccs.setInputCloud(internal::to_pcl_rgba(cloud));
+  // Only the valid points: PCL skips the others anyway, and the clustering
+  // sees the valid ones in the same order, so the result is the same; the
+  // conversion and PCL's labelled copy are a third smaller on a Kinect frame.
+  std::vector<std::uint32_t> source;
+  vccs.setInputCloud(internal::to_pcl_rgba_valid(cloud, source));
   Clusters clusters;
   vccs.extract(clusters);
 
@@ -93,11 +97,15 @@ core::Segmentation segment(const core::Cloud& cloud, const SupervoxelOptions& op
   }
 
   const auto labelled = vccs.getLabeledCloud();
-  AFFMAP_CHECK(labelled->size() == cloud.size());
+  AFFMAP_CHECK(labelled->size() == source.size());
+  // PCL label → dense id + 1 (0: no kept segment), a table rather than a map
+  // lookup per point.
+  std::vector<std::uint32_t> id_of(ids.empty() ? 1 : ids.rbegin()->first + 1, 0);
+  for (const auto& [label, id] : ids) id_of[label] = id + 1;
   for (std::size_t i = 0; i < labelled->size(); ++i) {
-    const auto it = ids.find((*labelled)[i].label);
-    if ((*labelled)[i].label == 0 || it == ids.end()) continue;
-    out.segments[it->second].point_indices.push_back(static_cast<std::uint32_t>(i));
+    const std::uint32_t label = (*labelled)[i].label;
+    if (label == 0 || label >= id_of.size() || id_of[label] == 0) continue;
+    out.segments[id_of[label] - 1].point_indices.push_back(source[i]);
   }
   return out;
 }

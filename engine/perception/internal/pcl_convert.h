@@ -13,6 +13,11 @@ namespace affmap::engine::perception::internal {
 /// Same size and organisation; invalid points stay NaN; alpha = 255.
 pcl::PointCloud<pcl::PointXYZRGBA>::Ptr to_pcl_rgba(const core::Cloud& cloud);
 
+/// Only the valid points, in order (alpha = 255); source receives the index in
+/// `cloud` of each output point (ascending).
+pcl::PointCloud<pcl::PointXYZRGBA>::Ptr to_pcl_rgba_valid(const core::Cloud& cloud,
+                                                          std::vector<std::uint32_t>& source);
+
 /// Only the valid points, in order. indices (when not null) receives the
 /// index in `cloud` of each output point.
 pcl::PointCloud<pcl::PointXYZ>::Ptr to_pcl_xyz_valid(const core::Cloud& cloud,
