@@ -1,5 +1,7 @@
 // affmap: the command-line entry point.
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -17,6 +19,10 @@
 #include "server/version.h"
 
 int main(int argc, char** argv) {
+  // Keep freed memory in the process: glibc would otherwise hand it back to
+  // the kernel after each training step, and every store commit would pay
+  // the page faults again (measured: 2.0 → 0.2 ms CPU per commit).
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   // Logs go to stderr so that stdout carries only results (CSV, JSON).
   spdlog::set_default_logger(spdlog::stderr_color_mt("affmap"));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
@@ -34,6 +40,7 @@ int main(int argc, char** argv) {
   affmap::server::cli::add_cmm_command(app);
   affmap::server::cli::add_runs_command(app);
   affmap::server::cli::add_run_command(app);
+  affmap::server::cli::add_runs_resume_command(app);
   affmap::server::cli::add_experiment_command(app);
   affmap::server::cli::add_perception_commands(app);
 

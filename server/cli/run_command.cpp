@@ -89,4 +89,25 @@ void add_run_command(CLI::App& app) {
   cmd->callback([args] { run_headless(*args); });
 }
 
+void add_runs_resume_command(CLI::App& app) {
+  CLI::App* runs = app.get_subcommand("runs");
+  auto id = std::make_shared<std::int64_t>(0);
+  auto iterations = std::make_shared<std::int64_t>(0);
+  auto out = std::make_shared<std::string>();
+  CLI::App* resume = runs->add_subcommand(
+      "resume", "Continue a stopped, failed or interrupted run exactly where its last stored "
+                "iteration ended (classifier, generators, counters, robot state)");
+  resume->add_option("id", *id, "the run")->required()->check(CLI::PositiveNumber);
+  resume->add_option("--iterations", *iterations, "iterations in all (default: the run's)")
+      ->check(CLI::Range(1, 100000));
+  resume->add_option("--out", *out, "folder of the run's files (default: run-ID), appended to");
+  resume->callback([runs, id, iterations, out] {
+    const std::string db = runs->get_option("--db")->as<std::string>();
+    const std::string dir = out->empty() ? "run-" + std::to_string(*id) : *out;
+    const ReplicationResult result = resume_run(db, *id, *iterations, dir, HeadlessOptions{});
+    if (result.status != "finished") throw Error(result.error);
+    spdlog::info("run {}: finished at iteration {}; files in {}", *id, result.iterations, dir);
+  });
+}
+
 }  // namespace affmap::server::cli

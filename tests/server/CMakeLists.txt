@@ -11,3 +11,9 @@ affmap_test(affmap_server_run_test
 affmap_test(affmap_server_headless_test
   SOURCES run/headless_test.cpp
   LINKS affmap_server LABELS server)
+
+affmap_test(affmap_server_crash_test
+  SOURCES run/run_crash_test.cpp
+  LINKS affmap_server LABELS server)
+target_compile_definitions(affmap_server_crash_test PRIVATE AFFMAP_BINARY="$<TARGET_FILE:affmap>")
+add_dependencies(affmap_server_crash_test affmap)
