@@ -47,15 +47,20 @@ struct Counts {
 void count_segment(const core::Segmentation& s, std::size_t i, float radius, Counts& c,
                    PairCandidates& candidates, std::vector<std::uint32_t>& ends,
                    std::vector<PairBin>& bins) {
-  const pcl::Indices local = local_voxels(s, i);
+  // Ascending, so that the u > v of each v are a suffix (counts are integers:
+  // the order does not matter).
+  pcl::Indices local = local_voxels(s, i);
+  std::sort(local.begin(), local.end());
   const float r2 = radius * radius;
+  candidates.clear();
+  candidates.reserve_more(local.size());
   for (std::uint32_t v : s.segments[i].voxel_indices) {
     const core::Point& pv = s.voxels.points[v];
     candidates.clear();
     ends.clear();
-    for (pcl::index_t ui : local) {
-      const auto u = static_cast<std::uint32_t>(ui);
-      if (u <= v) continue;
+    const auto first = std::upper_bound(local.begin(), local.end(), static_cast<pcl::index_t>(v));
+    for (auto it = first; it != local.end(); ++it) {
+      const auto u = static_cast<std::uint32_t>(*it);
       const core::Point& pu = s.voxels.points[u];
       const float dx = pu.x - pv.x, dy = pu.y - pv.y, dz = pu.z - pv.z;
       // Eigen's Vector4f squaredNorm, lane order included.

@@ -2,8 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 
 #include <pcl/features/pfh_tools.h>
+
+#if __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "pair_bins packs PairBin's bytes little-endian"
+#endif
 
 namespace affmap::engine::perception::internal {
 namespace {
@@ -49,7 +55,8 @@ inline float fast_atan2(float y, float x) {
   return y < 0.0f ? -t : t;
 }
 
-enum Status : std::int32_t { kOk = 0, kInvalid = 1, kExact = 2 };
+/// A code no valid PairBin has (its valid byte is 0 or 1).
+constexpr std::uint32_t kExactCode = 0xFFFFFFFFu;
 
 /// The vectorisable part: every float below is computed as PCL computes it,
 /// except θ (its bin is kept only away from the edges). Flags are combined
@@ -58,8 +65,7 @@ __attribute__((target_clones("avx2", "default")))
 void kernel(const float* __restrict p1, const float* __restrict n1, const float* __restrict x,
             const float* __restrict y, const float* __restrict z, const float* __restrict nx,
             const float* __restrict ny, const float* __restrict nz, std::size_t m,
-            std::int32_t* __restrict b_theta, std::int32_t* __restrict b_alpha,
-            std::int32_t* __restrict b_phi, std::int32_t* __restrict status) {
+            std::uint32_t* __restrict code) {
   const float px = p1[0], py = p1[1], pz = p1[2], n1x = n1[0], n1y = n1[1], n1z = n1[2];
   for (std::size_t k = 0; k < m; ++k) {
     const float dx = x[k] - px, dy = y[k] - py, dz = z[k] - pz;
@@ -85,26 +91,24 @@ void kernel(const float* __restrict p1, const float* __restrict n1, const float*
     const bool finite = (ta == ta) & (tp == tp);
     const bool invalid = (f4 == 0.0f) | (!risky & (vn == 0.0f));
     const bool ok = !invalid & !risky & !edge & finite;
-    status[k] = invalid ? kInvalid : ok ? kOk : kExact;
-    b_theta[k] = static_cast<std::int32_t>(ok ? t : 0.0f);
-    b_alpha[k] = static_cast<std::int32_t>(std::floor(ok ? ta : 0.0f));
-    b_phi[k] = static_cast<std::int32_t>(std::floor(ok ? tp : 0.0f));
+    const std::int32_t bt = std::clamp(static_cast<std::int32_t>(ok ? t : 0.0f), 0, kBins - 1);
+    const std::int32_t ba = std::clamp(static_cast<std::int32_t>(std::floor(ok ? ta : 0.0f)), 0, kBins - 1);
+    const std::int32_t bp = std::clamp(static_cast<std::int32_t>(std::floor(ok ? tp : 0.0f)), 0, kBins - 1);
+    // PairBin's bytes (theta, alpha, phi, valid), little-endian; kExactCode: ask PCL.
+    const std::uint32_t packed = static_cast<std::uint32_t>(bt | ba << 8 | bp << 16 | 1 << 24);
+    code[k] = invalid ? 0u : ok ? packed : kExactCode;
   }
 }
-
-std::uint8_t clamp_bin(std::int32_t b) { return static_cast<std::uint8_t>(std::clamp(b, 0, kBins - 1)); }
 
 }  // namespace
 
 float approx_atan2(float y, float x) { return fast_atan2(y, x); }
 
-void PairCandidates::clear() {
-  for (auto* v : {&x, &y, &z, &nx, &ny, &nz}) v->clear();
-}
-
-void PairCandidates::push(float px, float py, float pz, const Eigen::Vector3f& n) {
-  x.push_back(px), y.push_back(py), z.push_back(pz);
-  nx.push_back(n.x()), ny.push_back(n.y()), nz.push_back(n.z());
+void PairCandidates::reserve_more(std::size_t count) {
+  const std::size_t want = n_ + count;
+  if (want <= x.size()) return;
+  const std::size_t grown = std::max(want, 2 * x.size());
+  for (auto* v : {&x, &y, &z, &nx, &ny, &nz}) v->resize(grown);
 }
 
 PairBin exact_pair_bin(const Eigen::Vector3f& p1, const Eigen::Vector3f& n1, const Eigen::Vector3f& p2,
@@ -124,22 +128,18 @@ PairBin exact_pair_bin(const Eigen::Vector3f& p1, const Eigen::Vector3f& n1, con
 
 void pair_bins(const Eigen::Vector3f& p1, const Eigen::Vector3f& n1, const PairCandidates& c,
                std::vector<PairBin>& out) {
+  static_assert(sizeof(PairBin) == 4 && offsetof(PairBin, valid) == 3, "PairBin is the kernel's 4 bytes");
   const std::size_t m = c.size();
-  thread_local std::vector<std::int32_t> theta, alpha, phi, status;
-  theta.resize(m), alpha.resize(m), phi.resize(m), status.resize(m);
+  thread_local std::vector<std::uint32_t> codes;
+  if (codes.size() < m) codes.resize(m);
   kernel(p1.data(), n1.data(), c.x.data(), c.y.data(), c.z.data(), c.nx.data(), c.ny.data(), c.nz.data(), m,
-         theta.data(), alpha.data(), phi.data(), status.data());
+         codes.data());
   out.resize(m);
+  std::memcpy(static_cast<void*>(out.data()), codes.data(), m * sizeof(std::uint32_t));
   for (std::size_t k = 0; k < m; ++k) {
-    if (status[k] == kExact) {
-      out[k] = exact_pair_bin(p1, n1, Eigen::Vector3f(c.x[k], c.y[k], c.z[k]),
-                              Eigen::Vector3f(c.nx[k], c.ny[k], c.nz[k]));
-      continue;
-    }
-    out[k].valid = status[k] == kOk;
-    out[k].theta = clamp_bin(theta[k]);
-    out[k].alpha = clamp_bin(alpha[k]);
-    out[k].phi = clamp_bin(phi[k]);
+    if (codes[k] != kExactCode) continue;
+    out[k] = exact_pair_bin(p1, n1, Eigen::Vector3f(c.x[k], c.y[k], c.z[k]),
+                            Eigen::Vector3f(c.nx[k], c.ny[k], c.nz[k]));
   }
 }
 

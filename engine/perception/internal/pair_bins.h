@@ -29,12 +29,24 @@ struct PairBin {
   bool valid = false;
 };
 
-/// The other ends of the pairs of one voxel, structure of arrays.
+/// The other ends of the pairs of one voxel, structure of arrays: the first
+/// size() entries of each array are the candidates (the arrays keep their
+/// storage across clear(), so filling them does not allocate).
 struct PairCandidates {
   std::vector<float> x, y, z, nx, ny, nz;
-  void clear();
-  void push(float px, float py, float pz, const Eigen::Vector3f& n);
-  std::size_t size() const { return x.size(); }
+  void clear() { n_ = 0; }
+  /// Makes room for `count` more candidates without allocating in push().
+  void reserve_more(std::size_t count);
+  void push(float px, float py, float pz, const Eigen::Vector3f& n) {
+    if (n_ == x.size()) reserve_more(1);
+    x[n_] = px, y[n_] = py, z[n_] = pz;
+    nx[n_] = n.x(), ny[n_] = n.y(), nz[n_] = n.z();
+    ++n_;
+  }
+  std::size_t size() const { return n_; }
+
+ private:
+  std::size_t n_ = 0;
 };
 
 /// PCL's route for one pair: pcl::computePairFeatures then the binning of
