@@ -33,6 +33,7 @@ struct ExperimentArgs {
   std::string configs = std::string(AFFMAP_SOURCE_DIR) + "/configs/experiments";
   int jobs = 0;
   std::string out;
+  std::string strategy;
 };
 
 std::vector<std::string> split(const std::string& text) {
@@ -111,6 +112,10 @@ void run_experiment(ExperimentArgs args) {
   for (const std::string& name : affordances) {
     ExperimentConfig config = engine::explore::load_experiment(args.configs + "/" + name + ".json");
     config.iterations = args.iterations;
+    if (!args.strategy.empty()) {
+      config.exploration.strategy = args.strategy == "random" ? engine::explore::Strategy::random
+                                                              : engine::explore::Strategy::cmm;
+    }
     for (const std::string& required : config.affordance.requires_) {
       if (!best_models.contains(required)) {
         throw Error(name + " requires " + required + ": list " + required + " before " + name +
@@ -175,6 +180,8 @@ void add_experiment_command(CLI::App& app) {
   cmd->add_option("--configs", args->configs, "folder of the presets NAME.json")
       ->check(CLI::ExistingDirectory)
       ->capture_default_str();
+  cmd->add_option("--strategy", args->strategy, "cmm (default: the presets') or random (the baseline)")
+      ->check(CLI::IsMember({"cmm", "random"}));
   cmd->add_option("--jobs", args->jobs, "replications at once (default: the cores)");
   cmd->add_option("--out", args->out, "output folder")->required();
   cmd->callback([args] { run_experiment(*args); });

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include "engine/core/error.h"
@@ -24,6 +25,7 @@ struct RunArgs {
   std::string db;
   std::vector<std::string> tags;
   std::int64_t resume = 0;
+  std::string strategy;
 };
 
 void run_headless(const RunArgs& args) {
@@ -40,6 +42,11 @@ void run_headless(const RunArgs& args) {
   if (args.config.empty()) throw Error("--config is required (or --resume ID with --db)");
   engine::explore::ExperimentConfig config = engine::explore::load_experiment(args.config);
   if (args.iterations > 0) config.iterations = args.iterations;
+  if (!args.strategy.empty()) {
+    config.exploration = engine::explore::exploration_from_json(
+        nlohmann::json{{"strategy", args.strategy},
+                       {"max_unreachable_per_scene", config.exploration.max_unreachable_per_scene}});
+  }
   if (args.seed >= 0) {
     config.seed = static_cast<std::uint64_t>(args.seed);
     config.classifier.seed = config.seed_for("classifier");
@@ -82,6 +89,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--require", args->requires_,
                   "model of a required affordance, NAME=FILE (model state or run.json); e.g. "
                   "--require push=runs/push/run.json for lift");
+  cmd->add_option("--strategy", args->strategy, "cmm (the seed paper's) or random (the baseline)")
+      ->check(CLI::IsMember({"cmm", "random"}));
   cmd->add_option("--db", args->db, "record the run in this store (SQLite; created if absent)");
   cmd->add_option("--tag", args->tags, "tag of the run in the store (repeatable)");
   cmd->add_option("--resume", args->resume, "continue stored run ID from --db (to --iterations in all)")
