@@ -1,6 +1,7 @@
 #include "engine/perception/features.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -52,6 +53,35 @@ void check_fits(const core::Cloud& cloud, const core::Segmentation& segmentation
   }
 }
 
+/// The three Lab bins of recently seen colours, per thread: neighbouring
+/// points of a supervoxel mostly share a few colours, and srgb_to_lab's three
+/// cube roots are the cost of the histograms. A direct-mapped cache of the
+/// function's own results, so the bins are exactly the uncached ones.
+class LabBinCache {
+ public:
+  /// L, a, b bins of an 8-bit colour.
+  std::array<std::uint8_t, 3> bins(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    const std::uint32_t key = static_cast<std::uint32_t>(r) << 16 | static_cast<std::uint32_t>(g) << 8 | b;
+    Entry& e = entries_[(key * 2654435761u) >> (32 - kBits)];
+    if (e.key != key) {
+      const Lab lab = srgb_to_lab(r, g, b);
+      e.key = key;
+      e.bins = {static_cast<std::uint8_t>(bin_of(lab.l, 0.0f, 100.0f)),
+                static_cast<std::uint8_t>(bin_of(lab.a, -128.0f, 127.0f)),
+                static_cast<std::uint8_t>(bin_of(lab.b, -128.0f, 127.0f))};
+    }
+    return e.bins;
+  }
+
+ private:
+  static constexpr int kBits = 12;
+  struct Entry {
+    std::uint32_t key = 0xFFFFFFFFu;  // no colour
+    std::array<std::uint8_t, 3> bins{};
+  };
+  std::array<Entry, 1u << kBits> entries_{};
+};
+
 }  // namespace
 
 void FeatureOptions::validate() const {
@@ -86,18 +116,20 @@ FeatureOptions feature_options_from_json(const nlohmann::json& json) {
 }
 
 Eigen::VectorXf lab_histogram(const core::Cloud& cloud, const std::vector<std::uint32_t>& indices) {
+  thread_local LabBinCache cache;
   Eigen::VectorXf h = Eigen::VectorXf::Zero(3 * kLabBins);
   const std::size_t n = indices.empty() ? cloud.size() : indices.size();
   if (n == 0) return h;
   for (std::size_t k = 0; k < n; ++k) {
     const core::Point& p = cloud.points[indices.empty() ? k : indices[k]];
-    const Lab lab = srgb_to_lab(p.r, p.g, p.b);
-    h[bin_of(lab.l, 0.0f, 100.0f)] += 1.0f;
-    h[kLabBins + bin_of(lab.a, -128.0f, 127.0f)] += 1.0f;
-    h[2 * kLabBins + bin_of(lab.b, -128.0f, 127.0f)] += 1.0f;
+    const auto bins = cache.bins(p.r, p.g, p.b);
+    h[bins[0]] += 1.0f;
+    h[kLabBins + bins[1]] += 1.0f;
+    h[2 * kLabBins + bins[2]] += 1.0f;
   }
   return h / static_cast<float>(n);
 }
+
 
 Eigen::MatrixXf describe(const core::Cloud& cloud, const core::Segmentation& segmentation,
                          const FeatureOptions& options) {
