@@ -72,8 +72,11 @@ core::Segmentation segment(const core::Cloud& cloud, const SupervoxelOptions& op
   // Only the valid points: PCL skips the others anyway, and the clustering
   // sees the valid ones in the same order, so the result is the same; the
   // conversion and PCL's labelled copy are a third smaller on a Kinect frame.
-  std::vector<std::uint32_t> source;
-  vccs.setInputCloud(internal::to_pcl_rgba_valid(cloud, source));
+  // The converted cloud's storage is kept per thread: a Kinect frame is ~7 MB
+  // of PCL points, and fresh pages cost a fault each on every frame.
+  thread_local pcl::PointCloud<PointT>::Ptr buffer;
+  thread_local std::vector<std::uint32_t> source;
+  vccs.setInputCloud(internal::to_pcl_rgba_valid(cloud, source, buffer));
   Clusters clusters;
   vccs.extract(clusters);
 

@@ -54,7 +54,9 @@ SupervoxelOptions supervoxel_options_from_json(const nlohmann::json& json);
 /// with their mean colour; voxel_normals their VCCS normals (facing the
 /// camera at the origin). Segment::point_indices are ascending indices of
 /// `cloud`. Segment::normal faces the camera. adjacency[i] is ascending.
-/// A cloud with no valid point gives an empty segmentation.
+/// A cloud with no valid point gives an empty segmentation. Each calling
+/// thread keeps its conversion buffer between calls (~8 MB for a 640×480
+/// frame) so that a frame loop does not fault fresh pages in every time.
 /// @param cloud input, camera frame, metres (usually crop()'s output)
 /// @param options validated first
 /// @throw affmap::Error when the options or the cloud are invalid

@@ -23,8 +23,11 @@ pcl::PointCloud<pcl::PointXYZRGBA>::Ptr to_pcl_rgba(const core::Cloud& cloud) {
 }
 
 pcl::PointCloud<pcl::PointXYZRGBA>::Ptr to_pcl_rgba_valid(const core::Cloud& cloud,
-                                                          std::vector<std::uint32_t>& source) {
-  pcl::PointCloud<pcl::PointXYZRGBA>::Ptr out(new pcl::PointCloud<pcl::PointXYZRGBA>);
+                                                          std::vector<std::uint32_t>& source,
+                                                          pcl::PointCloud<pcl::PointXYZRGBA>::Ptr& reuse) {
+  if (!reuse || reuse.use_count() != 1) reuse.reset(new pcl::PointCloud<pcl::PointXYZRGBA>);
+  pcl::PointCloud<pcl::PointXYZRGBA>::Ptr out = reuse;
+  out->clear();
   source.clear();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     if (cloud.points[i].valid()) source.push_back(static_cast<std::uint32_t>(i));

@@ -14,9 +14,11 @@ namespace affmap::engine::perception::internal {
 pcl::PointCloud<pcl::PointXYZRGBA>::Ptr to_pcl_rgba(const core::Cloud& cloud);
 
 /// Only the valid points, in order (alpha = 255); source receives the index in
-/// `cloud` of each output point (ascending).
+/// `cloud` of each output point (ascending). Written into `reuse` (its storage
+/// kept) when nobody else holds it, else into a new cloud; returns that cloud.
 pcl::PointCloud<pcl::PointXYZRGBA>::Ptr to_pcl_rgba_valid(const core::Cloud& cloud,
-                                                          std::vector<std::uint32_t>& source);
+                                                          std::vector<std::uint32_t>& source,
+                                                          pcl::PointCloud<pcl::PointXYZRGBA>::Ptr& reuse);
 
 /// Only the valid points, in order. indices (when not null) receives the
 /// index in `cloud` of each output point.
