@@ -6,8 +6,9 @@
 ///
 /// Two passes: (1) the SPFH of every voxel v of supervoxel j, over the voxels
 /// of j and of its neighbours within the radius, with the VCCS normals —
-/// PCL's pcl::computePairFeatures and FPFHEstimation's binning and 100/k
-/// scale, each unordered pair evaluated once for both of its voxels (PCL's
+/// the bins of PCL's pcl::computePairFeatures (computed by pair_bins.h
+/// without trigonometry, bin for bin the same) and FPFHEstimation's binning
+/// and 100/k scale, each unordered pair evaluated once for both of its voxels (PCL's
 /// pair features are symmetric by construction) and counted in integers, so
 /// the result is exact whatever the thread count; (2) the FPFH at the
 /// centroid of supervoxel i: FPFHEstimation::weightPointSPFHSignature (1/d²
