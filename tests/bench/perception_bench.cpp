@@ -123,6 +123,11 @@ Frame bench_frame(const std::string& path, int repetitions, bool with_naive) {
     t["cpu_supervoxels"].push_back(last_cpu_ms);
     t["features"].push_back(time_ms([&] { f = perception::describe(cropped, s, fo); }));
     t["cpu_features"].push_back(last_cpu_ms);
+  }
+  // The naive route after ours, not interleaved: its OpenMP workers keep
+  // spinning for a while after each region, which would be counted (CPU) and
+  // felt (wall) by the next stage timed.
+  for (int r = 0; r < repetitions; ++r) {
     t["naive_features"].push_back(
         with_naive ? time_ms([&] { naive = perception::describe_naive(cropped, s, fo); }) : 0.0);
     t["cpu_naive_features"].push_back(with_naive ? last_cpu_ms : 0.0);
