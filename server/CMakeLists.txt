@@ -10,6 +10,7 @@ affmap_library(affmap_server
     cli/progress.cpp
     cli/run_command.cpp
     cli/experiment_command.cpp
+    cli/sim_command.cpp
     robot_factory.cpp
     cli/perception_commands.cpp
     run/run.cpp

@@ -1,0 +1,127 @@
+#include "server/cli/sim_command.h"
+
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "engine/core/error.h"
+#include "engine/perception/cloud_io.h"
+#include "engine/perception/display.h"
+#include "robot/sim/sim_robot.h"
+
+namespace affmap::server::cli {
+namespace {
+
+struct SimArgs {
+  std::string scene = "kitchen";
+  std::uint64_t seed = 0;
+};
+
+struct SnapshotArgs {
+  std::string out, png, truth;
+};
+
+struct ActArgs {
+  std::string primitive = "push", at, normal, frame = "camera", arm = "automatic", out;
+};
+
+Eigen::Vector3f parse_xyz(const std::string& text, const std::string& what) {
+  std::stringstream in(text);
+  Eigen::Vector3f v;
+  char comma1 = 0, comma2 = 0;
+  if (!(in >> v.x() >> comma1 >> v.y() >> comma2 >> v.z()) || comma1 != ',' || comma2 != ',' ||
+      !(in >> std::ws).eof() || !v.allFinite()) {
+    throw Error(what + " must be X,Y,Z (three numbers), got \"" + text + "\"");
+  }
+  return v;
+}
+
+std::unique_ptr<robot::sim::SimRobot> make(const SimArgs& args) {
+  robot::sim::SimOptions options;
+  options.seed = args.seed;
+  return robot::sim::make_sim_robot(args.scene, options);
+}
+
+void snapshot(const SimArgs& sim, const SnapshotArgs& args) {
+  auto robot = make(sim);
+  core::Observation seen = robot->observe();
+  core::Cloud& cloud = seen.cloud;
+  if (!args.truth.empty()) {
+    // label 1 where the points afford it (ground truth, for looking at).
+    const std::vector<std::uint8_t> truth = robot->ground_truth(args.truth, cloud);
+    cloud.labels.assign(truth.begin(), truth.end());
+  } else {
+    // label = object index + 1 (0: none).
+    const std::vector<int> objects = robot->object_labels(cloud);
+    cloud.labels.resize(objects.size());
+    for (std::size_t i = 0; i < objects.size(); ++i) cloud.labels[i] = static_cast<std::uint32_t>(objects[i] + 1);
+  }
+  engine::perception::save_cloud(args.out, cloud);
+  if (!args.png.empty() && seen.rgb) engine::perception::write_png(args.png, *seen.rgb);
+  std::printf("%s: %zu points (%zu valid), %ux%u, labels: %s\n", args.out.c_str(), cloud.size(),
+              cloud.valid_count(), cloud.width, cloud.height,
+              args.truth.empty() ? "object index + 1" : ("1 where it affords " + args.truth).c_str());
+}
+
+void act(const SimArgs& sim, const ActArgs& args) {
+  auto robot = make(sim);
+  robot->observe();
+  core::Action action;
+  action.primitive = core::parse_primitive(args.primitive);
+  action.arm = core::parse_arm(args.arm);
+  Eigen::Vector3f target = parse_xyz(args.at, "--at");
+  Eigen::Vector3f normal = args.normal.empty() ? Eigen::Vector3f(0, 0, 1) : parse_xyz(args.normal, "--normal");
+  if (args.frame == "world") {
+    const Eigen::Isometry3f camera_from_world = robot->world_from_camera().inverse();
+    target = camera_from_world * target;
+    normal = camera_from_world.linear() * normal;
+  } else if (args.normal.empty()) {
+    normal = -target.normalized();  // a surface facing the camera
+  }
+  if (normal.norm() < 1e-6f) throw Error("--normal must not be zero");
+  action.target = target;
+  action.normal = normal.normalized();
+  robot->execute(action);
+  std::printf("%s\n", robot::sim::to_string(action.primitive, robot->last_effect()).c_str());
+  if (!args.out.empty()) engine::perception::save_cloud(args.out, robot->observe().cloud);
+}
+
+}  // namespace
+
+void add_sim_command(CLI::App& app) {
+  auto sim = std::make_shared<SimArgs>();
+  CLI::App* cmd = app.add_subcommand("sim", "The built-in simulator: a simulated PR2 at a toy kitchen");
+  cmd->require_subcommand(1);
+  cmd->add_option("--scene", sim->scene, "scene name (configs/scenes) or .json path")->capture_default_str();
+  cmd->add_option("--seed", sim->seed, "sensor noise and physics seed")->capture_default_str();
+
+  auto shot = std::make_shared<SnapshotArgs>();
+  CLI::App* snap = cmd->add_subcommand(
+      "snapshot", "Write one Kinect frame (PCD/PLY, label = object index + 1, or the ground truth "
+                  "of an affordance with --truth) and the camera image");
+  snap->add_option("--out", shot->out, "cloud file (.pcd or .ply)")->required();
+  snap->add_option("--png", shot->png, "the RGB image of the camera");
+  snap->add_option("--truth", shot->truth, "label points that afford it")
+      ->check(CLI::IsMember({"push", "press", "lift"}));
+  snap->callback([sim, shot] { snapshot(*sim, *shot); });
+
+  auto act_args = std::make_shared<ActArgs>();
+  CLI::App* a = cmd->add_subcommand("act", "Apply one primitive and print what moved");
+  a->add_option("--primitive", act_args->primitive, "push, press or lift")
+      ->check(CLI::IsMember({"push", "press", "lift"}))
+      ->capture_default_str();
+  a->add_option("--at", act_args->at, "target X,Y,Z in metres")->required();
+  a->add_option("--normal", act_args->normal,
+                "surface normal X,Y,Z (default: facing the camera; world: up)");
+  a->add_option("--frame", act_args->frame, "camera (optical frame) or world (PR2 base)")
+      ->check(CLI::IsMember({"camera", "world"}))
+      ->capture_default_str();
+  a->add_option("--arm", act_args->arm, "automatic, left or right")->capture_default_str();
+  a->add_option("--out", act_args->out, "write the frame seen after the action here");
+  a->callback([sim, act_args] { act(*sim, *act_args); });
+}
+
+}  // namespace affmap::server::cli

@@ -1,0 +1,57 @@
+// `affmap sim snapshot|act` end to end.
+
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "engine/perception/cloud_io.h"
+#include "temp_dir.h"
+
+namespace affmap {
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result run(const testing::TempDir& dir, const std::string& args) {
+  const std::string out = dir.file("stdout"), err = dir.file("stderr");
+  const int status = std::system((std::string(AFFMAP_BINARY) + " " + args + " >" + out + " 2>" + err).c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, testing::read_text(out), testing::read_text(err)};
+}
+
+TEST(SimCli, SnapshotWritesTheFrameWithGroundTruthLabels) {
+  testing::TempDir dir;
+  const Result r = run(dir, "sim snapshot --out " + dir.file("s.pcd") + " --png " + dir.file("s.png") +
+                                " --truth push");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("217088 points"), std::string::npos) << r.out;
+  const core::Cloud cloud = engine::perception::load_cloud(dir.file("s.pcd"));
+  EXPECT_EQ(cloud.width, 512u);
+  EXPECT_EQ(cloud.height, 424u);
+  ASSERT_TRUE(cloud.has_labels());
+  std::size_t pushable = 0;
+  for (std::uint32_t l : cloud.labels) pushable += l;
+  EXPECT_GT(pushable, 1000u);                 // the toys
+  EXPECT_LT(pushable, cloud.size() / 2);     // not the table, floor, panel
+  EXPECT_TRUE(std::filesystem::exists(dir.file("s.png")));
+}
+
+TEST(SimCli, ActPrintsWhatMoved) {
+  testing::TempDir dir;
+  // wooden_cube_2 stands at (0.57, 0.02) on the table (top at 0.72 m).
+  const Result push = run(dir, "sim act --frame world --at 0.5475,0.02,0.745 --normal -1,0,0");
+  ASSERT_EQ(push.code, 0) << push.err;
+  EXPECT_NE(push.out.find("moved wooden_cube_2"), std::string::npos) << push.out;
+  const Result table = run(dir, "sim act --frame world --at 0.75,-0.05,0.72 --normal 0,0,1");
+  ASSERT_EQ(table.code, 0) << table.err;
+  EXPECT_EQ(table.out.find("moved"), std::string::npos) << table.out;
+  const Result bad = run(dir, "sim act --at 1,2");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("--at must be X,Y,Z (three numbers), got \"1,2\""), std::string::npos) << bad.err;
+}
+
+}  // namespace
+}  // namespace affmap
