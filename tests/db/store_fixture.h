@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "db/store.h"
-#include "tests/server/cli/temp_dir.h"
+#include "tests/support/temp_dir.h"
 
 namespace affmap::db::testing {
 

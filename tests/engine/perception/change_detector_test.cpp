@@ -11,22 +11,16 @@
 #include "engine/perception/cloud_io.h"
 #include "engine/perception/supervoxels.h"
 #include "tests/engine/perception/real_data.h"
+#include "tests/support/error_message.h"
 
 namespace affmap::engine::perception {
 namespace {
 
+using affmap::testing::message_of;
+
 using testing::mosd_object;
 using testing::real_data;
 
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 /// An organised 100 × 100 view of a grey plane at 1 m (2 mm pixels), with
 /// a 4 × 4 cm box 5 cm tall whose top is at (cx, cy). noise shifts z.

@@ -8,23 +8,17 @@
 
 #include "engine/core/error.h"
 #include "tests/engine/perception/real_data.h"
-#include "tests/engine/perception/temp_dir.h"
+#include "tests/support/temp_dir.h"
+#include "tests/support/error_message.h"
 
 namespace affmap::engine::perception {
 namespace {
 
-using testing::real_data;
-using testing::TempDir;
+using affmap::testing::message_of;
 
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using testing::real_data;
+using affmap::testing::TempDir;
+
 
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;

@@ -6,19 +6,13 @@
 #include "engine/core/error.h"
 #include "engine/perception/gripper_detector.h"
 #include "engine/perception/screen_detector.h"
+#include "tests/support/error_message.h"
 
 namespace affmap::engine::perception {
 namespace {
 
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using affmap::testing::message_of;
+
 
 /// A 160 × 120 grey panel with a 40 × 20 status rectangle at (60, 50).
 core::Image panel(core::Rgb screen, float brightness = 1.0f, float noise = 0.0f, unsigned seed = 1) {

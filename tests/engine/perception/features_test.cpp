@@ -10,21 +10,15 @@
 #include "engine/perception/reference_features.h"
 #include "engine/perception/supervoxels.h"
 #include "tests/engine/perception/real_data.h"
+#include "tests/support/error_message.h"
 
 namespace affmap::engine::perception {
 namespace {
 
+using affmap::testing::message_of;
+
 using testing::real_data;
 
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 /// A 30 × 30 cm plane at 1 m, 2 mm grid, with a hemisphere (r 6 cm) bulging
 /// toward the camera in its middle. Colours: plane grey, sphere red.

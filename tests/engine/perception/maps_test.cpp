@@ -5,19 +5,13 @@
 #include "engine/perception/affordances_map.h"
 #include "engine/perception/display.h"
 #include "engine/perception/relevance_map.h"
+#include "tests/support/error_message.h"
 
 namespace affmap::engine::perception {
 namespace {
 
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using affmap::testing::message_of;
+
 
 /// Three segments over a 6-point cloud; point 5 is in none.
 core::Segmentation three_segments() {

@@ -10,22 +10,16 @@
 #include "engine/perception/cloud_io.h"
 #include "tests/engine/perception/real_data.h"
 #include "tests/engine/perception/segmentation_quality.h"
+#include "tests/support/error_message.h"
 
 namespace affmap::engine::perception {
 namespace {
 
+using affmap::testing::message_of;
+
 using testing::mosd_object;
 using testing::real_data;
 
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 /// Two flat 20 × 20 cm patches, red and blue, side by side at 1 m, 2 mm apart.
 core::Cloud two_patches() {

@@ -4,19 +4,13 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "tests/support/error_message.h"
 
 namespace affmap::engine::perception {
 namespace {
 
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using affmap::testing::message_of;
+
 
 core::Cloud grid() {
   core::Cloud c;

@@ -9,8 +9,11 @@
 #include "engine/core/error.h"
 #include "robot/sim/scene_json.h"
 #include "robot/sim/sim_robot.h"
+#include "tests/support/error_message.h"
 
 namespace affmap::robot::sim::testing {
+
+using affmap::testing::message_of;
 
 inline Scene kitchen() { return load_scene(std::string(AFFMAP_SOURCE_DIR) + "/configs/scenes/kitchen.json"); }
 
@@ -29,16 +32,6 @@ inline const SceneObject& object(const SimRobot& robot, const std::string& name)
   const int i = robot.scene().find(name);
   if (i < 0) throw Error("no object " + name);
   return robot.scene().objects[i];
-}
-
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 }  // namespace affmap::robot::sim::testing

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
-#include "temp_dir.h"
+#include "tests/support/temp_dir.h"
 
 namespace affmap::server::cli {
 namespace {

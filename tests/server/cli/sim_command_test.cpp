@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/perception/cloud_io.h"
-#include "temp_dir.h"
+#include "tests/support/temp_dir.h"
 
 namespace affmap {
 namespace {

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "../cli/temp_dir.h"
+#include "tests/support/temp_dir.h"
 
 namespace affmap::server {
 namespace {

@@ -19,7 +19,7 @@
 
 #include "db/store.h"
 #include "engine/core/error.h"
-#include "../cli/temp_dir.h"
+#include "tests/support/temp_dir.h"
 
 extern char** environ;
 

@@ -11,7 +11,7 @@
 
 #include "engine/core/error.h"
 #include "server/run/csv_outputs.h"
-#include "../cli/temp_dir.h"
+#include "tests/support/temp_dir.h"
 
 namespace affmap::server {
 namespace {
