@@ -18,7 +18,9 @@ namespace affmap::server {
 /// samples.csv columns:
 ///   iteration, segment, primitive, target_x, target_y, target_z,
 ///   normal_x, normal_y, normal_z, outcome, reason, label (empty when the
-///   action failed), source, bootstrap, choice_probability, unreachable_before
+///   action failed), source, bootstrap, choice_probability, unreachable_before,
+///   truth (the target supervoxel's ground truth, 1/0, empty without one: for
+///   checking the detector against it; the learner never sees it)
 class CsvOutputs final : public RunListener {
  public:
   /// Creates (truncates) both files in `directory`, writing their headers;

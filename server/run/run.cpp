@@ -88,7 +88,16 @@ IterationReport Run::complete(const engine::explore::Interaction& interaction) {
   report.times = explorer_->stage_times();
   report.observe_ms = observe_ms_;
   report.execute_ms = execute_ms_;
-  if (truth_) report.quality = explorer_->quality(scene_truth_);
+  if (truth_) {
+    report.quality = explorer_->quality(scene_truth_);
+    const auto& segments = explorer_->scene().segmentation.segments;
+    if (interaction.action.segment_id < segments.size()) {
+      std::size_t yes = 0;
+      const auto& points = segments[interaction.action.segment_id].point_indices;
+      for (std::uint32_t i : points) yes += i < scene_truth_.size() && scene_truth_[i] ? 1 : 0;
+      report.target_truth = 2 * yes > points.size();
+    }
+  }
   for (RunListener* listener : listeners_) listener->on_iteration(report, *explorer_);
   return report;
 }

@@ -37,6 +37,9 @@ struct IterationReport {
   std::size_t components_effect = 0, components_no_effect = 0;
   /// Targets found unreachable before this one was acted on.
   int unreachable_before = 0;
+  /// Ground truth of the target supervoxel (majority of its points), for
+  /// diagnosing the detector against the truth; absent without ground truth.
+  std::optional<bool> target_truth;
   engine::explore::StageTimes times;
   /// Robot time: observe and execute, milliseconds.
   double observe_ms = 0, execute_ms = 0;

@@ -42,6 +42,8 @@ void StoreListener::on_iteration(const IterationReport& report,
   if (i.sample) {
     record.sample = db::SampleRecord{*i.sample, i.action, i.outcome,
                                      {{"bootstrap", i.bootstrap},
+                                      {"target_truth", report.target_truth ? nlohmann::json(*report.target_truth)
+                                                                           : nlohmann::json()},
                                       {"choice_probability", i.choice_probability},
                                       {"unreachable_before", report.unreachable_before}}};
   } else {

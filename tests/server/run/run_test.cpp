@@ -192,6 +192,8 @@ TEST(CsvOutputs, OneRowPerIterationWithHeaders) {
   ASSERT_GE(cells.size(), 13u);
   EXPECT_EQ(cells[11], std::stoi(cells[1]) >= 5 ? "1" : "0");
   EXPECT_EQ(cells[12], "detector");
+  ASSERT_EQ(cells.size(), 17u);
+  EXPECT_EQ(cells[16], cells[11]);  // the scripted detector tells the truth
 }
 
 }  // namespace
