@@ -12,6 +12,7 @@
 #include "db/store.h"
 #include "engine/explore/explorer.h"
 #include "store_fixture.h"
+#include "tests/support/scripted_world.h"
 
 namespace affmap::db {
 namespace {
@@ -21,44 +22,10 @@ using engine::explore::Interaction;
 using engine::explore::Scene;
 using testing::TempDir;
 
-constexpr std::size_t kSegments = 12;
+using affmap::testing::ScriptedDetector;
 
-bool truth_of(std::size_t i) { return i >= 6; }
-
-// The scripted world: observation k is a function of k only.
-Scene describe(core::Observation observation) {
-  std::mt19937 rng(static_cast<unsigned>(observation.stamp * 1000));
-  std::normal_distribution<float> noise(0.0f, 0.002f);
-  Scene scene;
-  scene.segmentation.segments.resize(kSegments);
-  scene.features.resize(2, kSegments);
-  for (std::size_t i = 0; i < kSegments; ++i) {
-    core::Segment& s = scene.segmentation.segments[i];
-    s.id = static_cast<std::uint32_t>(i);
-    s.centroid = Eigen::Vector3f(float(i), 0.0f, 1.0f);
-    s.point_indices = {static_cast<std::uint32_t>(i)};
-    const auto c = static_cast<Eigen::Index>(i);
-    scene.features(0, c) = (truth_of(i) ? 0.8f : 0.2f) + 0.004f * float(i % 6) + noise(rng);
-    scene.features(1, c) = (i % 3 == 0 ? 0.8f : 0.2f) + 0.004f * float(i % 6) + noise(rng);
-  }
-  scene.observation = std::move(observation);
-  return scene;
-}
-
-core::Observation observation(double stamp) {
-  core::Observation o;
-  o.stamp = stamp;
-  o.cloud.width = kSegments;
-  o.cloud.points.resize(kSegments);
-  return o;
-}
-
-class ScriptedDetector : public engine::explore::EffectDetector {
- public:
-  engine::explore::Detection detect(const engine::explore::EffectEvidence& e) override {
-    return engine::explore::Detection::of(truth_of(e.target.id));
-  }
-};
+Scene describe(core::Observation o) { return affmap::testing::describe_scripted(std::move(o)); }
+core::Observation observation(double stamp) { return affmap::testing::scripted_observation(stamp); }
 
 std::unique_ptr<Explorer> make_explorer() {
   engine::explore::AffordanceSpec spec;

@@ -11,52 +11,18 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "tests/support/scripted_world.h"
 
 namespace affmap::engine::explore {
 namespace {
 
 using core::Label;
-constexpr std::size_t kSegments = 12;
+constexpr std::size_t kSegments = testing::kScriptedSegments;
+using testing::describe_scripted;
+using testing::ScriptedDetector;
 
-bool truth_of(std::size_t i) { return i >= 6; }
-
-// The scene of observation k: one point per supervoxel, features with noise.
-Scene describe_scripted(core::Observation observation) {
-  std::mt19937 rng(static_cast<unsigned>(observation.stamp * 1000));
-  std::normal_distribution<float> noise(0.0f, 0.002f);
-  Scene scene;
-  scene.segmentation.segments.resize(kSegments);
-  scene.features.resize(2, kSegments);
-  for (std::size_t i = 0; i < kSegments; ++i) {
-    core::Segment& s = scene.segmentation.segments[i];
-    s.id = static_cast<std::uint32_t>(i);
-    s.centroid = Eigen::Vector3f(float(i), 0.0f, 1.0f);
-    s.point_indices = {static_cast<std::uint32_t>(i)};
-    // Clusters: the first feature tells the effect (i ≥ 6), the second tells
-    // the scripted "push" of the composite test (i % 3 == 0).
-    const float spread = 0.004f * float(i % 6);
-    scene.features(0, static_cast<Eigen::Index>(i)) = (truth_of(i) ? 0.8f : 0.2f) + spread + noise(rng);
-    scene.features(1, static_cast<Eigen::Index>(i)) = (i % 3 == 0 ? 0.8f : 0.2f) + spread + noise(rng);
-  }
-  scene.observation = std::move(observation);
-  return scene;
-}
-
-core::Observation observation(double stamp) {
-  core::Observation o;
-  o.stamp = stamp;
-  o.cloud.width = kSegments;
-  o.cloud.points.resize(kSegments);
-  return o;
-}
-
-// Labels from the script's truth (a test double: the real detectors only see clouds).
-class ScriptedDetector : public EffectDetector {
- public:
-  Detection detect(const EffectEvidence& e) override {
-    return Detection::of(truth_of(e.target.id));
-  }
-};
+bool truth_of(std::size_t i) { return testing::scripted_truth(i); }
+core::Observation observation(double stamp) { return testing::scripted_observation(stamp); }
 
 AffordanceSpec spec(int bootstrap = 0) {
   AffordanceSpec s;

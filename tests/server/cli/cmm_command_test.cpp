@@ -6,24 +6,14 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/support/temp_dir.h"
+#include "tests/support/run_affmap.h"
 
 namespace affmap {
 namespace {
 
-struct Result {
-  int code;
-  std::string out, err;
-};
+using Result = testing::CommandResult;
 
-Result run(const testing::TempDir& dir, const std::string& args) {
-  const std::string out = dir.file("stdout"), err = dir.file("stderr");
-  const std::string command =
-      std::string(AFFMAP_BINARY) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, testing::read_text(out),
-          testing::read_text(err)};
-}
+Result run(const testing::TempDir& dir, const std::string& args) { return testing::run_affmap(dir, args); }
 
 // Two classes in 3-d, separable: effect around (1,1,1), no effect around 0.
 std::string stream_csv(std::size_t n, unsigned seed) {

@@ -7,21 +7,14 @@
 #include <gtest/gtest.h>
 
 #include "engine/perception/cloud_io.h"
-#include "tests/support/temp_dir.h"
+#include "tests/support/run_affmap.h"
 
 namespace affmap {
 namespace {
 
-struct Result {
-  int code;
-  std::string out, err;
-};
+using Result = testing::CommandResult;
 
-Result run(const testing::TempDir& dir, const std::string& args) {
-  const std::string out = dir.file("stdout"), err = dir.file("stderr");
-  const int status = std::system((std::string(AFFMAP_BINARY) + " " + args + " >" + out + " 2>" + err).c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, testing::read_text(out), testing::read_text(err)};
-}
+Result run(const testing::TempDir& dir, const std::string& args) { return testing::run_affmap(dir, args); }
 
 const std::string kMosd = std::string(AFFMAP_SHARED_DATA_DIR) + "/mosd";
 

@@ -26,9 +26,8 @@ extern char** environ;
 namespace affmap::server {
 namespace {
 
-// Starts the command; kills it after `ms` unless it ended; returns true when
-// it ended by itself (exit status in *status).
-bool run_and_kill(const std::vector<std::string>& args, int ms, const std::string& log, int* status) {
+// Starts the command with stdout and stderr appended to `log`.
+pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -37,8 +36,16 @@ bool run_and_kill(const std::vector<std::string>& args, int ms, const std::strin
   posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   pid_t pid = 0;
-  EXPECT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  EXPECT_EQ(rc, 0) << "cannot start " << args.front();
+  return pid;
+}
+
+// Starts the command; kills it after `ms` unless it ended; returns true when
+// it ended by itself (exit status in *status).
+bool run_and_kill(const std::vector<std::string>& args, int ms, const std::string& log, int* status) {
+  const pid_t pid = spawn(args, log);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
   while (std::chrono::steady_clock::now() < deadline) {
     if (waitpid(pid, status, WNOHANG) == pid) return true;
@@ -62,16 +69,8 @@ std::int64_t csv_last_iteration(const std::string& path) {
 // Starts the command and kills it once the store holds `iterations` of run 1.
 void kill_after_iterations(const std::vector<std::string>& args, std::int64_t iterations,
                            const std::string& db, const std::string& log) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid = spawn(args, log);
+  ASSERT_GT(pid, 0);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   int status = 0;
   while (std::chrono::steady_clock::now() < deadline) {
