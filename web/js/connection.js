@@ -1,0 +1,196 @@
+// The WebSocket of `affmap serve` (docs/api.md, "WebSocket /ws"): one
+// connection for the page, reconnected with exponential backoff; on every
+// (re)connection the subscriptions are sent again with metrics_from /
+// events_after so that the page catches up without reloading.
+
+import { api, ApiError, getToken } from './api.js';
+import { decodeFrame, FrameError } from './frame.js';
+import { pageStatus, recordError } from './state.js';
+
+const PING_EVERY_MS = 15000;
+const PONG_WITHIN_MS = 20000;
+const BACKOFF_FIRST_MS = 500;
+const BACKOFF_MAX_MS = 15000;
+
+/**
+ * Events: 'state' (detail: {state, text}), 'hello', 'message' (detail: the
+ * JSON message), 'map' (detail: a decoded frame, with `receivedAt`).
+ */
+export class Connection extends EventTarget {
+  constructor() {
+    super();
+    this.ws = null;
+    this.state = 'idle';
+    this.attempt = 0;
+    this.retryTimer = null;
+    this.pingTimer = null;
+    this.pingId = 0;
+    this.lastPong = 0;
+    this.hello = null;
+    /** run id → {streams, maxPoints, from(): {metrics_from, events_after}} */
+    this.subscriptions = new Map();
+  }
+
+  /** Opens the connection (again). */
+  connect() {
+    clearTimeout(this.retryTimer);
+    this.retryTimer = null;
+    if (this.ws) { this.ws.onclose = null; this.ws.close(); }
+    this.setState(this.attempt ? 'reconnecting' : 'connecting',
+      this.attempt ? `reconnecting (attempt ${this.attempt + 1})…` : 'connecting…');
+    const url = `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`;
+    const protocols = ['affmap.v1'];
+    if (getToken()) protocols.push(`affmap.token.${getToken()}`);
+    let ws;
+    try {
+      ws = new WebSocket(url, protocols);
+    } catch (err) {
+      this.fail(`cannot open ${url}: ${err.message}`);
+      return;
+    }
+    ws.binaryType = 'arraybuffer';
+    this.ws = ws;
+    ws.onmessage = (e) => this.onMessage(e);
+    ws.onclose = (e) => this.onClose(e);
+  }
+
+  setState(state, text) {
+    this.state = state;
+    pageStatus.connection = state;
+    this.dispatchEvent(new CustomEvent('state', { detail: { state, text } }));
+  }
+
+  onMessage(event) {
+    if (event.data instanceof ArrayBuffer) {
+      const receivedAt = performance.now();
+      pageStatus.framesReceived += 1;
+      let frame;
+      try {
+        frame = decodeFrame(event.data);
+      } catch (err) {
+        if (!(err instanceof FrameError)) throw err;
+        pageStatus.framesInvalid += 1;
+        recordError(err.message);
+        return;
+      }
+      frame.receivedAt = receivedAt;
+      this.dispatchEvent(new CustomEvent('map', { detail: frame }));
+      return;
+    }
+    let msg;
+    try {
+      msg = JSON.parse(event.data);
+    } catch {
+      recordError('the server sent a text frame that is not JSON');
+      return;
+    }
+    if (msg.op === 'hello') {
+      this.hello = msg;
+      this.attempt = 0;
+      pageStatus.session = msg.session;
+      this.setState('open', 'connected');
+      this.startPings();
+      for (const runId of this.subscriptions.keys()) this.sendSubscribe(runId);
+      this.dispatchEvent(new CustomEvent('hello', { detail: msg }));
+    } else if (msg.op === 'pong') {
+      this.lastPong = performance.now();
+    } else if (msg.op === 'error') {
+      const detail = typeof msg.detail === 'string' ? msg.detail : JSON.stringify(msg.detail ?? '');
+      recordError(`server: ${msg.error}${detail ? ': ' + detail : ''}`);
+    }
+    this.dispatchEvent(new CustomEvent('message', { detail: msg }));
+  }
+
+  async onClose(event) {
+    this.stopPings();
+    this.ws = null;
+    if (this.state === 'closed') return;
+    // A refused upgrade (401) looks like any failed connection to a page:
+    // ask the API whether the token is the reason.
+    try {
+      await api('GET', '/api/health');
+    } catch (err) {
+      if (err instanceof ApiError && err.status === 401) {
+        this.setState('unauthorized', 'token missing or wrong');
+        return;
+      }
+    }
+    const reason = event.code === 4000 ? `closed by the server: ${event.reason}` :
+      event.code === 1006 ? 'connection lost' : `closed (${event.code}${event.reason ? ' ' + event.reason : ''})`;
+    this.scheduleRetry(reason);
+  }
+
+  scheduleRetry(reason) {
+    const delay = Math.min(BACKOFF_MAX_MS, BACKOFF_FIRST_MS * 2 ** this.attempt) * (0.8 + 0.4 * Math.random());
+    this.attempt += 1;
+    pageStatus.reconnects += 1;
+    const until = Date.now() + delay;
+    const tick = () => {
+      const left = Math.max(0, Math.ceil((until - Date.now()) / 1000));
+      this.setState('reconnecting', `${reason}; reconnecting in ${left} s`);
+    };
+    tick();
+    const countdown = setInterval(tick, 1000);
+    this.retryTimer = setTimeout(() => { clearInterval(countdown); this.connect(); }, delay);
+  }
+
+  fail(message) {
+    recordError(message);
+    this.scheduleRetry(message);
+  }
+
+  /** Reconnects now (after the operator gave a token, or asked to). */
+  retryNow() {
+    this.attempt = 0;
+    this.connect();
+  }
+
+  startPings() {
+    this.stopPings();
+    this.lastPong = performance.now();
+    this.pingTimer = setInterval(() => {
+      if (performance.now() - this.lastPong > PONG_WITHIN_MS + PING_EVERY_MS) {
+        recordError('the server stopped answering pings');
+        if (this.ws) this.ws.close(4001, 'no pong');
+        return;
+      }
+      this.send({ op: 'ping', id: ++this.pingId });
+    }, PING_EVERY_MS);
+  }
+
+  stopPings() { clearInterval(this.pingTimer); this.pingTimer = null; }
+
+  send(message) {
+    if (this.ws && this.ws.readyState === WebSocket.OPEN && this.state === 'open') {
+      this.ws.send(JSON.stringify(message));
+      return true;
+    }
+    return false;
+  }
+
+  /**
+   * Subscribes to streams of a run (replacing that run's streams). `from`
+   * is called at each (re)subscription and returns {metrics_from,
+   * events_after} so that only what the page lacks is sent again.
+   */
+  subscribe(runId, streams, { maxPoints = 50000, from = () => ({}) } = {}) {
+    this.subscriptions.set(runId, { streams: [...streams], maxPoints, from });
+    this.sendSubscribe(runId);
+  }
+
+  sendSubscribe(runId) {
+    const sub = this.subscriptions.get(runId);
+    if (!sub) return;
+    this.send({ op: 'subscribe', run: runId, streams: sub.streams, max_points: sub.maxPoints, ...sub.from() });
+  }
+
+  unsubscribe(runId) {
+    if (!this.subscriptions.delete(runId)) return;
+    this.send({ op: 'unsubscribe', run: runId });
+  }
+
+  /** Drops every subscription (when a page is left). */
+  unsubscribeAll() {
+    for (const runId of [...this.subscriptions.keys()]) this.unsubscribe(runId);
+  }
+}

@@ -1,0 +1,203 @@
+// The 3D view of a run's latest map (three.js): orbit, zoom, reset view; the
+// layer's colours; the chosen target, the last action and a highlighted
+// sample marked. Maps are drawn at most once per animation frame, and only
+// the latest one: frames that arrive faster than the page draws are skipped.
+
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { colourPoints } from './colours.js';
+import { h } from './dom.js';
+import { countMapDraw, pageStatus, recordDrawLatency } from './state.js';
+
+export class PointView {
+  /** @param {HTMLElement} root the element the canvas fills */
+  constructor(root) {
+    this.root = root;
+    this.frame = null;      // the frame drawn last
+    this.pending = null;    // the newest frame not drawn yet
+    this.layer = 'rgb';
+    this.threshold = 0;
+    this.highlight = null;  // supervoxel id
+    this.capacity = 0;
+    this.dirty = false;
+    this.viewSet = false;
+    this.disposed = false;
+    try {
+      this.renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
+    } catch (err) {
+      this.renderer = null;
+      pageStatus.webgl = false;
+      root.append(h('p', { class: 'error' }, `The 3D view needs WebGL, which this browser does not give: ${err.message}`));
+      return;
+    }
+    pageStatus.webgl = true;
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    this.renderer.setClearColor(0x111418);
+    this.renderer.domElement.setAttribute('aria-label', '3D view of the map: drag to orbit, wheel to zoom, arrow keys to pan');
+    this.renderer.domElement.tabIndex = 0;
+    root.append(this.renderer.domElement);
+
+    this.scene = new THREE.Scene();
+    // Camera frame of the map: x right, y down, z forward (metres).
+    this.camera = new THREE.PerspectiveCamera(55, 1, 0.01, 50);
+    this.camera.up.set(0, -1, 0);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.listenToKeyEvents(this.renderer.domElement);
+    this.controls.addEventListener('change', () => this.requestDraw());
+
+    this.geometry = new THREE.BufferGeometry();
+    this.material = new THREE.PointsMaterial({ size: 2, sizeAttenuation: false, vertexColors: true });
+    this.points = new THREE.Points(this.geometry, this.material);
+    this.points.frustumCulled = false;
+    this.scene.add(this.points);
+
+    this.targetMarker = ring(0xffffff, 0.03);
+    this.sampleMarker = ring(0xff00ff, 0.035);
+    this.actionArrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 0.12, 0xffaa00, 0.03, 0.02);
+    for (const m of [this.targetMarker, this.sampleMarker, this.actionArrow]) { m.visible = false; this.scene.add(m); }
+
+    this.resizeObserver = new ResizeObserver(() => this.resize());
+    this.resizeObserver.observe(root);
+    this.resize();
+    this.loop = this.loop.bind(this);
+    requestAnimationFrame(this.loop);
+  }
+
+  destroy() {
+    this.disposed = true;
+    if (!this.renderer) return;
+    this.resizeObserver.disconnect();
+    this.controls.dispose();
+    this.geometry.dispose();
+    this.material.dispose();
+    this.renderer.dispose();
+  }
+
+  resize() {
+    const w = Math.max(1, this.root.clientWidth), hgt = Math.max(1, this.root.clientHeight);
+    this.renderer.setSize(w, hgt);
+    this.camera.aspect = w / hgt;
+    this.camera.updateProjectionMatrix();
+    this.requestDraw();
+  }
+
+  /** Takes a new map; it is drawn at the next animation frame unless a newer one comes first. */
+  submit(frame) {
+    if (!this.renderer) return;
+    if (this.pending && this.pending !== this.frame) pageStatus.framesSkipped += 1;
+    this.pending = frame;
+  }
+
+  setLayer(layer) { this.layer = layer; this.recolour(); }
+  setThreshold(t) { this.threshold = t; this.recolour(); }
+
+  /** Marks a sample: its supervoxel (when the map is of its scene) and its target point. */
+  setHighlight(segment, target) {
+    this.highlight = segment;
+    if (!this.renderer) return;
+    if (target) { this.sampleMarker.position.set(...target); this.sampleMarker.visible = true; }
+    else this.sampleMarker.visible = false;
+    this.recolour();
+  }
+
+  /** The last action: an arrow onto its target along −normal. */
+  setLastAction(action) {
+    if (!this.renderer) return;
+    if (!action || !action.target) { this.actionArrow.visible = false; this.requestDraw(); return; }
+    const normal = new THREE.Vector3(...(action.normal || [0, 0, -1])).normalize();
+    const target = new THREE.Vector3(...action.target);
+    this.actionArrow.position.copy(target.clone().addScaledVector(normal, 0.12));
+    this.actionArrow.setDirection(normal.clone().negate());
+    this.actionArrow.visible = true;
+    this.requestDraw();
+  }
+
+  recolour() {
+    if (this.frame && !this.pending) this.pending = this.frame;
+    this.requestDraw();
+  }
+
+  requestDraw() { this.dirty = true; }
+
+  /** Points the camera from the sensor at the middle of the map. */
+  resetView() {
+    const f = this.frame;
+    if (!this.renderer) return;
+    const box = new THREE.Box3();
+    if (f && f.n) {
+      this.geometry.computeBoundingBox();
+      box.copy(this.geometry.boundingBox);
+    } else {
+      box.set(new THREE.Vector3(-0.5, -0.3, 0.5), new THREE.Vector3(0.5, 0.3, 1.2));
+    }
+    const centre = box.getCenter(new THREE.Vector3());
+    this.camera.position.set(0, 0, 0);
+    this.controls.target.copy(centre);
+    this.camera.lookAt(centre);
+    this.controls.update();
+    this.requestDraw();
+  }
+
+  upload(frame) {
+    const n = frame.n;
+    if (n > this.capacity) {
+      this.capacity = Math.max(n, Math.ceil(this.capacity * 1.5));
+      this.positions = new THREE.BufferAttribute(new Float32Array(3 * this.capacity), 3).setUsage(THREE.DynamicDrawUsage);
+      this.colours = new THREE.BufferAttribute(new Uint8Array(3 * this.capacity), 3, true).setUsage(THREE.DynamicDrawUsage);
+      this.geometry.setAttribute('position', this.positions);
+      this.geometry.setAttribute('color', this.colours);
+    }
+    if (frame !== this.frame) {
+      this.positions.array.set(frame.positions);
+      this.positions.clearUpdateRanges();
+      this.positions.addUpdateRange(0, 3 * n);
+      this.positions.needsUpdate = true;
+    }
+    colourPoints(frame, this.layer, this.threshold, this.highlight, this.colours.array);
+    this.colours.clearUpdateRanges();
+    this.colours.addUpdateRange(0, 3 * n);
+    this.colours.needsUpdate = true;
+    this.geometry.setDrawRange(0, n);
+    if (frame.target) { this.targetMarker.position.set(...frame.target); this.targetMarker.visible = true; }
+    else this.targetMarker.visible = false;
+  }
+
+  loop(now) {
+    if (this.disposed) return;
+    requestAnimationFrame(this.loop);
+    const frame = this.pending;
+    if (frame) {
+      this.pending = null;
+      const fresh = frame !== this.frame;
+      this.upload(frame);
+      this.frame = frame;
+      if (!this.viewSet && frame.n) { this.viewSet = true; this.resetView(); }
+      this.dirty = true;
+      if (fresh) this.drawnFresh = frame;
+    }
+    if (!this.dirty) return;
+    this.dirty = false;
+    this.targetMarker.quaternion.copy(this.camera.quaternion);
+    this.sampleMarker.quaternion.copy(this.camera.quaternion);
+    this.renderer.render(this.scene, this.camera);
+    pageStatus.pointsDrawn = this.renderer.info.render.points;
+    if (this.drawnFresh) {
+      const f = this.drawnFresh;
+      this.drawnFresh = null;
+      pageStatus.framesDrawn += 1;
+      pageStatus.lastFrame = { run: f.run, iteration: f.iteration, stream: f.stream, n: f.n,
+        totalPoints: f.totalPoints, decimated: f.decimated };
+      recordDrawLatency(performance.now() - f.receivedAt);
+      countMapDraw(now);
+    }
+  }
+}
+
+/** A flat ring facing the camera, marking a point. */
+function ring(colour, radius) {
+  const geometry = new THREE.RingGeometry(radius * 0.7, radius, 32);
+  const material = new THREE.MeshBasicMaterial({ color: colour, side: THREE.DoubleSide, depthTest: false, transparent: true });
+  const mesh = new THREE.Mesh(geometry, material);
+  mesh.renderOrder = 10;
+  return mesh;
+}

@@ -1,0 +1,78 @@
+// What the page has really done, for people and tests to read:
+// window.affmapState returns a frozen copy on every read. Only the page's
+// own modules write `status` (through the functions below).
+
+const status = {
+  route: '',
+  runId: null,
+  connection: 'connecting',
+  reconnects: 0,
+  session: null,
+  lastError: null,
+  errors: 0,
+  framesReceived: 0,
+  framesDrawn: 0,
+  framesSkipped: 0,
+  framesInvalid: 0,
+  lastFrame: null,
+  pointsDrawn: 0,
+  layer: null,
+  webgl: null,
+  cameraPixelsDrawn: 0,
+  qualityPoints: 0,
+  countsPoints: 0,
+  comparedRuns: 0,
+  comparePoints: 0,
+  samplesShown: 0,
+  eventsShown: 0,
+  runsShown: 0,
+  awaitingLabel: null,
+  fps: 0,
+  mapDrawsPerSecond: 0,
+  drawLatencyMs: { last: null, median: null, p95: null, count: 0 },
+};
+
+/** Mutable record of the page's status (modules update its fields). */
+export const pageStatus = status;
+
+const latencies = [];
+
+/** Records the time from a map frame's arrival to its draw call being issued. */
+export function recordDrawLatency(ms) {
+  latencies.push(ms);
+  if (latencies.length > 500) latencies.shift();
+  const sorted = [...latencies].sort((a, b) => a - b);
+  status.drawLatencyMs = {
+    last: ms,
+    median: sorted[Math.floor(sorted.length / 2)],
+    p95: sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * 0.95))],
+    count: latencies.length,
+  };
+}
+
+/** Records an error the page showed (its message becomes `lastError`). */
+export function recordError(message) {
+  status.lastError = String(message);
+  status.errors += 1;
+}
+
+// The page's own frame rate: animation frames per second, and map draws per
+// second, each over the last second.
+const ticks = [];
+const draws = [];
+/** Counts one map draw (the 3D view calls it after rendering a new map). */
+export function countMapDraw(now) { draws.push(now); }
+function measure(now) {
+  ticks.push(now);
+  while (ticks.length && now - ticks[0] > 1000) ticks.shift();
+  while (draws.length && now - draws[0] > 1000) draws.shift();
+  status.fps = ticks.length;
+  status.mapDrawsPerSecond = draws.length;
+  requestAnimationFrame(measure);
+}
+requestAnimationFrame(measure);
+
+Object.defineProperty(window, 'affmapState', {
+  get() { return Object.freeze(structuredClone(status)); },
+  configurable: false,
+});
