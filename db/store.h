@@ -118,6 +118,10 @@ class Store {
   void annotate(RunId id, const std::optional<std::vector<std::string>>& tags,
                 const std::optional<std::string>& notes, const std::string& origin);
 
+  /// Renames a run; a "renamed" event records it.
+  /// @throw StoreError invalid on an empty name; not_found
+  void rename_run(RunId id, const std::string& name, const std::string& origin);
+
   /// Deletes a run and everything of it.
   /// @throw StoreError invalid when a live process is writing it; not_found
   void delete_run(RunId id);
@@ -161,8 +165,8 @@ class Store {
   RunInfo run(RunId id);
   /// Samples of iterations ≥ from_iteration, in iteration order.
   std::vector<StoredSample> samples(RunId id, std::int64_t from_iteration = 0);
-  /// Metrics in iteration order, then name.
-  std::vector<StoredMetric> metrics(RunId id);
+  /// Metrics of iterations ≥ from_iteration, in iteration order, then name.
+  std::vector<StoredMetric> metrics(RunId id, std::int64_t from_iteration = 0);
   /// Events with id > after_event_id, oldest first.
   std::vector<StoredEvent> events(RunId id, std::int64_t after_event_id = 0);
   /// Label corrections, oldest first.

@@ -16,7 +16,8 @@ constexpr char kSamples[] =
     "outcome_arm, gripper_opening, duration, details, created_at FROM samples "
     "WHERE run_id = ?1 AND iteration >= ?2 ORDER BY iteration";
 constexpr char kMetrics[] =
-    "SELECT iteration, name, value FROM metrics WHERE run_id = ?1 ORDER BY iteration, name";
+    "SELECT iteration, name, value FROM metrics WHERE run_id = ?1 AND iteration >= ?2 "
+    "ORDER BY iteration, name";
 constexpr char kEvents[] =
     "SELECT id, at, origin, kind, detail, iteration FROM events WHERE run_id = ?1 AND id > ?2 "
     "ORDER BY id";
@@ -80,10 +81,10 @@ std::vector<StoredSample> Store::samples(RunId id, std::int64_t from_iteration) 
   return out;
 }
 
-std::vector<StoredMetric> Store::metrics(RunId id) {
+std::vector<StoredMetric> Store::metrics(RunId id, std::int64_t from_iteration) {
   std::vector<StoredMetric> out;
   Query q(*connection_, kMetrics, "reading the metrics of run " + std::to_string(id));
-  q.bind(1, id);
+  q.bind(1, id).bind(2, from_iteration);
   while (q.step()) out.push_back({q.integer(0), {q.text(1), q.optional_real(2)}});
   return out;
 }

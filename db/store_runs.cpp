@@ -27,6 +27,7 @@ constexpr char kSetStatus[] =
 constexpr char kHeartbeat[] = "UPDATE runs SET heartbeat_at = ?2 WHERE id = ?1";
 constexpr char kSetTags[] = "UPDATE runs SET tags = ?2, updated_at = ?3 WHERE id = ?1";
 constexpr char kSetNotes[] = "UPDATE runs SET notes = ?2, updated_at = ?3 WHERE id = ?1";
+constexpr char kRename[] = "UPDATE runs SET name = ?2, updated_at = ?3 WHERE id = ?1";
 constexpr char kDeleteRun[] = "DELETE FROM runs WHERE id = ?1";
 constexpr char kRunIds[] = "SELECT id FROM runs ORDER BY id DESC";
 
@@ -157,6 +158,22 @@ void Store::annotate(RunId id, const std::optional<std::vector<std::string>>& ta
     detail["notes"] = *notes;
   }
   internal::insert_event(*connection_, id, {origin, "annotated", detail, std::nullopt}, now);
+  tx.commit();
+}
+
+void Store::rename_run(RunId id, const std::string& name, const std::string& origin) {
+  require_writer("rename a run");
+  if (name.empty()) internal::throw_invalid("a run needs a name");
+  Transaction tx(*connection_, "renaming " + run_name(id));
+  const RunInfo run = internal::require_run(*connection_, id);
+  const std::string now = internal::utc_now();
+  {
+    Query q(*connection_, kRename, "renaming " + run_name(id));
+    q.bind(1, id).bind(2, name).bind(3, now);
+    q.run();
+  }
+  internal::insert_event(*connection_, id,
+                         {origin, "renamed", {{"from", run.name}, {"to", name}}, std::nullopt}, now);
   tx.commit();
 }
 

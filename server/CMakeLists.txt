@@ -21,6 +21,14 @@ affmap_library(affmap_server
     run/holdout_evaluation.cpp
     run/store_listener.cpp
     run/affordances_figure.cpp
+    cli/serve_command.cpp
+    api/json_input.cpp
+    api/ws_messages.cpp
+    api/api.cpp
+    live/map_frame.cpp
+    live/run_manager.cpp
+    net/static_files.cpp
+    net/http_server.cpp
   LINKS
     affmap_engine_cmm
     affmap_db
@@ -33,7 +41,9 @@ affmap_library(affmap_server
     spdlog::spdlog
     nlohmann_json::nlohmann_json
     opencv_imgproc
-    opencv_imgcodecs)
+    opencv_imgcodecs
+    Boost::headers
+    Threads::Threads)
 target_include_directories(affmap_server PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(affmap_server PRIVATE AFFMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

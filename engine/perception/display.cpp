@@ -53,7 +53,9 @@ core::Cloud recolour(const core::Cloud& cloud, const core::Segmentation& s, Colo
   return out;
 }
 
-core::Rgb ramp(float w) {
+}  // namespace
+
+core::Rgb weight_colour(float w) {
   w = std::clamp(w, 0.0f, 1.0f);
   // blue (0) → cyan → green (0.5) → yellow → red (1)
   const float r = std::clamp(2.0f * w - 0.5f, 0.0f, 1.0f) * 2.0f;
@@ -62,8 +64,6 @@ core::Rgb ramp(float w) {
   auto byte = [](float v) { return static_cast<std::uint8_t>(std::lround(255.0f * std::min(v, 1.0f))); };
   return {byte(r), byte(g), byte(b)};
 }
-
-}  // namespace
 
 core::Rgb segment_colour(std::uint32_t id) {
   const double hue = std::fmod(0.1 + 0.6180339887 * id, 1.0) * 6.0;
@@ -93,7 +93,7 @@ core::Cloud colour_by_weight(const core::Cloud& cloud, const core::Segmentation&
     throw Error("map has " + std::to_string(weights.size()) + " values for " +
                 std::to_string(segmentation.segments.size()) + " supervoxels");
   }
-  return recolour(cloud, segmentation, [&](std::uint32_t id) { return ramp(weights[id]); }, true);
+  return recolour(cloud, segmentation, [&](std::uint32_t id) { return weight_colour(weights[id]); }, true);
 }
 
 core::Cloud colour_by_map(const core::Cloud& cloud, const core::Segmentation& segmentation,

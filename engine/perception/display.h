@@ -17,6 +17,10 @@ namespace affmap::engine::perception {
 /// A fixed, well-spread colour for a segment id (golden-ratio hues).
 core::Rgb segment_colour(std::uint32_t id);
 
+/// The colour of a weight in [0, 1] (clamped) on the maps' ramp: blue (0) →
+/// cyan → green (0.5) → yellow → red (1).
+core::Rgb weight_colour(float weight);
+
 /// The input cloud (same points, order and organisation) coloured by
 /// supervoxel, with labels = supervoxel id + 1 (0 for points in none, which
 /// are black).

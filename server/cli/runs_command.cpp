@@ -237,6 +237,26 @@ ExportFormat parse_export_format(const std::string& text) {
   throw Error("unknown export format \"" + text + "\" (expected csv or json)");
 }
 
+json export_json(db::Store& store, db::RunId id) {
+  const db::ResumeState state = store.load_resume(id);  // one consistent read of the run
+  const json model = state.model ? state.model->to_json() : json();
+  json all = {{"run", run_json(state.run)}, {"model", model}};
+  for (const char* key : {"samples", "metrics", "events", "labels"}) all[key] = json::array();
+  for (const auto& s : store.samples(id)) all["samples"].push_back(sample_json(s));
+  for (const auto& m : store.metrics(id)) {
+    all["metrics"].push_back({{"iteration", m.iteration}, {"name", m.metric.name},
+                              {"value", m.metric.value ? json(*m.metric.value) : json()}});
+  }
+  for (const auto& e : store.events(id)) all["events"].push_back(event_json(e));
+  for (const auto& c : store.label_history(id)) all["labels"].push_back(label_json(c));
+  return all;
+}
+
+std::string export_samples_csv(db::Store& store, db::RunId id) {
+  store.run(id);  // not_found for an unknown run
+  return samples_csv(store.samples(id));
+}
+
 std::vector<std::string> export_run(db::Store& store, db::RunId id, ExportFormat format,
                                     const std::string& out_dir) {
   const db::ResumeState state = store.load_resume(id);  // one consistent read of the run
@@ -251,16 +271,7 @@ std::vector<std::string> export_run(db::Store& store, db::RunId id, ExportFormat
   if (ec) throw Error(out_dir + ": cannot create the folder (" + ec.message() + ")");
   std::vector<std::string> written;
   if (format == ExportFormat::json) {
-    json all = {{"run", run_json(state.run)}, {"model", model}};
-    for (const char* key : {"samples", "metrics", "events", "labels"}) all[key] = json::array();
-    for (const auto& s : samples) all["samples"].push_back(sample_json(s));
-    for (const auto& m : metrics) {
-      all["metrics"].push_back({{"iteration", m.iteration}, {"name", m.metric.name},
-                                {"value", m.metric.value ? json(*m.metric.value) : json()}});
-    }
-    for (const auto& e : events) all["events"].push_back(event_json(e));
-    for (const auto& c : labels) all["labels"].push_back(label_json(c));
-    write_file(base + ".json", all.dump(1) + "\n", &written);
+    write_file(base + ".json", export_json(store, id).dump(1) + "\n", &written);
     return written;
   }
   write_file(base + "/run.json", run_json(state.run).dump(1) + "\n", &written);

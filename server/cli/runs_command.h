@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <CLI/App.hpp>
+#include <nlohmann/json.hpp>
 
 #include "db/store.h"
 
@@ -28,6 +29,14 @@ void show_run(db::Store& store, db::RunId id, bool json, std::ostream& out);
 enum class ExportFormat { csv, json };
 /// @throw affmap::Error naming the text when it is not csv or json
 ExportFormat parse_export_format(const std::string& text);
+
+/// Everything of a run as one JSON object: {"run", "model", "samples",
+/// "metrics", "events", "labels"} (what export --format json writes).
+/// @throw db::StoreError not_found
+nlohmann::json export_json(db::Store& store, db::RunId id);
+/// samples.csv of a run (as export --format csv writes it).
+/// @throw db::StoreError not_found
+std::string export_samples_csv(db::Store& store, db::RunId id);
 
 /// Writes a run to files under out_dir (created if missing; files of an
 /// earlier export of the same run are replaced):

@@ -28,17 +28,6 @@ class AccuracyLog final : public RunListener {
   }
 };
 
-/// A stored run's "config": everything needed to rebuild it, including the
-/// required models themselves (a resume must not depend on other files).
-nlohmann::json stored_config(const ExperimentConfig& config, const RobotChoice& robot,
-                             const std::vector<engine::explore::Requirement>& requirements) {
-  nlohmann::json models = nlohmann::json::object();
-  for (const auto& r : requirements) models[r.name] = r.model.to_json();
-  return {{"experiment", engine::explore::to_json(config)},
-          {"robot", to_string(robot)},
-          {"required_models", models}};
-}
-
 struct Store {
   std::unique_ptr<db::Store> store;
   db::RunId id = 0;
@@ -113,7 +102,7 @@ ReplicationResult run_to_folder(const ExperimentConfig& config, const RobotChoic
     store->store = db::Store::open(options.db_path);
     db::NewRun run;
     run.name = config.name;
-    run.config = stored_config(config, robot, requirements);
+    run.config = stored_run_config(config, robot, requirements);
     run.tags = options.tags;
     run.code_version = std::string(kVersion) + " (" + kRevision + ")";
     store->id = store->store->create_run(run, "cli");
@@ -130,19 +119,11 @@ ReplicationResult resume_run(const std::string& db_path, db::RunId id, std::int6
   store.store = db::Store::open(db_path);
   store.id = id;
   const db::RunInfo info = store.store->run(id);
-  const nlohmann::json& stored = info.config;
-  if (!stored.is_object() || !stored.contains("experiment") || !stored.contains("robot")) {
-    throw Error("run " + std::to_string(id) + " was not recorded by a headless run (no experiment config)");
-  }
-  ExperimentConfig config = engine::explore::experiment_from_json(stored["experiment"]);
+  StoredRunConfig stored = parse_stored_run_config(info.config, id);
+  ExperimentConfig& config = stored.config;
   if (iterations > 0) config.iterations = iterations;
-  std::vector<engine::explore::Requirement> requirements;
-  if (stored.contains("required_models")) {
-    for (const auto& [name, model] : stored["required_models"].items()) {
-      requirements.push_back({name, engine::cmm::Model::from_json(model)});
-    }
-  }
-  const RobotChoice robot = parse_robot_choice(stored["robot"].get<std::string>());
+  const RobotChoice& robot = stored.robot;
+  std::vector<engine::explore::Requirement>& requirements = stored.requirements;
   BuiltRun built = build_run(config, robot, std::move(requirements));
   const db::ResumeState resume = store.store->begin_run(id, "cli");
   if (resume.model) {

@@ -53,6 +53,7 @@ std::optional<IterationReport> Run::step() {
       }
       continue;  // the explorer now needs a new observation
     }
+    for (RunListener* listener : listeners_) listener->on_action(*action, *explorer_);
     auto start = Clock::now();
     const core::Outcome outcome = robot_->execute(*action);
     execute_ms_ += ms_since(start);

@@ -50,6 +50,9 @@ struct IterationReport {
 class RunListener {
  public:
   virtual ~RunListener() = default;
+  /// A target was chosen and the robot is about to act on it (once per
+  /// target tried: an unreachable one is followed by another choice).
+  virtual void on_action(const core::Action& /*action*/, const engine::explore::Explorer& /*explorer*/) {}
   virtual void on_iteration(const IterationReport& report, const engine::explore::Explorer& explorer) = 0;
 };
 

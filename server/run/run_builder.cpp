@@ -81,6 +81,37 @@ BuiltRun build_run(const engine::explore::ExperimentConfig& config, const RobotC
   return out;
 }
 
+nlohmann::json stored_run_config(const engine::explore::ExperimentConfig& config,
+                                 const RobotChoice& robot,
+                                 const std::vector<engine::explore::Requirement>& requirements) {
+  nlohmann::json models = nlohmann::json::object();
+  for (const auto& r : requirements) models[r.name] = r.model.to_json();
+  return {{"experiment", engine::explore::to_json(config)},
+          {"robot", to_string(robot)},
+          {"required_models", models}};
+}
+
+StoredRunConfig parse_stored_run_config(const nlohmann::json& stored, std::int64_t id) {
+  const std::string run = "run " + std::to_string(id);
+  if (!stored.is_object() || !stored.contains("experiment") || !stored.contains("robot") ||
+      !stored["robot"].is_string()) {
+    throw Error(run + " has no experiment config (it was not recorded by affmap run or serve)");
+  }
+  StoredRunConfig out;
+  try {
+    out.config = engine::explore::experiment_from_json(stored["experiment"]);
+    out.robot = parse_robot_choice(stored["robot"].get<std::string>());
+    if (stored.contains("required_models")) {
+      for (const auto& [name, model] : stored["required_models"].items()) {
+        out.requirements.push_back({name, engine::cmm::Model::from_json(model)});
+      }
+    }
+  } catch (const Error& e) {
+    throw Error(run + ": its stored config does not rebuild: " + e.what());
+  }
+  return out;
+}
+
 nlohmann::json run_record(const engine::explore::ExperimentConfig& config,
                           const nlohmann::json& description, const std::string& status,
                           const std::string& error, const Run& run) {

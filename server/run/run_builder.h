@@ -38,6 +38,26 @@ struct BuiltRun {
 BuiltRun build_run(const engine::explore::ExperimentConfig& config, const RobotChoice& robot,
                    std::vector<engine::explore::Requirement> requirements);
 
+/// A stored run's "config" (db::NewRun::config): everything needed to
+/// rebuild it, including the required models themselves (a resume must not
+/// depend on other files):
+///   {"experiment": {...}, "robot": "sim", "required_models": {"push": {...}}}
+nlohmann::json stored_run_config(const engine::explore::ExperimentConfig& config,
+                                 const RobotChoice& robot,
+                                 const std::vector<engine::explore::Requirement>& requirements);
+
+struct StoredRunConfig {
+  engine::explore::ExperimentConfig config;
+  RobotChoice robot;
+  std::vector<engine::explore::Requirement> requirements;
+};
+
+/// Reads back stored_run_config().
+/// @param id the run, for messages
+/// @throw affmap::Error when it was not written by stored_run_config() or
+///        does not parse, naming the run and what is wrong
+StoredRunConfig parse_stored_run_config(const nlohmann::json& stored, std::int64_t id);
+
 /// run.json: the config (defaults explicit), what was built, the outcome
 /// (status, iterations, error), the program's version and the final model.
 nlohmann::json run_record(const engine::explore::ExperimentConfig& config,

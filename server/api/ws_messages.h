@@ -1,0 +1,47 @@
+#pragma once
+/// @file
+/// The client's WebSocket messages (docs/api.md, "Client messages"),
+/// checked field by field.
+
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <variant>
+
+#include <nlohmann/json.hpp>
+
+namespace affmap::server::api {
+
+/// Every stream a client may subscribe to.
+inline const std::set<std::string> kStreams{"state",  "metrics",   "events",     "scene",
+                                            "relevance", "choice", "affordances"};
+inline constexpr std::int64_t kDefaultMaxPoints = 50000;
+inline constexpr std::int64_t kMaxPoints = 200000;
+
+struct Subscribe {
+  std::int64_t run = 0;
+  std::set<std::string> streams;
+  std::int64_t max_points = kDefaultMaxPoints;
+  std::int64_t metrics_from = 1;
+  std::int64_t events_after = 0;
+};
+
+struct Unsubscribe {
+  std::int64_t run = 0;
+  /// nullopt: every stream of that run.
+  std::optional<std::set<std::string>> streams;
+};
+
+struct Ping {
+  nlohmann::json id;  ///< echoed back (any JSON value, null when absent)
+};
+
+using ClientMessage = std::variant<Subscribe, Unsubscribe, Ping>;
+
+/// @throw ApiError 400 ("malformed JSON", or naming the field: "op",
+///        "streams[1]", "max_points"...)
+ClientMessage parse_client_message(std::string_view text);
+
+}  // namespace affmap::server::api

@@ -1,0 +1,12 @@
+#pragma once
+/// @file
+/// `affmap serve`: the exploration server (docs/api.md) on the simulator by
+/// default, with the dashboard, until SIGINT/SIGTERM.
+
+#include <CLI/App.hpp>
+
+namespace affmap::server::cli {
+
+void add_serve_command(CLI::App& app);
+
+}  // namespace affmap::server::cli

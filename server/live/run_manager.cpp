@@ -1,0 +1,998 @@
+#include "server/live/run_manager.h"
+
+#include <chrono>
+#include <filesystem>
+#include <set>
+
+#include <spdlog/spdlog.h>
+
+#include "engine/cmm/model.h"
+#include "engine/explore/experiment_config.h"
+#include "engine/perception/affordances_map.h"
+#include "server/api/api_error.h"
+#include "server/api/json_input.h"
+#include "server/run/run_builder.h"
+#include "server/run/store_listener.h"
+
+namespace affmap::server::live {
+
+using api::ApiError;
+using api::conflict;
+using api::invalid_field;
+using db::RunStatus;
+using Clock = std::chrono::steady_clock;
+
+struct RequirementModel {
+  engine::explore::Requirement requirement;
+  std::string colour;
+};
+
+struct RunManager::Entry {
+  db::RunInfo info;  // config cleared: it is kept parsed below
+  nlohmann::json experiment;
+  std::string affordance, primitive, detector, robot;
+  std::int64_t iterations = 0;
+  std::map<std::string, std::optional<double>> metrics;  // of the last iteration
+  std::shared_ptr<const MapSource> maps;
+  nlohmann::json last_action = nullptr;
+  std::int64_t last_event = 0;
+  bool bootstrapping = false;
+  /// An operation on the idle run is under way (relabel): start/resume wait.
+  bool busy = false;
+};
+
+struct RunManager::Live {
+  enum class State { starting, running, paused, done };
+  std::int64_t id = 0;
+  std::thread thread;
+  std::mutex m;
+  std::condition_variable cv;
+  State state = State::starting;
+  bool pause_requested = false, stop_requested = false, shutdown = false, awaiting = false;
+  std::string pause_origin, pause_reason, stop_origin, stop_reason;
+  Clock::time_point awaiting_since;
+  /// Commands run by the worker between iterations, with its store and
+  /// run; the reply gets what the command returns (null: the run's summary).
+  struct Command {
+    std::function<nlohmann::json(db::Store&, Run&)> apply;
+    Reply reply;
+  };
+  std::deque<Command> commands;
+};
+
+namespace {
+
+nlohmann::json metric_value(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json();
+}
+
+nlohmann::json count_value(const std::map<std::string, std::optional<double>>& m, const char* key) {
+  auto it = m.find(key);
+  if (it == m.end() || !it->second) return 0;
+  return static_cast<std::int64_t>(*it->second);
+}
+
+std::string command_origin(const std::string& origin) { return origin.empty() ? "operator" : origin; }
+
+core::Rgb colour_or(const std::string& text, core::Rgb fallback) {
+  try {
+    return engine::perception::parse_colour(text);
+  } catch (const Error&) {
+    return fallback;
+  }
+}
+
+}  // namespace
+
+/// Records every choice and every iteration of a live run for subscribers:
+/// its maps, metrics, summary and new events.
+class RunManager::Publisher final : public RunListener {
+ public:
+  Publisher(RunManager& manager, std::int64_t id, db::Store& store, std::vector<RequirementModel> extra)
+      : manager_(manager), id_(id), store_(store), extra_(std::move(extra)) {}
+
+  void on_action(const core::Action& action, const engine::explore::Explorer& explorer) override {
+    publish_maps(explorer.iteration() + 1, action, explorer);
+  }
+
+  void on_iteration(const IterationReport& report, const engine::explore::Explorer& explorer) override {
+    const auto& interaction = report.interaction;
+    publish_maps(interaction.iteration, interaction.action, explorer);
+    nlohmann::json row = {{"iteration", interaction.iteration}};
+    std::map<std::string, std::optional<double>> values;
+    for (const db::Metric& m : iteration_metrics(report, explorer.scene().size())) {
+      row[m.name] = metric_value(m.value);
+      values[m.name] = m.value;
+    }
+    {
+      std::lock_guard<std::mutex> lock(manager_.mutex_);
+      Entry& e = manager_.entry_locked(id_);
+      e.metrics = std::move(values);
+      e.bootstrapping = explorer.bootstrapping();
+    }
+    manager_.hub_.metrics(id_, nlohmann::json::array({row}));
+    manager_.refresh(id_, store_, false);
+  }
+
+ private:
+  void publish_maps(std::int64_t iteration, const core::Action& action,
+                    const engine::explore::Explorer& explorer) {
+    std::vector<ExtraLayer> layers;
+    const auto& features = explorer.scene().features;
+    for (const RequirementModel& r : extra_) {
+      if (features.cols() == 0) break;
+      layers.push_back({r.requirement.name, colour_or(r.colour, {245, 130, 48}),
+                        r.requirement.model.evaluate(features).probability.cast<float>()});
+    }
+    auto maps = MapSource::capture(id_, iteration, explorer, action, layers);
+    if (!maps) return;
+    {
+      std::lock_guard<std::mutex> lock(manager_.mutex_);
+      Entry& e = manager_.entry_locked(id_);
+      e.maps = maps;
+      e.last_action = {{"iteration", iteration},
+                       {"target", {action.target.x(), action.target.y(), action.target.z()}},
+                       {"normal", {action.normal.x(), action.normal.y(), action.normal.z()}},
+                       {"segment", action.segment_id},
+                       {"primitive", core::to_string(action.primitive)},
+                       {"arm", core::to_string(action.arm)}};
+    }
+    manager_.hub_.maps(id_, maps);
+  }
+
+  RunManager& manager_;
+  std::int64_t id_;
+  db::Store& store_;
+  std::vector<RequirementModel> extra_;
+};
+
+// ---- construction ------------------------------------------------------------
+
+RunManager::RunManager(ManagerOptions options, Hub& hub) : options_(std::move(options)), hub_(hub) {
+  writer_ = db::Store::open(options_.db_path);
+  for (db::RunId id : writer_->interrupted_at_open()) {
+    spdlog::warn("run {} was interrupted (its process is gone): resume it to continue", id);
+  }
+  // Presets: every configs/experiments/*.json, with its defaults explicit.
+  presets_ = {{"presets", nlohmann::json::array()}};
+  std::vector<std::filesystem::path> files;
+  if (!options_.presets_dir.empty()) {
+    std::error_code ec;
+    for (const auto& f : std::filesystem::directory_iterator(options_.presets_dir, ec)) {
+      if (f.path().extension() == ".json") files.push_back(f.path());
+    }
+    if (ec) throw Error("cannot read the presets folder " + options_.presets_dir + ": " + ec.message());
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& file : files) {
+    const engine::explore::ExperimentConfig config = engine::explore::load_experiment(file.string());
+    const std::string name = file.stem().string();
+    nlohmann::json json = engine::explore::to_json(config);
+    preset_configs_[name] = json;
+    presets_["presets"].push_back({{"name", name},
+                                   {"affordance", config.affordance.name},
+                                   {"requires", config.affordance.requires_},
+                                   {"config", json}});
+  }
+  for (db::RunInfo& info : writer_->list_runs()) {
+    auto e = std::make_unique<Entry>();
+    const db::RunId id = info.id;
+    const nlohmann::json& stored = info.config;
+    if (stored.is_object() && stored.contains("experiment")) {
+      e->experiment = stored["experiment"];
+      const nlohmann::json& a = e->experiment.value("affordance", nlohmann::json::object());
+      e->affordance = a.value("name", "");
+      e->primitive = a.value("primitive", "");
+      e->detector = a.value("detector", "");
+      e->iterations = e->experiment.value("iterations", 0);
+      e->robot = stored.value("robot", "");
+    }
+    info.config = nullptr;
+    if (info.iteration_count > 0) {
+      for (const db::StoredMetric& m : writer_->metrics(id, info.iteration_count)) {
+        e->metrics[m.metric.name] = m.metric.value;
+      }
+    }
+    const auto events = writer_->events(id);
+    if (!events.empty()) e->last_event = events.back().id;
+    e->info = std::move(info);
+    entries_[id] = std::move(e);
+  }
+}
+
+RunManager::~RunManager() { shutdown(); }
+
+void RunManager::shutdown() {
+  std::map<std::int64_t, std::shared_ptr<Live>> live;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    shut_down_ = true;
+    live = live_;
+  }
+  for (auto& [id, l] : live) {
+    {
+      std::lock_guard<std::mutex> lock(l->m);
+      l->shutdown = true;
+    }
+    l->cv.notify_all();
+  }
+  for (auto& [id, l] : live) {
+    if (l->thread.joinable()) l->thread.join();
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  live_.clear();
+}
+
+// ---- reads ---------------------------------------------------------------------
+
+RunManager::Entry& RunManager::entry_locked(std::int64_t id) const {
+  auto it = entries_.find(id);
+  if (it == entries_.end()) throw api::not_found("no run " + std::to_string(id));
+  return *it->second;
+}
+
+nlohmann::json RunManager::summary_locked(const Entry& e) const {
+  const db::RunInfo& info = e.info;
+  std::string status(db::to_string(info.status));
+  nlohmann::json pending = nullptr;
+  bool live = false;
+  auto it = live_.find(info.id);
+  if (it != live_.end()) {
+    Live& l = *it->second;
+    std::lock_guard<std::mutex> lock(l.m);
+    live = l.state != Live::State::done;
+    if (live && l.awaiting && info.status == RunStatus::running) status = "awaiting_label";
+    if (live && l.stop_requested) pending = "stop";
+    else if (live && l.pause_requested && info.status == RunStatus::running) pending = "pause";
+  }
+  auto opt = [](const std::optional<std::string>& s) { return s ? nlohmann::json(*s) : nlohmann::json(); };
+  auto metric = [&](const char* key) {
+    auto m = e.metrics.find(key);
+    return m == e.metrics.end() ? nlohmann::json() : metric_value(m->second);
+  };
+  return {{"id", info.id},
+          {"name", info.name},
+          {"status", status},
+          {"pending", pending},
+          {"status_reason", info.status_reason},
+          {"live", live},
+          {"resumable", !live && info.status != RunStatus::created && db::can_begin(info.status)},
+          {"affordance", e.affordance},
+          {"primitive", e.primitive},
+          {"detector", e.detector},
+          {"robot", e.robot},
+          {"iteration", info.iteration_count},
+          {"iterations", e.iterations},
+          {"bootstrapping", e.bootstrapping},
+          {"samples", {{"effect", count_value(e.metrics, "samples_effect")},
+                       {"no_effect", count_value(e.metrics, "samples_no_effect")}}},
+          {"components", {{"effect", count_value(e.metrics, "components_effect")},
+                          {"no_effect", count_value(e.metrics, "components_no_effect")}}},
+          {"quality", {{"precision", metric("precision")},
+                       {"recall", metric("recall")},
+                       {"balanced_accuracy", metric("balanced_accuracy")}}},
+          {"tags", info.tags},
+          {"notes", info.notes},
+          {"created_at", info.created_at},
+          {"updated_at", info.updated_at},
+          {"started_at", opt(info.started_at)},
+          {"finished_at", opt(info.finished_at)}};
+}
+
+void RunManager::changed_locked() { runs_body_.reset(); }
+
+std::shared_ptr<const std::string> RunManager::runs_body() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!runs_body_) {
+    nlohmann::json runs = nlohmann::json::array();
+    for (auto it = entries_.rbegin(); it != entries_.rend(); ++it) runs.push_back(summary_locked(*it->second));
+    runs_body_ = std::make_shared<const std::string>(nlohmann::json{{"runs", std::move(runs)}}.dump());
+  }
+  return runs_body_;
+}
+
+std::vector<nlohmann::json> RunManager::summaries() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<nlohmann::json> out;
+  for (auto it = entries_.rbegin(); it != entries_.rend(); ++it) out.push_back(summary_locked(*it->second));
+  return out;
+}
+
+nlohmann::json RunManager::summary(std::int64_t id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return summary_locked(entry_locked(id));
+}
+
+nlohmann::json RunManager::details(std::int64_t id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const Entry& e = entry_locked(id);
+  nlohmann::json out = summary_locked(e);
+  out["config"] = e.experiment;
+  out["last_action"] = e.last_action;
+  return out;
+}
+
+std::shared_ptr<const MapSource> RunManager::latest_maps(std::int64_t id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return entry_locked(id).maps;
+}
+
+std::size_t RunManager::run_count() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return entries_.size();
+}
+
+std::size_t RunManager::live_count() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::size_t n = 0;
+  for (const auto& [id, l] : live_) {
+    std::lock_guard<std::mutex> llock(l->m);
+    n += l->state != Live::State::done ? 1 : 0;
+  }
+  return n;
+}
+
+// ---- publishing -------------------------------------------------------------------
+
+void RunManager::refresh(std::int64_t id, db::Store& store, bool status_changed) {
+  db::RunInfo info = store.run(id);
+  info.config = nullptr;
+  nlohmann::json summary;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = entries_.find(id);
+    if (it == entries_.end()) return;  // deleted meanwhile
+    it->second->info = std::move(info);
+    changed_locked();
+    summary = summary_locked(*it->second);
+  }
+  hub_.state(id, summary, status_changed);
+  publish_events(id, store);
+}
+
+void RunManager::publish_events(std::int64_t id, db::Store& store) {
+  std::lock_guard<std::mutex> events_lock(events_mutex_);
+  std::int64_t after = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = entries_.find(id);
+    if (it == entries_.end()) return;
+    after = it->second->last_event;
+  }
+  const auto events = store.events(id, after);
+  if (events.empty()) return;
+  nlohmann::json out = nlohmann::json::array();
+  for (const db::StoredEvent& e : events) {
+    out.push_back({{"id", e.id},
+                   {"at", e.at},
+                   {"origin", e.event.origin},
+                   {"kind", e.event.kind},
+                   {"iteration", e.event.iteration ? nlohmann::json(*e.event.iteration) : nlohmann::json()},
+                   {"detail", e.event.detail}});
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = entries_.find(id);
+    if (it != entries_.end()) it->second->last_event = events.back().id;
+  }
+  hub_.events(id, out);
+}
+
+// ---- creating runs ----------------------------------------------------------------
+
+std::vector<RequirementModel> RunManager::resolve_requirements(const nlohmann::json& config_json,
+                                                              const std::vector<std::string>& requires_) {
+  std::vector<RequirementModel> out;
+  const nlohmann::json requirements = config_json.value("requirements", nlohmann::json::object());
+  for (const std::string& name : requires_) {
+    const std::string field = "config.requirements." + name;
+    if (!requirements.is_object() || !requirements.contains(name)) {
+      throw invalid_field(field, "affordance requires " + name + ": give {\"run\": ID} (a " + name +
+                                     " run of this server) or {\"model\": {model state}}");
+    }
+    api::Fields f(requirements[name], field);
+    const std::optional<std::int64_t> run = f.integer("run", 1, INT64_MAX);
+    const nlohmann::json* model = f.object("model");
+    f.finish();
+    if (run.has_value() == (model != nullptr)) {
+      throw invalid_field(field, "give exactly one of run and model");
+    }
+    std::optional<engine::cmm::Model> loaded;
+    std::string colour;
+    if (model) {
+      try {
+        loaded = engine::cmm::Model::from_json(*model);
+      } catch (const Error& e) {
+        throw invalid_field(field + ".model", e.what());
+      }
+      for (const auto& [preset, json] : preset_configs_) {
+        if (json["affordance"].value("name", "") == name) colour = json["affordance"].value("colour", "");
+      }
+    } else {
+      std::string affordance;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        auto it = entries_.find(*run);
+        if (it == entries_.end()) throw invalid_field(field + ".run", "no run " + std::to_string(*run));
+        affordance = it->second->affordance;
+        colour = it->second->experiment.value("affordance", nlohmann::json::object()).value("colour", "");
+      }
+      if (affordance != name) {
+        throw invalid_field(field + ".run", "run " + std::to_string(*run) + " explores " +
+                                                (affordance.empty() ? "no known affordance" : affordance) +
+                                                ", not " + name);
+      }
+      std::lock_guard<std::mutex> wlock(writer_mutex_);
+      db::ResumeState state = writer_->load_resume(*run);
+      if (!state.model) {
+        throw invalid_field(field + ".run", "run " + std::to_string(*run) + " has no iteration yet");
+      }
+      loaded = std::move(state.model);
+    }
+    RequirementModel r{{name, std::move(*loaded)}, colour};
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+nlohmann::json RunManager::create(const nlohmann::json& body, const std::string& origin) {
+  api::Fields f(body);
+  const std::optional<std::string> preset = f.string("preset", 1, 200);
+  const nlohmann::json* overrides = f.object("config");
+  const std::optional<std::string> name = f.string("name", 1, 200);
+  const auto tags = f.strings("tags", 32, 1, 64);
+  const std::optional<std::string> notes = f.string("notes", 0, 64 * 1024);
+  const bool start_now = f.boolean("start").value_or(false);
+  f.finish();
+  nlohmann::json config_json;
+  if (preset) {
+    auto it = preset_configs_.find(*preset);
+    if (it == preset_configs_.end()) {
+      std::string names;
+      for (const auto& [n, c] : preset_configs_) names += (names.empty() ? "" : ", ") + n;
+      throw invalid_field("preset", "no preset \"" + *preset + "\" (there are: " + names + ")");
+    }
+    config_json = it->second;
+    if (overrides) config_json.merge_patch(*overrides);
+  } else if (overrides) {
+    config_json = *overrides;
+  } else {
+    throw invalid_field("config", "give a preset, a config, or both (the config then overrides the preset)");
+  }
+  engine::explore::ExperimentConfig config;
+  try {
+    config = engine::explore::experiment_from_json(config_json);
+  } catch (const Error& e) {
+    throw invalid_field("config", e.what());
+  }
+  std::vector<RequirementModel> required = resolve_requirements(config_json, config.affordance.requires_);
+  std::vector<engine::explore::Requirement> requirements;
+  nlohmann::json colours = nlohmann::json::object();
+  for (const RequirementModel& r : required) {
+    requirements.push_back(r.requirement);
+    colours[r.requirement.name] = r.colour;
+  }
+  // Build it once now, so that a config the robot or perception rejects is
+  // a 400 here rather than a failed run later.
+  try {
+    build_run(config, options_.robot, requirements);
+  } catch (const Error& e) {
+    throw invalid_field("config", e.what());
+  }
+  db::NewRun run;
+  run.name = name.value_or(config.name.empty() ? config.affordance.name : config.name);
+  run.config = stored_run_config(config, options_.robot, requirements);
+  run.config["required_colours"] = colours;
+  run.tags = tags.value_or(std::vector<std::string>{});
+  run.notes = notes.value_or("");
+  run.code_version = options_.code_version;
+  db::RunId id = 0;
+  {
+    std::lock_guard<std::mutex> wlock(writer_mutex_);
+    id = writer_->create_run(run, command_origin(origin));
+    if (preset) writer_->add_event(id, {command_origin(origin), "command", {{"command", "create"}, {"preset", *preset}}, std::nullopt});
+  }
+  auto e = std::make_unique<Entry>();
+  e->experiment = run.config["experiment"];
+  e->affordance = config.affordance.name;
+  e->primitive = std::string(core::to_string(config.affordance.primitive));
+  e->detector = e->experiment["affordance"].value("detector", "");
+  e->iterations = config.iterations;
+  e->robot = to_string(options_.robot);
+  {
+    std::lock_guard<std::mutex> wlock(writer_mutex_);
+    e->info = writer_->run(id);
+  }
+  e->info.config = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    entries_[id] = std::move(e);
+    changed_locked();
+  }
+  {
+    std::lock_guard<std::mutex> wlock(writer_mutex_);
+    refresh(id, *writer_, true);
+  }
+  if (start_now) return start(id, origin, "");
+  return summary(id);
+}
+
+// ---- commands ------------------------------------------------------------------------
+
+void RunManager::reap_locked() {
+  for (auto it = live_.begin(); it != live_.end();) {
+    bool done = false;
+    {
+      std::lock_guard<std::mutex> lock(it->second->m);
+      done = it->second->state == Live::State::done;
+    }
+    if (done) {
+      if (it->second->thread.joinable()) it->second->thread.join();
+      it = live_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void RunManager::spawn(std::int64_t id) {
+  // Called with mutex_ held, after begin_run made the run ours.
+  auto live = std::make_shared<Live>();
+  live->id = id;
+  live_[id] = live;
+  changed_locked();
+  live->thread = std::thread([this, live] { work(live); });
+}
+
+nlohmann::json RunManager::start(std::int64_t id, const std::string& origin, const std::string& reason) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (shut_down_) throw ApiError(503, "shutting down", "the server is stopping");
+    reap_locked();
+    Entry& e = entry_locked(id);
+    if (live_.count(id)) throw conflict("run " + std::to_string(id) + " is already live");
+    if (e.busy) throw conflict("run " + std::to_string(id) + " is being relabelled; try again");
+    if (e.info.status != RunStatus::created) {
+      throw conflict("run " + std::to_string(id) + " is " + std::string(db::to_string(e.info.status)) +
+                     (db::can_begin(e.info.status) ? ": resume it" : ": it cannot start again"));
+    }
+    std::lock_guard<std::mutex> wlock(writer_mutex_);
+    writer_->begin_run(id, command_origin(origin));
+    if (!reason.empty()) writer_->add_event(id, {command_origin(origin), "command", {{"command", "start"}, {"reason", reason}}, std::nullopt});
+    spawn(id);
+  }
+  std::lock_guard<std::mutex> wlock(writer_mutex_);
+  refresh(id, *writer_, true);
+  return summary(id);
+}
+
+nlohmann::json RunManager::resume(std::int64_t id, const std::string& origin, const std::string& reason) {
+  const std::string who = command_origin(origin);
+  std::shared_ptr<Live> live;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (shut_down_) throw ApiError(503, "shutting down", "the server is stopping");
+    reap_locked();
+    Entry& e = entry_locked(id);
+    auto it = live_.find(id);
+    if (it == live_.end()) {
+      if (e.busy) throw conflict("run " + std::to_string(id) + " is being relabelled; try again");
+      if (e.info.status == RunStatus::created) throw conflict("run " + std::to_string(id) + " is created: start it");
+      if (!db::can_begin(e.info.status)) {
+        throw conflict("run " + std::to_string(id) + " is " + std::string(db::to_string(e.info.status)) +
+                       " and cannot be resumed");
+      }
+      std::lock_guard<std::mutex> wlock(writer_mutex_);
+      writer_->begin_run(id, who);
+      spawn(id);
+    } else {
+      live = it->second;
+    }
+  }
+  if (live) {
+    std::unique_lock<std::mutex> llock(live->m);
+    if (live->stop_requested) throw conflict("run " + std::to_string(id) + " is stopping");
+    if (live->state == Live::State::paused) {
+      {
+        std::lock_guard<std::mutex> wlock(writer_mutex_);
+        writer_->set_status(id, RunStatus::running, who, reason);
+      }
+      live->state = Live::State::running;
+      live->awaiting_since = Clock::now();
+    } else if (live->pause_requested) {
+      live->pause_requested = false;  // cancels a pause not yet effective
+      std::lock_guard<std::mutex> wlock(writer_mutex_);
+      writer_->add_event(id, {who, "command", {{"command", "resume"}, {"cancels", "pause"}}, std::nullopt});
+    } else {
+      throw conflict("run " + std::to_string(id) + " is not paused");
+    }
+    llock.unlock();
+    live->cv.notify_all();
+  }
+  std::lock_guard<std::mutex> wlock(writer_mutex_);
+  refresh(id, *writer_, true);
+  return summary(id);
+}
+
+nlohmann::json RunManager::pause(std::int64_t id, const std::string& origin, const std::string& reason) {
+  const std::string who = command_origin(origin);
+  std::shared_ptr<Live> live;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Entry& e = entry_locked(id);
+    auto it = live_.find(id);
+    if (it == live_.end()) {
+      throw conflict("run " + std::to_string(id) + " is " + std::string(db::to_string(e.info.status)) +
+                     ", not running");
+    }
+    live = it->second;
+  }
+  {
+    std::lock_guard<std::mutex> llock(live->m);
+    if (live->state == Live::State::done || live->stop_requested) {
+      throw conflict("run " + std::to_string(id) + " is ending");
+    }
+    if (live->state == Live::State::paused) throw conflict("run " + std::to_string(id) + " is already paused");
+    if (live->pause_requested) throw conflict("run " + std::to_string(id) + " is already pausing");
+    live->pause_requested = true;
+    live->pause_origin = who;
+    live->pause_reason = reason;
+  }
+  live->cv.notify_all();
+  {
+    std::lock_guard<std::mutex> wlock(writer_mutex_);
+    writer_->add_event(id, {who, "command", {{"command", "pause"}, {"reason", reason}}, std::nullopt});
+    refresh(id, *writer_, true);
+  }
+  return summary(id);
+}
+
+nlohmann::json RunManager::stop(std::int64_t id, const std::string& origin, const std::string& reason) {
+  const std::string who = command_origin(origin);
+  std::shared_ptr<Live> live;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Entry& e = entry_locked(id);
+    auto it = live_.find(id);
+    if (it == live_.end()) {
+      throw conflict("run " + std::to_string(id) + " is " + std::string(db::to_string(e.info.status)) +
+                     ", not live");
+    }
+    live = it->second;
+  }
+  {
+    std::lock_guard<std::mutex> llock(live->m);
+    if (live->state == Live::State::done) throw conflict("run " + std::to_string(id) + " is ending");
+    if (live->stop_requested) throw conflict("run " + std::to_string(id) + " is already stopping");
+    live->stop_requested = true;
+    live->stop_origin = who;
+    live->stop_reason = reason;
+  }
+  live->cv.notify_all();
+  {
+    std::lock_guard<std::mutex> wlock(writer_mutex_);
+    writer_->add_event(id, {who, "command", {{"command", "stop"}, {"reason", reason}}, std::nullopt});
+    refresh(id, *writer_, true);
+  }
+  return summary(id);
+}
+
+nlohmann::json RunManager::annotate(std::int64_t id, const std::optional<std::string>& name,
+                                    const std::optional<std::vector<std::string>>& tags,
+                                    const std::optional<std::string>& notes, const std::string& origin) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    entry_locked(id);
+  }
+  std::lock_guard<std::mutex> wlock(writer_mutex_);
+  if (name) writer_->rename_run(id, *name, command_origin(origin));
+  if (tags || notes) writer_->annotate(id, tags, notes, command_origin(origin));
+  refresh(id, *writer_, true);
+  return summary(id);
+}
+
+void RunManager::label(std::int64_t id, core::Label answer, const std::string& origin, Reply reply) {
+  std::shared_ptr<Live> live;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Entry& e = entry_locked(id);
+    auto it = live_.find(id);
+    if (it == live_.end()) {
+      throw conflict("run " + std::to_string(id) + " is " + std::string(db::to_string(e.info.status)) +
+                     " and awaits no label");
+    }
+    live = it->second;
+  }
+  {
+    std::lock_guard<std::mutex> llock(live->m);
+    if (!live->awaiting) throw conflict("run " + std::to_string(id) + " awaits no label");
+    const std::string who = command_origin(origin);
+    live->commands.push_back({[id, answer, who](db::Store& store, Run& run) -> nlohmann::json {
+                                if (!run.awaiting_label()) {
+                                  throw conflict("run " + std::to_string(id) + " awaits no label");
+                                }
+                                store.add_event(id, {who, "command",
+                                                     {{"command", "label"}, {"label", core::to_string(answer)}},
+                                                     run.explorer().iteration() + 1});
+                                run.label(answer);
+                                return nullptr;
+                              },
+                              std::move(reply)});
+  }
+  live->cv.notify_all();
+}
+
+void RunManager::relabel(std::int64_t id, std::int64_t iteration, core::Label label, const std::string& who,
+                         const std::string& reason, Reply reply) {
+  auto correct = [this, id, iteration, label, who, reason](db::Store& store) {
+    std::optional<db::StoredSample> sample;
+    for (db::StoredSample& s : store.samples(id, iteration)) {
+      if (s.iteration == iteration) sample = std::move(s);
+      break;
+    }
+    if (!sample) {
+      throw api::not_found("run " + std::to_string(id) + " has no sample at iteration " +
+                           std::to_string(iteration));
+    }
+    if (sample->record.sample.label == label) {
+      throw conflict("the sample of iteration " + std::to_string(iteration) + " is already labelled " +
+                     std::string(core::to_string(label)));
+    }
+    return std::make_pair(sample->id, store.relabel_sample(id, sample->id, label, who, reason));
+  };
+  auto answer = [this, id, iteration](db::Store& store) {
+    nlohmann::json sample = nullptr;
+    for (const db::StoredSample& s : store.samples(id, iteration)) {
+      if (s.iteration == iteration) {
+        sample = {{"id", s.id},
+                  {"iteration", s.iteration},
+                  {"label", core::to_string(s.record.sample.label)},
+                  {"source", core::to_string(s.record.sample.source)}};
+      }
+      break;
+    }
+    refresh(id, store, false);
+    return nlohmann::json{{"sample", sample}, {"run", summary(id)}};
+  };
+  std::shared_ptr<Live> live;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Entry& e = entry_locked(id);
+    auto it = live_.find(id);
+    if (it != live_.end()) {
+      live = it->second;
+    } else {
+      if (e.busy) throw conflict("run " + std::to_string(id) + " is being relabelled");
+      e.busy = true;
+    }
+  }
+  if (!live) {
+    // An idle run: corrected here, on the manager's connection.
+    nlohmann::json result;
+    std::exception_ptr error;
+    try {
+      std::lock_guard<std::mutex> wlock(writer_mutex_);
+      correct(*writer_);
+      result = answer(*writer_);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      entry_locked(id).busy = false;
+    }
+    reply(std::move(result), error);
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> llock(live->m);
+    if (live->state == Live::State::done) throw conflict("run " + std::to_string(id) + " is ending; try again");
+    live->commands.push_back({[correct, answer](db::Store& store, Run& run) -> nlohmann::json {
+                                auto corrected = correct(store);
+                                run.explorer().replace_model(std::move(corrected.second));
+                                return answer(store);
+                              },
+                              std::move(reply)});
+  }
+  live->cv.notify_all();
+}
+
+void RunManager::remove(std::int64_t id, const std::string& origin) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    reap_locked();
+    Entry& e = entry_locked(id);
+    if (live_.count(id)) throw conflict("run " + std::to_string(id) + " is live: stop it first");
+    if (e.busy) throw conflict("run " + std::to_string(id) + " is being relabelled");
+    std::lock_guard<std::mutex> wlock(writer_mutex_);
+    writer_->delete_run(id);
+    entries_.erase(id);
+    changed_locked();
+  }
+  spdlog::info("run {} deleted by {}", id, command_origin(origin));
+  hub_.broadcast({{"op", "deleted"}, {"run", id}});
+}
+
+// ---- the worker ---------------------------------------------------------------------
+
+void RunManager::work(std::shared_ptr<Live> live) {
+  const std::int64_t id = live->id;
+  std::unique_ptr<db::Store> store;
+  auto set_status = [&](RunStatus status, const std::string& who, const std::string& reason) {
+    store->set_status(id, status, who, reason);
+    refresh(id, *store, true);
+  };
+  try {
+    db::StoreOptions store_options;
+    store_options.mark_interrupted = false;
+    store = db::Store::open(options_.db_path, store_options);
+    try {
+      const db::RunInfo info = store->run(id);
+      StoredRunConfig stored = parse_stored_run_config(info.config, id);
+      const nlohmann::json colours = info.config.value("required_colours", nlohmann::json::object());
+      std::vector<RequirementModel> extra;
+      for (const auto& r : stored.requirements) {
+        extra.push_back({r, colours.is_object() ? colours.value(r.name, "") : ""});
+      }
+      BuiltRun built = build_run(stored.config, stored.robot, stored.requirements);
+      Run& run = *built.run;
+      const db::ResumeState resume = store->load_resume(id);
+      if (resume.model) {
+        nlohmann::json explorer = resume.state.at("explorer");
+        explorer["model"] = resume.model->to_json();
+        run.explorer().restore(explorer);
+        run.robot().restore_state(resume.state.at("robot"));
+      }
+      StoreListener durable(*store, id, run.robot());
+      Publisher publisher(*this, id, *store, std::move(extra));
+      run.add_listener(&durable);  // first: nothing is shown before it is durable
+      run.add_listener(&publisher);
+      {
+        std::lock_guard<std::mutex> lock(live->m);
+        live->state = Live::State::running;
+      }
+      spdlog::info("run {} live at iteration {} of {}", id, resume.next_iteration, stored.config.iterations);
+      const std::int64_t iterations = stored.config.iterations;
+      for (;;) {
+        std::unique_lock<std::mutex> lock(live->m);
+        if (!live->commands.empty()) {
+          Live::Command command = std::move(live->commands.front());
+          live->commands.pop_front();
+          lock.unlock();
+          nlohmann::json result;
+          std::exception_ptr error;
+          try {
+            result = command.apply(*store, run);
+          } catch (const ApiError&) {
+            error = std::current_exception();
+          } catch (const db::StoreError& e) {
+            if (e.kind() != db::StoreErrorKind::invalid && e.kind() != db::StoreErrorKind::not_found) {
+              command.reply(nullptr, std::current_exception());
+              throw;  // the run cannot go on: it fails
+            }
+            error = std::current_exception();
+          } catch (...) {
+            command.reply(nullptr, std::current_exception());
+            throw;
+          }
+          bool labelled = false;
+          {
+            std::lock_guard<std::mutex> relock(live->m);
+            if (live->awaiting && !run.awaiting_label()) {
+              live->awaiting = false;
+              labelled = true;
+            }
+          }
+          if (labelled) refresh(id, *store, true);
+          if (!error && result.is_null()) result = summary(id);
+          command.reply(std::move(result), error);
+          continue;
+        }
+        if (live->shutdown) {
+          spdlog::info("run {} left running at iteration {}: the server stops", id, run.explorer().iteration());
+          break;
+        }
+        if (live->stop_requested) {
+          const std::string who = live->stop_origin, reason = live->stop_reason;
+          lock.unlock();
+          set_status(RunStatus::stopped, who, reason);
+          break;
+        }
+        if (live->pause_requested && live->state == Live::State::running) {
+          live->pause_requested = false;
+          const std::string who = live->pause_origin, reason = live->pause_reason;
+          live->state = Live::State::paused;
+          lock.unlock();
+          set_status(RunStatus::paused, who, reason);
+          continue;
+        }
+        if (live->state == Live::State::paused) {
+          live->cv.wait(lock, [&] {
+            return !live->commands.empty() || live->shutdown || live->stop_requested ||
+                   live->state != Live::State::paused;
+          });
+          continue;
+        }
+        if (run.awaiting_label()) {
+          if (!live->awaiting) {
+            live->awaiting = true;
+            live->awaiting_since = Clock::now();
+            lock.unlock();
+            refresh(id, *store, true);
+            nlohmann::json action;
+            {
+              std::lock_guard<std::mutex> m(mutex_);
+              action = entry_locked(id).last_action;
+            }
+            hub_.broadcast({{"op", "awaiting_label"},
+                            {"run", id},
+                            {"iteration", run.explorer().iteration() + 1},
+                            {"action", action}});
+            continue;
+          }
+          auto waiting = [&] {
+            return !live->commands.empty() || live->shutdown || live->stop_requested || live->pause_requested;
+          };
+          if (options_.label_timeout_s > 0) {
+            const auto deadline = live->awaiting_since + std::chrono::duration_cast<Clock::duration>(
+                                                             std::chrono::duration<double>(options_.label_timeout_s));
+            if (!live->cv.wait_until(lock, deadline, waiting)) {
+              live->pause_requested = true;
+              live->pause_origin = "run";
+              live->pause_reason = "no operator label within " + std::to_string(options_.label_timeout_s) + " s";
+            }
+          } else {
+            live->cv.wait(lock, waiting);
+          }
+          continue;
+        }
+        if (live->awaiting) {
+          live->awaiting = false;  // labelled
+          lock.unlock();
+          refresh(id, *store, true);
+          continue;
+        }
+        if (run.explorer().iteration() >= iterations) {
+          lock.unlock();
+          set_status(RunStatus::finished, "run", "");
+          break;
+        }
+        lock.unlock();
+        run.step();  // the listeners record and publish it
+      }
+    } catch (const std::exception& e) {
+      spdlog::error("run {} failed: {}", id, e.what());
+      try {
+        set_status(RunStatus::failed, "run", e.what());
+      } catch (const std::exception& f) {
+        spdlog::error("run {}: could not record its failure: {}", id, f.what());
+      }
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("run {}: its worker could not open the store: {}", id, e.what());
+  }
+  // Commands still queued get an answer.
+  std::deque<Live::Command> left;
+  {
+    std::lock_guard<std::mutex> lock(live->m);
+    live->state = Live::State::done;
+    live->awaiting = false;
+    left.swap(live->commands);
+  }
+  for (Live::Command& command : left) {
+    command.reply(nullptr, std::make_exception_ptr(conflict("run " + std::to_string(id) +
+                                                            " ended before the command could apply")));
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    changed_locked();
+  }
+  if (store) {
+    try {
+      refresh(id, *store, true);
+    } catch (const std::exception&) {
+    }
+  }
+}
+
+}  // namespace affmap::server::live

@@ -1,0 +1,141 @@
+#pragma once
+/// @file
+/// The server's runs: creates them from a config, runs each live one on its
+/// own worker thread, takes the operators' commands (start, pause, resume,
+/// stop, label, relabel, annotate), records every command as an event, and
+/// tells the hub what subscribers should see. Thread-safe: the API threads
+/// call it concurrently.
+///
+/// Each run's worker owns its Store connection and is the only writer of its
+/// run while live; commands that must not interleave with an iteration
+/// (operator label, relabel of a live run) are queued to the worker and
+/// answered through a callback once durable. Pause and stop take effect
+/// after the current iteration completes.
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "db/store.h"
+#include "engine/core/label.h"
+#include "server/live/hub.h"
+#include "server/live/map_frame.h"
+#include "server/robot_factory.h"
+
+namespace affmap::server::live {
+
+struct ManagerOptions {
+  std::string db_path;
+  /// Folder of the experiment presets (configs/experiments).
+  std::string presets_dir;
+  /// The robot runs use ("sim": each run has its own simulated world).
+  RobotChoice robot;
+  /// Seconds a run waits for an operator's label before it pauses (0: forever).
+  double label_timeout_s = 0;
+  /// affmap version and revision, kept with each run.
+  std::string code_version;
+};
+
+/// A command's answer, called once from whichever thread completes it: the
+/// JSON result, or an error (an api::ApiError, or another affmap::Error).
+using Reply = std::function<void(nlohmann::json result, std::exception_ptr error)>;
+
+class RunManager {
+ public:
+  /// Opens the store (marking interrupted the runs of dead processes), reads
+  /// the presets and every run's summary.
+  /// @throw affmap::Error / db::StoreError when the store or a preset cannot be read
+  RunManager(ManagerOptions options, Hub& hub);
+  /// Stops every worker after its current iteration; live runs stay
+  /// `running` in the store and are found interrupted at the next start.
+  ~RunManager();
+  RunManager(const RunManager&) = delete;
+  RunManager& operator=(const RunManager&) = delete;
+
+  /// Waits for every worker to end its current iteration and exit (as the
+  /// destructor). Commands are refused afterwards.
+  void shutdown();
+
+  // ---- reads (from memory) -------------------------------------------------
+  /// {"runs": [summary, ...]} newest first, serialised (shared until a change).
+  std::shared_ptr<const std::string> runs_body() const;
+  std::vector<nlohmann::json> summaries() const;
+  /// @throw ApiError 404
+  nlohmann::json summary(std::int64_t id) const;
+  /// The summary plus config and last action. @throw ApiError 404
+  nlohmann::json details(std::int64_t id) const;
+  /// {"presets": [...]}
+  const nlohmann::json& presets() const { return presets_; }
+  /// The run's newest maps, nullptr when none. @throw ApiError 404 (unknown run)
+  std::shared_ptr<const MapSource> latest_maps(std::int64_t id) const;
+  /// Runs in the store; runs live in this server.
+  std::size_t run_count() const;
+  std::size_t live_count() const;
+  const ManagerOptions& options() const { return options_; }
+
+  // ---- commands --------------------------------------------------------------
+  /// POST /api/runs. @return the summary. @throw ApiError 400 naming the field
+  nlohmann::json create(const nlohmann::json& body, const std::string& origin);
+  /// @throw ApiError 404, 409 naming the status
+  nlohmann::json start(std::int64_t id, const std::string& origin, const std::string& reason);
+  nlohmann::json pause(std::int64_t id, const std::string& origin, const std::string& reason);
+  nlohmann::json resume(std::int64_t id, const std::string& origin, const std::string& reason);
+  nlohmann::json stop(std::int64_t id, const std::string& origin, const std::string& reason);
+  /// PATCH /api/runs/{id}. @throw ApiError 400, 404
+  nlohmann::json annotate(std::int64_t id, const std::optional<std::string>& name,
+                          const std::optional<std::vector<std::string>>& tags,
+                          const std::optional<std::string>& notes, const std::string& origin);
+  /// The operator's answer; `reply` gets the summary once the iteration is durable.
+  /// @throw ApiError 404, 409 (not awaiting a label) — before anything is queued
+  void label(std::int64_t id, core::Label label, const std::string& origin, Reply reply);
+  /// Corrects the sample of an iteration; `reply` gets {"sample", "run"}.
+  /// @throw ApiError 404, 409 — when known before queuing
+  void relabel(std::int64_t id, std::int64_t iteration, core::Label label, const std::string& who,
+               const std::string& reason, Reply reply);
+  /// @throw ApiError 404, 409 (live)
+  void remove(std::int64_t id, const std::string& origin);
+
+ private:
+  struct Live;
+  struct Entry;
+  class Publisher;
+
+  Entry& entry_locked(std::int64_t id) const;
+  nlohmann::json summary_locked(const Entry& entry) const;
+  void changed_locked();
+  void refresh(std::int64_t id, db::Store& store, bool status_changed);
+  void publish_events(std::int64_t id, db::Store& store);
+  void spawn(std::int64_t id);
+  void work(std::shared_ptr<Live> live);
+  void reap_locked();
+  std::vector<struct RequirementModel> resolve_requirements(const nlohmann::json& config_json,
+                                                            const std::vector<std::string>& requires_);
+
+  ManagerOptions options_;
+  Hub& hub_;
+  nlohmann::json presets_;
+  std::map<std::string, nlohmann::json> preset_configs_;
+
+  mutable std::mutex mutex_;
+  std::map<std::int64_t, std::unique_ptr<Entry>> entries_;
+  std::map<std::int64_t, std::shared_ptr<Live>> live_;
+  mutable std::shared_ptr<const std::string> runs_body_;
+  bool shut_down_ = false;
+
+  /// The manager's own connection (create, annotate, status of idle runs).
+  std::mutex writer_mutex_;
+  std::unique_ptr<db::Store> writer_;
+  std::mutex events_mutex_;
+};
+
+}  // namespace affmap::server::live
