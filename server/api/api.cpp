@@ -270,7 +270,14 @@ void Api::route(const ApiRequest& request, Respond& respond) {
     if (m != "POST") throw method_not_allowed("POST");
     const Command c = parse_command(request);
     if (what == "start") return reply(200, manager_.start(id, c.origin, c.reason));
-    if (what == "resume") return reply(200, manager_.resume(id, c.origin, c.reason));
+    if (what == "resume") {
+      Respond done = respond;  // respond stays ours until the command is queued
+      manager_.resume(id, c.origin, c.reason, [done](json result, std::exception_ptr error) {
+        done(error ? error_response(error) : json_response(200, result));
+      });
+      respond = nullptr;
+      return;
+    }
     if (what == "pause") return reply(202, manager_.pause(id, c.origin, c.reason));
     return reply(202, manager_.stop(id, c.origin, c.reason));
   }
@@ -281,12 +288,12 @@ void Api::route(const ApiRequest& request, Respond& respond) {
     const core::Label label = parse_label_field(f);
     const auto who = f.string("who", 1, 64);
     f.finish();
-    Respond done = std::move(respond);
-    respond = nullptr;
+    Respond done = respond;  // respond stays ours until the command is queued
     manager_.label(id, label, who ? "operator:" + *who : request.origin,
                    [done](json result, std::exception_ptr error) {
                      done(error ? error_response(error) : json_response(200, result));
                    });
+    respond = nullptr;
     return;
   }
   if (what == "samples") {
@@ -318,12 +325,12 @@ void Api::route(const ApiRequest& request, Respond& respond) {
       const auto who = f.string("who", 1, 64);
       const auto reason = f.string("reason", 0, 1000);
       f.finish();
-      Respond done = std::move(respond);
-      respond = nullptr;
+      Respond done = respond;  // respond stays ours until the command is queued
       manager_.relabel(id, iteration, label, who ? "operator:" + *who : request.origin, reason.value_or(""),
                        [done](json result, std::exception_ptr error) {
                          done(error ? error_response(error) : json_response(200, result));
                        });
+      respond = nullptr;
       return;
     }
     throw not_found("no API path " + request.path);

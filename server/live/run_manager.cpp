@@ -42,7 +42,7 @@ struct RunManager::Entry {
 };
 
 struct RunManager::Live {
-  enum class State { starting, running, paused, done };
+  enum class State { starting, running, paused, ending, done };
   std::int64_t id = 0;
   std::thread thread;
   std::mutex m;
@@ -240,7 +240,8 @@ nlohmann::json RunManager::summary_locked(const Entry& e) const {
   if (it != live_.end()) {
     Live& l = *it->second;
     std::lock_guard<std::mutex> lock(l.m);
-    live = l.state != Live::State::done;
+    live = l.state != Live::State::done &&
+           (info.status == RunStatus::running || info.status == RunStatus::paused);
     if (live && l.awaiting && info.status == RunStatus::running) status = "awaiting_label";
     if (live && l.stop_requested) pending = "stop";
     else if (live && l.pause_requested && info.status == RunStatus::running) pending = "pause";
@@ -544,6 +545,30 @@ void RunManager::spawn(std::int64_t id) {
   live->thread = std::thread([this, live] { work(live); });
 }
 
+void RunManager::begin(std::int64_t id, const std::string& who, const std::string& command,
+                       const std::string& reason) {
+  // The store's begin_run runs outside mutex_ (lock order: writer, then
+  // mutex_); `busy` keeps other commands off the run meanwhile.
+  std::exception_ptr error;
+  try {
+    std::lock_guard<std::mutex> wlock(writer_mutex_);
+    writer_->begin_run(id, who);
+    if (!reason.empty()) {
+      writer_->add_event(id, {who, "command", {{"command", command}, {"reason", reason}}, std::nullopt});
+    }
+  } catch (...) {
+    error = std::current_exception();
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    entry_locked(id).busy = false;
+    if (!error) spawn(id);
+  }
+  if (error) std::rethrow_exception(error);
+  std::lock_guard<std::mutex> wlock(writer_mutex_);
+  refresh(id, *writer_, true);
+}
+
 nlohmann::json RunManager::start(std::int64_t id, const std::string& origin, const std::string& reason) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -551,22 +576,18 @@ nlohmann::json RunManager::start(std::int64_t id, const std::string& origin, con
     reap_locked();
     Entry& e = entry_locked(id);
     if (live_.count(id)) throw conflict("run " + std::to_string(id) + " is already live");
-    if (e.busy) throw conflict("run " + std::to_string(id) + " is being relabelled; try again");
+    if (e.busy) throw conflict("run " + std::to_string(id) + " is busy with another command; try again");
     if (e.info.status != RunStatus::created) {
       throw conflict("run " + std::to_string(id) + " is " + std::string(db::to_string(e.info.status)) +
                      (db::can_begin(e.info.status) ? ": resume it" : ": it cannot start again"));
     }
-    std::lock_guard<std::mutex> wlock(writer_mutex_);
-    writer_->begin_run(id, command_origin(origin));
-    if (!reason.empty()) writer_->add_event(id, {command_origin(origin), "command", {{"command", "start"}, {"reason", reason}}, std::nullopt});
-    spawn(id);
+    e.busy = true;
   }
-  std::lock_guard<std::mutex> wlock(writer_mutex_);
-  refresh(id, *writer_, true);
+  begin(id, command_origin(origin), "start", reason);
   return summary(id);
 }
 
-nlohmann::json RunManager::resume(std::int64_t id, const std::string& origin, const std::string& reason) {
+void RunManager::resume(std::int64_t id, const std::string& origin, const std::string& reason, Reply reply) {
   const std::string who = command_origin(origin);
   std::shared_ptr<Live> live;
   {
@@ -575,48 +596,64 @@ nlohmann::json RunManager::resume(std::int64_t id, const std::string& origin, co
     reap_locked();
     Entry& e = entry_locked(id);
     auto it = live_.find(id);
-    if (it == live_.end()) {
-      if (e.busy) throw conflict("run " + std::to_string(id) + " is being relabelled; try again");
+    if (it != live_.end()) {
+      live = it->second;
+    } else {
+      if (e.busy) throw conflict("run " + std::to_string(id) + " is busy with another command; try again");
       if (e.info.status == RunStatus::created) throw conflict("run " + std::to_string(id) + " is created: start it");
       if (!db::can_begin(e.info.status)) {
         throw conflict("run " + std::to_string(id) + " is " + std::string(db::to_string(e.info.status)) +
                        " and cannot be resumed");
       }
-      std::lock_guard<std::mutex> wlock(writer_mutex_);
-      writer_->begin_run(id, who);
-      spawn(id);
-    } else {
-      live = it->second;
+      e.busy = true;
     }
   }
-  if (live) {
-    std::unique_lock<std::mutex> llock(live->m);
-    if (live->stop_requested) throw conflict("run " + std::to_string(id) + " is stopping");
-    if (live->state == Live::State::paused) {
-      {
-        std::lock_guard<std::mutex> wlock(writer_mutex_);
-        writer_->set_status(id, RunStatus::running, who, reason);
-      }
-      live->state = Live::State::running;
-      live->awaiting_since = Clock::now();
-    } else if (live->pause_requested) {
-      live->pause_requested = false;  // cancels a pause not yet effective
-      std::lock_guard<std::mutex> wlock(writer_mutex_);
-      writer_->add_event(id, {who, "command", {{"command", "resume"}, {"cancels", "pause"}}, std::nullopt});
-    } else {
+  if (!live) {
+    begin(id, who, "resume", reason);
+    reply(summary(id), nullptr);
+    return;
+  }
+  // A live run: its worker resumes it between iterations (or cancels a
+  // pause not yet effective).
+  {
+    std::lock_guard<std::mutex> llock(live->m);
+    if (live->state == Live::State::ending || live->state == Live::State::done || live->stop_requested) {
+      throw conflict("run " + std::to_string(id) + " is ending");
+    }
+    if (live->state != Live::State::paused && !live->pause_requested) {
       throw conflict("run " + std::to_string(id) + " is not paused");
     }
-    llock.unlock();
-    live->cv.notify_all();
+    Live* l = live.get();
+    live->commands.push_back({[this, id, who, reason, l](db::Store& store, Run&) -> nlohmann::json {
+                                std::unique_lock<std::mutex> state_lock(l->m);
+                                if (l->state == Live::State::paused) {
+                                  state_lock.unlock();
+                                  store.set_status(id, RunStatus::running, who, reason);
+                                  state_lock.lock();
+                                  l->state = Live::State::running;
+                                  l->awaiting_since = Clock::now();
+                                  state_lock.unlock();
+                                  refresh(id, store, true);
+                                } else if (l->pause_requested) {
+                                  l->pause_requested = false;
+                                  state_lock.unlock();
+                                  store.add_event(id, {who, "command", {{"command", "resume"}, {"cancels", "pause"}},
+                                                       std::nullopt});
+                                  refresh(id, store, true);
+                                } else {
+                                  throw conflict("run " + std::to_string(id) + " is not paused");
+                                }
+                                return nullptr;
+                              },
+                              std::move(reply)});
   }
-  std::lock_guard<std::mutex> wlock(writer_mutex_);
-  refresh(id, *writer_, true);
-  return summary(id);
+  live->cv.notify_all();
 }
 
 nlohmann::json RunManager::pause(std::int64_t id, const std::string& origin, const std::string& reason) {
   const std::string who = command_origin(origin);
   std::shared_ptr<Live> live;
+  std::string status_text;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     Entry& e = entry_locked(id);
@@ -626,11 +663,12 @@ nlohmann::json RunManager::pause(std::int64_t id, const std::string& origin, con
                      ", not running");
     }
     live = it->second;
+    status_text = std::string(db::to_string(e.info.status));
   }
   {
     std::lock_guard<std::mutex> llock(live->m);
-    if (live->state == Live::State::done || live->stop_requested) {
-      throw conflict("run " + std::to_string(id) + " is ending");
+    if (live->state == Live::State::ending || live->state == Live::State::done || live->stop_requested) {
+      throw conflict("run " + std::to_string(id) + " is " + status_text);
     }
     if (live->state == Live::State::paused) throw conflict("run " + std::to_string(id) + " is already paused");
     if (live->pause_requested) throw conflict("run " + std::to_string(id) + " is already pausing");
@@ -650,6 +688,7 @@ nlohmann::json RunManager::pause(std::int64_t id, const std::string& origin, con
 nlohmann::json RunManager::stop(std::int64_t id, const std::string& origin, const std::string& reason) {
   const std::string who = command_origin(origin);
   std::shared_ptr<Live> live;
+  std::string status_text;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     Entry& e = entry_locked(id);
@@ -659,10 +698,13 @@ nlohmann::json RunManager::stop(std::int64_t id, const std::string& origin, cons
                      ", not live");
     }
     live = it->second;
+    status_text = std::string(db::to_string(e.info.status));
   }
   {
     std::lock_guard<std::mutex> llock(live->m);
-    if (live->state == Live::State::done) throw conflict("run " + std::to_string(id) + " is ending");
+    if (live->state == Live::State::ending || live->state == Live::State::done) {
+      throw conflict("run " + std::to_string(id) + " is " + status_text);
+    }
     if (live->stop_requested) throw conflict("run " + std::to_string(id) + " is already stopping");
     live->stop_requested = true;
     live->stop_origin = who;
@@ -705,7 +747,9 @@ void RunManager::label(std::int64_t id, core::Label answer, const std::string& o
   }
   {
     std::lock_guard<std::mutex> llock(live->m);
-    if (!live->awaiting) throw conflict("run " + std::to_string(id) + " awaits no label");
+    if (!live->awaiting || live->state == Live::State::ending || live->state == Live::State::done) {
+      throw conflict("run " + std::to_string(id) + " awaits no label");
+    }
     const std::string who = command_origin(origin);
     live->commands.push_back({[id, answer, who](db::Store& store, Run& run) -> nlohmann::json {
                                 if (!run.awaiting_label()) {
@@ -786,7 +830,9 @@ void RunManager::relabel(std::int64_t id, std::int64_t iteration, core::Label la
   }
   {
     std::lock_guard<std::mutex> llock(live->m);
-    if (live->state == Live::State::done) throw conflict("run " + std::to_string(id) + " is ending; try again");
+    if (live->state == Live::State::ending || live->state == Live::State::done) {
+      throw conflict("run " + std::to_string(id) + " is ending; try again");
+    }
     live->commands.push_back({[correct, answer](db::Store& store, Run& run) -> nlohmann::json {
                                 auto corrected = correct(store);
                                 run.explorer().replace_model(std::move(corrected.second));
@@ -803,12 +849,26 @@ void RunManager::remove(std::int64_t id, const std::string& origin) {
     reap_locked();
     Entry& e = entry_locked(id);
     if (live_.count(id)) throw conflict("run " + std::to_string(id) + " is live: stop it first");
-    if (e.busy) throw conflict("run " + std::to_string(id) + " is being relabelled");
+    if (e.busy) throw conflict("run " + std::to_string(id) + " is busy with another command; try again");
+    e.busy = true;
+  }
+  std::exception_ptr error;
+  try {
     std::lock_guard<std::mutex> wlock(writer_mutex_);
     writer_->delete_run(id);
-    entries_.erase(id);
-    changed_locked();
+  } catch (...) {
+    error = std::current_exception();
   }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (error) {
+      entry_locked(id).busy = false;
+    } else {
+      entries_.erase(id);
+      changed_locked();
+    }
+  }
+  if (error) std::rethrow_exception(error);
   spdlog::info("run {} deleted by {}", id, command_origin(origin));
   hub_.broadcast({{"op", "deleted"}, {"run", id}});
 }
@@ -971,11 +1031,11 @@ void RunManager::work(std::shared_ptr<Live> live) {
   } catch (const std::exception& e) {
     spdlog::error("run {}: its worker could not open the store: {}", id, e.what());
   }
-  // Commands still queued get an answer.
+  // No command is queued from now on; those still queued get an answer.
   std::deque<Live::Command> left;
   {
     std::lock_guard<std::mutex> lock(live->m);
-    live->state = Live::State::done;
+    live->state = Live::State::ending;
     live->awaiting = false;
     left.swap(live->commands);
   }
@@ -983,16 +1043,17 @@ void RunManager::work(std::shared_ptr<Live> live) {
     command.reply(nullptr, std::make_exception_ptr(conflict("run " + std::to_string(id) +
                                                             " ended before the command could apply")));
   }
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    changed_locked();
-  }
   if (store) {
     try {
       refresh(id, *store, true);
-    } catch (const std::exception&) {
+    } catch (const std::exception& e) {
+      spdlog::warn("run {}: {}", id, e.what());
     }
   }
+  // Last: once done, this thread touches no lock of the manager (reap_locked
+  // joins it while holding mutex_).
+  std::lock_guard<std::mutex> lock(live->m);
+  live->state = Live::State::done;
 }
 
 }  // namespace affmap::server::live

@@ -89,7 +89,9 @@ class RunManager {
   /// @throw ApiError 404, 409 naming the status
   nlohmann::json start(std::int64_t id, const std::string& origin, const std::string& reason);
   nlohmann::json pause(std::int64_t id, const std::string& origin, const std::string& reason);
-  nlohmann::json resume(std::int64_t id, const std::string& origin, const std::string& reason);
+  /// `reply` gets the summary once the run is running again.
+  /// @throw ApiError 404, 409 — before anything is queued
+  void resume(std::int64_t id, const std::string& origin, const std::string& reason, Reply reply);
   nlohmann::json stop(std::int64_t id, const std::string& origin, const std::string& reason);
   /// PATCH /api/runs/{id}. @throw ApiError 400, 404
   nlohmann::json annotate(std::int64_t id, const std::optional<std::string>& name,
@@ -116,6 +118,7 @@ class RunManager {
   void refresh(std::int64_t id, db::Store& store, bool status_changed);
   void publish_events(std::int64_t id, db::Store& store);
   void spawn(std::int64_t id);
+  void begin(std::int64_t id, const std::string& who, const std::string& command, const std::string& reason);
   void work(std::shared_ptr<Live> live);
   void reap_locked();
   std::vector<struct RequirementModel> resolve_requirements(const nlohmann::json& config_json,

@@ -18,3 +18,9 @@ affmap_test(affmap_server_crash_test
   LINKS affmap_server LABELS server)
 target_compile_definitions(affmap_server_crash_test PRIVATE AFFMAP_BINARY="$<TARGET_FILE:affmap>")
 add_dependencies(affmap_server_crash_test affmap)
+
+# The HTTP/WebSocket API against a real `affmap serve` on loopback (Python:
+# python3-requests, python3-websockets; exit 77 = skipped when missing).
+add_test(NAME affmap_server_api_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/test_api.py --affmap $<TARGET_FILE:affmap>)
+set_tests_properties(affmap_server_api_test PROPERTIES LABELS "server;api" TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -1,0 +1,167 @@
+"""Starts and stops a real `affmap serve` on loopback for the API tests, and
+speaks its HTTP API and WebSocket (docs/api.md)."""
+
+import asyncio
+import json
+import os
+import re
+import secrets
+import signal
+import socket
+import struct
+import subprocess
+import tempfile
+import time
+
+import requests
+import websockets
+
+
+
+
+class Server:
+    """One `affmap serve` process on 127.0.0.1 with its own database."""
+
+    def __init__(self, affmap, db=None, token=None, web=None, extra=()):
+        self.affmap = affmap
+        self.dir = tempfile.mkdtemp(prefix="affmap-api-")
+        self.db = db or os.path.join(self.dir, "affmap.db")
+        self.token = token or secrets.token_hex(12)
+        self.web = web
+        self.extra = list(extra)
+        self.process = None
+        self.port = None
+        self.stderr_path = os.path.join(self.dir, "server.log")
+
+    def start(self, timeout=20):
+        args = [self.affmap, "serve", "--port", "0", "--db", self.db, "--token", self.token]
+        if self.web:
+            args += ["--web", self.web]
+        args += self.extra
+        self.stderr = open(self.stderr_path, "ab")
+        self.process = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=self.stderr, text=True)
+        deadline = time.time() + timeout
+        line = ""
+        while time.time() < deadline:
+            line = self.process.stdout.readline()
+            if line:
+                break
+            if self.process.poll() is not None:
+                raise RuntimeError("affmap serve exited: " + self.log())
+        match = re.search(r"http://127\.0\.0\.1:(\d+)/\?token=(\S+)", line)
+        if not match:
+            raise RuntimeError("no address printed: %r %s" % (line, self.log()))
+        self.port = int(match.group(1))
+        assert match.group(2) == self.token
+        self.url = "http://127.0.0.1:%d" % self.port
+        return self
+
+    def log(self):
+        try:
+            with open(self.stderr_path, "rb") as f:
+                return f.read().decode(errors="replace")[-4000:]
+        except OSError:
+            return ""
+
+    def stop(self, sig=signal.SIGTERM, timeout=30):
+        if self.process and self.process.poll() is None:
+            self.process.send_signal(sig)
+            try:
+                self.process.wait(timeout=timeout)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        if self.process and self.process.stdout:
+            self.process.stdout.close()
+        if getattr(self, "stderr", None):
+            self.stderr.close()
+
+    def kill(self):
+        self.stop(signal.SIGKILL)
+
+    # ---- HTTP ---------------------------------------------------------------
+
+    def headers(self, token=None):
+        return {"Authorization": "Bearer " + (token or self.token)}
+
+    def get(self, path, token=None, **kw):
+        return requests.get(self.url + path, headers=self.headers(token), timeout=30, **kw)
+
+    def post(self, path, body=None, token=None, **kw):
+        data = json.dumps(body) if body is not None and not isinstance(body, (str, bytes)) else body
+        return requests.post(self.url + path, data=data, headers=self.headers(token), timeout=60, **kw)
+
+    def patch(self, path, body):
+        return requests.patch(self.url + path, data=json.dumps(body), headers=self.headers(), timeout=30)
+
+    def run(self, run_id):
+        r = self.get("/api/runs/%d" % run_id)
+        r.raise_for_status()
+        return r.json()
+
+    def wait_for(self, run_id, predicate, timeout=120, what="a condition"):
+        deadline = time.time() + timeout
+        last = None
+        while time.time() < deadline:
+            last = self.run(run_id)
+            if predicate(last):
+                return last
+            time.sleep(0.1)
+        raise AssertionError("run %d: timed out waiting for %s; last state %s\n%s" %
+                             (run_id, what, json.dumps(last)[:600], self.log()))
+
+    def raw(self, data, timeout=5):
+        """Sends raw bytes on a fresh connection; returns what came back."""
+        with socket.create_connection(("127.0.0.1", self.port), timeout=timeout) as s:
+            s.sendall(data)
+            chunks = []
+            try:
+                while True:
+                    chunk = s.recv(65536)
+                    if not chunk:
+                        break
+                    chunks.append(chunk)
+            except socket.timeout:
+                pass
+            return b"".join(chunks)
+
+    # ---- WebSocket ----------------------------------------------------------
+
+    def ws_url(self):
+        return "ws://127.0.0.1:%d/ws" % self.port
+
+    def connect(self, token=None, **kw):
+        return websockets.connect(self.ws_url(),
+                                  subprotocols=["affmap.v1", "affmap.token." + (token or self.token)],
+                                  max_size=64 << 20, open_timeout=10, **kw)
+
+
+def parse_map(frame):
+    """The header and point arrays of a binary map frame."""
+    fields = struct.unpack_from("<4sBBHqqIIIIiffffI", frame, 0)
+    magic, stream, flags, header, run, iteration, n, total, width, height, segment, tx, ty, tz, maxv, _ = fields
+    return {
+        "magic": magic, "stream": stream, "flags": flags, "header": header, "run": run,
+        "iteration": iteration, "n": n, "total": total, "width": width, "height": height,
+        "target_segment": segment, "target": (tx, ty, tz), "max_value": maxv,
+        "size": len(frame),
+        "positions": struct.unpack_from("<%df" % (3 * n), frame, header) if n else (),
+        "colours": frame[header + 12 * n: header + 16 * n],
+    }
+
+
+async def receive_until(ws, predicate, timeout=60):
+    """Messages (dicts for text, bytes for binary) until predicate(message) holds."""
+    seen = []
+    deadline = time.time() + timeout
+    while True:
+        left = deadline - time.time()
+        if left <= 0:
+            raise AssertionError("timed out; received %d messages, last %s" %
+                                 (len(seen), [m if isinstance(m, dict) else "<%d bytes>" % len(m)
+                                              for m in seen[-5:]]))
+        raw = await asyncio.wait_for(ws.recv(), left)
+        message = json.loads(raw) if isinstance(raw, str) else raw
+        seen.append(message)
+        if predicate(message):
+            return seen
