@@ -62,7 +62,7 @@ function showAuth() {
     },
   }, input, h('button', { type: 'submit' }, 'Use this token'));
   replaceChildren(box,
-    h('h2', {}, 'The access token is missing or wrong'),
+    h('h2', { id: 'auth-title' }, 'The access token is missing or wrong'),
     h('p', {}, 'The server refused this page (401). Open the address that ',
       h('code', {}, 'affmap serve'), ' printed (it ends in ', h('code', {}, '?token=…'),
       '), or paste the token here:'),
@@ -116,6 +116,12 @@ function route() {
 
 async function boot() {
   takeTokenFromAddress();
+  let rejected = false;
+  if (location.hash === '#token-rejected') {
+    // The server's answer to a wrong ?token=: it set no cookie.
+    rejected = true;
+    history.replaceState(null, '', `${location.pathname}#/runs`);
+  }
   setUpOperator();
   conn.addEventListener('state', (e) => showConnection(e.detail));
   window.addEventListener('hashchange', route);
@@ -129,6 +135,7 @@ async function boot() {
     }
     notify(err.message, 'error');
   }
+  if (rejected) notify('The token in the address was rejected; the page uses the one it already had.', 'info');
   conn.connect();
   route();
 }

@@ -27,7 +27,7 @@ export class MetricPlot {
   options() {
     return {
       title: this.spec.title,
-      width: Math.max(200, this.root.clientWidth || 400),
+      width: Math.max(200, this.box.clientWidth || 400),
       height: this.spec.height || 190,
       scales: { x: { time: false }, y: this.spec.unitRange ? { range: [0, 1] } : { auto: true } },
       axes: [{ label: 'interactions', labelSize: 18, size: 30, stroke: '#ccc', grid: { stroke: '#333' }, ticks: { stroke: '#444' },
@@ -63,7 +63,7 @@ export class MetricPlot {
   points() { return this.plot.data[0].length; }
 
   resize() {
-    const w = Math.max(200, this.root.clientWidth);
+    const w = Math.max(200, this.box.clientWidth);
     if (w !== this.plot.width) this.plot.setSize({ width: w, height: this.plot.height });
   }
 

@@ -11,6 +11,9 @@ function pathName(parts) {
   return parts.reduce((acc, p) => (typeof p === 'number' ? `${acc}[${p}]` : acc ? `${acc}.${p}` : p), '');
 }
 
+/** A stored single-precision value as typed (0.05, not 0.05000000074505806). */
+function shown(v) { return Number.isInteger(v) ? v : Number(v.toPrecision(7)); }
+
 function humanKey(key) { return String(key).replace(/_/g, ' '); }
 
 export class CreateRunForm {
@@ -113,7 +116,7 @@ export class CreateRunForm {
     const error = h('span', { class: 'field-error', id: `${id}-error` });
     let control;
     if (Array.isArray(value) && value.length <= 4 && value.every((v) => typeof v === 'number')) {
-      control = h('span', { class: 'vector' }, value.map((v, i) => {
+      control = h('span', { class: 'vector' }, value.map(shown).map((v, i) => {
         const input = h('input', { type: 'number', step: 'any', value: String(v), id: i ? null : id,
           'aria-label': `${path}[${i}]`, dataset: { path: `${path}[${i}]` } });
         this.inputs.set(`${path}[${i}]`, { input, original: v, kind: 'number', error, parent: path });
@@ -125,6 +128,7 @@ export class CreateRunForm {
       if (typeof value === 'boolean') {
         input = h('input', { type: 'checkbox', id, checked: value }); kind = 'boolean';
       } else if (typeof value === 'number') {
+        value = shown(value);
         input = h('input', { type: 'number', step: 'any', id, value: String(value) }); kind = 'number';
       } else if (typeof value === 'string') {
         input = h('input', { type: 'text', id, value }); kind = 'string';

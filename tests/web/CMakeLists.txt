@@ -1,0 +1,17 @@
+# The dashboard's end-to-end tests: Debian's chromium driven by playwright-core
+# (web/node_modules, from scripts/setup) against a real `affmap serve`.
+# Skipped (exit 77) with the reason when node, chromium or web/node_modules
+# are missing. Screenshots: tests/web/artifacts/ of the build folder.
+find_program(AFFMAP_NODE node)
+if(AFFMAP_NODE)
+  add_test(NAME affmap_web_e2e
+    COMMAND ${AFFMAP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e.mjs
+      --affmap $<TARGET_FILE:affmap>
+      --web ${PROJECT_SOURCE_DIR}/web
+      --out ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
+else()
+  add_test(NAME affmap_web_e2e
+    COMMAND sh -c "echo 'skipped: node (Node.js >= 20) is not installed; run scripts/setup'; exit 77")
+endif()
+set_tests_properties(affmap_web_e2e PROPERTIES
+  LABELS web SKIP_RETURN_CODE 77 TIMEOUT 900 PROCESSORS 2)

@@ -1,0 +1,273 @@
+// End-to-end tests of the dashboard (web/) in Debian's chromium driven by
+// playwright-core, against a real `affmap serve` on the simulator.
+//
+//   node tests/web/e2e.mjs --affmap BUILD/affmap --web REPO/web --out DIR
+//
+// Screenshots go to DIR. Exits 77 (skipped) with the reason when chromium or
+// web/node_modules are missing.
+
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { after, before, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { parseArgs } from 'node:util';
+import { Server, loadPlaywrightOrSkip, startBrowser, tempDir } from './harness.mjs';
+
+const { values: args } = parseArgs({
+  options: {
+    affmap: { type: 'string' },
+    web: { type: 'string' },
+    out: { type: 'string', default: process.env.AFFMAP_WEB_ARTIFACTS || path.join(os.tmpdir(), 'affmap-web-artifacts') },
+  },
+});
+if (!args.affmap || !args.web) {
+  console.error('usage: node tests/web/e2e.mjs --affmap PATH/affmap --web PATH/web [--out DIR]');
+  process.exit(2);
+}
+const webDir = path.resolve(args.web);
+const chromium = await loadPlaywrightOrSkip(webDir, args.affmap);
+fs.mkdirSync(args.out, { recursive: true });
+
+const WAIT = 120000; // ms, the bound of any one wait on the simulator
+const tmp = tempDir('affmap-web-');
+const server = new Server({ affmap: args.affmap, web: webDir, dir: tmp, log: path.join(args.out, 'server.log') });
+let base = null;
+let browser = null;
+let page = null;
+const problems = []; // console errors and page errors not expected by a test
+let expectedStatuses = new Set();
+const api = (...a) => server.api(...a);
+
+async function openBrowser() {
+  ({ context: browser, page } = await startBrowser(chromium, tmp));
+  page.setDefaultTimeout(WAIT);
+  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
+  page.on('console', (msg) => {
+    if (msg.type() !== 'error') return;
+    const m = msg.text().match(/status of (\d{3})/);
+    if (m && expectedStatuses.has(Number(m[1]))) return;
+    problems.push(`console error: ${msg.text()} (${msg.location().url})`);
+  });
+}
+
+const state = () => page.evaluate(() => window.affmapState);
+const until = (fn, arg) => page.waitForFunction(fn, arg, { timeout: WAIT, polling: 100 });
+const shot = (name) => page.screenshot({ path: path.join(args.out, `${name}.png`) });
+
+/** Opens the page with the token, waits for the WebSocket's hello. */
+async function openWithToken(hash = '') {
+  await page.goto(`${base}/?token=${server.token}${hash}`);
+  await until(() => window.affmapState && window.affmapState.connection === 'open');
+}
+
+/** Share of the 3D view's pixels that differ from its clear colour. */
+function canvasCoverage() {
+  return page.evaluate(() => {
+    const c = document.querySelector('#view3d canvas');
+    const probe = document.createElement('canvas');
+    probe.width = 160;
+    probe.height = Math.max(1, Math.round(160 * c.height / c.width));
+    const ctx = probe.getContext('2d');
+    ctx.drawImage(c, 0, 0, probe.width, probe.height);
+    const d = ctx.getImageData(0, 0, probe.width, probe.height).data;
+    let lit = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (Math.abs(d[i] - 0x11) + Math.abs(d[i + 1] - 0x14) + Math.abs(d[i + 2] - 0x18) > 24) lit += 1;
+    }
+    return lit / (d.length / 4);
+  });
+}
+
+/** Creates a push run from the page's form; resolves with its id. */
+async function createPushRun({ name, iterations, detector = null }) {
+  await page.goto(`${base}/#/runs`);
+  await page.click('#new-run-button');
+  await page.waitForSelector('#create-run');
+  await page.selectOption('#new-preset', 'push');
+  await page.fill('#new-name', name);
+  await page.fill('#new-tags', 'e2e');
+  await page.fill('#f-config-iterations', String(iterations));
+  if (detector) await page.fill('#f-config-affordance-detector', detector);
+  await page.click('#create-run');
+  await until(() => /^#\/runs\/\d+$/.test(location.hash));
+  return Number(await page.evaluate(() => location.hash.split('/').pop()));
+}
+
+const statusIs = (s) => until((want) => document.querySelector('.run-head .status')?.dataset.status === want, s);
+
+before(async () => {
+  base = await server.start();
+  await openBrowser();
+});
+
+after(async () => {
+  if (browser) await browser.close().catch(() => {});
+  await server.stop();
+  fs.rmSync(tmp, { recursive: true, force: true });
+});
+
+// --- tests -------------------------------------------------------------------
+
+test('a missing or wrong token is refused with a clear message', async () => {
+  expectedStatuses = new Set([401]);
+  await page.goto(`${base}/`);
+  await page.waitForSelector('#auth:not([hidden])');
+  assert.match(await page.textContent('#auth'), /token is missing or wrong/);
+  assert.equal((await state()).connection, 'unauthorized');
+  await page.goto(`${base}/?token=not-the-token`);
+  await page.waitForSelector('#auth:not([hidden])');
+  assert.match(await page.textContent('#auth'), /401/);
+  assert.equal((await state()).connection, 'unauthorized');
+  await shot('01-bad-token');
+  expectedStatuses = new Set();
+});
+
+test('a push run from the preset: maps, plots, pause, relabel, resume, stop', { timeout: 10 * WAIT }, async () => {
+  await openWithToken();
+  await page.click('#new-run-button');
+  await page.waitForSelector('#create-run');
+  await page.selectOption('#new-preset', 'push');
+  // A config error comes back from the server next to its field.
+  expectedStatuses = new Set([400]);
+  await page.fill('#f-config-classifier-alpha', '2');
+  await page.click('#create-run');
+  await page.waitForFunction(() => /alpha/.test(document.querySelector('.create-run .form-message').textContent));
+  assert.match(await page.textContent('.create-run .form-message'), /^config[.\w]*: .*alpha.*\(0, 1\), got 2/);
+  await shot('02-form-error');
+  expectedStatuses = new Set();
+
+  const id = await createPushRun({ name: 'e2e push', iterations: 60 });
+  assert.equal((await state()).runId, id);
+  // The 3D view receives maps and draws their points.
+  await until(() => window.affmapState.framesDrawn >= 1 && window.affmapState.pointsDrawn > 0);
+  const first = await state();
+  assert.equal(first.lastFrame.run, id);
+  assert.ok((await canvasCoverage()) > 0.02, 'the 3D view is blank');
+  assert.ok(first.cameraPixelsDrawn > 0, 'the camera view drew nothing');
+  // More maps come, and the accuracy plot gains points.
+  await until((n) => window.affmapState.framesDrawn > n && window.affmapState.qualityPoints >= 2, first.framesDrawn);
+  const later = await state();
+  assert.ok(later.pointsDrawn > 0);
+  assert.ok(later.lastFrame.iteration >= first.lastFrame.iteration);
+  await shot('03-run-live');
+
+  // Layers: supervoxels and the affordances map, with their legends.
+  await page.selectOption('#layer', 'supervoxels');
+  await until(() => window.affmapState.layer === 'supervoxels');
+  await page.waitForFunction(() => /supervoxel/.test(document.querySelector('#legend').textContent));
+  await page.selectOption('#layer', 'affordances');
+  await until(() => window.affmapState.lastFrame && window.affmapState.lastFrame.stream === 'affordances');
+  assert.match(await page.textContent('#legend'), /push/);
+  await shot('04-affordances');
+  await page.selectOption('#layer', 'relevance');
+  await until(() => window.affmapState.lastFrame.stream === 'relevance');
+
+  // Pause: it takes effect at the end of the current iteration.
+  await page.click('.run-head button[data-cmd="pause"]');
+  await statusIs('paused');
+  const paused = await api('GET', `/api/runs/${id}`);
+  assert.equal(paused.status, 'paused');
+
+  // Relabel a sample with one click and a confirmation.
+  await until(() => window.affmapState.samplesShown >= 1);
+  const row = page.locator('#samples-table tbody tr').first();
+  const iteration = Number(await row.getAttribute('data-iteration'));
+  const before = await row.getAttribute('data-label');
+  await row.click();
+  await page.waitForSelector(`#samples-table tr[data-iteration="${iteration}"].selected`);
+  await row.locator('button.relabel').click();
+  await page.waitForSelector('#relabel-dialog[open]');
+  await page.fill('#relabel-reason', 'e2e correction');
+  await shot('05-relabel-confirm');
+  await page.click('#relabel-confirm');
+  await page.waitForSelector(`#samples-table tr[data-iteration="${iteration}"].corrected`);
+  const corrected = (await api('GET', `/api/runs/${id}/samples?from=${iteration}&limit=1`)).samples[0];
+  assert.equal(corrected.iteration, iteration);
+  assert.equal(corrected.corrected, true);
+  assert.notEqual(corrected.label, before);
+  assert.equal(await page.getAttribute(`#samples-table tr[data-iteration="${iteration}"]`, 'data-label'), corrected.label);
+
+  // Resume, see one more iteration, then stop.
+  await page.click('.run-head button[data-cmd="resume"]');
+  await statusIs('running');
+  const resumedAt = paused.iteration;
+  await until((n) => Number(document.querySelector('#run-iteration').textContent.match(/iteration (\d+)/)[1]) > n, resumedAt);
+  await page.click('.run-head button[data-cmd="stop"]');
+  await statusIs('stopped');
+  const stopped = await api('GET', `/api/runs/${id}`);
+  assert.equal(stopped.status, 'stopped');
+  assert.ok(stopped.iteration > resumedAt);
+  // The event log shows the operator's commands.
+  await until(() => document.querySelectorAll('#event-log li').length >= 3);
+  await shot('06-run-stopped');
+
+  // Tags and notes.
+  await page.fill('#run-tags', 'e2e, rep1');
+  await page.fill('#run-notes', 'checked from the browser');
+  await page.click('#save-details');
+  await page.waitForFunction(() => document.querySelector('.details-panel .form-message').textContent === 'saved');
+  const patched = await api('GET', `/api/runs/${id}`);
+  assert.deepEqual(patched.tags, ['e2e', 'rep1']);
+  assert.equal(patched.notes, 'checked from the browser');
+});
+
+test('an operator-labelled run is answered from the page', { timeout: 10 * WAIT }, async () => {
+  await openWithToken();
+  const id = await createPushRun({ name: 'e2e operator', iterations: 2, detector: 'operator' });
+  // First answer with the keyboard shortcut, the second with the button.
+  await page.waitForSelector('#label-prompt:not([hidden])');
+  await shot('07-operator-prompt');
+  await page.keyboard.press('e');
+  await until(() => window.affmapState.samplesShown >= 1);
+  await page.waitForSelector('#label-prompt:not([hidden])');
+  await page.click('#label-no-effect');
+  await until(() => window.affmapState.samplesShown >= 2);
+  const { samples } = await api('GET', `/api/runs/${id}/samples`);
+  assert.deepEqual(samples.map((s) => [s.iteration, s.label, s.source]),
+    [[1, 'effect', 'operator'], [2, 'no_effect', 'operator']]);
+  await statusIs('finished');
+  await shot('08-operator-done');
+});
+
+test('the runs page lists, filters and sorts; compare overlays the curves', async () => {
+  await openWithToken('#/runs');
+  await until(() => window.affmapState.runsShown >= 2);
+  await page.fill('#runs-filter', 'operator');
+  await until(() => window.affmapState.runsShown === 1);
+  await page.fill('#runs-filter', '');
+  await page.selectOption('#runs-status', 'stopped');
+  await until(() => window.affmapState.runsShown === 1);
+  await page.selectOption('#runs-status', '');
+  await page.click('button.sort[data-sort="name"]');
+  const names = await page.$$eval('#runs-table tbody tr a.run-link', (as) => as.map((a) => a.textContent));
+  assert.deepEqual(names, [...names].sort());
+  await shot('09-runs');
+  for (const box of await page.$$('#runs-table tbody input[type="checkbox"]')) await box.check();
+  await page.click('#compare-runs');
+  await until(() => window.affmapState.comparedRuns === 2 && window.affmapState.comparePoints > 0);
+  await shot('10-compare');
+});
+
+test('the page reconnects and catches up after the server restarts', { timeout: 4 * WAIT }, async () => {
+  await openWithToken('#/runs');
+  const before = (await state()).reconnects;
+  const port = new URL(base).port;
+  await server.stop();
+  // The page's own attempts now fail (WebSocket and fetch errors are expected).
+  const quiet = problems.length;
+  await until(() => window.affmapState.connection === 'reconnecting');
+  await shot('11-reconnecting');
+  await server.start(port);
+  await until(() => window.affmapState.connection === 'open');
+  assert.ok((await state()).reconnects > before);
+  // Failed attempts while the server was down show as console errors: drop those.
+  problems.splice(quiet, problems.length - quiet,
+    ...problems.slice(quiet).filter((p) => !/WebSocket connection|ERR_CONNECTION_REFUSED|Failed to load resource/.test(p)));
+  expectedStatuses = new Set();
+  await until(() => window.affmapState.runsShown >= 2);
+});
+
+test('no console or page errors', () => {
+  assert.deepEqual(problems, []);
+});
