@@ -94,6 +94,16 @@ async function createPushRun({ name, iterations, detector = null }) {
   return Number(await page.evaluate(() => location.hash.split('/').pop()));
 }
 
+/** Presses Tab until `selector` has the focus (at most `max` times). */
+async function tabTo(selector, max = 40) {
+  await page.evaluate(() => document.activeElement && document.activeElement.blur());
+  for (let i = 0; i < max; i += 1) {
+    await page.keyboard.press('Tab');
+    if (await page.evaluate((s) => Boolean(document.activeElement && document.activeElement.matches(s)), selector)) return;
+  }
+  throw new Error(`${selector} is not reached with Tab in ${max} presses`);
+}
+
 const statusIs = (s) => until((want) => document.querySelector('.run-head .status')?.dataset.status === want, s);
 
 before(async () => {
@@ -163,8 +173,10 @@ test('a push run from the preset: maps, plots, pause, relabel, resume, stop', { 
   await page.selectOption('#layer', 'relevance');
   await until(() => window.affmapState.lastFrame.stream === 'relevance');
 
-  // Pause: it takes effect at the end of the current iteration.
-  await page.click('.run-head button[data-cmd="pause"]');
+  // Pause from the keyboard (the live updates of the run's head keep the
+  // focus); it takes effect at the end of the current iteration.
+  await tabTo('.run-head button[data-cmd="pause"]');
+  await page.keyboard.press('Enter');
   await statusIs('paused');
   const paused = await api('GET', `/api/runs/${id}`);
   assert.equal(paused.status, 'paused');

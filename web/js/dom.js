@@ -55,3 +55,15 @@ export function typingIn(event) {
   return t instanceof HTMLElement &&
     (t.isContentEditable || /^(INPUT|TEXTAREA|SELECT)$/.test(t.tagName));
 }
+
+/**
+ * Runs `render` (which rebuilds `container`) and gives the focus back to the
+ * element with the same data-focus-key, so that keyboard users keep their
+ * place when live updates redraw a table or a toolbar.
+ */
+export function keepFocus(container, render) {
+  const active = document.activeElement;
+  const key = active && container.contains(active) ? active.dataset.focusKey : null;
+  render();
+  if (key) container.querySelector(`[data-focus-key="${CSS.escape(key)}"]`)?.focus();
+}

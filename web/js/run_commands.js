@@ -39,7 +39,7 @@ export function commandButtons(app, summary, onDone) {
     class: `cmd cmd-${cmd}`,
     type: 'button',
     disabled: pending && (cmd === 'pause' || cmd === 'stop'),
-    dataset: { cmd, run: summary.id },
+    dataset: { cmd, run: summary.id, focusKey: `cmd-${cmd}-${summary.id}` },
     'aria-label': `${cmd} run ${summary.id}`,
     onclick: async (e) => {
       const button = e.currentTarget;

@@ -2,7 +2,7 @@
 // camera views of its latest map, live plots, samples, events, tags and notes.
 
 import { api, ApiError } from './api.js';
-import { fmt, h, replaceChildren, typingIn } from './dom.js';
+import { fmt, h, keepFocus, replaceChildren, typingIn } from './dom.js';
 import { CameraView } from './camera_view.js';
 import { rampGradient } from './colours.js';
 import { EventLog } from './event_log.js';
@@ -193,8 +193,8 @@ export class RunPage {
     const before = this.summary;
     this.summary = summary;
     const q = summary.quality || {};
-    replaceChildren(this.head,
-      h('a', { href: '#/runs', class: 'back', 'aria-label': 'All runs' }, '←'),
+    keepFocus(this.head, () => replaceChildren(this.head,
+      h('a', { href: '#/runs', class: 'back', 'aria-label': 'All runs', dataset: { focusKey: 'back' } }, '←'),
       h('h1', {}, `#${summary.id} ${summary.name}`),
       statusBadge(summary),
       h('span', { class: 'meta', id: 'run-iteration' }, `iteration ${summary.iteration} / ${summary.iterations}`,
@@ -203,7 +203,7 @@ export class RunPage {
       h('span', { class: 'meta' }, `samples ${summary.samples.effect} / ${summary.samples.no_effect}`,
         ` · P ${fmt(q.precision)} R ${fmt(q.recall)} BA ${fmt(q.balanced_accuracy)}`),
       h('span', { class: 'commands' }, commandButtons(this.app, summary, (s) => this.setSummary(s)),
-        h('a', { href: `#/compare/${summary.id}`, class: 'button-link' }, 'Compare…')));
+        h('a', { href: `#/compare/${summary.id}`, class: 'button-link', dataset: { focusKey: 'compare' } }, 'Compare…'))));
     this.fillDetails(summary);
     if (summary.status === 'awaiting_label') this.showPrompt(this.awaiting || { iteration: summary.iteration });
     else this.hidePrompt();
@@ -231,7 +231,8 @@ export class RunPage {
     else if (msg.op === 'metrics') this.addMetrics(msg.rows);
     else if (msg.op === 'events') {
       this.events.add(msg.events);
-      if (msg.events.some((e) => /label/.test(e.kind))) this.samples.refresh(true);
+      // A correction (from any client) changes a past sample.
+      if (msg.events.some((e) => /label|correct/.test(e.kind))) this.samples.refresh(true);
     } else if (msg.op === 'awaiting_label') {
       this.awaiting = msg;
       this.showPrompt(msg);

@@ -2,7 +2,7 @@
 // commands, a new-run form, and the choice of runs to compare.
 
 import { api } from './api.js';
-import { fmt, fmtTime, h, replaceChildren } from './dom.js';
+import { fmt, fmtTime, h, keepFocus, replaceChildren } from './dom.js';
 import { CreateRunForm } from './preset_form.js';
 import { STATUSES, commandButtons, statusBadge } from './run_commands.js';
 import { pageStatus } from './state.js';
@@ -167,11 +167,12 @@ export class RunsPage {
         this.runs.size ? 'No run matches the filter.' : 'No run yet: create one with “New run…”.')));
       return;
     }
-    replaceChildren(this.tbody, runs.map((r) => this.row(r)));
+    keepFocus(this.tbody, () => replaceChildren(this.tbody, runs.map((r) => this.row(r))));
   }
 
   row(r) {
     const check = h('input', { type: 'checkbox', 'aria-label': `compare run ${r.id}`, checked: this.selected.has(r.id),
+      dataset: { focusKey: `check-${r.id}` },
       onchange: (e) => {
         if (e.target.checked) this.selected.add(r.id); else this.selected.delete(r.id);
         this.updateCompare();
@@ -180,7 +181,7 @@ export class RunsPage {
     return h('tr', { dataset: { run: r.id, status: r.status } },
       h('td', {}, check),
       h('td', {}, `#${r.id}`),
-      h('td', {}, h('a', { href: `#/runs/${r.id}`, class: 'run-link' }, r.name)),
+      h('td', {}, h('a', { href: `#/runs/${r.id}`, class: 'run-link', dataset: { focusKey: `link-${r.id}` } }, r.name)),
       h('td', {}, statusBadge(r)),
       h('td', {}, r.affordance, r.detector === 'operator' ? h('span', { class: 'muted' }, ' (operator)') : null),
       h('td', { class: 'num' }, `${r.iteration} / ${r.iterations}`, r.bootstrapping ? h('span', { class: 'muted' }, ' bootstrap') : null),

@@ -3,7 +3,7 @@
 // views); one click relabels it, after a confirmation.
 
 import { allSamples, api } from './api.js';
-import { fmt, h, replaceChildren } from './dom.js';
+import { fmt, h, keepFocus, replaceChildren } from './dom.js';
 import { pageStatus } from './state.js';
 
 const OTHER = { effect: 'no_effect', no_effect: 'effect' };
@@ -57,10 +57,8 @@ export class SamplesTable {
     const corrected = rows.filter((s) => s.corrected).length;
     this.count.textContent = `${rows.length}${corrected ? `, ${corrected} corrected` : ''}`;
     pageStatus.samplesShown = rows.length;
-    const focusKey = this.tbody.contains(document.activeElement) ? document.activeElement.dataset.focusKey : null;
-    replaceChildren(this.tbody, rows.length ? rows.map((s) => this.row(s)) :
-      h('tr', {}, h('td', { colspan: 8, class: 'empty' }, 'No sample yet.')));
-    if (focusKey) this.tbody.querySelector(`[data-focus-key="${focusKey}"]`)?.focus();
+    keepFocus(this.tbody, () => replaceChildren(this.tbody, rows.length ? rows.map((s) => this.row(s)) :
+      h('tr', {}, h('td', { colspan: 8, class: 'empty' }, 'No sample yet.'))));
   }
 
   row(s) {
@@ -124,8 +122,12 @@ export class SamplesTable {
       const body = { label, who: this.app.who() };
       if (reason) body.reason = reason;
       const answer = await api('POST', `/api/runs/${this.runId}/samples/${sample.iteration}/label`, body);
-      this.samples.set(answer.sample.iteration, answer.sample);
+      this.samples.set(sample.iteration, { ...sample, ...answer.sample, label, corrected: true });
       this.render();
+      // The stored record (source, correction) as the server now has it.
+      const page = await api('GET', `/api/runs/${this.runId}/samples?from=${sample.iteration}&limit=1`);
+      const stored = page.samples.find((x) => x.iteration === sample.iteration);
+      if (stored) { this.samples.set(stored.iteration, stored); this.render(); }
       this.app.notify(`iteration ${sample.iteration} relabelled “${SHOWN[label]}”`);
       if (answer.run) this.onRun(answer.run);
     } catch (err) {
