@@ -53,7 +53,7 @@ export class CameraView {
     const size = width * height;
     // Decimated frames leave holes: each point fills a block as large as the
     // decimation step, so the image stays readable.
-    const step = scene.decimated && scene.n ? Math.max(1, Math.round(Math.sqrt(scene.totalPoints / scene.n))) : 1;
+    const step = scene.decimated && scene.n ? Math.max(1, Math.ceil(Math.sqrt(scene.totalPoints / scene.n))) : 1;
     const plot = (frame, colours, alphaOf) => {
       let drawn = 0;
       for (let i = 0; i < frame.n; i += 1) {
