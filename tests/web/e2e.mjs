@@ -61,22 +61,28 @@ async function openWithToken(hash = '') {
   await until(() => window.affmapState && window.affmapState.connection === 'open');
 }
 
-/** Share of the 3D view's pixels that differ from its clear colour. */
-function canvasCoverage() {
-  return page.evaluate(() => {
-    const c = document.querySelector('#view3d canvas');
+/**
+ * Share of the 3D view's pixels that differ from its clear colour, read from
+ * a screenshot of the canvas (what the page really shows).
+ */
+async function canvasCoverage() {
+  const png = await page.locator('#view3d canvas').screenshot();
+  return page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
     const probe = document.createElement('canvas');
-    probe.width = 160;
-    probe.height = Math.max(1, Math.round(160 * c.height / c.width));
+    probe.width = img.width;
+    probe.height = img.height;
     const ctx = probe.getContext('2d');
-    ctx.drawImage(c, 0, 0, probe.width, probe.height);
+    ctx.drawImage(img, 0, 0);
     const d = ctx.getImageData(0, 0, probe.width, probe.height).data;
     let lit = 0;
     for (let i = 0; i < d.length; i += 4) {
       if (Math.abs(d[i] - 0x11) + Math.abs(d[i + 1] - 0x14) + Math.abs(d[i + 2] - 0x18) > 24) lit += 1;
     }
     return lit / (d.length / 4);
-  });
+  }, png.toString('base64'));
 }
 
 /** Creates a push run from the page's form; resolves with its id. */

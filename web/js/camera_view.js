@@ -1,7 +1,7 @@
 // The camera view: the scene's RGB image rebuilt from the map frame's pixel
 // indices (row × width + column of the organised cloud), the selected
 // layer's colours blended over it by weight, the chosen target's supervoxel
-// outlined. Drawn at most once per animation frame.
+// lightened. Drawn at most once per animation frame.
 
 import { colourPoints } from './colours.js';
 import { NO_SEGMENT } from './frame.js';
@@ -21,6 +21,9 @@ export class CameraView {
     this.threshold = 0;
     this.highlight = null;
     this.scheduled = false;
+    this.image = null;
+    this.colours = new Uint8Array(0);
+    this.alphas = new Float32Array(0);
   }
 
   setScene(frame) { this.scene = frame; this.schedule(); }
@@ -35,6 +38,15 @@ export class CameraView {
     requestAnimationFrame(() => { this.scheduled = false; this.draw(); });
   }
 
+  /** Scratch arrays of at least n points (kept between draws). */
+  scratch(n) {
+    if (this.colours.length < 3 * n) {
+      this.colours = new Uint8Array(3 * n);
+      this.alphas = new Float32Array(n);
+    }
+    return [this.colours, this.alphas];
+  }
+
   draw() {
     const scene = this.scene;
     if (!scene) { this.note.textContent = 'No map yet.'; return; }
@@ -44,63 +56,78 @@ export class CameraView {
       return;
     }
     const { width, height } = scene;
-    if (this.canvas.width !== width || this.canvas.height !== height) {
+    if (!this.image || this.image.width !== width || this.image.height !== height) {
       this.canvas.width = width;
       this.canvas.height = height;
+      this.image = this.ctx.createImageData(width, height);
     }
-    const image = this.ctx.createImageData(width, height);
-    const data = image.data;
-    const size = width * height;
+    const data = this.image.data;
+    data.fill(0);
     // Decimated frames leave holes: each point fills a block as large as the
     // decimation step, so the image stays readable.
     const step = scene.decimated && scene.n ? Math.max(1, Math.ceil(Math.sqrt(scene.totalPoints / scene.n))) : 1;
-    const plot = (frame, colours, alphaOf) => {
-      let drawn = 0;
-      for (let i = 0; i < frame.n; i += 1) {
-        const p = frame.pixels[i];
-        if (p >= size) continue;
-        const a = alphaOf(i);
-        if (a <= 0) continue;
-        const x0 = p % width, y0 = (p - x0) / width;
-        for (let dy = 0; dy < step && y0 + dy < height; dy += 1) {
-          for (let dx = 0; dx < step && x0 + dx < width; dx += 1) {
-            const o = 4 * ((y0 + dy) * width + x0 + dx);
-            data[o] = data[o] * (1 - a) + colours[3 * i] * a;
-            data[o + 1] = data[o + 1] * (1 - a) + colours[3 * i + 1] * a;
-            data[o + 2] = data[o + 2] * (1 - a) + colours[3 * i + 2] * a;
-            data[o + 3] = 255;
-          }
-        }
-        drawn += 1;
-      }
-      return drawn;
-    };
-    const rgb = new Uint8Array(3 * scene.n);
-    colourPoints(scene, 'rgb', 0, null, rgb);
-    let drawn = plot(scene, rgb, () => 1);
+    const [colours, alphas] = this.scratch(Math.max(scene.n, this.overlay ? this.overlay.n : 0));
+
+    colourPoints(scene, 'rgb', 0, null, colours);
+    alphas.fill(1, 0, scene.n);
+    const drawn = blend(data, width, height, step, scene.pixels, scene.n, colours, alphas);
+
     const overlayLayer = this.layer === 'rgb' ? null : this.layer;
     let note = `${width}×${height}, iteration ${scene.iteration}`;
     if (overlayLayer === 'supervoxels') {
-      const c = new Uint8Array(3 * scene.n);
-      colourPoints(scene, 'supervoxels', 0, this.highlight, c);
-      plot(scene, c, (i) => (scene.segments[i] === NO_SEGMENT ? 0 : 0.6));
+      colourPoints(scene, 'supervoxels', 0, this.highlight, colours);
+      for (let i = 0; i < scene.n; i += 1) alphas[i] = scene.segments[i] === NO_SEGMENT ? 0 : 0.6;
+      blend(data, width, height, step, scene.pixels, scene.n, colours, alphas);
     } else if (overlayLayer && this.overlay && this.overlay.width === width && this.overlay.height === height) {
       const o = this.overlay;
-      const c = new Uint8Array(3 * o.n);
-      colourPoints(o, overlayLayer, this.threshold, this.highlight, c);
+      colourPoints(o, overlayLayer, this.threshold, this.highlight, colours);
       const cut = this.threshold * 255;
-      plot(o, c, (i) => (o.segments[i] === NO_SEGMENT || o.rgbw[4 * i + 3] < cut ? 0 : 0.35 + 0.5 * (o.rgbw[4 * i + 3] / 255)));
+      for (let i = 0; i < o.n; i += 1) {
+        const w = o.rgbw[4 * i + 3];
+        alphas[i] = o.segments[i] === NO_SEGMENT || w < cut ? 0 : 0.35 + 0.5 * (w / 255);
+      }
+      blend(data, width, height, step, o.pixels, o.n, colours, alphas);
       if (o.iteration !== scene.iteration) note += ` (${overlayLayer} of iteration ${o.iteration})`;
     } else if (overlayLayer) {
       note += `; no ${overlayLayer} map yet`;
     }
     if (scene.targetSegment >= 0) {
-      const t = new Uint8Array(3 * scene.n).fill(255);
-      plot(scene, t, (i) => (scene.segments[i] === scene.targetSegment ? 0.7 : 0));
+      colours.fill(255, 0, 3 * scene.n);
+      for (let i = 0; i < scene.n; i += 1) alphas[i] = scene.segments[i] === scene.targetSegment ? 0.7 : 0;
+      blend(data, width, height, step, scene.pixels, scene.n, colours, alphas);
       note += `; target: supervoxel ${scene.targetSegment} (white)`;
     }
-    this.ctx.putImageData(image, 0, 0);
+    this.ctx.putImageData(this.image, 0, 0);
     pageStatus.cameraPixelsDrawn = drawn;
     this.note.textContent = note;
   }
+}
+
+/**
+ * Blends n points' colours into RGBA `data` at their pixel indices, each as a
+ * step × step block, with alpha per point (0: skipped). Returns the points drawn.
+ */
+function blend(data, width, height, step, pixels, n, colours, alphas) {
+  const size = width * height;
+  let drawn = 0;
+  for (let i = 0; i < n; i += 1) {
+    const a = alphas[i];
+    const p = pixels[i];
+    if (a <= 0 || p >= size) continue;
+    const r = colours[3 * i], g = colours[3 * i + 1], b = colours[3 * i + 2];
+    const x0 = p % width, y0 = (p - x0) / width;
+    const x1 = Math.min(width, x0 + step), y1 = Math.min(height, y0 + step);
+    for (let y = y0; y < y1; y += 1) {
+      for (let o = 4 * (y * width + x0), end = 4 * (y * width + x1); o < end; o += 4) {
+        if (a >= 1) {
+          data[o] = r; data[o + 1] = g; data[o + 2] = b;
+        } else {
+          data[o] += (r - data[o]) * a; data[o + 1] += (g - data[o + 1]) * a; data[o + 2] += (b - data[o + 2]) * a;
+        }
+        data[o + 3] = 255;
+      }
+    }
+    drawn += 1;
+  }
+  return drawn;
 }

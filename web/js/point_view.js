@@ -23,7 +23,7 @@ export class PointView {
     this.viewSet = false;
     this.disposed = false;
     try {
-      this.renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
+      this.renderer = new THREE.WebGLRenderer({ antialias: false });
     } catch (err) {
       this.renderer = null;
       pageStatus.webgl = false;
