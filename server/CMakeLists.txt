@@ -28,6 +28,7 @@ affmap_library(affmap_server
     live/map_frame.cpp
     live/run_manager.cpp
     net/static_files.cpp
+    net/access.cpp
     net/http_server.cpp
   LINKS
     affmap_engine_cmm

@@ -13,8 +13,9 @@ nlohmann::json parse_json(std::string_view text, bool allow_empty) {
   }
   try {
     return nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::parse_error& e) {
-    // e.what() reads "[json.exception.parse_error.101] parse error at line 1, column 3: ...".
+  } catch (const nlohmann::json::exception& e) {
+    // e.what() reads "[json.exception.parse_error.101] parse error at line 1, column 3: ..."
+    // (or out_of_range.406 for a number too large for a double).
     std::string message = e.what();
     const auto at = message.find("] ");
     if (at != std::string::npos) message = message.substr(at + 2);

@@ -1,6 +1,7 @@
 #include "server/live/map_frame.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -52,6 +53,10 @@ std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64
   MapSource& m = *source;
   m.run_ = run;
   m.iteration_ = iteration;
+  m.published_ms_ = static_cast<std::uint32_t>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count() &
+      0xFFFFFFFFu);
   m.width_ = cloud.organised() ? cloud.width : 0;
   m.height_ = cloud.organised() ? cloud.height : 0;
   const std::size_t segments = scene.size();
@@ -178,7 +183,7 @@ std::shared_ptr<const std::string> MapSource::frame(MapStream stream, std::size_
   put<float>(f, 48, target_point_.y());
   put<float>(f, 52, target_point_.z());
   put<float>(f, 56, stream == MapStream::choice ? choice_max_ : 1.0f);
-  put<std::uint32_t>(f, 60, 0);
+  put<std::uint32_t>(f, 60, published_ms_);
   char* positions = f.data() + kMapHeaderBytes;
   char* colours = positions + 12 * n;
   char* segments = colours + 4 * n;
@@ -217,6 +222,7 @@ nlohmann::json MapSource::to_json(MapStream stream, std::size_t max_points) cons
           {"width", width_},
           {"height", height_},
           {"max_value", stream == MapStream::choice ? choice_max_ : 1.0f},
+          {"published_ms", published_ms_},
           {"target", target},
           {"points", std::move(points)}};
 }

@@ -85,6 +85,8 @@ class MapSource {
   std::int64_t run_ = 0, iteration_ = 0;
   std::uint32_t width_ = 0, height_ = 0;
   std::int32_t target_segment_ = -1;
+  /// Low 32 bits of the Unix time in ms at capture (latency measurements).
+  std::uint32_t published_ms_ = 0;
   Eigen::Vector3f target_point_;
   std::vector<float> positions_;  // 3 per point
   std::vector<std::uint8_t> rgb_;  // 3 per point

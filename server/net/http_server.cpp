@@ -23,6 +23,7 @@
 #include "server/api/json_input.h"
 #include "server/api/ws_messages.h"
 #include "server/live/run_manager.h"
+#include "server/net/access.h"
 #include "server/net/static_files.h"
 
 namespace affmap::server::net {
@@ -35,36 +36,6 @@ using tcp = asio::ip::tcp;
 using nlohmann::json;
 
 namespace {
-
-constexpr char kProtocol[] = "affmap.v1";
-constexpr char kTokenProtocol[] = "affmap.token.";
-constexpr char kCookie[] = "affmap_token";
-
-bool same_secret(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  unsigned char diff = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
-  return diff == 0;
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
-/// The values of a comma- or semicolon-separated header.
-std::vector<std::string_view> split(std::string_view text, char separator) {
-  std::vector<std::string_view> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    std::size_t end = text.find(separator, start);
-    if (end == std::string_view::npos) end = text.size();
-    out.push_back(trim(text.substr(start, end - start)));
-    start = end + 1;
-  }
-  return out;
-}
 
 std::string random_hex(std::size_t bytes) {
   std::random_device device;
@@ -81,59 +52,25 @@ std::string random_hex(std::size_t bytes) {
 using Request = http::request<http::string_body>;
 using Response = http::response<http::string_body>;
 
-/// Why a request carries no valid token, or "" when it does.
+std::optional<std::string_view> header(const Request& req, http::field field) {
+  auto it = req.find(field);
+  if (it == req.end()) return std::nullopt;
+  return std::string_view(it->value().data(), it->value().size());
+}
+
 std::string token_problem(const Request& req, const std::string& token, bool websocket) {
-  bool presented = false;
-  auto auth = req.find(http::field::authorization);
-  if (auth != req.end()) {
-    presented = true;
-    std::string_view value(auth->value().data(), auth->value().size());
-    if (value.substr(0, 7) == "Bearer " && same_secret(trim(value.substr(7)), token)) return "";
-  }
-  auto cookie = req.find(http::field::cookie);
-  if (cookie != req.end()) {
-    for (std::string_view c : split(std::string_view(cookie->value().data(), cookie->value().size()), ';')) {
-      const std::size_t eq = c.find('=');
-      if (eq == std::string_view::npos || trim(c.substr(0, eq)) != kCookie) continue;
-      presented = true;
-      if (same_secret(trim(c.substr(eq + 1)), token)) return "";
-    }
-  }
-  if (websocket) {
-    auto protocols = req.find(http::field::sec_websocket_protocol);
-    if (protocols != req.end()) {
-      for (std::string_view p :
-           split(std::string_view(protocols->value().data(), protocols->value().size()), ',')) {
-        if (p.substr(0, sizeof(kTokenProtocol) - 1) != kTokenProtocol) continue;
-        presented = true;
-        if (same_secret(p.substr(sizeof(kTokenProtocol) - 1), token)) return "";
-      }
-    }
-  }
-  return presented ? "the token is wrong" : "no token: send Authorization: Bearer <token>, the "
-                                            "affmap_token cookie (open /?token=<token>), or for /ws the "
-                                            "subprotocol affmap.token.<token>";
+  return net::token_problem({header(req, http::field::authorization), header(req, http::field::cookie),
+                             header(req, http::field::sec_websocket_protocol)},
+                            token, websocket);
 }
 
 bool offers_protocol(const Request& req) {
-  auto protocols = req.find(http::field::sec_websocket_protocol);
-  if (protocols == req.end()) return false;
-  for (std::string_view p : split(std::string_view(protocols->value().data(), protocols->value().size()), ',')) {
-    if (p == kProtocol) return true;
-  }
-  return false;
+  const auto protocols = header(req, http::field::sec_websocket_protocol);
+  return protocols && net::offers_protocol(*protocols);
 }
 
-/// A WebSocket from a page of another site (a browser sends the cookie
-/// along): its Origin must be this server.
 bool foreign_origin(const Request& req) {
-  auto origin = req.find(http::field::origin);
-  if (origin == req.end()) return false;  // not a browser
-  auto host = req.find(http::field::host);
-  if (host == req.end()) return true;
-  const std::string o(origin->value());
-  const std::string h(host->value());
-  return o != "http://" + h && o != "https://" + h;
+  return net::foreign_origin(header(req, http::field::origin), header(req, http::field::host));
 }
 
 Response make_response(const Request& req, const api::ApiResponse& r) {
@@ -218,7 +155,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     const bool protocol = offers_protocol(req);
     ws_.set_option(websocket::stream_base::decorator([protocol](websocket::response_type& res) {
       res.set(http::field::server, "affmap");
-      if (protocol) res.set(http::field::sec_websocket_protocol, kProtocol);
+      if (protocol) res.set(http::field::sec_websocket_protocol, std::string(kProtocol));
     }));
     ws_.read_message_max(server_.options.max_message_bytes);
     ws_.async_accept(req, beast::bind_front_handler(&WsSession::on_accept, shared_from_this()));
@@ -546,7 +483,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
           res.set("Referrer-Policy", "no-referrer");
           if (same_secret(token->second, server_.options.token)) {
             res.set(http::field::location, "/");
-            res.set(http::field::set_cookie, std::string(kCookie) + "=" + server_.options.token +
+            res.set(http::field::set_cookie, std::string(kTokenCookie) + "=" + server_.options.token +
                                                   "; Path=/; HttpOnly; SameSite=Strict");
           } else {
             res.set(http::field::location, "/#token-rejected");

@@ -24,3 +24,9 @@ add_dependencies(affmap_server_crash_test affmap)
 add_test(NAME affmap_server_api_test
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/api/test_api.py --affmap $<TARGET_FILE:affmap>)
 set_tests_properties(affmap_server_api_test PROPERTIES LABELS "server;api" TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# A short run of the parsers' fuzz target (clang's libFuzzer); scripts/fuzz
+# runs it longer. Exit 77 = skipped when clang or its fuzzer runtime is missing.
+add_test(NAME affmap_server_fuzz_short COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz --seconds 20
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(affmap_server_fuzz_short PROPERTIES LABELS "server;fuzz" TIMEOUT 600 SKIP_RETURN_CODE 77)

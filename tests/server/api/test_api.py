@@ -401,6 +401,19 @@ class RunLifecycleTest(ServerTest):
         self.assertEqual(b.headers["Content-Type"], "application/octet-stream")
         self.assertEqual(parse_map(b.content)["stream"], 3)
 
+    def test_a_run_that_throws_fails_and_the_server_stays_up(self):
+        s = self.server
+        # A workspace far from the table: no supervoxel to act on, scene after scene.
+        run = self.create(iterations=5, start=True,
+                          perception={"workspace": {"min": [5, 5, 5], "max": [5.1, 5.1, 5.1]}})
+        failed = s.wait_for(run["id"], lambda r: r["status"] == "failed", what="failed")
+        self.assertTrue(failed["status_reason"])
+        self.assertTrue(failed["resumable"])
+        self.assertFalse(failed["live"])
+        self.assertEqual(s.get("/api/health").status_code, 200)
+        kinds = [e["kind"] for e in s.get("/api/runs/%d/events" % run["id"]).json()["events"]]
+        self.assertEqual(kinds[-1], "status")
+
     def test_reconnecting_client_gets_state_metrics_and_map_at_once(self):
         s = self.server
         run = self.create(iterations=3, start=True)
