@@ -9,9 +9,14 @@ if(AFFMAP_NODE)
       --affmap $<TARGET_FILE:affmap>
       --web ${PROJECT_SOURCE_DIR}/web
       --out ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
+  # Map-frame decoding and colouring, in node alone.
+  add_test(NAME affmap_web_frame COMMAND ${AFFMAP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/frame_test.mjs)
 else()
-  add_test(NAME affmap_web_e2e
-    COMMAND sh -c "echo 'skipped: node (Node.js >= 20) is not installed; run scripts/setup'; exit 77")
+  foreach(name affmap_web_e2e affmap_web_frame)
+    add_test(NAME ${name}
+      COMMAND sh -c "echo 'skipped: node (Node.js >= 20) is not installed; run scripts/setup'; exit 77")
+  endforeach()
 endif()
 set_tests_properties(affmap_web_e2e PROPERTIES
   LABELS web SKIP_RETURN_CODE 77 TIMEOUT 900 PROCESSORS 2)
+set_tests_properties(affmap_web_frame PROPERTIES LABELS web SKIP_RETURN_CODE 77 TIMEOUT 60)
