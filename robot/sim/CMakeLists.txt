@@ -12,6 +12,7 @@ affmap_library(affmap_robot_sim
     arm_model.cpp
     internal/motion.cpp
     physics.cpp
+    push_truth.cpp
     sim_options.cpp
     sim_robot.cpp
     sim_state.cpp

@@ -14,15 +14,6 @@ namespace {
 
 constexpr float kDegree = 3.14159265f / 180.0f;
 
-/// Horizontal unit direction of a stroke into the surface: against the
-/// normal's horizontal part on a side, away from the robot on a top.
-Eigen::Vector2f stroke_direction(const Eigen::Vector3f& target, const Eigen::Vector3f& normal) {
-  const Eigen::Vector2f into(-normal.x(), -normal.y());
-  if (into.norm() > 0.3f) return into.normalized();
-  const Eigen::Vector2f away = target.head<2>();
-  return away.norm() > 1e-6f ? Eigen::Vector2f(away.normalized()) : Eigen::Vector2f::UnitX();
-}
-
 Eigen::Vector3f lift3(const Eigen::Vector2f& v, float z = 0.0f) { return {v.x(), v.y(), z}; }
 
 /// The cap's pressing axis in the world: a cylinder's axis, a box's thinnest axis.
@@ -54,6 +45,15 @@ bool same_pose(const Eigen::Isometry3f& a, const Eigen::Isometry3f& b) {
 }
 
 }  // namespace
+
+bool push_is_on_top(const Eigen::Vector3f& normal) { return std::abs(normal.z()) > 0.7f; }
+
+Eigen::Vector2f push_stroke_direction(const Eigen::Vector3f& target, const Eigen::Vector3f& normal) {
+  const Eigen::Vector2f into(-normal.x(), -normal.y());
+  if (into.norm() > 0.3f) return into.normalized();
+  const Eigen::Vector2f away = target.head<2>();
+  return away.norm() > 1e-6f ? Eigen::Vector2f(away.normalized()) : Eigen::Vector2f::UnitX();
+}
 
 std::string to_string(core::Primitive primitive, const Effect& effect) {
   const core::Outcome& o = effect.outcome;
@@ -148,9 +148,9 @@ void Physics::shove(Scene& scene, int i, const Eigen::Vector3f& contact, const E
 Effect Physics::push(Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,
                      core::Arm arm, internal::Rng& rng) const {
   Effect effect;
-  const Eigen::Vector2f d = stroke_direction(target, normal);
+  const Eigen::Vector2f d = push_stroke_direction(target, normal);
   const auto tip = static_cast<float>(options_.tip_radius);
-  float z = std::abs(normal.z()) > 0.7f ? target.z() - static_cast<float>(options_.push_depth) : target.z();
+  float z = push_is_on_top(normal) ? target.z() - static_cast<float>(options_.push_depth) : target.z();
   z = std::max(z, internal::fixed_surface_below(scene, target.head<2>(), target.z()) + tip + 0.002f);
   const Eigen::Vector3f through(target.x(), target.y(), z);
   const Eigen::Vector3f a = through - lift3(d) * static_cast<float>(options_.approach_distance);
@@ -171,7 +171,7 @@ Effect Physics::press(Scene& scene, const Eigen::Vector3f& target, const Eigen::
   // Only two orientations: straight down, or horizontal into the surface.
   const bool vertical = std::abs(normal.z()) >= 0.7071f;
   const Eigen::Vector3f d = vertical ? Eigen::Vector3f(0.0f, 0.0f, -1.0f)
-                                     : lift3(stroke_direction(target, normal));
+                                     : lift3(push_stroke_direction(target, normal));
   const auto tip = static_cast<float>(options_.tip_radius);
   const Eigen::Vector3f a = target - d * static_cast<float>(options_.approach_distance);
   const Eigen::Vector3f b = target + d * static_cast<float>(options_.press_depth);

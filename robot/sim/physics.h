@@ -37,6 +37,15 @@ struct Effect {
 /// wooden_cube_2; moved wooden_cube_2 by (+0.085, +0.002, +0.000) m".
 std::string to_string(core::Primitive primitive, const Effect& effect);
 
+/// Whether a push takes the surface of unit normal `normal` (world) for a
+/// top (|n_z| > 0.7): its tip then travels push_depth below the target.
+bool push_is_on_top(const Eigen::Vector3f& normal);
+
+/// Horizontal unit direction of a push stroke at `target` into the surface
+/// of unit normal `normal` (world frame): against the normal's horizontal
+/// part on a side, away from the robot (the base frame's origin) on a top.
+Eigen::Vector2f push_stroke_direction(const Eigen::Vector3f& target, const Eigen::Vector3f& normal);
+
 class Physics {
  public:
   /// @throw affmap::Error when the options do not validate

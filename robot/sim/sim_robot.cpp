@@ -13,12 +13,6 @@ namespace {
 
 constexpr float kTruthTolerance = 0.015f;  // metres from the nearest surface
 
-bool affords(std::string_view affordance, const SceneObject& object, std::size_t part) {
-  if (affordance == "push") return object.pushable;
-  if (affordance == "lift") return object.liftable;
-  return object.parts[part].role == PartRole::cap;  // press
-}
-
 }  // namespace
 
 SimRobot::SimRobot(Scene scene, const SimOptions& options)
@@ -26,6 +20,7 @@ SimRobot::SimRobot(Scene scene, const SimOptions& options)
       options_(options),
       kinect_((options.validate(), options.kinect)),
       physics_(options.physics),
+      push_truth_(options.physics),
       rng_(internal::mix64(options.seed ^ 0x5eed5eed5eedULL)) {}
 
 core::Observation SimRobot::observe() {
@@ -55,7 +50,7 @@ core::Outcome SimRobot::execute(const core::Action& action) {
   return last_effect_.outcome;
 }
 
-std::vector<std::pair<int, std::size_t>> SimRobot::nearest_parts(const core::Cloud& cloud) const {
+std::vector<SurfacePoint> SimRobot::nearest_parts(const core::Cloud& cloud) const {
   std::vector<Eigen::AlignedBox3f> boxes;
   for (const SceneObject& object : scene_.objects) {
     Eigen::AlignedBox3f box = object.world_box();
@@ -63,7 +58,7 @@ std::vector<std::pair<int, std::size_t>> SimRobot::nearest_parts(const core::Clo
     box.max().array() += kTruthTolerance;
     boxes.push_back(box);
   }
-  std::vector<std::pair<int, std::size_t>> nearest(cloud.size(), {-1, 0});
+  std::vector<SurfacePoint> nearest(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const core::Point& p = cloud.points[i];
     if (!p.valid()) continue;
@@ -75,7 +70,7 @@ std::vector<std::pair<int, std::size_t>> SimRobot::nearest_parts(const core::Clo
       const float d = std::abs(scene_.objects[j].signed_distance(world, &part));
       if (d < best) {
         best = d;
-        nearest[i] = {static_cast<int>(j), part};
+        nearest[i] = {static_cast<int>(j), part, world};
       }
     }
   }
@@ -88,19 +83,22 @@ std::vector<std::uint8_t> SimRobot::ground_truth(std::string_view affordance,
     throw Error("ground truth: affordance must be \"push\", \"press\" or \"lift\", got \"" +
                 std::string(affordance) + "\"");
   }
-  const auto nearest = nearest_parts(cloud);
+  const std::vector<SurfacePoint> nearest = nearest_parts(cloud);
+  if (affordance == "push") return push_truth_.evaluate(scene_, nearest);
   std::vector<std::uint8_t> truth(cloud.size(), 0);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const auto [object, part] = nearest[i];
-    if (object >= 0) truth[i] = affords(affordance, scene_.objects[object], part) ? 1 : 0;
+    const SurfacePoint& p = nearest[i];
+    if (p.object < 0) continue;
+    const SceneObject& object = scene_.objects[static_cast<std::size_t>(p.object)];
+    truth[i] = (affordance == "lift" ? object.liftable : object.parts[p.part].role == PartRole::cap) ? 1 : 0;
   }
   return truth;
 }
 
 std::vector<int> SimRobot::object_labels(const core::Cloud& cloud) const {
-  const auto nearest = nearest_parts(cloud);
+  const std::vector<SurfacePoint> nearest = nearest_parts(cloud);
   std::vector<int> labels(cloud.size(), -1);
-  for (std::size_t i = 0; i < cloud.size(); ++i) labels[i] = nearest[i].first;
+  for (std::size_t i = 0; i < cloud.size(); ++i) labels[i] = nearest[i].object;
   return labels;
 }
 

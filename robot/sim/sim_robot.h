@@ -17,6 +17,7 @@
 #include "robot/robot.h"
 #include "robot/sim/internal/hash.h"
 #include "robot/sim/physics.h"
+#include "robot/sim/push_truth.h"
 #include "robot/sim/scene.h"
 #include "robot/sim/sim_options.h"
 #include "robot/sim/virtual_kinect.h"
@@ -40,7 +41,9 @@ class SimRobot final : public Robot, public GroundTruth {
   core::Outcome execute(const core::Action& action) override;
   std::string name() const override { return "sim"; }
 
-  /// push: points on pushable objects; lift: on liftable objects; press: on
+  /// push: points where the robot's push moves the object they lie on, in
+  /// the scene as it is (push_truth.h: not where a movable object is pinned
+  /// against a fixed one); lift: points on liftable objects; press: on
   /// button caps. A point belongs to the part nearest to it within 1.5 cm.
   std::vector<std::uint8_t> ground_truth(std::string_view affordance,
                                          const core::Cloud& cloud) const override;
@@ -69,13 +72,14 @@ class SimRobot final : public Robot, public GroundTruth {
   const Eigen::Isometry3f& world_from_camera() const { return kinect_.world_from_camera(); }
 
  private:
-  /// (object, part) nearest to each point, object -1 for none.
-  std::vector<std::pair<int, std::size_t>> nearest_parts(const core::Cloud& cloud) const;
+  /// Part nearest to each point (world frame), object -1 for none.
+  std::vector<SurfacePoint> nearest_parts(const core::Cloud& cloud) const;
 
   Scene scene_;
   SimOptions options_;
   VirtualKinect kinect_;
   Physics physics_;
+  PushTruth push_truth_;
   internal::Rng rng_;
   std::uint64_t frame_ = 0;
   double time_ = 0.0;

@@ -12,6 +12,7 @@ namespace {
 constexpr float kStep = 0.002f;       // sweep resolution, metres
 constexpr float kSlideStep = 0.004f;  // collision check resolution, metres
 constexpr float kPenetration = 0.001f;
+constexpr float kPinnedMargin = kSlideStep + 0.002f;  // closer to a fixed object than a slide step
 
 bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
@@ -21,13 +22,16 @@ std::vector<int> group_of(const Scene& scene, int i) {
   return group;
 }
 
-/// Whether any part of the group penetrates a fixed part that is not below it.
-bool blocked(const Scene& scene, const std::vector<int>& group) {
+/// Whether any part of the group, its box grown by `margin` (metres),
+/// penetrates a fixed part that is not below it.
+bool blocked(const Scene& scene, const std::vector<int>& group, float margin = 0.0f) {
   for (const int g : group) {
     const SceneObject& mover = scene.objects[g];
     const float base = mover.world_box().min().z();
     for (std::size_t p = 0; p < mover.parts.size(); ++p) {
-      const Eigen::AlignedBox3f box = mover.part_world_box(p);
+      Eigen::AlignedBox3f box = mover.part_world_box(p);
+      box.min().head<2>().array() -= margin;
+      box.max().head<2>().array() += margin;
       for (const SceneObject& fixed : scene.objects) {
         if (!fixed.fixed) continue;
         for (std::size_t q = 0; q < fixed.parts.size(); ++q) {
@@ -163,7 +167,8 @@ bool put_back(Scene& scene, int i, float surface, Rng& rng) {
     object.pose = Eigen::Translation3f(x, y, surface) * Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitZ());
     rest_at(scene, i, surface);
     object.support = support_under(scene, i);
-    if (object.support >= 0 && scene.objects[object.support].fixed && !overlaps_any(scene, i)) {
+    if (object.support >= 0 && scene.objects[object.support].fixed && !overlaps_any(scene, i) &&
+        !blocked(scene, {i}, kPinnedMargin)) {
       return true;
     }
   }
@@ -303,7 +308,10 @@ void settle(Scene& scene, Rng& rng, std::vector<int>* reset) {
       SceneObject& object = scene.objects[i];
       if (object.fixed) continue;
       const bool fell = object.world_box().min().z() < surface - 0.05f;
-      if (!fell && scene.workspace.contains(centre_xy(object))) continue;
+      // Pressed against a fixed object standing on the table (the panel,
+      // the screen): the push that left it there could not move it again.
+      const bool pinned = blocked(scene, {ii}, kPinnedMargin);
+      if (!fell && !pinned && scene.workspace.contains(centre_xy(object))) continue;
       for (const int r : scene.riders(ii)) scene.objects[r].support = -1;
       if (put_back(scene, ii, surface, rng) && !contains(*reset, ii)) reset->push_back(ii);
       changed = true;

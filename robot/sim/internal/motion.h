@@ -46,8 +46,10 @@ float slide(Scene& scene, int i, const Eigen::Vector2f& delta, float yaw, int kn
 void topple(Scene& scene, int i, const Eigen::Vector2f& direction);
 
 /// Objects that lost their support fall onto what is below; objects that
-/// left the workspace are put back by the scene's reset policy. Appends the
-/// indices of objects put back to *reset.
+/// left the workspace, and those left pressed against a fixed object that
+/// stands on the table (within 6 mm of it: a push stopped there), are put
+/// back by the scene's reset policy. Appends the indices of objects put back
+/// to *reset.
 void settle(Scene& scene, Rng& rng, std::vector<int>* reset);
 
 }  // namespace affmap::robot::sim::internal

@@ -3,7 +3,7 @@
 // sweep of actions, as they must for the simulator to train the learner the
 // way a real PR2 would:
 //  - change detector (push): "the target changed" vs "the object under the
-//    target moved";
+//    target moved, or another one came to lie there";
 //  - screen-colour detector (press): "the status rectangle is green" vs "a
 //    cap was activated";
 //  - gripper detector (lift): "not fully closed" vs "the target lies on a
@@ -80,6 +80,13 @@ int majority(const std::vector<int>& labels, const core::Segment& segment) {
   return best;
 }
 
+/// Fraction of the segment's points whose object changed between two frames.
+double covered_fraction(const std::vector<int>& before, const std::vector<int>& after, const core::Segment& segment) {
+  std::size_t changed = 0;
+  for (const auto i : segment.point_indices) changed += before[i] != after[i];
+  return segment.point_indices.empty() ? 0.0 : static_cast<double>(changed) / segment.point_indices.size();
+}
+
 struct Tally {
   int agree = 0, total = 0, positives = 0;
   double rate() const { return total ? static_cast<double>(agree) / total : 0.0; }
@@ -130,18 +137,24 @@ TEST(DetectorAgreement, ChangeDetectorAgreesWithWhatMovedOnAPushSweep) {
     if (!at(before.cloud, u, v).valid() || !normal) continue;
     const core::Segment target = segment_around(before.cloud, u, v);
     if (target.point_indices.size() < 20) continue;
-    const int object = majority(robot.object_labels(before.cloud), target);
+    const std::vector<int> labels = robot.object_labels(before.cloud);
+    const int object = majority(labels, target);
     if (object < 0) continue;
     const std::string name = robot.scene().objects[object].name;
     const core::Outcome outcome =
         robot.execute(camera_action(Primitive::push, xyz(at(before.cloud, u, v)), *normal));
     if (outcome.status != core::OutcomeStatus::executed) continue;
     const auto& moved = robot.last_effect().moved;
-    const bool truth = std::find(moved.begin(), moved.end(), name) != moved.end();
-    const bool detected = detector.detect(before.cloud, robot.observe().cloud, target).changed;
+    const core::Observation after = robot.observe();
+    // Changed: the object under the target moved, or others came to lie on
+    // a quarter of it or more (the detector's min_fraction).
+    const bool truth = std::find(moved.begin(), moved.end(), name) != moved.end() ||
+                       covered_fraction(labels, robot.object_labels(after.cloud), target) >= 0.25;
+    const bool detected = detector.detect(before.cloud, after.cloud, target).changed;
     tally.add(detected, truth);
     if (detected != truth) {
-      std::printf("push at pixel (%d, %d) on %s: detected %d, moved %d\n", u, v, name.c_str(), detected, truth);
+      std::printf("push at pixel (%d, %d) on %s: detected %d, moved %d (%s)\n", u, v, name.c_str(), detected, truth,
+                  to_string(Primitive::push, robot.last_effect()).c_str());
     }
   }
   std::printf("change detector vs ground truth: %d / %d pushes agree (%.1f %%), %d moved the target\n",
