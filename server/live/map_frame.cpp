@@ -53,10 +53,6 @@ std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64
   MapSource& m = *source;
   m.run_ = run;
   m.iteration_ = iteration;
-  m.published_ms_ = static_cast<std::uint32_t>(
-      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
-          .count() &
-      0xFFFFFFFFu);
   m.width_ = cloud.organised() ? cloud.width : 0;
   m.height_ = cloud.organised() ? cloud.height : 0;
   const std::size_t segments = scene.size();
@@ -118,6 +114,11 @@ std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64
   } else {
     m.target_point_.setConstant(std::numeric_limits<float>::quiet_NaN());
   }
+  // Captured: from now on the map is on its way to the subscribers.
+  m.published_ms_ = static_cast<std::uint32_t>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count() &
+      0xFFFFFFFFu);
   return source;
 }
 
