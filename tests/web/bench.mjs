@@ -13,9 +13,10 @@
 // Figures: animation frames per second (the page's own frame rate), maps
 // drawn per second, frames skipped (newer map arrived before drawing), and
 // the time from a frame's message event to its draw call being issued
-// (median, p95). The server's send time is not in the frame, so the time
-// from a map leaving the server is not measured: what is measured starts
-// when the page receives the frame.
+// (median, p95); for the live maps also the time from the map's capture on
+// the server (the frame's capture time, low 32 bits of Unix ms, same clock)
+// to its draw call, leaving out the maps that answer a subscription (they
+// may be old).
 //
 //   node tests/web/bench.mjs --affmap BUILD/affmap --web REPO/web --out FILE.json
 
@@ -91,6 +92,8 @@ function summarise(samples, first) {
     frames_skipped: last.framesSkipped - first.framesSkipped,
     points_drawn: last.pointsDrawn,
     receive_to_draw_ms: last.drawLatencyMs,
+    capture_to_draw_ms: last.captureToDrawMs,
+    capture_to_receive_ms: last.captureToReceiveMs,
   };
 }
 
@@ -144,6 +147,9 @@ try {
   await page.waitForTimeout(1000);
   const loadFirst = await page.evaluate(() => window.affmapState);
   result.load = summarise(await watch(page, seconds), loadFirst);
+  // The handed-over frames keep the real map's capture time.
+  delete result.load.capture_to_draw_ms;
+  delete result.load.capture_to_receive_ms;
   await page.evaluate(() => clearInterval(window.benchTimer));
   await page.screenshot({ path: path.join(tmp, 'bench.png') });
   result.page_errors = errors;
@@ -155,7 +161,8 @@ try {
 const f = (x) => (x === null || x === undefined ? '—' : Number(x).toFixed(1));
 console.log(`live (simulator, ≤100k points, scene of ${result.live.scene_points} points): ` +
   `${result.live.frames_received} frames received (scene and relevance streams), ${result.live.frames_drawn} relevance maps drawn, ${result.live.frames_skipped} skipped in ${2 * seconds} s; ` +
-  `page ${result.live.fps_median} fps (min ${result.live.fps_min}); receive→draw median ${f(result.live.receive_to_draw_ms.median)} ms, p95 ${f(result.live.receive_to_draw_ms.p95)} ms`);
+  `page ${result.live.fps_median} fps (min ${result.live.fps_min}); receive→draw median ${f(result.live.receive_to_draw_ms.median)} ms, p95 ${f(result.live.receive_to_draw_ms.p95)} ms; ` +
+  `capture on the server→draw median ${f(result.live.capture_to_draw_ms.median)} ms, p95 ${f(result.live.capture_to_draw_ms.p95)} ms (${result.live.capture_to_draw_ms.count} maps), of which capture→received median ${f(result.live.capture_to_receive_ms.median)} ms`);
 console.log(`${points} points at ${hz} Hz for ${seconds} s: page ${result.load.fps_median} fps (min ${result.load.fps_min}), ` +
   `${result.load.map_draws_per_s_median} maps drawn/s, ${result.load.frames_received} received, ${result.load.frames_drawn} drawn, ` +
   `${result.load.frames_skipped} skipped; ${result.load.points_drawn} points drawn; receive→draw median ${f(result.load.receive_to_draw_ms.median)} ms, p95 ${f(result.load.receive_to_draw_ms.p95)} ms`);

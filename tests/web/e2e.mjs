@@ -286,6 +286,23 @@ test('the page reconnects and catches up after the server restarts', { timeout: 
   await until(() => window.affmapState.runsShown >= 2);
 });
 
+test('a run that is not live is deleted after a confirmation', async () => {
+  await openWithToken('#/runs');
+  await until(() => window.affmapState.runsShown >= 2);
+  const { runs } = await api('GET', '/api/runs');
+  const victim = runs.find((r) => r.name === 'e2e operator');
+  const button = `#runs-table tr[data-run="${victim.id}"] button[data-cmd="delete"]`;
+  await page.click(button);
+  await page.click('#delete-dialog-cancel');
+  await page.waitForSelector('#delete-dialog', { state: 'detached' });
+  assert.equal((await api('GET', `/api/runs/${victim.id}`)).id, victim.id);
+  await page.click(button);
+  await page.click('#delete-dialog-ok');
+  await page.waitForSelector(`#runs-table tr[data-run="${victim.id}"]`, { state: 'detached' });
+  const res = await fetch(`${base}/api/runs/${victim.id}`, { headers: { Authorization: `Bearer ${server.token}` } });
+  assert.equal(res.status, 404);
+});
+
 test('no console or page errors', () => {
   assert.deepEqual(problems, []);
 });

@@ -8,7 +8,7 @@ import { colourPoints, segmentColour, weightColour } from '../../web/js/colours.
 
 /** A frame of `points` ({xyz, rgbw, segment, pixel}) with header fields. */
 function makeFrame(points, { stream = 2, flags = 0, headerSize = 64, run = 3, iteration = 12, total = points.length,
-  width = 4, height = 2, targetSegment = 5, target = [0.1, -0.2, 0.9], max = 1 } = {}) {
+  width = 4, height = 2, targetSegment = 5, target = [0.1, -0.2, 0.9], max = 1, captured = 4000000000 } = {}) {
   const n = points.length;
   const buffer = new ArrayBuffer(headerSize + 24 * n);
   const v = new DataView(buffer);
@@ -26,6 +26,7 @@ function makeFrame(points, { stream = 2, flags = 0, headerSize = 64, run = 3, it
   const t = target || [NaN, NaN, NaN];
   t.forEach((x, i) => v.setFloat32(44 + 4 * i, x, true));
   v.setFloat32(56, max, true);
+  v.setUint32(60, captured, true);
   points.forEach((p, i) => {
     p.xyz.forEach((x, c) => v.setFloat32(headerSize + 12 * i + 4 * c, x, true));
     p.rgbw.forEach((x, c) => v.setUint8(headerSize + 12 * n + 4 * i + c, x));
@@ -49,6 +50,8 @@ test('a frame decodes to its header fields and point arrays', () => {
   assert.equal(f.n, 2);
   assert.equal(f.totalPoints, 9);
   assert.deepEqual([f.width, f.height, f.targetSegment], [4, 2, 5]);
+  assert.equal(f.capturedMs, 4000000000);
+  assert.equal(f.maxValue, 1);
   assert.deepEqual(f.target.map((x) => Math.round(x * 10) / 10), [0.1, -0.2, 0.9]);
   assert.deepEqual([...f.positions], [0.5, -0.25, 1.5, -1, 2, 3]);
   assert.deepEqual([...f.rgbw], [255, 0, 0, 200, 0, 0, 255, 20]);

@@ -5,7 +5,7 @@
 
 import { api, ApiError, getToken } from './api.js';
 import { decodeFrame, FrameError } from './frame.js';
-import { pageStatus, recordError } from './state.js';
+import { pageStatus, recordCaptureToReceive, recordError } from './state.js';
 
 const PING_EVERY_MS = 15000;
 const PONG_WITHIN_MS = 20000;
@@ -29,6 +29,8 @@ export class Connection extends EventTarget {
     this.hello = null;
     /** run id → {streams, maxPoints, from(): {metrics_from, events_after}} */
     this.subscriptions = new Map();
+    /** run id → map streams whose next frame answers a subscription */
+    this.replays = new Map();
   }
 
   /** Opens the connection (again). */
@@ -74,6 +76,11 @@ export class Connection extends EventTarget {
         return;
       }
       frame.receivedAt = receivedAt;
+      // The first map of each stream after `subscribed` is the latest one the
+      // server holds, possibly old: not a live delivery.
+      const replays = this.replays.get(frame.run);
+      frame.replay = Boolean(replays && replays.delete(frame.stream));
+      if (!frame.replay) recordCaptureToReceive(frame.capturedMs);
       this.dispatchEvent(new CustomEvent('map', { detail: frame }));
       return;
     }
@@ -92,6 +99,9 @@ export class Connection extends EventTarget {
       this.startPings();
       for (const runId of this.subscriptions.keys()) this.sendSubscribe(runId);
       this.dispatchEvent(new CustomEvent('hello', { detail: msg }));
+    } else if (msg.op === 'subscribed') {
+      const maps = (msg.streams || []).filter((st) => ['scene', 'relevance', 'choice', 'affordances'].includes(st));
+      this.replays.set(msg.run, new Set(maps));
     } else if (msg.op === 'pong') {
       this.lastPong = performance.now();
     } else if (msg.op === 'error') {

@@ -67,3 +67,26 @@ export function keepFocus(container, render) {
   render();
   if (key) container.querySelector(`[data-focus-key="${CSS.escape(key)}"]`)?.focus();
 }
+
+/**
+ * Asks for a confirmation in a modal dialog (Escape or Cancel: no).
+ * @returns {Promise<boolean>}
+ */
+export function confirmDialog({ title, text, ok = 'OK', id = 'confirm-dialog' }) {
+  return new Promise((resolve) => {
+    const okButton = h('button', { type: 'submit', class: 'primary', value: 'ok', id: `${id}-ok` }, ok);
+    const dialog = h('dialog', { class: 'confirm', id, 'aria-labelledby': `${id}-title` },
+      h('form', { method: 'dialog' },
+        h('h2', { id: `${id}-title` }, title),
+        h('p', {}, text),
+        h('div', { class: 'form-actions' }, okButton,
+          h('button', { type: 'submit', value: 'cancel', id: `${id}-cancel` }, 'Cancel'))));
+    dialog.addEventListener('close', () => {
+      dialog.remove();
+      resolve(dialog.returnValue === 'ok');
+    });
+    document.body.append(dialog);
+    dialog.showModal();
+    okButton.focus();
+  });
+}

@@ -45,6 +45,8 @@ export function decodeFrame(buffer) {
     targetSegment: view.getInt32(40, true),
     target: Number.isNaN(targetX) ? null : [targetX, view.getFloat32(48, true), view.getFloat32(52, true)],
     maxValue: view.getFloat32(56, true),
+    /** Low 32 bits of the server's Unix time in ms when the map was captured (0: not given). */
+    capturedMs: view.getUint32(60, true),
     positions: new Float32Array(buffer, headerSize, 3 * n),
     rgbw: new Uint8Array(buffer, headerSize + 12 * n, 4 * n),
     segments: new Uint32Array(buffer, headerSize + 16 * n, n),

@@ -7,7 +7,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { colourPoints } from './colours.js';
 import { h } from './dom.js';
-import { countMapDraw, pageStatus, recordDrawLatency } from './state.js';
+import { countMapDraw, pageStatus, recordCaptureToDraw, recordDrawLatency } from './state.js';
 
 export class PointView {
   /** @param {HTMLElement} root the element the canvas fills */
@@ -188,6 +188,7 @@ export class PointView {
       pageStatus.lastFrame = { run: f.run, iteration: f.iteration, stream: f.stream, n: f.n,
         totalPoints: f.totalPoints, decimated: f.decimated };
       recordDrawLatency(performance.now() - f.receivedAt);
+      if (!f.replay) recordCaptureToDraw(f.capturedMs);
       countMapDraw(now);
     }
   }

@@ -2,7 +2,7 @@
 // commands, a new-run form, and the choice of runs to compare.
 
 import { api } from './api.js';
-import { fmt, fmtTime, h, keepFocus, replaceChildren } from './dom.js';
+import { confirmDialog, fmt, fmtTime, h, keepFocus, replaceChildren } from './dom.js';
 import { CreateRunForm } from './preset_form.js';
 import { STATUSES, commandButtons, statusBadge } from './run_commands.js';
 import { pageStatus } from './state.js';
@@ -189,7 +189,28 @@ export class RunsPage {
       h('td', { class: 'num', title: `precision ${fmt(q.precision)}, recall ${fmt(q.recall)}` }, fmt(q.balanced_accuracy, 3)),
       h('td', {}, r.tags.map((t) => h('span', { class: 'tag' }, t))),
       h('td', { title: fmtTime(r.updated_at) }, fmtTime(r.updated_at)),
-      h('td', { class: 'commands' }, commandButtons(this.app, r, (s) => this.upsert(s))));
+      h('td', { class: 'commands' }, commandButtons(this.app, r, (s) => this.upsert(s)),
+        r.live ? null : h('button', { type: 'button', class: 'cmd cmd-delete', dataset: { cmd: 'delete', run: r.id, focusKey: `cmd-delete-${r.id}` },
+          'aria-label': `delete run ${r.id}`, onclick: () => this.remove(r) }, 'delete')));
+  }
+
+  async remove(r) {
+    const sure = await confirmDialog({
+      title: `Delete run ${r.id}?`,
+      text: `“${r.name}” and everything of it (samples, metrics, events, models) leave the store for good.`,
+      ok: 'Delete', id: 'delete-dialog',
+    });
+    if (!sure) return;
+    try {
+      await api('DELETE', `/api/runs/${r.id}`);
+      this.runs.delete(r.id);
+      this.selected.delete(r.id);
+      this.updateCompare();
+      this.renderRows();
+      this.app.notify(`run ${r.id} deleted`);
+    } catch (err) {
+      this.app.fail(err);
+    }
   }
 
   updateCompare() {

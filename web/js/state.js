@@ -30,24 +30,53 @@ const status = {
   fps: 0,
   mapDrawsPerSecond: 0,
   drawLatencyMs: { last: null, median: null, p95: null, count: 0 },
+  captureToDrawMs: { last: null, median: null, p95: null, count: 0 },
+  captureToReceiveMs: { last: null, median: null, p95: null, count: 0 },
 };
 
 /** Mutable record of the page's status (modules update its fields). */
 export const pageStatus = status;
 
-const latencies = [];
-
-/** Records the time from a map frame's arrival to its draw call being issued. */
-export function recordDrawLatency(ms) {
-  latencies.push(ms);
-  if (latencies.length > 500) latencies.shift();
-  const sorted = [...latencies].sort((a, b) => a - b);
-  status.drawLatencyMs = {
+/** The last 500 values of a latency, with their median and 95th percentile. */
+function stats(list, ms) {
+  list.push(ms);
+  if (list.length > 500) list.shift();
+  const sorted = [...list].sort((a, b) => a - b);
+  return {
     last: ms,
     median: sorted[Math.floor(sorted.length / 2)],
     p95: sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * 0.95))],
-    count: latencies.length,
+    count: list.length,
   };
+}
+
+const latencies = [];
+const deliveries = [];
+
+/** Records the time from a map frame's arrival to its draw call being issued. */
+export function recordDrawLatency(ms) { status.drawLatencyMs = stats(latencies, ms); }
+
+/**
+ * Records the time from a map's capture on the server (the frame's
+ * capturedMs, low 32 bits of Unix ms) to its draw call, on this machine's
+ * clock: meaningful when the server runs on the same clock.
+ */
+export function recordCaptureToDraw(capturedMs) {
+  const ms = sinceCapture(capturedMs);
+  if (ms !== null) status.captureToDrawMs = stats(deliveries, ms);
+}
+
+const arrivals = [];
+/** Records the time from a map's capture on the server to its arrival in the page. */
+export function recordCaptureToReceive(capturedMs) {
+  const ms = sinceCapture(capturedMs);
+  if (ms !== null) status.captureToReceiveMs = stats(arrivals, ms);
+}
+
+function sinceCapture(capturedMs) {
+  if (!capturedMs) return null;
+  const ms = (Date.now() % 2 ** 32 - capturedMs + 2 ** 32) % 2 ** 32;
+  return ms < 10 * 60 * 1000 ? ms : null;
 }
 
 /** Records an error the page showed (its message becomes `lastError`). */
