@@ -25,6 +25,7 @@ affmap_library(affmap_server
     api/json_input.cpp
     api/ws_messages.cpp
     api/api.cpp
+    api/records_json.cpp
     live/map_frame.cpp
     live/run_manager.cpp
     net/static_files.cpp

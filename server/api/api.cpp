@@ -8,6 +8,7 @@
 
 #include "server/api/api_error.h"
 #include "server/api/json_input.h"
+#include "server/api/records_json.h"
 #include "server/cli/runs_command.h"
 
 namespace affmap::server::api {
@@ -64,26 +65,6 @@ Command parse_command(const ApiRequest& request) {
   const auto reason = f.string("reason", 0, 1000);
   f.finish();
   return {who ? "operator:" + *who : request.origin, reason.value_or("")};
-}
-
-json sample_json(const db::StoredSample& s, const std::set<db::SampleId>& corrected) {
-  const db::SampleRecord& r = s.record;
-  const json& d = r.details;
-  auto detail = [&](const char* key) { return d.is_object() && d.contains(key) ? d[key] : json(); };
-  return {{"id", s.id},
-          {"iteration", s.iteration},
-          {"label", core::to_string(r.sample.label)},
-          {"source", core::to_string(r.sample.source)},
-          {"corrected", corrected.count(s.id) > 0},
-          {"truth", detail("target_truth")},
-          {"bootstrap", detail("bootstrap").is_boolean() ? detail("bootstrap") : json(false)},
-          {"target", {r.action.target.x(), r.action.target.y(), r.action.target.z()}},
-          {"normal", {r.action.normal.x(), r.action.normal.y(), r.action.normal.z()}},
-          {"segment", r.action.segment_id},
-          {"primitive", core::to_string(r.action.primitive)},
-          {"arm", core::to_string(r.outcome.arm)},
-          {"outcome", core::to_string(r.outcome.status)},
-          {"created_at", s.created_at}};
 }
 
 }  // namespace
@@ -193,14 +174,7 @@ json Api::events(std::int64_t id, std::int64_t after) {
   manager_.summary(id);
   auto store = readers_->take();
   json events = json::array();
-  for (const db::StoredEvent& e : store->events(id, after)) {
-    events.push_back({{"id", e.id},
-                      {"at", e.at},
-                      {"origin", e.event.origin},
-                      {"kind", e.event.kind},
-                      {"iteration", e.event.iteration ? json(*e.event.iteration) : json()},
-                      {"detail", e.event.detail}});
-  }
+  for (const db::StoredEvent& e : store->events(id, after)) events.push_back(event_json(e));
   return events;
 }
 

@@ -11,6 +11,7 @@
 #include "engine/perception/affordances_map.h"
 #include "server/api/api_error.h"
 #include "server/api/json_input.h"
+#include "server/api/records_json.h"
 #include "server/run/run_builder.h"
 #include "server/run/store_listener.h"
 
@@ -37,6 +38,8 @@ struct RunManager::Entry {
   nlohmann::json last_action = nullptr;
   std::int64_t last_event = 0;
   bool bootstrapping = false;
+  /// What the affordances map merges: [{"name", "colour"}], requirements first.
+  nlohmann::json affordances = nlohmann::json::array();
   /// An operation on the idle run is under way (relabel): start/resume wait.
   bool busy = false;
 };
@@ -70,6 +73,22 @@ nlohmann::json count_value(const std::map<std::string, std::optional<double>>& m
   auto it = m.find(key);
   if (it == m.end() || !it->second) return 0;
   return static_cast<std::int64_t>(*it->second);
+}
+
+/// [{"name", "colour"}] of the affordances map of a stored run config:
+/// the required affordances, then the run's own.
+nlohmann::json affordance_layers(const nlohmann::json& stored) {
+  nlohmann::json out = nlohmann::json::array();
+  if (!stored.is_object() || !stored.contains("experiment")) return out;
+  const nlohmann::json a = stored["experiment"].value("affordance", nlohmann::json::object());
+  const nlohmann::json colours = stored.value("required_colours", nlohmann::json::object());
+  for (const auto& name : a.value("requires", nlohmann::json::array())) {
+    if (!name.is_string()) continue;
+    const std::string n = name.get<std::string>();
+    out.push_back({{"name", n}, {"colour", colours.is_object() ? colours.value(n, "") : ""}});
+  }
+  out.push_back({{"name", a.value("name", "")}, {"colour", a.value("colour", "")}});
+  return out;
 }
 
 std::string command_origin(const std::string& origin) { return origin.empty() ? "operator" : origin; }
@@ -186,6 +205,7 @@ RunManager::RunManager(ManagerOptions options, Hub& hub) : options_(std::move(op
       e->detector = a.value("detector", "");
       e->iterations = e->experiment.value("iterations", 0);
       e->robot = stored.value("robot", "");
+      e->affordances = affordance_layers(stored);
     }
     info.config = nullptr;
     if (info.iteration_count > 0) {
@@ -235,6 +255,7 @@ nlohmann::json RunManager::summary_locked(const Entry& e) const {
   const db::RunInfo& info = e.info;
   std::string status(db::to_string(info.status));
   nlohmann::json pending = nullptr;
+  nlohmann::json awaiting = nullptr;
   bool live = false;
   auto it = live_.find(info.id);
   if (it != live_.end()) {
@@ -243,6 +264,9 @@ nlohmann::json RunManager::summary_locked(const Entry& e) const {
     live = l.state != Live::State::done &&
            (info.status == RunStatus::running || info.status == RunStatus::paused);
     if (live && l.awaiting && info.status == RunStatus::running) status = "awaiting_label";
+    if (live && l.awaiting) {
+      awaiting = {{"iteration", info.iteration_count + 1}, {"action", e.last_action}};
+    }
     if (live && l.stop_requested) pending = "stop";
     else if (live && l.pause_requested && info.status == RunStatus::running) pending = "pause";
   }
@@ -255,6 +279,7 @@ nlohmann::json RunManager::summary_locked(const Entry& e) const {
           {"name", info.name},
           {"status", status},
           {"pending", pending},
+          {"awaiting", awaiting},
           {"status_reason", info.status_reason},
           {"live", live},
           {"resumable", !live && info.status != RunStatus::created && db::can_begin(info.status)},
@@ -310,6 +335,7 @@ nlohmann::json RunManager::details(std::int64_t id) const {
   nlohmann::json out = summary_locked(e);
   out["config"] = e.experiment;
   out["last_action"] = e.last_action;
+  out["affordances"] = e.affordances;
   return out;
 }
 
@@ -363,14 +389,7 @@ void RunManager::publish_events(std::int64_t id, db::Store& store) {
   const auto events = store.events(id, after);
   if (events.empty()) return;
   nlohmann::json out = nlohmann::json::array();
-  for (const db::StoredEvent& e : events) {
-    out.push_back({{"id", e.id},
-                   {"at", e.at},
-                   {"origin", e.event.origin},
-                   {"kind", e.event.kind},
-                   {"iteration", e.event.iteration ? nlohmann::json(*e.event.iteration) : nlohmann::json()},
-                   {"detail", e.event.detail}});
-  }
+  for (const db::StoredEvent& e : events) out.push_back(api::event_json(e));
   {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = entries_.find(id);
@@ -500,6 +519,7 @@ nlohmann::json RunManager::create(const nlohmann::json& body, const std::string&
   e->detector = e->experiment["affordance"].value("detector", "");
   e->iterations = config.iterations;
   e->robot = to_string(options_.robot);
+  e->affordances = affordance_layers(run.config);
   {
     std::lock_guard<std::mutex> wlock(writer_mutex_);
     e->info = writer_->run(id);
@@ -786,13 +806,10 @@ void RunManager::relabel(std::int64_t id, std::int64_t iteration, core::Label la
   };
   auto answer = [this, id, iteration](db::Store& store) {
     nlohmann::json sample = nullptr;
+    std::set<db::SampleId> corrected;
+    for (const db::LabelCorrection& c : store.label_history(id)) corrected.insert(c.sample_id);
     for (const db::StoredSample& s : store.samples(id, iteration)) {
-      if (s.iteration == iteration) {
-        sample = {{"id", s.id},
-                  {"iteration", s.iteration},
-                  {"label", core::to_string(s.record.sample.label)},
-                  {"source", core::to_string(s.record.sample.source)}};
-      }
+      if (s.iteration == iteration) sample = api::sample_json(s, corrected);
       break;
     }
     refresh(id, store, false);

@@ -287,6 +287,7 @@ class RunLifecycleTest(ServerTest):
         rid = run["id"]
         self.assertEqual(run["status"], "created")
         self.assertEqual(run["affordance"], "push")
+        self.assertEqual(s.run(rid)["affordances"], [{"name": "push", "colour": "#e6194b"}])
 
         async def watch():
             async with s.connect() as ws:
@@ -349,6 +350,8 @@ class RunLifecycleTest(ServerTest):
         self.assertEqual(r.status_code, 200, r.text)
         self.assertEqual(r.json()["sample"]["label"], new_label)
         self.assertEqual(r.json()["sample"]["source"], "operator")
+        self.assertTrue(r.json()["sample"]["corrected"])
+        self.assertEqual(r.json()["sample"]["target"], first["target"])
         r = s.post("/api/runs/%d/samples/%d/label" % (rid, first["iteration"]), {"label": new_label})
         self.assertEqual(r.status_code, 409)
         again = s.get("/api/runs/%d/samples?from=%d&limit=1" % (rid, first["iteration"])).json()["samples"][0]
@@ -480,7 +483,10 @@ class OperatorLabelTest(ServerTest):
                     prompt = seen[-1]
                     self.assertEqual(prompt["run"], rid)
                     self.assertIn("target", prompt["action"])
-                    self.assertEqual(s.run(rid)["status"], "awaiting_label")
+                    state = s.run(rid)
+                    self.assertEqual(state["status"], "awaiting_label")
+                    self.assertEqual(state["awaiting"]["iteration"], prompt["iteration"])
+                    self.assertEqual(state["awaiting"]["action"]["target"], prompt["action"]["target"])
                     r = s.post("/api/runs/%d/label" % rid, {"label": answer, "who": "bo"})
                     self.assertEqual(r.status_code, 200, r.text)
                     self.assertNotEqual(r.json()["status"], "awaiting_label")
