@@ -303,6 +303,27 @@ test('a run that is not live is deleted after a confirmation', async () => {
   assert.equal(res.status, 404);
 });
 
+test('a lift run takes its required push model from a run chosen in the form', async () => {
+  await openWithToken('#/runs');
+  const { runs } = await api('GET', '/api/runs');
+  const push = runs.find((r) => r.name === 'e2e push');
+  await page.click('#new-run-button');
+  await page.waitForSelector('#create-run');
+  await page.selectOption('#new-preset', 'lift');
+  await page.selectOption('#req-push', String(push.id));
+  await page.fill('#new-name', 'e2e lift');
+  await page.uncheck('#new-start');
+  await page.click('#create-run');
+  await until(() => /^#\/runs\/\d+$/.test(location.hash));
+  const id = Number(await page.evaluate(() => location.hash.split('/').pop()));
+  const lift = await api('GET', `/api/runs/${id}`);
+  assert.equal(lift.affordance, 'lift');
+  assert.equal(lift.status, 'created');
+  assert.deepEqual(lift.config.requirements.push, { run: push.id });
+  await statusIs('created');
+  await page.waitForSelector('.run-head button[data-cmd="start"]');
+});
+
 test('no console or page errors', () => {
   assert.deepEqual(problems, []);
 });
