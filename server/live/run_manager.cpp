@@ -565,6 +565,19 @@ void RunManager::spawn(std::int64_t id) {
   live->thread = std::thread([this, live] { work(live); });
 }
 
+void RunManager::require_robot_free_locked(std::int64_t id) const {
+  // Each simulated or replayed run has a world of its own; any other robot
+  // is one physical machine, which one run at a time may drive.
+  if (options_.robot.kind == RobotChoice::Kind::sim || options_.robot.kind == RobotChoice::Kind::replay) return;
+  for (const auto& [other, l] : live_) {
+    std::lock_guard<std::mutex> lock(l->m);
+    if (other != id && l->state != Live::State::done) {
+      throw conflict("the robot (" + to_string(options_.robot) + ") is driven by run " + std::to_string(other) +
+                     ": pause does not release it; stop that run first");
+    }
+  }
+}
+
 void RunManager::begin(std::int64_t id, const std::string& who, const std::string& command,
                        const std::string& reason) {
   // The store's begin_run runs outside mutex_ (lock order: writer, then
@@ -601,6 +614,7 @@ nlohmann::json RunManager::start(std::int64_t id, const std::string& origin, con
       throw conflict("run " + std::to_string(id) + " is " + std::string(db::to_string(e.info.status)) +
                      (db::can_begin(e.info.status) ? ": resume it" : ": it cannot start again"));
     }
+    require_robot_free_locked(id);
     e.busy = true;
   }
   begin(id, command_origin(origin), "start", reason);
@@ -625,6 +639,7 @@ void RunManager::resume(std::int64_t id, const std::string& origin, const std::s
         throw conflict("run " + std::to_string(id) + " is " + std::string(db::to_string(e.info.status)) +
                        " and cannot be resumed");
       }
+      require_robot_free_locked(id);
       e.busy = true;
     }
   }

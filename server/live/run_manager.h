@@ -118,6 +118,8 @@ class RunManager {
   void refresh(std::int64_t id, db::Store& store, bool status_changed);
   void publish_events(std::int64_t id, db::Store& store);
   void spawn(std::int64_t id);
+  /// @throw ApiError 409 when the robot is a physical one another live run drives
+  void require_robot_free_locked(std::int64_t id) const;
   void begin(std::int64_t id, const std::string& who, const std::string& command, const std::string& reason);
   void work(std::shared_ptr<Live> live);
   void reap_locked();

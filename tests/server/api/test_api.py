@@ -404,6 +404,15 @@ class RunLifecycleTest(ServerTest):
         self.assertEqual(b.headers["Content-Type"], "application/octet-stream")
         self.assertEqual(parse_map(b.content)["stream"], 3)
 
+    def test_several_runs_at_once_each_in_its_own_world(self):
+        s = self.server
+        runs = [self.create(iterations=4, start=True, seed=seed) for seed in (11, 12)]
+        self.assertTrue(all(r["live"] for r in runs))
+        done = [s.wait_for(r["id"], lambda x: x["status"] == "finished", what="finished") for r in runs]
+        self.assertEqual([d["iteration"] for d in done], [4, 4])
+        targets = [[x["target"] for x in s.get("/api/runs/%d/samples" % r["id"]).json()["samples"]] for r in runs]
+        self.assertNotEqual(targets[0], targets[1])  # different seeds, independent worlds
+
     def test_a_run_that_throws_fails_and_the_server_stays_up(self):
         s = self.server
         # A workspace far from the table: no supervoxel to act on, scene after scene.
