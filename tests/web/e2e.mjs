@@ -261,7 +261,9 @@ test('the runs page lists, filters and sorts; compare overlays the curves', asyn
   const names = await page.$$eval('#runs-table tbody tr a.run-link', (as) => as.map((a) => a.textContent));
   assert.deepEqual(names, [...names].sort());
   await shot('09-runs');
-  for (const box of await page.$$('#runs-table tbody input[type="checkbox"]')) await box.check();
+  await page.fill('#runs-filter', 'e2e');
+  await page.click('#select-shown');
+  await until(() => document.querySelectorAll('#runs-table tbody input[type="checkbox"]:checked').length === 2);
   await page.click('#compare-runs');
   await until(() => window.affmapState.comparedRuns === 2 && window.affmapState.comparePoints > 0);
   await shot('10-compare');

@@ -45,6 +45,13 @@ export class RunsPage {
       STATUSES.map((s) => h('option', { value: s }, s.replace('_', ' '))),
       h('option', { value: 'live' }, 'live (held by this server)'));
     this.status.value = this.filterStatus;
+    this.selectShown = h('button', { type: 'button', id: 'select-shown', title: 'Tick (or untick) every run the filter shows', onclick: () => {
+      const shown = this.visible().map((r) => r.id);
+      const all = shown.every((id) => this.selected.has(id));
+      for (const id of shown) if (all) this.selected.delete(id); else this.selected.add(id);
+      this.updateCompare();
+      this.renderRows();
+    } }, 'Tick shown');
     this.compareButton = h('button', { type: 'button', id: 'compare-runs', onclick: () => {
       location.hash = `#/compare/${[...this.selected].join(',')}`;
     } }, 'Compare');
@@ -56,7 +63,7 @@ export class RunsPage {
     this.count = h('span', { class: 'muted', id: 'runs-count' });
     replaceChildren(this.root,
       h('div', { class: 'toolbar' },
-        h('h1', {}, 'Runs'), this.count, this.text, this.status, this.compareButton, this.newButton),
+        h('h1', {}, 'Runs'), this.count, this.text, this.status, this.selectShown, this.compareButton, this.newButton),
       this.formBox,
       h('div', { class: 'table-wrap' }, h('table', { class: 'runs', id: 'runs-table' }, this.thead, this.tbody)));
     this.renderHead();
