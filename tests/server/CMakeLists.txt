@@ -30,3 +30,7 @@ set_tests_properties(affmap_server_api_test PROPERTIES LABELS "server;api" TIMEO
 add_test(NAME affmap_server_fuzz_short COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz --seconds 20
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(affmap_server_fuzz_short PROPERTIES LABELS "server;fuzz" TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+affmap_test(affmap_server_live_test
+  SOURCES live/map_frame_test.cpp
+  LINKS affmap_server LABELS server)
