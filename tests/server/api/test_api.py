@@ -506,6 +506,15 @@ class OperatorLabelTest(ServerTest):
         samples = s.get("/api/runs/%d/samples" % rid).json()["samples"]
         self.assertEqual([x["label"] for x in samples], answers)
         self.assertTrue(all(x["source"] == "operator" for x in samples))
+        with self.db() as db:
+            stored = db.execute("SELECT label, label_source FROM samples WHERE run_id = ? ORDER BY iteration",
+                                (rid,)).fetchall()
+            who = [json.loads(d)["label"] for d, in db.execute(
+                "SELECT detail FROM events WHERE run_id = ? AND kind = 'command' ORDER BY id", (rid,))
+                if json.loads(d).get("command") == "label"]
+        self.assertEqual([src for _, src in stored], ["operator"] * 3)
+        self.assertEqual([lab for lab, _ in stored], [1, 0, 1])
+        self.assertEqual(who, answers)
         self.assertEqual(s.post("/api/runs/%d/label" % rid, {"label": "effect"}).status_code, 409)
 
     def test_no_answer_pauses_after_the_timeout(self):
