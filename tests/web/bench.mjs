@@ -118,6 +118,9 @@ try {
   const run = await server.api('POST', '/api/runs', { preset: 'push', config: { iterations: 1000 }, name: 'bench', start: true });
   await page.goto(`${server.base}/?token=${server.token}#/runs/${run.id}`);
   await page.waitForFunction(() => window.affmapState.framesDrawn >= 1, null, { timeout: 120000 });
+  // Chosen by hand, the size stays (the page would otherwise ask for fewer
+  // points when maps arrive late).
+  await page.selectOption('#max-points', String(Math.min(points, 200000)));
 
   // 1. live maps from the server.
   const liveFirst = await page.evaluate(() => window.affmapState);
@@ -134,6 +137,7 @@ try {
   const frame = tile(await server.mapFrame(run.id, 'relevance', 200000), points);
   await page.reload();
   await page.waitForFunction(() => window.affmapState.connection === 'open' && window.affmapState.framesDrawn >= 1, null, { timeout: 60000 });
+  await page.selectOption('#max-points', String(Math.min(points, 200000)));
   await page.evaluate(({ b64, period }) => {
     const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
     const ws = window.benchSockets[window.benchSockets.length - 1];

@@ -32,6 +32,13 @@ export class RunPage {
     if (!LAYERS[this.layer]) this.layer = 'relevance';
     this.threshold = 0;
     this.maxPoints = Number(sessionStorage.getItem('affmap.maxPoints') || 50000);
+    // Maps that queue up on their way (the browser's WebSocket slower than the
+    // maps) are noticed from their capture times, and the page asks for fewer
+    // points, until the operator picks a size.
+    this.autoPoints = true;
+    this.offsets = [];
+    this.late = 0;
+    this.reducedAt = 0;
     this.awaiting = null;
     this.destroyed = false;
     this.onMessage = (e) => this.message(e.detail);
@@ -102,10 +109,11 @@ export class RunPage {
       oninput: () => this.setThreshold(Number(this.thresholdInput.value)) });
     this.thresholdBox = h('label', { class: 'threshold' }, 'weight ≥ ', this.thresholdInput, this.thresholdValue);
     this.pointsSelect = h('select', { id: 'max-points', 'aria-label': 'Points at most', onchange: () => {
+      this.autoPoints = false;
       this.maxPoints = Number(this.pointsSelect.value);
       sessionStorage.setItem('affmap.maxPoints', String(this.maxPoints));
       this.subscribe();
-    } }, [20000, 50000, 100000, 200000].map((n) => h('option', { value: n }, `≤ ${n / 1000}k points`)));
+    } }, [10000, 20000, 50000, 100000, 200000].map((n) => h('option', { value: n }, `≤ ${n / 1000}k points`)));
     this.pointsSelect.value = String(this.maxPoints);
     this.view3d = h('div', { class: 'view3d', id: 'view3d' });
     this.legend = h('div', { class: 'legend', id: 'legend' });
@@ -259,6 +267,7 @@ export class RunPage {
 
   map(frame) {
     if (frame.run !== this.runId) return;
+    this.trackDelivery(frame);
     const stream = LAYERS[this.layer].stream;
     if (frame.stream === 'scene') {
       this.cameraView.setScene(frame);
@@ -273,6 +282,33 @@ export class RunPage {
       this.infoScheduled = true;
       requestAnimationFrame(() => { this.infoScheduled = false; this.showInfo(); });
     }
+  }
+
+  /**
+   * The delay of a live map beyond the smallest seen lately (so that the
+   * server's and the browser's clocks need not agree); three maps over 0.75 s
+   * late in a row halve the points asked for (at most every 10 s, down to 10k).
+   */
+  trackDelivery(frame) {
+    if (frame.replay || !frame.capturedMs) return;
+    let offset = (Date.now() % 2 ** 32) - frame.capturedMs;
+    if (offset > 2 ** 31) offset -= 2 ** 32;
+    if (offset < -(2 ** 31)) offset += 2 ** 32;
+    this.offsets.push(offset);
+    if (this.offsets.length > 60) this.offsets.shift();
+    const backlog = offset - Math.min(...this.offsets);
+    pageStatus.mapBacklogMs = backlog;
+    this.late = backlog > 750 ? this.late + 1 : 0;
+    const now = performance.now();
+    if (!this.autoPoints || this.late < 3 || this.maxPoints <= 10000 || now - this.reducedAt < 10000) return;
+    this.reducedAt = now;
+    this.late = 0;
+    this.offsets = [];
+    this.maxPoints = Math.max(10000, [10000, 20000, 50000, 100000].filter((n) => n < this.maxPoints).pop() || 10000);
+    this.pointsSelect.value = String(this.maxPoints);
+    pageStatus.maxPointsReduced += 1;
+    this.app.notify(`Maps arrive ${(backlog / 1000).toFixed(1)} s late: asking for ≤ ${this.maxPoints / 1000}k points (choose a size to keep one).`);
+    this.subscribe();
   }
 
   showInfo() {

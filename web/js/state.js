@@ -32,6 +32,8 @@ const status = {
   drawLatencyMs: { last: null, median: null, p95: null, count: 0 },
   captureToDrawMs: { last: null, median: null, p95: null, count: 0 },
   captureToReceiveMs: { last: null, median: null, p95: null, count: 0 },
+  mapBacklogMs: null,
+  maxPointsReduced: 0,
 };
 
 /** Mutable record of the page's status (modules update its fields). */
