@@ -37,6 +37,9 @@ let browser = null;
 let page = null;
 const problems = []; // console errors and page errors not expected by a test
 let expectedStatuses = new Set();
+// Once the reconnection test has stopped the server, refused connections are
+// expected (chromium reports them late, so they are not counted from then on).
+let refusalsExpected = false;
 const api = (...a) => server.api(...a);
 
 async function openBrowser() {
@@ -47,6 +50,7 @@ async function openBrowser() {
     if (msg.type() !== 'error') return;
     const m = msg.text().match(/status of (\d{3})/);
     if (m && expectedStatuses.has(Number(m[1]))) return;
+    if (refusalsExpected && /ERR_CONNECTION_REFUSED/.test(msg.text())) return;
     problems.push(`console error: ${msg.text()} (${msg.location().url})`);
   });
 }
@@ -273,18 +277,13 @@ test('the page reconnects and catches up after the server restarts', { timeout: 
   await openWithToken('#/runs');
   const before = (await state()).reconnects;
   const port = new URL(base).port;
+  refusalsExpected = true;
   await server.stop();
-  // The page's own attempts now fail (WebSocket and fetch errors are expected).
-  const quiet = problems.length;
   await until(() => window.affmapState.connection === 'reconnecting');
   await shot('11-reconnecting');
   await server.start(port);
   await until(() => window.affmapState.connection === 'open');
   assert.ok((await state()).reconnects > before);
-  // Failed attempts while the server was down show as console errors: drop those.
-  problems.splice(quiet, problems.length - quiet,
-    ...problems.slice(quiet).filter((p) => !/WebSocket connection|ERR_CONNECTION_REFUSED|Failed to load resource/.test(p)));
-  expectedStatuses = new Set();
   await until(() => window.affmapState.runsShown >= 2);
 });
 

@@ -32,7 +32,7 @@ export class SamplesTable {
       h('div', { class: 'panel-head' }, h('h2', {}, 'Samples'), this.count),
       h('div', { class: 'table-wrap samples-wrap' },
         h('table', { class: 'samples', id: 'samples-table' },
-          h('thead', {}, h('tr', {}, ['It.', 'Label', 'Source', 'Truth', 'Target (m)', 'Supervoxel', 'Outcome', ''].map((t) => h('th', { scope: 'col' }, t)))),
+          h('thead', {}, h('tr', {}, ['It.', 'Label', 'Source', 'Truth', 'Target x, y, z (m)', 'Supervoxel', 'Outcome', 'Relabel'].map((t) => h('th', { scope: 'col' }, t)))),
           this.tbody)),
       this.dialog);
   }
