@@ -1,0 +1,164 @@
+// WebSocket load client for scripts/bench-server: N clients subscribed to a
+// run's map streams, counting maps and their delivery latency (the frame's
+// capture time against this machine's clock). Prints one JSON object.
+//
+//   affmap_ws_load --port P --token T --run ID [--clients 20] [--seconds 20]
+//                  [--max-points 5000] [--streams scene,relevance,choice,affordances]
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/websocket.hpp>
+#include <nlohmann/json.hpp>
+
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+namespace asio = boost::asio;
+using tcp = asio::ip::tcp;
+
+namespace {
+
+std::uint32_t now_ms32() {
+  return static_cast<std::uint32_t>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count() &
+      0xFFFFFFFFu);
+}
+
+struct Options {
+  int port = 0, clients = 20;
+  std::string token, streams = "scene,relevance,choice,affordances";
+  long long run = 0;
+  double seconds = 20;
+  int max_points = 5000;
+};
+
+class Client : public std::enable_shared_from_this<Client> {
+ public:
+  Client(asio::io_context& ioc, const Options& o, std::chrono::steady_clock::time_point stop)
+      : ws_(ioc), options_(o), stop_(stop) {}
+
+  void start() {
+    tcp::resolver resolver(ws_.get_executor());
+    auto results = resolver.resolve("127.0.0.1", std::to_string(options_.port));
+    beast::get_lowest_layer(ws_).connect(*results.begin());
+    ws_.set_option(websocket::stream_base::decorator([this](websocket::request_type& req) {
+      req.set(beast::http::field::authorization, "Bearer " + options_.token);
+    }));
+    ws_.read_message_max(64 << 20);
+    ws_.handshake("127.0.0.1:" + std::to_string(options_.port), "/ws");
+    beast::flat_buffer hello;
+    ws_.read(hello);
+    nlohmann::json streams = nlohmann::json::array();
+    std::size_t start = 0;
+    while (start <= options_.streams.size()) {
+      std::size_t end = options_.streams.find(',', start);
+      if (end == std::string::npos) end = options_.streams.size();
+      streams.push_back(options_.streams.substr(start, end - start));
+      start = end + 1;
+    }
+    ws_.text(true);
+    ws_.write(asio::buffer(nlohmann::json{{"op", "subscribe"},
+                                          {"run", options_.run},
+                                          {"streams", streams},
+                                          {"max_points", options_.max_points}}
+                               .dump()));
+    read();
+  }
+
+  std::vector<std::uint32_t> latencies;
+  std::size_t maps = 0;
+  double first = -1, last = -1;
+
+ private:
+  void read() {
+    ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      if (ec) return;
+      const auto now = std::chrono::steady_clock::now();
+      if (!self->ws_.got_text() && self->buffer_.size() >= 64) {
+        std::uint32_t published;
+        std::memcpy(&published, static_cast<const char*>(self->buffer_.cdata().data()) + 60, 4);
+        const double t = std::chrono::duration<double>(now.time_since_epoch()).count();
+        if (self->first < 0) {
+          self->first = t;  // the first map was waiting already: the clock starts here
+        } else {
+          self->latencies.push_back(now_ms32() - published);
+          ++self->maps;
+          self->last = t;
+        }
+      }
+      self->buffer_.consume(self->buffer_.size());
+      if (now >= self->stop_) {
+        beast::error_code ignored;
+        beast::get_lowest_layer(self->ws_).close();
+        return;
+      }
+      self->read();
+    });
+  }
+
+  websocket::stream<beast::tcp_stream> ws_;
+  Options options_;
+  std::chrono::steady_clock::time_point stop_;
+  beast::flat_buffer buffer_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string key = argv[i], value = argv[i + 1];
+    if (key == "--port") o.port = std::stoi(value);
+    else if (key == "--token") o.token = value;
+    else if (key == "--run") o.run = std::stoll(value);
+    else if (key == "--clients") o.clients = std::stoi(value);
+    else if (key == "--seconds") o.seconds = std::stod(value);
+    else if (key == "--max-points") o.max_points = std::stoi(value);
+    else if (key == "--streams") o.streams = value;
+    else {
+      std::fprintf(stderr, "affmap_ws_load: unknown option %s\n", key.c_str());
+      return 2;
+    }
+  }
+  if (!o.port || o.token.empty() || !o.run) {
+    std::fprintf(stderr, "affmap_ws_load: --port, --token and --run are required\n");
+    return 2;
+  }
+  asio::io_context ioc;
+  const auto stop = std::chrono::steady_clock::now() +
+                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(o.seconds));
+  std::vector<std::shared_ptr<Client>> clients;
+  for (int i = 0; i < o.clients; ++i) {
+    clients.push_back(std::make_shared<Client>(ioc, o, stop));
+    clients.back()->start();
+  }
+  asio::steady_timer timer(ioc, stop + std::chrono::seconds(2));
+  timer.async_wait([&](beast::error_code) { ioc.stop(); });
+  ioc.run();
+  std::vector<double> rates;
+  std::vector<std::uint32_t> all;
+  for (const auto& c : clients) {
+    rates.push_back(c->last > c->first && c->first >= 0 ? c->maps / (c->last - c->first) : 0.0);
+    all.insert(all.end(), c->latencies.begin(), c->latencies.end());
+  }
+  std::sort(rates.begin(), rates.end());
+  std::sort(all.begin(), all.end());
+  auto at = [&](double q) { return all.empty() ? -1.0 : double(all[static_cast<std::size_t>(q * (all.size() - 1))]); };
+  std::printf("%s\n", nlohmann::json{{"rate_min", rates.empty() ? 0 : rates.front()},
+                                     {"rate_median", rates.empty() ? 0 : rates[rates.size() / 2]},
+                                     {"latency_median", at(0.5)},
+                                     {"latency_p95", at(0.95)},
+                                     {"maps", all.size()}}
+                          .dump()
+                          .c_str());
+  return 0;
+}
