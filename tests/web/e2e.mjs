@@ -274,8 +274,11 @@ test('the runs page lists, filters and sorts; compare overlays the curves', asyn
 });
 
 test('the page reconnects and catches up after the server restarts', { timeout: 4 * WAIT }, async () => {
-  await openWithToken('#/runs');
-  const before = (await state()).reconnects;
+  const { runs } = await api('GET', '/api/runs');
+  const push = runs.find((r) => r.name === 'e2e push');
+  await openWithToken(`#/runs/${push.id}`);
+  await until(() => window.affmapState.qualityPoints > 0 && window.affmapState.eventsShown > 0);
+  const before = await state();
   const port = new URL(base).port;
   refusalsExpected = true;
   await server.stop();
@@ -283,8 +286,19 @@ test('the page reconnects and catches up after the server restarts', { timeout: 
   await shot('11-reconnecting');
   await server.start(port);
   await until(() => window.affmapState.connection === 'open');
-  assert.ok((await state()).reconnects > before);
-  await until(() => window.affmapState.runsShown >= 2);
+  assert.ok((await state()).reconnects > before.reconnects);
+  // Subscribed again from where it was: what the run does now comes in, and
+  // nothing it had comes twice.
+  await api('POST', `/api/runs/${push.id}/resume`, { who: 'e2e' });
+  await statusIs('running');
+  await until((n) => window.affmapState.qualityPoints > n, before.qualityPoints);
+  await api('POST', `/api/runs/${push.id}/stop`, { who: 'e2e' });
+  await statusIs('stopped');
+  const ids = await page.$$eval('#event-log li', (lis) => lis.map((li) => li.dataset.id));
+  assert.equal(new Set(ids).size, ids.length, 'an event is shown twice');
+  assert.ok(ids.length > before.eventsShown);
+  const { rows } = await api('GET', `/api/runs/${push.id}/metrics`);
+  await until((n) => window.affmapState.qualityPoints === n, rows.length);
 });
 
 test('a run that is not live is deleted after a confirmation', async () => {
