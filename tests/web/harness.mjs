@@ -52,18 +52,27 @@ export class Server {
       this.child = child;
       const log = fs.createWriteStream(this.o.log, { flags: 'a' });
       let out = '';
+      let started = null;
       const timer = setTimeout(() => reject(new Error(`affmap serve printed no address in 30 s:\n${out}`)), 30000);
       child.stdout.on('data', (chunk) => {
         log.write(chunk);
         out += chunk;
-        const m = out.match(/serving (http:\/\/[^/\s]+)\//);
-        if (m) { clearTimeout(timer); this.base = m[1]; resolve(m[1]); }
+        const m = started ? null : out.match(/serving (http:\/\/[^/\s]+)\//);
+        if (m) { clearTimeout(timer); started = m[1]; this.base = m[1]; resolve(m[1]); }
       });
       child.stderr.on('data', (chunk) => log.write(chunk));
       child.on('exit', (code, signal) => {
         clearTimeout(timer);
-        if (this.child === child) this.child = null;
-        reject(new Error(`affmap serve exited (${code ?? signal}) before serving:\n${out}`));
+        if (this.child !== child) return; // stopped on purpose
+        this.child = null;
+        if (!started) {
+          reject(new Error(`affmap serve exited (${code ?? signal}) before serving:\n${out}`));
+          return;
+        }
+        // A server that dies under a test would only show as waits running
+        // out, one after the other: stop at once, saying so.
+        console.error(`affmap serve exited unexpectedly (${code ?? signal}); its output is in ${this.o.log}`);
+        process.exit(1);
       });
     });
   }
