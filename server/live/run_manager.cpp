@@ -40,6 +40,8 @@ struct RunManager::Entry {
   bool bootstrapping = false;
   /// What the affordances map merges: [{"name", "colour"}], requirements first.
   nlohmann::json affordances = nlohmann::json::array();
+  /// No map could be rebuilt from the stored scenes (tried once).
+  bool maps_unavailable = false;
   /// An operation on the idle run is under way (relabel): start/resume wait.
   bool busy = false;
 };
@@ -340,8 +342,59 @@ nlohmann::json RunManager::details(std::int64_t id) const {
 }
 
 std::shared_ptr<const MapSource> RunManager::latest_maps(std::int64_t id) const {
+  std::int64_t iterations = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Entry& e = entry_locked(id);
+    if (e.maps || e.info.iteration_count == 0 || e.maps_unavailable) return e.maps;
+    iterations = e.info.iteration_count;
+  }
+  // A run that has not iterated in this server's life: its last kept scene,
+  // scored by its last classifier (once; then cached like a live map).
+  std::shared_ptr<const MapSource> maps;
+  try {
+    maps = reconstruct_maps(id, iterations);
+  } catch (const std::exception& e) {
+    spdlog::warn("run {}: no map from its stored scenes: {}", id, e.what());
+  }
   std::lock_guard<std::mutex> lock(mutex_);
-  return entry_locked(id).maps;
+  auto it = entries_.find(id);
+  if (it == entries_.end()) return nullptr;
+  if (!it->second->maps) {
+    it->second->maps = maps;
+    it->second->maps_unavailable = !maps;
+  }
+  return it->second->maps;
+}
+
+std::shared_ptr<const MapSource> RunManager::reconstruct_maps(std::int64_t id, std::int64_t iterations) const {
+  auto store = db::Store::open_reader(options_.db_path);
+  std::optional<core::Cloud> cloud;
+  std::int64_t at = iterations;
+  for (; at >= 1 && at > iterations - 1000 && !cloud; --at) cloud = store->scene(id, at);
+  if (!cloud) return nullptr;
+  ++at;
+  const db::RunInfo info = store->run(id);
+  StoredRunConfig stored = parse_stored_run_config(info.config, id);
+  const db::ResumeState resume = store->load_resume(id);
+  if (!resume.model) return nullptr;
+  BuiltRun built = build_run(stored.config, stored.robot, stored.requirements);
+  engine::explore::Explorer& explorer = built.run->explorer();
+  nlohmann::json state = resume.state.at("explorer");
+  state["model"] = resume.model->to_json();
+  explorer.restore(state);
+  core::Observation observation;
+  observation.cloud = std::move(*cloud);
+  observation.cloud.labels.clear();
+  explorer.observe(std::move(observation));
+  const nlohmann::json colours = info.config.value("required_colours", nlohmann::json::object());
+  std::vector<ExtraLayer> layers;
+  for (const auto& r : stored.requirements) {
+    if (explorer.scene().features.cols() == 0) break;
+    layers.push_back({r.name, colour_or(colours.is_object() ? colours.value(r.name, "") : "", {245, 130, 48}),
+                      r.model.evaluate(explorer.scene().features).probability.cast<float>()});
+  }
+  return MapSource::capture(id, at, explorer, std::nullopt, layers);
 }
 
 std::size_t RunManager::run_count() const {

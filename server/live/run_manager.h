@@ -76,7 +76,10 @@ class RunManager {
   nlohmann::json details(std::int64_t id) const;
   /// {"presets": [...]}
   const nlohmann::json& presets() const { return presets_; }
-  /// The run's newest maps, nullptr when none. @throw ApiError 404 (unknown run)
+  /// The run's newest maps: the live ones, or for a run that has not
+  /// iterated in this server's life its last stored scene scored by its last
+  /// classifier (rebuilt once, then kept); nullptr when none.
+  /// @throw ApiError 404 (unknown run)
   std::shared_ptr<const MapSource> latest_maps(std::int64_t id) const;
   /// Runs in the store; runs live in this server.
   std::size_t run_count() const;
@@ -118,6 +121,7 @@ class RunManager {
   void refresh(std::int64_t id, db::Store& store, bool status_changed);
   void publish_events(std::int64_t id, db::Store& store);
   void spawn(std::int64_t id);
+  std::shared_ptr<const MapSource> reconstruct_maps(std::int64_t id, std::int64_t iterations) const;
   /// @throw ApiError 409 when the robot is a physical one another live run drives
   void require_robot_free_locked(std::int64_t id) const;
   void begin(std::int64_t id, const std::string& who, const std::string& command, const std::string& reason);

@@ -548,6 +548,12 @@ class RestartTest(unittest.TestCase):
             self.assertTrue(run["resumable"])
             self.assertFalse(run["live"])
             self.assertGreaterEqual(run["iteration"], before)
+            # Its map, rebuilt from the last stored scene and classifier.
+            m = again.get("/api/runs/%d/map/relevance?format=json&max_points=500" % rid)
+            self.assertEqual(m.status_code, 200, m.text)
+            self.assertGreater(len(m.json()["points"]), 100)
+            self.assertGreaterEqual(m.json()["iteration"], 1)
+            self.assertLessEqual(m.json()["iteration"], run["iteration"])
             r = again.post("/api/runs/%d/resume" % rid)
             self.assertEqual(r.status_code, 200, r.text)
             after = again.wait_for(rid, lambda r: r["iteration"] >= run["iteration"] + 2, what="progress")
