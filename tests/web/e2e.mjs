@@ -180,6 +180,14 @@ test('a push run from the preset: maps, plots, pause, relabel, resume, stop', { 
   await until(() => window.affmapState.lastFrame && window.affmapState.lastFrame.stream === 'affordances');
   assert.match(await page.textContent('#legend'), /push/);
   await shot('04-affordances');
+  await page.selectOption('#layer', 'choice');
+  await until(() => window.affmapState.lastFrame.stream === 'choice');
+  await page.waitForFunction(() => /choice probability/.test(document.querySelector('#legend').textContent));
+  // The threshold from the keyboard: weights under it turn grey.
+  await page.focus('#threshold');
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('ArrowRight');
+  assert.equal(await page.textContent('.threshold output'), '0.10');
   await page.selectOption('#layer', 'relevance');
   await until(() => window.affmapState.lastFrame.stream === 'relevance');
 
@@ -198,6 +206,7 @@ test('a push run from the preset: maps, plots, pause, relabel, resume, stop', { 
   const before = await row.getAttribute('data-label');
   await row.click();
   await page.waitForSelector(`#samples-table tr[data-iteration="${iteration}"].selected`);
+  assert.match(await page.textContent('#view-info'), new RegExp(`^Sample of iteration ${iteration} `));
   await row.locator('button.relabel').click();
   await page.waitForSelector('#relabel-dialog[open]');
   await page.fill('#relabel-reason', 'e2e correction');
