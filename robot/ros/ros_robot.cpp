@@ -1,0 +1,278 @@
+#include "robot/ros/ros_robot.h"
+
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+
+#include <Eigen/Geometry>
+#include <actionlib/client/simple_action_client.h>
+#include <affmap_msgs/PrimitiveAction.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "engine/core/error.h"
+#include "robot/ros/message_conversion.h"
+#include "robot/ros/ros_node.h"
+
+namespace affmap::robot::ros {
+namespace {
+
+using Client = actionlib::SimpleActionClient<affmap_msgs::PrimitiveAction>;
+
+std::string seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f s", s);
+  return text;
+}
+
+Eigen::Isometry3f to_eigen(const geometry_msgs::Transform& t) {
+  Eigen::Isometry3f out = Eigen::Isometry3f::Identity();
+  out.linear() = Eigen::Quaternionf(static_cast<float>(t.rotation.w), static_cast<float>(t.rotation.x),
+                                    static_cast<float>(t.rotation.y), static_cast<float>(t.rotation.z))
+                     .normalized()
+                     .toRotationMatrix();
+  out.translation() = Eigen::Vector3f(static_cast<float>(t.translation.x),
+                                      static_cast<float>(t.translation.y),
+                                      static_cast<float>(t.translation.z));
+  return out;
+}
+
+}  // namespace
+
+struct RosRobot::Impl {
+  explicit Impl(const RosOptions& o) : options(o), client(nh, o.action, false) {}
+
+  const RosOptions& options;
+  ::ros::CallbackQueue queue;  // this robot's callbacks, served by `spinner`
+  ::ros::NodeHandle nh = [this] {
+    ::ros::NodeHandle h;
+    h.setCallbackQueue(&queue);
+    return h;
+  }();
+  Client client;
+  tf2_ros::Buffer tf_buffer;
+  tf2_ros::TransformListener tf_listener{tf_buffer};  // spins its own thread
+  ::ros::Subscriber cloud_sub, image_sub, joint_sub;
+  ::ros::AsyncSpinner spinner{1, &queue};
+
+  // Written by the spinner thread, read by the worker: guarded by mutex.
+  mutable std::mutex mutex;
+  std::condition_variable fresh;
+  sensor_msgs::PointCloud2ConstPtr cloud;
+  sensor_msgs::ImageConstPtr image;
+  sensor_msgs::JointStateConstPtr joints;
+  Stats stats;
+
+  // Worker thread only.
+  ::ros::Time last_action_end;  // zero: no action yet
+  bool have_observation = false;
+  Eigen::Isometry3f base_from_camera = Eigen::Isometry3f::Identity();
+  std::atomic<bool> goal_active{false};
+
+  void on_cloud(const sensor_msgs::PointCloud2ConstPtr& m) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      cloud = m;
+      ++stats.clouds_received;
+    }
+    fresh.notify_all();
+  }
+  void on_image(const sensor_msgs::ImageConstPtr& m) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      image = m;
+      ++stats.images_received;
+    }
+    fresh.notify_all();
+  }
+  void on_joints(const sensor_msgs::JointStateConstPtr& m) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    // A PR2 publishes several JointState sources on one topic: keep the one
+    // that names the gripper joint.
+    if (std::find(m->name.begin(), m->name.end(), options.gripper_joint) == m->name.end()) return;
+    joints = m;
+    ++stats.joint_states_received;
+  }
+};
+
+RosRobot::RosRobot(const RosOptions& options) : options_(options) {
+  options_.validate();
+  start_node(options_.node_name, options_.master_timeout);
+  impl_ = std::make_unique<Impl>(options_);
+  Impl& i = *impl_;
+  const auto hints = ::ros::TransportHints().tcpNoDelay();
+  // Queue size 1 on both ends: roscpp drops older messages, the callback keeps the latest.
+  i.cloud_sub = i.nh.subscribe(options_.cloud_topic, 1, &Impl::on_cloud, &i, hints);
+  if (!options_.image_topic.empty()) {
+    i.image_sub = i.nh.subscribe(options_.image_topic, 1, &Impl::on_image, &i, hints);
+  }
+  if (!options_.joint_states_topic.empty()) {
+    i.joint_sub = i.nh.subscribe(options_.joint_states_topic, 10, &Impl::on_joints, &i, hints);
+  }
+  i.spinner.start();
+}
+
+RosRobot::~RosRobot() {
+  if (!impl_) return;
+  impl_->spinner.stop();
+  impl_->cloud_sub.shutdown();
+  impl_->image_sub.shutdown();
+  impl_->joint_sub.shutdown();
+}
+
+core::Observation RosRobot::observe() {
+  Impl& i = *impl_;
+  const ::ros::Time min_stamp =
+      i.last_action_end.isZero() ? ::ros::Time(0) : i.last_action_end + ::ros::Duration(options_.settle_time);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.observe_timeout);
+  sensor_msgs::PointCloud2ConstPtr cloud;
+  sensor_msgs::ImageConstPtr image;
+  sensor_msgs::JointStateConstPtr joints;
+  {
+    std::unique_lock<std::mutex> lock(i.mutex);
+    const auto cloud_fresh = [&] { return i.cloud && i.cloud->header.stamp >= min_stamp; };
+    const auto image_fresh = [&] {
+      return options_.image_topic.empty() || (i.image && i.image->header.stamp >= min_stamp);
+    };
+    if (!i.fresh.wait_until(lock, deadline, [&] { return cloud_fresh() && image_fresh(); })) {
+      const std::string after =
+          i.last_action_end.isZero() ? "" : " stamped " + seconds(options_.settle_time) + " after the last action";
+      if (!cloud_fresh()) {
+        throw Error(std::string(i.cloud ? "no new point cloud" : "no point cloud") + " on " +
+                    options_.cloud_topic + after + " within " + seconds(options_.observe_timeout) + " (" +
+                    std::to_string(i.cloud_sub.getNumPublishers()) +
+                    " publishers): is the camera driver running? (rostopic hz " + options_.cloud_topic + ")");
+      }
+      throw Error(std::string("no image on ") + options_.image_topic + after + " within " +
+                  seconds(options_.observe_timeout) + " (" + std::to_string(i.image_sub.getNumPublishers()) +
+                  " publishers); set image_topic to \"\" if the robot has none");
+    }
+    cloud = i.cloud;
+    image = i.image;
+    joints = i.joints;
+    ++i.stats.clouds_observed;
+  }
+  core::Observation observation;
+  try {
+    observation.cloud = cloud_from_message(*cloud);
+  } catch (const Error& e) {
+    throw Error("cloud on " + options_.cloud_topic + " rejected: " + e.what());
+  }
+  const std::string& frame = observation.cloud.frame_id;
+  if (frame.empty()) throw Error("cloud on " + options_.cloud_topic + " rejected: header.frame_id is empty");
+  if (!options_.camera_frame.empty() && frame != options_.camera_frame) {
+    throw Error("cloud on " + options_.cloud_topic + " is in frame \"" + frame + "\", camera_frame is \"" +
+                options_.camera_frame + "\"");
+  }
+  if (image) {
+    try {
+      observation.rgb = image_from_message(*image);
+    } catch (const Error& e) {
+      throw Error("image on " + options_.image_topic + " rejected: " + e.what());
+    }
+  }
+  if (joints) observation.gripper_opening = joint_position(*joints, options_.gripper_joint);
+  observation.stamp = cloud->header.stamp.toSec();
+  try {
+    const geometry_msgs::TransformStamped t = i.tf_buffer.lookupTransform(
+        options_.base_frame, frame, cloud->header.stamp, ::ros::Duration(options_.tf_timeout));
+    i.base_from_camera = to_eigen(t.transform);
+  } catch (const tf2::TransformException& e) {
+    throw Error("no tf transform from the camera frame \"" + frame + "\" to the base frame \"" +
+                options_.base_frame + "\" at the cloud's stamp within " + seconds(options_.tf_timeout) +
+                ": " + e.what());
+  }
+  i.have_observation = true;
+  return observation;
+}
+
+core::Outcome RosRobot::execute(const core::Action& action) {
+  Impl& i = *impl_;
+  if (!i.have_observation) throw Error("ros: execute() before any observe(): the target's frame is unknown");
+  if (!action.target.allFinite() || !action.normal.allFinite()) {
+    throw Error("ros: the action's target and normal must be finite");
+  }
+  if (!i.client.isServerConnected() && !i.client.waitForServer(::ros::Duration(options_.server_timeout))) {
+    throw Error("no affmap_msgs/Primitive action server on " + options_.action + " within " +
+                seconds(options_.server_timeout) +
+                ": start the robot's primitive server (sim_pr2_node for the simulator)");
+  }
+  const Eigen::Vector3f target = i.base_from_camera * action.target;
+  const Eigen::Vector3f normal = (i.base_from_camera.linear() * action.normal).normalized();
+  affmap_msgs::PrimitiveGoal goal;
+  goal.primitive = std::string(core::to_string(action.primitive));
+  goal.target.header.frame_id = options_.base_frame;
+  goal.target.header.stamp = ::ros::Time::now();
+  goal.target.point.x = target.x();
+  goal.target.point.y = target.y();
+  goal.target.point.z = target.z();
+  goal.normal.header = goal.target.header;
+  goal.normal.vector.x = normal.x();
+  goal.normal.vector.y = normal.y();
+  goal.normal.vector.z = normal.z();
+  goal.max_tilt = options_.max_tilt;
+  goal.roll_tolerance = options_.roll_tolerance;
+  goal.approach_distance = options_.approach_distance;
+  goal.push_distance = options_.push_distance;
+  goal.arm = std::string(core::to_string(action.arm));
+
+  const ::ros::WallTime start = ::ros::WallTime::now();
+  i.goal_active = true;
+  i.client.sendGoal(goal);
+  const bool finished = i.client.waitForResult(::ros::Duration(options_.action_timeout));
+  core::Outcome outcome;
+  if (!finished) {
+    i.client.cancelGoal();
+    outcome.status = core::OutcomeStatus::failed;
+    outcome.reason = "no result from " + options_.action + " within " + seconds(options_.action_timeout) +
+                     " (goal cancelled)";
+  } else {
+    const actionlib::SimpleClientGoalState state = i.client.getState();
+    const affmap_msgs::PrimitiveResultConstPtr result = i.client.getResult();
+    if (state == actionlib::SimpleClientGoalState::SUCCEEDED && result) {
+      switch (result->status) {
+        case affmap_msgs::PrimitiveResult::EXECUTED: outcome.status = core::OutcomeStatus::executed; break;
+        case affmap_msgs::PrimitiveResult::UNREACHABLE: outcome.status = core::OutcomeStatus::unreachable; break;
+        default: outcome.status = core::OutcomeStatus::failed; break;
+      }
+      outcome.reason = result->reason;
+      if (result->status > affmap_msgs::PrimitiveResult::FAILED) {
+        outcome.reason = "unknown result status " + std::to_string(result->status);
+      }
+      try {
+        outcome.arm = core::parse_arm(result->arm.empty() ? "automatic" : result->arm);
+      } catch (const Error&) {
+        outcome.status = core::OutcomeStatus::failed;
+        outcome.reason = "the action server named an unknown arm \"" + result->arm + "\"";
+      }
+      if (std::isfinite(result->gripper_opening)) outcome.gripper_opening = result->gripper_opening;
+      outcome.duration = result->duration;
+    } else {
+      outcome.status = core::OutcomeStatus::failed;
+      outcome.reason = "goal " + state.toString() + (state.getText().empty() ? "" : ": " + state.getText());
+      if (result && !result->reason.empty()) outcome.reason += " (" + result->reason + ")";
+    }
+  }
+  i.goal_active = false;
+  if (outcome.duration <= 0.0) outcome.duration = (::ros::WallTime::now() - start).toSec();
+  i.last_action_end = ::ros::Time::now();
+  return outcome;
+}
+
+void RosRobot::cancel() {
+  if (impl_ && impl_->goal_active) impl_->client.cancelAllGoals();
+}
+
+RosRobot::Stats RosRobot::stats() const {
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->stats;
+}
+
+}  // namespace affmap::robot::ros

@@ -1,0 +1,255 @@
+// sim_pr2_node: the built-in simulator served over ROS1 as a PR2 would be —
+// the head Kinect's cloud and image, the joint states, base_link → camera on
+// tf, and the affmap_msgs/Primitive action. The contract it meets is the one a
+// real PR2's primitive server must meet: robot/ros/README.md.
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
+#include <actionlib/server/simple_action_server.h>
+#include <affmap_msgs/PrimitiveAction.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nlohmann/json.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+
+#include "engine/core/error.h"
+#include "robot/ros/message_conversion.h"
+#include "robot/ros/ros_options.h"
+#include "robot/sim/physics.h"
+#include "robot/sim/sim_robot.h"
+
+namespace {
+
+using namespace affmap;
+using Server = actionlib::SimpleActionServer<affmap_msgs::PrimitiveAction>;
+
+struct NodeArgs {
+  std::string config;
+  std::string scene = "kitchen";
+  std::string sim_options;
+  std::uint64_t seed = 0;
+  double pacing = -1.0;
+  double cloud_rate = 30.0;
+  double image_rate = 10.0;
+  double joint_rate = 20.0;
+  std::string camera_frame = "kinect2_rgb_optical_frame";
+};
+
+/// The simulator and its lock: the publishing loop and the action server's
+/// thread both use it (SimRobot is not thread-safe).
+struct Sim {
+  std::mutex mutex;
+  std::unique_ptr<robot::sim::SimRobot> robot;
+  double opening = 0.0;  // guarded by mutex
+};
+
+geometry_msgs::TransformStamped camera_transform(const Eigen::Isometry3f& world_from_camera,
+                                                 const std::string& base, const std::string& camera) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = ros::Time::now();
+  t.header.frame_id = base;
+  t.child_frame_id = camera;
+  const Eigen::Quaternionf q(world_from_camera.linear());
+  t.transform.rotation.x = q.x();
+  t.transform.rotation.y = q.y();
+  t.transform.rotation.z = q.z();
+  t.transform.rotation.w = q.w();
+  t.transform.translation.x = world_from_camera.translation().x();
+  t.transform.translation.y = world_from_camera.translation().y();
+  t.transform.translation.z = world_from_camera.translation().z();
+  return t;
+}
+
+affmap_msgs::PrimitiveResult failed(const std::string& reason) {
+  affmap_msgs::PrimitiveResult r;
+  r.status = affmap_msgs::PrimitiveResult::FAILED;
+  r.reason = reason;
+  r.arm = "automatic";
+  r.gripper_opening = NAN;
+  return r;
+}
+
+/// Serves one goal on the action server's thread.
+void serve_goal(Sim& sim, Server& server, const robot::ros::RosOptions& ros_options,
+                const std::string& camera_frame, const affmap_msgs::PrimitiveGoalConstPtr& goal) {
+  core::Action action;
+  try {
+    action.primitive = core::parse_primitive(goal->primitive);
+    action.arm = core::parse_arm(goal->arm.empty() ? "automatic" : goal->arm);
+  } catch (const Error& e) {
+    server.setAborted(failed(e.what()), e.what());
+    return;
+  }
+  const std::string frame = goal->target.header.frame_id;
+  if (frame != ros_options.base_frame && frame != camera_frame) {
+    const std::string reason = "target frame \"" + frame + "\" is neither " + ros_options.base_frame +
+                               " nor " + camera_frame;
+    server.setAborted(failed(reason), reason);
+    return;
+  }
+  if (goal->normal.header.frame_id != frame) {
+    const std::string reason = "normal frame \"" + goal->normal.header.frame_id + "\" differs from target frame \"" +
+                               frame + "\"";
+    server.setAborted(failed(reason), reason);
+    return;
+  }
+  affmap_msgs::PrimitiveFeedback feedback;
+  feedback.phase = "planning";
+  server.publishFeedback(feedback);
+  affmap_msgs::PrimitiveResult result;
+  {
+    const std::lock_guard<std::mutex> lock(sim.mutex);
+    const Eigen::Isometry3f camera_from_base = sim.robot->world_from_camera().inverse();
+    const Eigen::Vector3f p(goal->target.point.x, goal->target.point.y, goal->target.point.z);
+    const Eigen::Vector3f n(goal->normal.vector.x, goal->normal.vector.y, goal->normal.vector.z);
+    action.target = frame == camera_frame ? p : Eigen::Vector3f(camera_from_base * p);
+    action.normal = frame == camera_frame ? n : Eigen::Vector3f(camera_from_base.linear() * n);
+    feedback.phase = "approach";
+    server.publishFeedback(feedback);
+    core::Outcome outcome;
+    try {
+      outcome = sim.robot->execute(action);
+    } catch (const Error& e) {
+      server.setAborted(failed(e.what()), e.what());
+      return;
+    }
+    sim.opening = sim.robot->last_effect().outcome.gripper_opening.value_or(0.0);
+    ROS_INFO("%s", robot::sim::to_string(action.primitive, sim.robot->last_effect()).c_str());
+    result.status = outcome.status == core::OutcomeStatus::executed      ? affmap_msgs::PrimitiveResult::EXECUTED
+                    : outcome.status == core::OutcomeStatus::unreachable ? affmap_msgs::PrimitiveResult::UNREACHABLE
+                                                                         : affmap_msgs::PrimitiveResult::FAILED;
+    result.reason = outcome.reason;
+    result.arm = std::string(core::to_string(outcome.arm));
+    result.gripper_opening = outcome.gripper_opening ? *outcome.gripper_opening : NAN;
+    result.duration = outcome.duration;
+  }
+  feedback.phase = "retreat";
+  server.publishFeedback(feedback);
+  if (server.isPreemptRequested()) {
+    server.setPreempted(result, "cancelled; the primitive had already run");
+  } else {
+    server.setSucceeded(result);
+  }
+}
+
+/// Renders and publishes at cloud_rate (image at image_rate) until shutdown.
+void publish_frames(Sim& sim, const NodeArgs& args, const robot::ros::RosOptions& ros_options,
+                    ros::NodeHandle& nh) {
+  ros::Publisher cloud_pub = nh.advertise<sensor_msgs::PointCloud2>(ros_options.cloud_topic, 1);
+  ros::Publisher image_pub;
+  if (!ros_options.image_topic.empty()) {
+    image_pub = nh.advertise<sensor_msgs::Image>(ros_options.image_topic, 1);
+  }
+  ros::WallRate rate(args.cloud_rate);
+  ros::WallTime last_image;
+  while (ros::ok()) {
+    core::Observation observation;
+    ros::Time stamp;
+    {
+      const std::lock_guard<std::mutex> lock(sim.mutex);
+      stamp = ros::Time::now();
+      observation = sim.robot->observe();
+    }
+    if (cloud_pub.getNumSubscribers() > 0) {
+      observation.cloud.frame_id = args.camera_frame;
+      sensor_msgs::PointCloud2 cloud = robot::ros::cloud_to_message(observation.cloud);
+      cloud.header.stamp = stamp;
+      cloud_pub.publish(cloud);
+    }
+    const ros::WallTime now = ros::WallTime::now();
+    if (image_pub && observation.rgb && (now - last_image).toSec() >= 1.0 / args.image_rate) {
+      sensor_msgs::Image image = robot::ros::image_to_message(*observation.rgb);
+      image.header.stamp = stamp;
+      image.header.frame_id = args.camera_frame;
+      image_pub.publish(image);
+      last_image = now;
+    }
+    rate.sleep();
+  }
+}
+
+int run(const NodeArgs& args) {
+  robot::ros::RosOptions ros_options =
+      robot::ros::load_ros_options(args.config.empty() ? robot::ros::default_ros_config_path() : args.config);
+  robot::sim::SimOptions sim_options;
+  if (!args.sim_options.empty()) {
+    std::ifstream in(args.sim_options);
+    if (!in) throw Error("cannot open --sim-options " + args.sim_options);
+    sim_options = robot::sim::sim_options_from_json(nlohmann::json::parse(in));
+  }
+  sim_options.seed = args.seed;
+  if (args.pacing >= 0.0) sim_options.pacing = args.pacing;
+  Sim sim;
+  sim.robot = robot::sim::make_sim_robot(args.scene, sim_options);
+
+  ros::NodeHandle nh;
+  tf2_ros::StaticTransformBroadcaster tf;
+  tf.sendTransform(camera_transform(sim.robot->world_from_camera(), ros_options.base_frame, args.camera_frame));
+
+  ros::Publisher joint_pub;
+  ros::WallTimer joint_timer;
+  if (!ros_options.joint_states_topic.empty()) {
+    joint_pub = nh.advertise<sensor_msgs::JointState>(ros_options.joint_states_topic, 10);
+    joint_timer = nh.createWallTimer(ros::WallDuration(1.0 / args.joint_rate), [&](const ros::WallTimerEvent&) {
+      sensor_msgs::JointState joints;
+      joints.header.stamp = ros::Time::now();
+      joints.name = {ros_options.gripper_joint};
+      {
+        const std::lock_guard<std::mutex> lock(sim.mutex);
+        joints.position = {sim.opening};
+      }
+      joint_pub.publish(joints);
+    });
+  }
+  Server server(nh, ros_options.action,
+                [&](const affmap_msgs::PrimitiveGoalConstPtr& goal) {
+                  serve_goal(sim, server, ros_options, args.camera_frame, goal);
+                },
+                false);
+  server.start();
+  ros::AsyncSpinner spinner(2);  // timers and the action server's callbacks
+  spinner.start();
+  ROS_INFO("sim_pr2_node: scene %s, cloud %s at %.1f Hz in %s, action %s", args.scene.c_str(),
+           ros_options.cloud_topic.c_str(), args.cloud_rate, args.camera_frame.c_str(),
+           ros_options.action.c_str());
+  publish_frames(sim, args, ros_options, nh);
+  spinner.stop();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "sim_pr2_node");  // takes ROS remappings (__name:=, topic:=...) off argv
+  CLI::App app{"sim_pr2_node: affmap's simulated PR2 served over ROS1 (see robot/ros/README.md)"};
+  NodeArgs args;
+  app.add_option("--config", args.config, "topics, frames and action name (default configs/ros/pr2.json)");
+  app.add_option("--scene", args.scene, "scene name (configs/scenes) or path")->capture_default_str();
+  app.add_option("--sim-options", args.sim_options, "SimOptions JSON file (kinect, physics, pacing...)");
+  app.add_option("--seed", args.seed, "seed of the sensor noise and physics")->capture_default_str();
+  app.add_option("--pacing", args.pacing, "real-time factor of the primitives (0: instant; 1: real time)")
+      ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--cloud-rate", args.cloud_rate, "Hz")->check(CLI::Range(0.1, 120.0))->capture_default_str();
+  app.add_option("--image-rate", args.image_rate, "Hz")->check(CLI::Range(0.1, 120.0))->capture_default_str();
+  app.add_option("--joint-rate", args.joint_rate, "Hz")->check(CLI::Range(0.1, 1000.0))->capture_default_str();
+  app.add_option("--camera-frame", args.camera_frame, "frame of the cloud and image")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+    return run(args);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "sim_pr2_node: error: %s\n", e.what());
+    return 1;
+  }
+}
