@@ -39,6 +39,7 @@ affmap_library(affmap_server
     affmap_robot
     affmap_robot_sim
     affmap_robot_replay
+    affmap_robot_ros
     CLI11::CLI11
     spdlog::spdlog
     nlohmann_json::nlohmann_json

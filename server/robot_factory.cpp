@@ -8,6 +8,8 @@
 #include "engine/core/error.h"
 #include "engine/perception/cloud_io.h"
 #include "robot/replay/replay_robot.h"
+#include "robot/ros/ros_options.h"
+#include "robot/ros/ros_robot.h"
 #include "robot/sim/scene_json.h"
 #include "robot/sim/sim_robot.h"
 
@@ -132,18 +134,39 @@ BuiltRobot build_replay(const nlohmann::json& settings, std::string dir,
   return built;
 }
 
+/// No ground truth over ROS: the run's metrics are null.
+BuiltRobot build_ros(const nlohmann::json& settings, const std::string& config) {
+  const std::string path = config.empty() ? robot::ros::default_ros_config_path() : config;
+  robot::ros::RosOptions options = robot::ros::load_ros_options(path);
+  try {
+    options = robot::ros::ros_options_from_json(settings, options);
+  } catch (const Error& e) {
+    throw Error(std::string("robot.ros: ") + e.what());
+  }
+  BuiltRobot built;
+  built.robot = std::make_unique<robot::ros::RosRobot>(options);
+  built.description = {{"kind", "ros"},          {"config", path},
+                       {"cloud_topic", options.cloud_topic}, {"action", options.action},
+                       {"base_frame", options.base_frame}, {"overrides", settings}};
+  return built;
+}
+
 }  // namespace
 
 RobotChoice parse_robot_choice(const std::string& text) {
   if (text == "sim") return {RobotChoice::Kind::sim, ""};
   if (text == "replay") return {RobotChoice::Kind::replay, ""};
   if (text.rfind("replay:", 0) == 0 && text.size() > 7) return {RobotChoice::Kind::replay, text.substr(7)};
-  throw Error("robot must be \"sim\", \"replay\" or \"replay:DIR\", got \"" + text + "\"");
+  if (text == "ros") return {RobotChoice::Kind::ros, ""};
+  if (text.rfind("ros:", 0) == 0 && text.size() > 4) return {RobotChoice::Kind::ros, text.substr(4)};
+  throw Error("robot must be \"sim\", \"replay\", \"replay:DIR\", \"ros\" or \"ros:CONFIG\", got \"" + text +
+              "\"");
 }
 
 std::string to_string(const RobotChoice& choice) {
   if (choice.kind == RobotChoice::Kind::sim) return "sim";
-  return choice.path.empty() ? "replay" : "replay:" + choice.path;
+  const std::string kind = choice.kind == RobotChoice::Kind::ros ? "ros" : "replay";
+  return choice.path.empty() ? kind : kind + ":" + choice.path;
 }
 
 BuiltRobot build_robot(const RobotChoice& choice, const nlohmann::json& settings,
@@ -155,6 +178,7 @@ BuiltRobot build_robot(const RobotChoice& choice, const nlohmann::json& settings
     }
   }
   if (choice.kind == RobotChoice::Kind::sim) return build_sim(sub(settings, "sim"), affordance, seed);
+  if (choice.kind == RobotChoice::Kind::ros) return build_ros(sub(settings, "ros"), choice.path);
   return build_replay(sub(settings, "replay"), choice.path, affordance, seed);
 }
 

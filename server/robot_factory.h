@@ -8,8 +8,10 @@
 ///     "replay": {"dir": "path/to/pcds", "order": "sequential"|"random",
 ///                "push_distance": 0.05, "target_radius": 0.015, "reach": 1.6,
 ///                "holdout": ["learn33.pcd", ...]}   // never acted on: evaluation only
+///     "ros":    {RosOptions keys}   // override the ROS config file's (robot/ros/ros_options.h)
 ///   }
-/// and the command line picks one: "sim" or "replay[:DIR]".
+/// and the command line picks one: "sim", "replay[:DIR]" or "ros[:CONFIG]"
+/// (CONFIG: a RosOptions file, default configs/ros/pr2.json).
 
 #include <memory>
 #include <string>
@@ -22,13 +24,14 @@
 namespace affmap::server {
 
 struct RobotChoice {
-  enum class Kind { sim, replay };
+  enum class Kind { sim, replay, ros };
   Kind kind = Kind::sim;
-  /// replay: the folder of PCD files (overrides robot.replay.dir).
+  /// replay: the folder of PCD files (overrides robot.replay.dir);
+  /// ros: the RosOptions file (empty: configs/ros/pr2.json).
   std::string path;
 };
 
-/// "sim", "replay" or "replay:DIR".
+/// "sim", "replay", "replay:DIR", "ros" or "ros:CONFIG".
 /// @throw affmap::Error naming the text otherwise
 RobotChoice parse_robot_choice(const std::string& text);
 /// The text parse_robot_choice() reads back.

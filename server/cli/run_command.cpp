@@ -79,7 +79,7 @@ void add_run_command(CLI::App& app) {
              "maps and plots in --out");
   cmd->add_option("--config", args->config, "experiment preset (configs/experiments/*.json)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--robot", args->robot, "sim, or replay:DIR (a folder of labelled PCD files)")
+  cmd->add_option("--robot", args->robot, "sim, replay:DIR (a folder of labelled PCD files), or ros[:CONFIG] (a robot over ROS1; CONFIG default configs/ros/pr2.json)")
       ->capture_default_str();
   cmd->add_option("--iterations", args->iterations, "interactions (default: the config's)")
       ->check(CLI::Range(1, 100000));

@@ -50,9 +50,6 @@ void serve(const ServeArgs& args) {
     }
   }
   if (token.size() < 8) throw Error("--token: at least 8 characters");
-  if (args.robot.rfind("ros", 0) == 0) {
-    throw Error("--robot " + args.robot + ": the ROS robot is not part of this build; use sim or replay[:DIR]");
-  }
   live::ManagerOptions manager_options;
   manager_options.db_path = args.db;
   manager_options.presets_dir = args.presets;
