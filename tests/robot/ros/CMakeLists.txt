@@ -1,0 +1,17 @@
+# robot/ros against a real master: each test binary starts rosmaster on a free
+# port (ros_test_env.h) and stops it. Label: ros.
+affmap_test(affmap_robot_ros_unit_test
+  SOURCES message_conversion_test.cpp ros_options_test.cpp
+  LINKS affmap_robot_ros LABELS ros)
+
+affmap_test(affmap_robot_ros_test
+  SOURCES ros_robot_test.cpp
+  LINKS affmap_robot_ros affmap_robot_sim LABELS ros)
+add_dependencies(affmap_robot_ros_test sim_pr2_node)
+target_compile_definitions(affmap_robot_ros_test PRIVATE AFFMAP_SIM_PR2_NODE="$<TARGET_FILE:sim_pr2_node>")
+
+# The whole chain: rosmaster + sim_pr2_node + `affmap run --robot ros`.
+add_test(NAME affmap_run_over_ros
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_over_ros_test.py
+          $<TARGET_FILE:affmap> $<TARGET_FILE:sim_pr2_node> ${PROJECT_SOURCE_DIR})
+set_tests_properties(affmap_run_over_ros PROPERTIES LABELS ros TIMEOUT 300)

@@ -1,0 +1,295 @@
+// RosRobot and RosMapPublisher against a real ROS master (started by the
+// test process), test publishers and sim_pr2_node.
+
+#include "robot/ros/ros_robot.h"
+
+#include <atomic>
+#include <fstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <geometry_msgs/PointStamped.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include "engine/core/error.h"
+#include "robot/ros/message_conversion.h"
+#include "robot/ros/ros_map_publisher.h"
+#include "robot/ros/ros_node.h"
+#include "robot/sim/sim_robot.h"
+#include "tests/robot/ros/ros_test_env.h"
+
+namespace affmap::robot::ros {
+namespace {
+
+auto* const environment = ::testing::AddGlobalTestEnvironment(new testing::RosMasterEnvironment);
+
+RosOptions quiet_options(const std::string& cloud_topic) {
+  RosOptions o;
+  o.cloud_topic = cloud_topic;
+  o.image_topic = "";
+  o.joint_states_topic = "";
+  o.observe_timeout = 1.0;
+  o.tf_timeout = 0.3;
+  return o;
+}
+
+core::Cloud small_cloud(std::uint32_t n, const std::string& frame) {
+  core::Cloud cloud;
+  cloud.width = n;
+  cloud.frame_id = frame;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    core::Point p;
+    p.x = 0.001f * i;
+    p.y = 0.0f;
+    p.z = 1.0f;
+    cloud.points.push_back(p);
+  }
+  return cloud;
+}
+
+std::string observe_error(RosRobot& robot) {
+  try {
+    robot.observe();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::size_t resident_bytes() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmRSS:") {
+      std::size_t kb = 0;
+      status >> kb;
+      return kb * 1024;
+    }
+  }
+  return 0;
+}
+
+TEST(RosRobot, ASilentCloudTopicIsAClearError) {
+  RosRobot robot(quiet_options("/silent/points"));
+  EXPECT_EQ(observe_error(robot),
+            "no point cloud on /silent/points within 1.00 s (0 publishers): is the camera driver running? "
+            "(rostopic hz /silent/points)");
+}
+
+TEST(RosRobot, BadCloudsAreRejectedNamingTheField) {
+  start_node("affmap_test", 5.0);
+  ::ros::NodeHandle nh;
+  ::ros::Publisher pub = nh.advertise<sensor_msgs::PointCloud2>("/bad/points", 1, true);
+  sensor_msgs::PointCloud2 m = cloud_to_message(small_cloud(10, "camera"));
+  m.fields[2].name = "depth";
+  m.header.stamp = ::ros::Time::now();
+  pub.publish(m);
+  RosRobot robot(quiet_options("/bad/points"));
+  EXPECT_EQ(observe_error(robot),
+            "cloud on /bad/points rejected: point cloud has no field z (fields: x, y, depth, rgb)");
+
+  core::Cloud nan = small_cloud(10, "camera");
+  for (core::Point& p : nan.points) p.z = NAN;
+  m = cloud_to_message(nan);
+  m.header.stamp = ::ros::Time::now();
+  pub.publish(m);
+  for (int i = 0; i < 100 && robot.stats().clouds_received < 2; ++i) ::ros::WallDuration(0.02).sleep();
+  EXPECT_EQ(observe_error(robot),
+            "cloud on /bad/points rejected: point cloud has no point with finite x, y, z (all NaN)");
+}
+
+TEST(RosRobot, AMissingTransformIsAClearError) {
+  start_node("affmap_test", 5.0);
+  ::ros::NodeHandle nh;
+  ::ros::Publisher pub = nh.advertise<sensor_msgs::PointCloud2>("/untransformed/points", 1, true);
+  sensor_msgs::PointCloud2 m = cloud_to_message(small_cloud(10, "nowhere_frame"));
+  m.header.stamp = ::ros::Time::now();
+  pub.publish(m);
+  RosRobot robot(quiet_options("/untransformed/points"));
+  const std::string e = observe_error(robot);
+  EXPECT_EQ(e.rfind("no tf transform from the camera frame \"nowhere_frame\" to the base frame \"base_link\" at "
+                    "the cloud's stamp within 0.30 s: ",
+                    0),
+            0u)
+      << e;
+}
+
+TEST(RosRobot, KeepsOnlyTheLatestCloudUnder30HzOfFullClouds) {
+  start_node("affmap_test", 5.0);
+  ::ros::NodeHandle nh;
+  ::ros::Publisher pub = nh.advertise<sensor_msgs::PointCloud2>("/flood/points", 1);
+  RosOptions options = quiet_options("/flood/points");
+  options.base_frame = "camera";  // tf's identity: a frame to itself
+  RosRobot robot(options);
+  for (int i = 0; i < 200 && pub.getNumSubscribers() == 0; ++i) ::ros::WallDuration(0.01).sleep();
+  ASSERT_EQ(pub.getNumSubscribers(), 1u);
+
+  // 512 × 424 = 217 088 points (3.5 MB a message); point 0's x carries the index.
+  core::Cloud cloud = small_cloud(512 * 424, "camera");
+  cloud.width = 512;
+  cloud.height = 424;
+  sensor_msgs::PointCloud2 message = cloud_to_message(cloud);
+  std::atomic<int> published{0};
+  std::atomic<bool> stop{false};
+  std::thread publisher([&] {
+    ::ros::WallRate rate(30.0);
+    for (int index = 1; !stop && index <= 150; ++index) {
+      const float x = static_cast<float>(index);
+      std::memcpy(message.data.data(), &x, 4);
+      message.header.stamp = ::ros::Time::now();
+      pub.publish(message);
+      published = index;
+      rate.sleep();
+    }
+  });
+  // A slow run: observes, then "segments" for a third of a second.
+  robot.observe();
+  const std::size_t rss_start = resident_bytes();
+  int previous = 0;
+  for (int k = 0; k < 6; ++k) {
+    const core::Observation o = robot.observe();
+    const int index = static_cast<int>(o.cloud.points[0].x);
+    EXPECT_GE(index, previous);
+    previous = index;
+    ::ros::WallDuration(0.33).sleep();
+  }
+  const std::size_t rss_end = resident_bytes();
+  stop = true;
+  publisher.join();
+  // Once the publisher is quiet, the cloud held is the last one published.
+  const RosRobot::Stats before = robot.stats();
+  for (int i = 0; i < 100; ++i) {
+    ::ros::WallDuration(0.05).sleep();
+    const core::Observation o = robot.observe();
+    if (static_cast<int>(o.cloud.points[0].x) == published) break;
+  }
+  EXPECT_EQ(static_cast<int>(robot.observe().cloud.points[0].x), published.load());
+  EXPECT_GT(before.clouds_received, 30u);
+  EXPECT_LT(before.clouds_observed, before.clouds_received / 3);
+  // A queue of the clouds not observed would hold > 150 MB; latest-only holds one.
+  EXPECT_LT(rss_end, rss_start + 40u * 1024 * 1024) << "start " << rss_start << ", end " << rss_end;
+}
+
+/// A push target on the table that the simulator's arms reach, in the camera frame.
+core::Action reachable_push() {
+  auto sim = robot::sim::make_sim_robot("kitchen", {});
+  const core::Observation o = sim->observe();
+  const Eigen::Vector3f up = sim->world_from_camera().linear().transpose() * Eigen::Vector3f::UnitZ();
+  for (std::size_t i = o.cloud.size() / 2; i < o.cloud.size(); i += 997) {
+    const core::Point& p = o.cloud.points[i];
+    if (!p.valid()) continue;
+    core::Action action;
+    action.target = Eigen::Vector3f(p.x, p.y, p.z);
+    action.normal = up;
+    auto probe = robot::sim::make_sim_robot("kitchen", {});
+    if (probe->execute(action).status == core::OutcomeStatus::executed) return action;
+  }
+  ADD_FAILURE() << "no reachable push target in the kitchen scene";
+  return {};
+}
+
+std::unique_ptr<testing::Child> start_sim_node(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> argv = {AFFMAP_SIM_PR2_NODE, "--cloud-rate", "10"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  const std::string log = std::string(std::getenv("ROS_LOG_DIR")) + "/sim_pr2_node.log";
+  return std::make_unique<testing::Child>(argv, log);
+}
+
+TEST(RosRobot, ObservesAndActsThroughSimPr2Node) {
+  const core::Action action = reachable_push();
+  auto node = start_sim_node();
+  RosOptions options = load_ros_options(default_ros_config_path());
+  options.observe_timeout = 20.0;
+  RosRobot robot(options);
+  const core::Observation before = robot.observe();
+  EXPECT_EQ(before.cloud.width, 512u);
+  EXPECT_EQ(before.cloud.height, 424u);
+  EXPECT_EQ(before.cloud.frame_id, "kinect2_rgb_optical_frame");
+  ASSERT_TRUE(before.rgb.has_value());
+  EXPECT_EQ(before.rgb->width, 512);
+  ASSERT_TRUE(before.gripper_opening.has_value());
+  EXPECT_DOUBLE_EQ(*before.gripper_opening, 0.0);
+
+  const core::Outcome outcome = robot.execute(action);
+  EXPECT_EQ(outcome.status, core::OutcomeStatus::executed) << outcome.reason;
+  EXPECT_NE(outcome.arm, core::Arm::automatic);
+  EXPECT_GT(outcome.duration, 0.0);
+  const core::Observation after = robot.observe();
+  EXPECT_GE(after.stamp, before.stamp + options.settle_time);
+  EXPECT_TRUE(node->running());
+}
+
+TEST(RosRobot, AnActionServerDyingMidGoalGivesAFailedOutcomeAfterTheTimeout) {
+  const core::Action action = reachable_push();
+  auto node = start_sim_node({"--pacing", "10"});  // a push lasts tens of seconds
+  RosOptions options = load_ros_options(default_ros_config_path());
+  options.observe_timeout = 20.0;
+  options.action_timeout = 2.0;
+  RosRobot robot(options);
+  robot.observe();
+  std::thread killer([&] {
+    ::ros::WallDuration(0.7).sleep();
+    node->kill();
+  });
+  const core::Outcome outcome = robot.execute(action);
+  killer.join();
+  EXPECT_EQ(outcome.status, core::OutcomeStatus::failed);
+  EXPECT_EQ(outcome.reason, "no result from /affmap/primitive within 2.00 s (goal cancelled)");
+}
+
+TEST(RosRobot, ExecuteWithoutAnActionServerIsAClearError) {
+  start_node("affmap_test", 5.0);
+  ::ros::NodeHandle nh;
+  ::ros::Publisher pub = nh.advertise<sensor_msgs::PointCloud2>("/alone/points", 1, true);
+  sensor_msgs::PointCloud2 m = cloud_to_message(small_cloud(10, "camera"));
+  m.header.stamp = ::ros::Time::now();
+  pub.publish(m);
+  RosOptions options = quiet_options("/alone/points");
+  options.base_frame = "camera";
+  options.action = "/nobody/primitive";
+  options.server_timeout = 0.5;
+  RosRobot robot(options);
+  robot.observe();
+  try {
+    robot.execute(core::Action{});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "no affmap_msgs/Primitive action server on /nobody/primitive within 0.50 s: start the robot's "
+                 "primitive server (sim_pr2_node for the simulator)");
+  }
+}
+
+TEST(RosMapPublisher, MapsAndTargetReachASubscriber) {
+  RosMapPublisher maps("/affmap_test");
+  ::ros::NodeHandle nh;
+  ::ros::CallbackQueue queue;
+  nh.setCallbackQueue(&queue);
+  sensor_msgs::PointCloud2ConstPtr received;
+  geometry_msgs::PointStampedConstPtr target;
+  ::ros::Subscriber a = nh.subscribe<sensor_msgs::PointCloud2>(
+      "/affmap_test/relevance", 1, [&](const sensor_msgs::PointCloud2ConstPtr& m) { received = m; });
+  ::ros::Subscriber b = nh.subscribe<geometry_msgs::PointStamped>(
+      "/affmap_test/target", 1, [&](const geometry_msgs::PointStampedConstPtr& m) { target = m; });
+  maps.publish_map("relevance", {{0.1f, 0.2f, 1.0f}, {0.3f, 0.2f, 1.1f}}, {{230, 25, 75}, {0, 0, 0}},
+                   {0.9f, 0.1f}, "kinect2_rgb_optical_frame", 12.5);
+  maps.publish_target({0.1f, 0.2f, 1.0f}, "kinect2_rgb_optical_frame", 12.5);
+  for (int i = 0; i < 300 && (!received || !target); ++i) queue.callAvailable(::ros::WallDuration(0.01));
+  ASSERT_TRUE(received);
+  ASSERT_TRUE(target);
+  EXPECT_EQ(maps.topic("relevance"), "/affmap_test/relevance");
+  EXPECT_EQ(received->width, 2u);
+  EXPECT_EQ(received->header.frame_id, "kinect2_rgb_optical_frame");
+  EXPECT_DOUBLE_EQ(received->header.stamp.toSec(), 12.5);
+  float intensity;
+  std::memcpy(&intensity, received->data.data() + 16, 4);
+  EXPECT_FLOAT_EQ(intensity, 0.9f);
+  EXPECT_EQ(cloud_from_message(*received).points[0].r, 230);
+  EXPECT_FLOAT_EQ(static_cast<float>(target->point.z), 1.0f);
+  EXPECT_THROW(maps.publish_map("Bad Name", {}, {}, {}, "x"), Error);
+}
+
+}  // namespace
+}  // namespace affmap::robot::ros
