@@ -15,3 +15,8 @@ add_test(NAME affmap_run_over_ros
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_over_ros_test.py
           $<TARGET_FILE:affmap> $<TARGET_FILE:sim_pr2_node> ${PROJECT_SOURCE_DIR})
 set_tests_properties(affmap_run_over_ros PROPERTIES LABELS ros TIMEOUT 300)
+
+# The messages through rosbag and back (no master needed).
+affmap_test(affmap_robot_ros_bag_test
+  SOURCES bag_round_trip_test.cpp
+  LINKS affmap_robot_ros affmap_ros_bag_deps LABELS ros)
