@@ -154,8 +154,14 @@ Effect Physics::push(Scene& scene, const Eigen::Vector3f& target, const Eigen::V
   z = std::max(z, internal::fixed_surface_below(scene, target.head<2>(), target.z()) + tip + 0.002f);
   const Eigen::Vector3f through(target.x(), target.y(), z);
   const Eigen::Vector3f a = through - lift3(d) * static_cast<float>(options_.approach_distance);
-  const Eigen::Vector3f b = through + lift3(d) * static_cast<float>(options_.push_travel);
   const Eigen::Vector3f above = a + Eigen::Vector3f(0.0f, 0.0f, 0.05f);
+  // A stroke whose end is out of reach is shortened to what the arm reaches,
+  // in quarters of push_travel, never short of the target.
+  Eigen::Vector3f b = through;
+  for (int quarter = 4; quarter >= 0; --quarter) {
+    b = through + lift3(d) * static_cast<float>(options_.push_travel * quarter / 4.0);
+    if (quarter == 0 || arms_.choose(arm, target, {above, a, through, b}).reachable()) break;
+  }
   if (!plan(effect, arm, target, {above, a, through, b})) return effect;
   const internal::Contact contact = internal::sweep(scene, a, b, tip);
   if (contact.object < 0) return effect;

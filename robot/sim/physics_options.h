@@ -13,7 +13,8 @@ struct PhysicsOptions {
   double tip_radius = 0.01;
   /// Distance of the approach pose before the target along the motion.
   double approach_distance = 0.08;
-  /// How far past the target a push goes.
+  /// How far past the target a push goes (shortened by quarters when the
+  /// arm does not reach that far).
   double push_travel = 0.08;
   /// How far below a top-surface target the pushing tip travels (it is never
   /// lower than tip_radius above the fixed surface underneath).

@@ -184,6 +184,17 @@ TEST(Physics, FarTargetsAreUnreachableAndChangeNothing) {
   EXPECT_EQ(automatic.arm, core::Arm::right);
 }
 
+TEST(Physics, APushWhoseStrokeEndIsOutOfReachIsShortenedNotRefused) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  // The screen's front: 8 cm past it is 0.93 m from the left shoulder.
+  const Eigen::Vector3f front(object(robot, "screen").part_world_box(2).min().x(), 0.28f, 0.95f);
+  const core::Outcome outcome = robot.execute(action_at(robot, Primitive::push, front, -Eigen::Vector3f::UnitX()));
+  EXPECT_EQ(outcome.status, core::OutcomeStatus::executed) << outcome.reason;
+  EXPECT_EQ(outcome.arm, core::Arm::left);
+  EXPECT_EQ(robot.last_effect().contact, "screen");
+  EXPECT_TRUE(robot.last_effect().moved.empty());
+}
+
 /// A table, one cube near its left edge, pushes long enough to push it off.
 Scene edge_scene(ResetPolicy policy) {
   auto j = nlohmann::json::parse(R"({"name": "edge", "workspace": {"min": [0.4, -0.48], "max": [0.7, 0.48]},
