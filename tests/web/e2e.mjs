@@ -154,6 +154,9 @@ test('a push run from the preset: maps, plots, pause, relabel, resume, stop', { 
   await page.click('#create-run');
   await page.waitForFunction(() => /alpha/.test(document.querySelector('.create-run .form-message').textContent));
   assert.match(await page.textContent('.create-run .form-message'), /^config[.\w]*: .*alpha.*\(0, 1\), got 2/);
+  // The message names the key: its input is marked and has the focus.
+  assert.equal(await page.getAttribute('#f-config-classifier-alpha', 'aria-invalid'), 'true');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'f-config-classifier-alpha');
   await shot('02-form-error');
   expectedStatuses = new Set();
 
@@ -179,6 +182,9 @@ test('a push run from the preset: maps, plots, pause, relabel, resume, stop', { 
   await page.selectOption('#layer', 'affordances');
   await until(() => window.affmapState.lastFrame && window.affmapState.lastFrame.stream === 'affordances');
   assert.match(await page.textContent('#legend'), /push/);
+  const detail = await api('GET', `/api/runs/${id}`);
+  assert.ok(detail.affordances.length >= 1);
+  for (const a of detail.affordances) assert.match(await page.textContent('#legend'), new RegExp(a.name));
   await shot('04-affordances');
   await page.selectOption('#layer', 'choice');
   await until(() => window.affmapState.lastFrame.stream === 'choice');
@@ -218,6 +224,8 @@ test('a push run from the preset: maps, plots, pause, relabel, resume, stop', { 
   assert.equal(corrected.corrected, true);
   assert.notEqual(corrected.label, before);
   assert.equal(await page.getAttribute(`#samples-table tr[data-iteration="${iteration}"]`, 'data-label'), corrected.label);
+  await page.waitForSelector('#event-log li[data-kind="relabel"]');
+  assert.match(await page.textContent('#event-log li[data-kind="relabel"]'), new RegExp(`iteration ${iteration}: ${before.replace('_', ' ')} → ${corrected.label.replace('_', ' ')}`));
 
   // Resume, see one more iteration, then stop.
   await page.click('.run-head button[data-cmd="resume"]');
@@ -248,6 +256,9 @@ test('an operator-labelled run is answered from the page', { timeout: 10 * WAIT 
   const id = await createPushRun({ name: 'e2e operator', iterations: 2, detector: 'operator' });
   // First answer with the keyboard shortcut, the second with the button.
   await page.waitForSelector('#label-prompt:not([hidden])');
+  const waiting = await api('GET', `/api/runs/${id}`);
+  assert.equal(waiting.status, 'awaiting_label');
+  assert.match(await page.textContent('#label-prompt h2'), new RegExp(`^Iteration ${waiting.awaiting.iteration} awaits`));
   await shot('07-operator-prompt');
   await page.keyboard.press('e');
   await until(() => window.affmapState.samplesShown >= 1);

@@ -41,6 +41,16 @@ function describe(e) {
   const d = e.detail;
   if (d === null || d === undefined) return '';
   if (typeof d !== 'object') return String(d);
+  if (e.kind === 'relabel') {
+    return `sample of iteration ${d.sample_iteration}: ${labelName(d.old)} → ${labelName(d.new)}${d.reason ? ` (${d.reason})` : ''}`;
+  }
   if (d.from !== undefined && d.to !== undefined) return `${d.from} → ${d.to}${d.reason ? ` (${d.reason})` : ''}`;
   return Object.entries(d).map(([k, v]) => `${k}: ${typeof v === 'object' ? JSON.stringify(v) : v}`).join(', ');
+}
+
+/** A label as recorded in an event: "effect" / "no_effect", or 1 / 0. */
+function labelName(v) {
+  if (v === 1 || v === true || v === 'effect') return 'effect';
+  if (v === 0 || v === false || v === 'no_effect') return 'no effect';
+  return String(v);
 }

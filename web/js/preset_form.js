@@ -190,10 +190,33 @@ export class CreateRunForm {
     }
   }
 
+  /**
+   * The input a config message is about: the server names the field
+   * "config" and the key path in its message ("classifier: cmm option alpha
+   * must be …"): the leading "key:" parts name the group, then the first
+   * key of that group the message mentions.
+   */
+  configInput(message) {
+    let group = 'config';
+    const parts = message.split(': ');
+    for (const part of parts.slice(0, -1)) {
+      if (!/^[a-z_][a-z0-9_]*$/i.test(part)) break;
+      group = `${group}.${part}`;
+    }
+    const words = new Set(parts[parts.length - 1].split(/[^a-z0-9_]+/i));
+    for (const path of this.inputs.keys()) {
+      if (!path.startsWith(`${group}.`)) continue;
+      const key = path.slice(group.length + 1).split(/[.[]/)[0];
+      if (words.has(key) && !path.slice(group.length + 1 + key.length).includes('.')) return path;
+    }
+    return null;
+  }
+
   showFieldError(field, message) {
-    // The server names e.g. "config.classifier.alpha"; fall back to the
-    // longest known prefix, then to the form's message.
-    let path = field;
+    // A full path ("tags[1]", "config.requirements.push.run") names its
+    // input; "config" alone is narrowed by its message; otherwise the longest
+    // known prefix, then the form's message.
+    let path = field === 'config' ? this.configInput(message) || field : field;
     while (path && !this.inputs.has(path) && !this.inputs.has(`${path}[0]`)) {
       const shorter = path.replace(/(\.[^.[\]]*|\[\d+\])$/, '');
       path = shorter === path ? '' : shorter;

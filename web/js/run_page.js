@@ -73,6 +73,7 @@ export class RunPage {
     }
     if (this.destroyed) return;
     this.config = detail.config;
+    this.affordances = detail.affordances || null;
     this.build();
     this.setSummary(detail);
     this.pointView.setLastAction(detail.last_action);
@@ -213,8 +214,12 @@ export class RunPage {
       h('span', { class: 'commands' }, commandButtons(this.app, summary, (s) => this.setSummary(s)),
         h('a', { href: `#/compare/${summary.id}`, class: 'button-link', dataset: { focusKey: 'compare' } }, 'Compare…'))));
     this.fillDetails(summary);
-    if (summary.status === 'awaiting_label') this.showPrompt(this.awaiting || { iteration: summary.iteration });
-    else this.hidePrompt();
+    // A run paused in its wait keeps `awaiting` but takes no label until resumed.
+    if (summary.status === 'awaiting_label') {
+      this.showPrompt(summary.awaiting || this.awaiting || { iteration: summary.iteration + 1 });
+    } else {
+      this.hidePrompt();
+    }
     if (before && before.iteration !== summary.iteration) this.iterationChanged();
   }
 
@@ -240,7 +245,7 @@ export class RunPage {
     else if (msg.op === 'events') {
       this.events.add(msg.events);
       // A correction (from any client) changes a past sample.
-      if (msg.events.some((e) => /label|correct/.test(e.kind))) this.samples.refresh(true);
+      if (msg.events.some((e) => e.kind === 'relabel')) this.samples.refresh(true);
     } else if (msg.op === 'awaiting_label') {
       this.awaiting = msg;
       this.showPrompt(msg);
@@ -378,6 +383,11 @@ export class RunPage {
   }
 
   async affordanceSwatches() {
+    const none = h('li', {}, h('span', { class: 'swatch', style: 'background:#808080' }), 'none');
+    if (this.affordances) {
+      return [...this.affordances.map((a) => h('li', {}, h('span', { class: 'swatch', style: `background:${a.colour}` }), a.name)), none];
+    }
+    // A server that does not list them: the run's config and the presets' colours.
     const own = this.config && this.config.affordance ? this.config.affordance : { name: this.summary.affordance };
     let presets = [];
     try { presets = await this.app.presets(); } catch { presets = []; }
@@ -387,8 +397,7 @@ export class RunPage {
       return p ? p.config.affordance.colour : '#888';
     };
     const names = [own.name, ...(own.requires || [])];
-    return [...names.map((n) => h('li', {}, h('span', { class: 'swatch', style: `background:${colourOf(n)}` }), n)),
-      h('li', {}, h('span', { class: 'swatch', style: 'background:#808080' }), 'none')];
+    return [...names.map((n) => h('li', {}, h('span', { class: 'swatch', style: `background:${colourOf(n)}` }), n)), none];
   }
 
   // --- operator label --------------------------------------------------------

@@ -122,12 +122,9 @@ export class SamplesTable {
       const body = { label, who: this.app.who() };
       if (reason) body.reason = reason;
       const answer = await api('POST', `/api/runs/${this.runId}/samples/${sample.iteration}/label`, body);
-      this.samples.set(sample.iteration, { ...sample, ...answer.sample, label, corrected: true });
+      // The sample as the store now holds it (corrected, source operator).
+      this.samples.set(sample.iteration, { ...sample, ...answer.sample });
       this.render();
-      // The stored record (source, correction) as the server now has it.
-      const page = await api('GET', `/api/runs/${this.runId}/samples?from=${sample.iteration}&limit=1`);
-      const stored = page.samples.find((x) => x.iteration === sample.iteration);
-      if (stored) { this.samples.set(stored.iteration, stored); this.render(); }
       this.app.notify(`iteration ${sample.iteration} relabelled “${SHOWN[label]}”`);
       if (answer.run) this.onRun(answer.run);
     } catch (err) {
