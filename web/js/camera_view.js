@@ -1,7 +1,7 @@
 // The camera view: the scene's RGB image rebuilt from the map frame's pixel
 // indices (row × width + column of the organised cloud), the selected
 // layer's colours blended over it by weight, the chosen target's supervoxel
-// lightened. Drawn at most once per animation frame.
+// in green. Drawn at most once per animation frame.
 
 import { colourPoints } from './colours.js';
 import { NO_SEGMENT } from './frame.js';
@@ -92,10 +92,12 @@ export class CameraView {
       note += `; no ${overlayLayer} map yet`;
     }
     if (scene.targetSegment >= 0) {
-      colours.fill(255, 0, 3 * scene.n);
-      for (let i = 0; i < scene.n; i += 1) alphas[i] = scene.segments[i] === scene.targetSegment ? 0.7 : 0;
+      for (let i = 0; i < scene.n; i += 1) {
+        alphas[i] = scene.segments[i] === scene.targetSegment ? 0.7 : 0;
+        colours[3 * i] = 57; colours[3 * i + 1] = 255; colours[3 * i + 2] = 20;
+      }
       blend(data, width, height, step, scene.pixels, scene.n, colours, alphas);
-      note += `; target: supervoxel ${scene.targetSegment} (white)`;
+      note += `; target: supervoxel ${scene.targetSegment} (green)`;
     }
     this.ctx.putImageData(this.image, 0, 0);
     pageStatus.cameraPixelsDrawn = drawn;

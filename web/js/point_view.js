@@ -51,7 +51,7 @@ export class PointView {
     this.points.frustumCulled = false;
     this.scene.add(this.points);
 
-    this.targetMarker = ring(0xffffff, 0.03);
+    this.targetMarker = ring(0x39ff14, 0.03);
     this.sampleMarker = ring(0xff00ff, 0.035);
     this.actionArrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 0.12, 0xffaa00, 0.03, 0.02);
     for (const m of [this.targetMarker, this.sampleMarker, this.actionArrow]) { m.visible = false; this.scene.add(m); }

@@ -361,7 +361,7 @@ export class RunPage {
 
   async showLegend() {
     const markers = h('ul', { class: 'markers' },
-      h('li', {}, h('span', { class: 'swatch ring-white' }), 'chosen target'),
+      h('li', {}, h('span', { class: 'swatch ring-target' }), 'chosen target'),
       h('li', {}, h('span', { class: 'swatch arrow' }), 'last action'),
       h('li', {}, h('span', { class: 'swatch', style: 'background:#f0f' }), 'selected sample'));
     let body;
