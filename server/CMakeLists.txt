@@ -22,6 +22,7 @@ affmap_library(affmap_server
     run/store_listener.cpp
     run/affordances_figure.cpp
     cli/serve_command.cpp
+    cli/bag_command.cpp
     api/json_input.cpp
     api/ws_messages.cpp
     api/api.cpp
@@ -40,6 +41,7 @@ affmap_library(affmap_server
     affmap_robot_sim
     affmap_robot_replay
     affmap_robot_ros
+    affmap_robot_ros_bag
     CLI11::CLI11
     spdlog::spdlog
     nlohmann_json::nlohmann_json

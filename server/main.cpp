@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "engine/core/error.h"
+#include "server/cli/bag_command.h"
 #include "server/cli/cmm_command.h"
 #include "server/cli/runs_command.h"
 #include "server/cli/run_command.h"
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
   affmap::server::cli::add_perception_commands(app);
   affmap::server::cli::add_sim_command(app);
   affmap::server::cli::add_serve_command(app);
+  affmap::server::cli::add_bag_command(app);
 
   try {
     app.parse(argc, argv);

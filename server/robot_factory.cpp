@@ -8,6 +8,7 @@
 #include "engine/core/error.h"
 #include "engine/perception/cloud_io.h"
 #include "robot/replay/replay_robot.h"
+#include "robot/ros/bag_robot.h"
 #include "robot/ros/ros_options.h"
 #include "robot/ros/ros_robot.h"
 #include "robot/sim/scene_json.h"
@@ -135,14 +136,29 @@ BuiltRobot build_replay(const nlohmann::json& settings, std::string dir,
 }
 
 /// No ground truth over ROS: the run's metrics are null.
-BuiltRobot build_ros(const nlohmann::json& settings, const std::string& config) {
-  const std::string path = config.empty() ? robot::ros::default_ros_config_path() : config;
+robot::ros::RosOptions ros_options(const nlohmann::json& settings, const std::string& path) {
   robot::ros::RosOptions options = robot::ros::load_ros_options(path);
   try {
-    options = robot::ros::ros_options_from_json(settings, options);
+    return robot::ros::ros_options_from_json(settings, options);
   } catch (const Error& e) {
     throw Error(std::string("robot.ros: ") + e.what());
   }
+}
+
+/// Replays a recorded session; no ground truth either.
+BuiltRobot build_bag(const nlohmann::json& settings, const std::string& file) {
+  const robot::ros::RosOptions options = ros_options(settings, robot::ros::default_ros_config_path());
+  auto bag = std::make_unique<robot::ros::BagRobot>(file, options);
+  BuiltRobot built;
+  built.description = {{"kind", "bag"}, {"bag", file}, {"clouds", bag->cloud_count()},
+                       {"goals", bag->goal_count()}, {"cloud_topic", options.cloud_topic}};
+  built.robot = std::move(bag);
+  return built;
+}
+
+BuiltRobot build_ros(const nlohmann::json& settings, const std::string& config) {
+  const std::string path = config.empty() ? robot::ros::default_ros_config_path() : config;
+  const robot::ros::RosOptions options = ros_options(settings, path);
   BuiltRobot built;
   built.robot = std::make_unique<robot::ros::RosRobot>(options);
   built.description = {{"kind", "ros"},          {"config", path},
@@ -159,12 +175,14 @@ RobotChoice parse_robot_choice(const std::string& text) {
   if (text.rfind("replay:", 0) == 0 && text.size() > 7) return {RobotChoice::Kind::replay, text.substr(7)};
   if (text == "ros") return {RobotChoice::Kind::ros, ""};
   if (text.rfind("ros:", 0) == 0 && text.size() > 4) return {RobotChoice::Kind::ros, text.substr(4)};
-  throw Error("robot must be \"sim\", \"replay\", \"replay:DIR\", \"ros\" or \"ros:CONFIG\", got \"" + text +
-              "\"");
+  if (text.rfind("bag:", 0) == 0 && text.size() > 4) return {RobotChoice::Kind::bag, text.substr(4)};
+  throw Error("robot must be \"sim\", \"replay\", \"replay:DIR\", \"ros\", \"ros:CONFIG\" or \"bag:FILE\", got \"" +
+              text + "\"");
 }
 
 std::string to_string(const RobotChoice& choice) {
   if (choice.kind == RobotChoice::Kind::sim) return "sim";
+  if (choice.kind == RobotChoice::Kind::bag) return "bag:" + choice.path;
   const std::string kind = choice.kind == RobotChoice::Kind::ros ? "ros" : "replay";
   return choice.path.empty() ? kind : kind + ":" + choice.path;
 }
@@ -179,6 +197,7 @@ BuiltRobot build_robot(const RobotChoice& choice, const nlohmann::json& settings
   }
   if (choice.kind == RobotChoice::Kind::sim) return build_sim(sub(settings, "sim"), affordance, seed);
   if (choice.kind == RobotChoice::Kind::ros) return build_ros(sub(settings, "ros"), choice.path);
+  if (choice.kind == RobotChoice::Kind::bag) return build_bag(sub(settings, "ros"), choice.path);
   return build_replay(sub(settings, "replay"), choice.path, affordance, seed);
 }
 

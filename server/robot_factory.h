@@ -10,8 +10,10 @@
 ///                "holdout": ["learn33.pcd", ...]}   // never acted on: evaluation only
 ///     "ros":    {RosOptions keys}   // override the ROS config file's (robot/ros/ros_options.h)
 ///   }
-/// and the command line picks one: "sim", "replay[:DIR]" or "ros[:CONFIG]"
-/// (CONFIG: a RosOptions file, default configs/ros/pr2.json).
+/// and the command line picks one: "sim", "replay[:DIR]", "ros[:CONFIG]"
+/// (CONFIG: a RosOptions file, default configs/ros/pr2.json) or "bag:FILE"
+/// (a session recorded by `affmap bag record`, replayed with robot.ros's
+/// topics; the config and seed of the recorded run reproduce its choices).
 
 #include <memory>
 #include <string>
@@ -24,14 +26,14 @@
 namespace affmap::server {
 
 struct RobotChoice {
-  enum class Kind { sim, replay, ros };
+  enum class Kind { sim, replay, ros, bag };
   Kind kind = Kind::sim;
   /// replay: the folder of PCD files (overrides robot.replay.dir);
-  /// ros: the RosOptions file (empty: configs/ros/pr2.json).
+  /// ros: the RosOptions file (empty: configs/ros/pr2.json); bag: the bag file.
   std::string path;
 };
 
-/// "sim", "replay", "replay:DIR", "ros" or "ros:CONFIG".
+/// "sim", "replay", "replay:DIR", "ros", "ros:CONFIG" or "bag:FILE".
 /// @throw affmap::Error naming the text otherwise
 RobotChoice parse_robot_choice(const std::string& text);
 /// The text parse_robot_choice() reads back.

@@ -85,6 +85,10 @@ target_include_directories(affmap_ros_bag_deps SYSTEM INTERFACE
   /usr/include/rcutils /usr/include/ament_index_cpp)
 target_link_libraries(affmap_ros_bag_deps INTERFACE rosbag_storage class_loader rcpputils rcutils)
 
+affmap_library(affmap_robot_ros_bag
+  SOURCES bag_recorder.cpp bag_robot.cpp
+  LINKS affmap_robot_ros affmap_ros_bag_deps)
+
 add_executable(sim_pr2_node sim_pr2_node.cpp)
 target_link_libraries(sim_pr2_node PRIVATE affmap_robot_ros affmap_robot_sim CLI11::CLI11 affmap_warnings)
 set_target_properties(sim_pr2_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

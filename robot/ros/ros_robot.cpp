@@ -13,6 +13,7 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/Header.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -59,6 +60,7 @@ struct RosRobot::Impl {
   tf2_ros::Buffer tf_buffer;
   tf2_ros::TransformListener tf_listener{tf_buffer};  // spins its own thread
   ::ros::Subscriber cloud_sub, image_sub, joint_sub;
+  ::ros::Publisher observed_pub;  // the header of each cloud observe() took
   ::ros::AsyncSpinner spinner{1, &queue};
 
   // Written by the spinner thread, read by the worker: guarded by mutex.
@@ -115,6 +117,8 @@ RosRobot::RosRobot(const RosOptions& options) : options_(options) {
   if (!options_.joint_states_topic.empty()) {
     i.joint_sub = i.nh.subscribe(options_.joint_states_topic, 10, &Impl::on_joints, &i, hints);
   }
+  // Latched, so a recorder that connects late still gets the latest.
+  i.observed_pub = i.nh.advertise<std_msgs::Header>(observed_topic(options_), 10, true);
   i.spinner.start();
 }
 
@@ -190,6 +194,7 @@ core::Observation RosRobot::observe() {
                 ": " + e.what());
   }
   i.have_observation = true;
+  i.observed_pub.publish(cloud->header);
   return observation;
 }
 
@@ -268,6 +273,11 @@ core::Outcome RosRobot::execute(const core::Action& action) {
 
 void RosRobot::cancel() {
   if (impl_ && impl_->goal_active) impl_->client.cancelAllGoals();
+}
+
+std::string observed_topic(const RosOptions& options) {
+  const std::string& p = options.map_topic_prefix;
+  return (!p.empty() && p.back() == '/' ? p.substr(0, p.size() - 1) : p) + "/observed";
 }
 
 RosRobot::Stats RosRobot::stats() const {

@@ -28,7 +28,8 @@ class RosRobot final : public Robot {
   /// action (camera frame as received), the latest image so stamped when
   /// image_topic is set, and the gripper joint's position when a joint state
   /// naming it has arrived. Also looks up base_frame ← cloud frame at the
-  /// cloud's stamp, for the next execute().
+  /// cloud's stamp, for the next execute(), and publishes the cloud's header
+  /// on observed_topic().
   /// @throw affmap::Error when nothing fresh arrives within observe_timeout,
   ///        when the cloud is rejected (naming the field), when the camera
   ///        frame is not the configured one, or when tf has no transform
@@ -65,5 +66,10 @@ class RosRobot final : public Robot {
   RosOptions options_;
   std::unique_ptr<Impl> impl_;
 };
+
+/// PREFIX/observed (std_msgs/Header): RosRobot publishes there the header of
+/// each cloud observe() returned, so that a recording (affmap bag record)
+/// tells which clouds the run saw; BagRobot replays exactly those.
+std::string observed_topic(const RosOptions& options);
 
 }  // namespace affmap::robot::ros

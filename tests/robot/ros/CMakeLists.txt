@@ -20,3 +20,13 @@ set_tests_properties(affmap_run_over_ros PROPERTIES LABELS ros TIMEOUT 300)
 affmap_test(affmap_robot_ros_bag_test
   SOURCES bag_round_trip_test.cpp
   LINKS affmap_robot_ros affmap_ros_bag_deps LABELS ros)
+
+# scripts/bench-ros: publication-to-segmentation latency (not a test).
+add_executable(affmap_ros_latency_bench ros_latency_bench.cpp)
+target_link_libraries(affmap_ros_latency_bench PRIVATE affmap_robot_ros affmap_warnings)
+
+# A recorded session (affmap bag record) replayed offline (--robot bag:FILE).
+add_test(NAME affmap_bag_replay
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bag_replay_test.py
+          $<TARGET_FILE:affmap> $<TARGET_FILE:sim_pr2_node> ${PROJECT_SOURCE_DIR})
+set_tests_properties(affmap_bag_replay PROPERTIES LABELS ros TIMEOUT 300)
