@@ -265,6 +265,8 @@ core::Outcome RosRobot::execute(const core::Action& action) {
       if (result && !result->reason.empty()) outcome.reason += " (" + result->reason + ")";
     }
   }
+  // Late status messages of this goal must not reach the next one's handle.
+  i.client.stopTrackingGoal();
   i.goal_active = false;
   if (outcome.duration <= 0.0) outcome.duration = (::ros::WallTime::now() - start).toSec();
   i.last_action_end = ::ros::Time::now();

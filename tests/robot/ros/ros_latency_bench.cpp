@@ -1,8 +1,11 @@
 // Latency from a cloud's publication to the moment RosRobot::observe() hands
-// it to the run (where segmentation starts): publishes 512 × 424 clouds at
-// --rate Hz, stamped when published, and prints the median and 95th
-// percentile over --count clouds. Needs a master (ROS_MASTER_URI).
-//   ros_latency_bench [--rate 30] [--count 100]
+// it to the run (where segmentation starts), across processes (TCP over
+// loopback, as between a robot's driver and affmap): one process publishes
+// 512 × 424 clouds at --rate Hz, stamped when published; the other observes
+// and prints the median and 95th percentile over --count clouds. Needs a
+// master (ROS_MASTER_URI).
+//   ros_latency_bench --publish [--rate 30]     (until killed)
+//   ros_latency_bench [--count 100]
 
 #include <algorithm>
 #include <atomic>
@@ -24,20 +27,40 @@ using namespace affmap;
 int main(int argc, char** argv) {
   double rate = 30.0;
   int count = 100;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::string(argv[i]) == "--rate") rate = std::stod(argv[i + 1]);
-    if (std::string(argv[i]) == "--count") count = std::stoi(argv[i + 1]);
+  bool publish = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--publish") publish = true;
+    if (arg == "--rate" && i + 1 < argc) rate = std::stod(argv[++i]);
+    if (arg == "--count" && i + 1 < argc) count = std::stoi(argv[++i]);
   }
-  robot::ros::start_node("affmap_latency_bench", 5.0);
+  robot::ros::start_node(publish ? "affmap_latency_publisher" : "affmap_latency_bench", 5.0);
   robot::ros::RosOptions options;
   options.cloud_topic = "/bench/points";
   options.image_topic = "";
   options.joint_states_topic = "";
   options.base_frame = "camera";
-  robot::ros::RosRobot robot(options);
+  if (!publish) {
+    robot::ros::RosRobot robot(options);
+    std::vector<double> latencies;
+    std::uint64_t seen = robot.stats().clouds_received;
+    while (static_cast<int>(latencies.size()) < count) {
+      while (robot.stats().clouds_received == seen) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      seen = robot.stats().clouds_received;
+      const core::Observation o = robot.observe();
+      latencies.push_back((ros::Time::now().toSec() - o.stamp) * 1000.0);
+    }
+    std::sort(latencies.begin(), latencies.end());
+    const auto stats = robot.stats();
+    std::printf("cloud published -> segmentation start (512x424, another process): median %.1f ms, p95 %.1f ms, "
+                "max %.1f ms over %d clouds; %llu received, %llu observed\n",
+                latencies[latencies.size() / 2], latencies[latencies.size() * 95 / 100], latencies.back(), count,
+                static_cast<unsigned long long>(stats.clouds_received),
+                static_cast<unsigned long long>(stats.clouds_observed));
+    return 0;
+  }
   ros::NodeHandle nh;
   ros::Publisher pub = nh.advertise<sensor_msgs::PointCloud2>(options.cloud_topic, 1);
-  while (pub.getNumSubscribers() == 0) ros::WallDuration(0.01).sleep();
 
   core::Cloud cloud;
   cloud.width = 512;
@@ -50,31 +73,11 @@ int main(int argc, char** argv) {
     cloud.points[i].z = 1.0f;
   }
   sensor_msgs::PointCloud2 message = robot::ros::cloud_to_message(cloud);
-  std::atomic<bool> stop{false};
-  std::thread publisher([&] {
-    ros::WallRate r(rate);
-    while (!stop) {
-      message.header.stamp = ros::Time::now();
-      pub.publish(message);
-      r.sleep();
-    }
-  });
-  std::vector<double> latencies;
-  std::uint64_t seen = robot.stats().clouds_received;
-  while (static_cast<int>(latencies.size()) < count) {
-    while (robot.stats().clouds_received == seen) std::this_thread::sleep_for(std::chrono::microseconds(200));
-    seen = robot.stats().clouds_received;
-    const core::Observation o = robot.observe();
-    latencies.push_back((ros::Time::now().toSec() - o.stamp) * 1000.0);
+  ros::WallRate r(rate);
+  while (ros::ok()) {
+    message.header.stamp = ros::Time::now();
+    pub.publish(message);
+    r.sleep();
   }
-  stop = true;
-  publisher.join();
-  std::sort(latencies.begin(), latencies.end());
-  const auto stats = robot.stats();
-  std::printf("cloud published -> segmentation start (512x424, %.0f Hz): median %.1f ms, p95 %.1f ms, max %.1f ms "
-              "over %d clouds; %llu received, %llu observed\n",
-              rate, latencies[latencies.size() / 2], latencies[latencies.size() * 95 / 100], latencies.back(), count,
-              static_cast<unsigned long long>(stats.clouds_received),
-              static_cast<unsigned long long>(stats.clouds_observed));
   return 0;
 }
