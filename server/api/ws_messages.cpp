@@ -25,8 +25,14 @@ std::set<std::string> stream_set(const std::vector<std::string>& names, const st
 ClientMessage parse_client_message(std::string_view text) {
   const nlohmann::json message = parse_json(text);
   Fields f(message);
-  const std::optional<std::string> op = f.choice("op", {"subscribe", "unsubscribe", "ping"});
-  if (!op) throw invalid_field("op", "required: subscribe, unsubscribe or ping");
+  const std::optional<std::string> op = f.choice("op", {"subscribe", "unsubscribe", "ping", "ack"});
+  if (!op) throw invalid_field("op", "required: subscribe, unsubscribe, ping or ack");
+  if (*op == "ack") {
+    Ack ack;
+    ack.maps = f.integer("maps", 1, 1 << 20).value_or(1);
+    f.finish();
+    return ack;
+  }
   if (*op == "ping") {
     Ping ping;
     if (const nlohmann::json* id = f.any("id")) ping.id = *id;
@@ -50,6 +56,7 @@ ClientMessage parse_client_message(std::string_view text) {
   s.max_points = f.integer("max_points", 1, kMaxPoints).value_or(kDefaultMaxPoints);
   s.metrics_from = f.integer("metrics_from", 0, INT64_MAX).value_or(1);
   s.events_after = f.integer("events_after", 0, INT64_MAX).value_or(0);
+  s.map_window = f.integer("map_window", 1, 64);
   f.finish();
   return s;
 }

@@ -26,6 +26,10 @@ struct Subscribe {
   std::int64_t max_points = kDefaultMaxPoints;
   std::int64_t metrics_from = 1;
   std::int64_t events_after = 0;
+  /// Maps this session may have sent and not yet acknowledged ({"op":
+  /// "ack"}), across its subscriptions; nullopt: no acknowledgements, as
+  /// fast as the socket takes them. Range [1, 64].
+  std::optional<std::int64_t> map_window;
 };
 
 struct Unsubscribe {
@@ -34,11 +38,17 @@ struct Unsubscribe {
   std::optional<std::set<std::string>> streams;
 };
 
+/// The client has received `maps` map frames (flow control, see
+/// Subscribe::map_window).
+struct Ack {
+  std::int64_t maps = 1;
+};
+
 struct Ping {
   nlohmann::json id;  ///< echoed back (any JSON value, null when absent)
 };
 
-using ClientMessage = std::variant<Subscribe, Unsubscribe, Ping>;
+using ClientMessage = std::variant<Subscribe, Unsubscribe, Ping, Ack>;
 
 /// @throw ApiError 400 ("malformed JSON", or naming the field: "op",
 ///        "streams[1]", "max_points"...)

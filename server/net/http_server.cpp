@@ -297,7 +297,10 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void handle(const std::string& text) {
     try {
       const api::ClientMessage message = api::parse_client_message(text);
-      if (const auto* ping = std::get_if<api::Ping>(&message)) {
+      if (const auto* ack = std::get_if<api::Ack>(&message)) {
+        maps_unacked_ = maps_unacked_ > ack->maps ? maps_unacked_ - ack->maps : 0;
+        write_next();
+      } else if (const auto* ping = std::get_if<api::Ping>(&message)) {
         send_json({{"op", "pong"}, {"id", ping->id}});
       } else if (const auto* u = std::get_if<api::Unsubscribe>(&message)) {
         auto it = subs_.find(u->run);
@@ -330,6 +333,10 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     sub.max_points = s.max_points;
     sub.last_metrics = s.metrics_from > 0 ? s.metrics_from - 1 : 0;
     sub.last_event = s.events_after;
+    if (s.map_window) {
+      map_window_ = *s.map_window;
+      maps_unacked_ = 0;  // a new window starts afresh (a reconnecting page's subscribe)
+    }
     send_json({{"op", "subscribed"}, {"run", s.run}, {"streams", s.streams}, {"max_points", s.max_points}});
     if (sub.streams.count("state")) send_json({{"op", "state"}, {"run", s.run}, {"state", summary}});
     if (sub.streams.count("metrics")) on_metrics(s.run, server_.api->metrics_rows(s.run, sub.last_metrics + 1));
@@ -344,13 +351,14 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       control_.pop_front();
       control_bytes_ -= in_flight_->size();
       ws_.text(true);
-    } else if (!maps_.empty()) {
+    } else if (!maps_.empty() && (map_window_ == 0 || maps_unacked_ < map_window_)) {
       // Round robin over the slots: the one after the last sent.
       auto it = maps_.upper_bound(last_map_);
       if (it == maps_.end()) it = maps_.begin();
       last_map_ = it->first;
       in_flight_ = std::move(it->second);
       maps_.erase(it);
+      ++maps_unacked_;
       ws_.binary(true);
     } else {
       return;
@@ -406,6 +414,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   std::pair<std::int64_t, int> last_map_{0, 0};
   std::shared_ptr<const std::string> in_flight_;
   bool writing_ = false, closing_ = false;
+  /// Flow control of maps (Subscribe::map_window; 0: none).
+  std::int64_t map_window_ = 0, maps_unacked_ = 0;
 };
 
 // ---- HTTP session ----------------------------------------------------------------

@@ -11,6 +11,7 @@ const PING_EVERY_MS = 15000;
 const PONG_WITHIN_MS = 20000;
 const BACKOFF_FIRST_MS = 500;
 const BACKOFF_MAX_MS = 15000;
+const MAP_WINDOW = 2;  // maps on their way at most (see onMessage)
 
 /**
  * Events: 'state' (detail: {state, text}), 'hello', 'message' (detail: the
@@ -65,6 +66,10 @@ export class Connection extends EventTarget {
   onMessage(event) {
     if (event.data instanceof ArrayBuffer) {
       const receivedAt = performance.now();
+      // Flow control (docs/api.md, map_window): each map that arrives frees
+      // its place, so at most MAP_WINDOW maps are ever on their way and the
+      // server sends the newest next instead of a backlog.
+      this.send({ op: 'ack' });
       pageStatus.framesReceived += 1;
       let frame;
       try {
@@ -191,7 +196,8 @@ export class Connection extends EventTarget {
   sendSubscribe(runId) {
     const sub = this.subscriptions.get(runId);
     if (!sub) return;
-    this.send({ op: 'subscribe', run: runId, streams: sub.streams, max_points: sub.maxPoints, ...sub.from() });
+    this.send({ op: 'subscribe', run: runId, streams: sub.streams, max_points: sub.maxPoints,
+      map_window: MAP_WINDOW, ...sub.from() });
   }
 
   unsubscribe(runId) {

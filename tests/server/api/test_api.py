@@ -404,6 +404,33 @@ class RunLifecycleTest(ServerTest):
         self.assertEqual(b.headers["Content-Type"], "application/octet-stream")
         self.assertEqual(parse_map(b.content)["stream"], 3)
 
+    def test_map_window_holds_maps_until_acknowledged(self):
+        s = self.server
+        run = self.create(iterations=8)
+
+        async def go():
+            async with s.connect() as ws:
+                await ws.recv()
+                await ws.send(json.dumps({"op": "subscribe", "run": run["id"], "streams": ["metrics", "relevance"],
+                                          "max_points": 1000, "map_window": 1}))
+                self.assertEqual(s.post("/api/runs/%d/start" % run["id"]).status_code, 200)
+                maps, rows = [], []
+
+                def three_iterations(m):
+                    if isinstance(m, bytes):
+                        maps.append(parse_map(m))
+                    elif m["op"] == "metrics":
+                        rows.extend(m["rows"])
+                    return len(rows) >= 3
+                await receive_until(ws, three_iterations, timeout=120)
+                self.assertEqual(len(maps), 1)  # nothing more until it is acknowledged
+                await ws.send(json.dumps({"op": "ack"}))
+                seen = await receive_until(ws, lambda m: isinstance(m, bytes), timeout=60)
+                newest = parse_map(seen[-1])
+                # The next map is a recent one: those in between were skipped.
+                self.assertGreaterEqual(newest["iteration"], maps[0]["iteration"] + 2)
+        run_async(go())
+
     def test_several_runs_at_once_each_in_its_own_world(self):
         s = self.server
         runs = [self.create(iterations=4, start=True, seed=seed) for seed in (11, 12)]
