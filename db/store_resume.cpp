@@ -117,8 +117,8 @@ engine::cmm::Model Store::relabel_sample(RunId id, SampleId sample, core::Label 
                          {who, "relabel",
                           {{"sample_id", sample},
                            {"sample_iteration", done.iteration},
-                           {"old", done.old_label},
-                           {"new", core::to_int(label)},
+                           {"old", core::to_string(core::label_from_int(done.old_label))},
+                           {"new", core::to_string(label)},
                            {"reason", reason}},
                           last},
                          now);
