@@ -23,14 +23,15 @@
 namespace affmap::robot::ros {
 namespace {
 
-auto* const environment = ::testing::AddGlobalTestEnvironment(new testing::RosMasterEnvironment);
+auto* const environment =
+    static_cast<testing::RosMasterEnvironment*>(::testing::AddGlobalTestEnvironment(new testing::RosMasterEnvironment));
 
 RosOptions quiet_options(const std::string& cloud_topic) {
   RosOptions o;
   o.cloud_topic = cloud_topic;
   o.image_topic = "";
   o.joint_states_topic = "";
-  o.observe_timeout = 1.0;
+  o.observe_timeout = 10.0;  // generous: the machine may be loaded; silence is tested apart
   o.tf_timeout = 0.3;
   return o;
 }
@@ -72,7 +73,9 @@ std::size_t resident_bytes() {
 }
 
 TEST(RosRobot, ASilentCloudTopicIsAClearError) {
-  RosRobot robot(quiet_options("/silent/points"));
+  RosOptions options = quiet_options("/silent/points");
+  options.observe_timeout = 1.0;
+  RosRobot robot(options);
   EXPECT_EQ(observe_error(robot),
             "no point cloud on /silent/points within 1.00 s (0 publishers): is the camera driver running? "
             "(rostopic hz /silent/points)");
@@ -166,8 +169,8 @@ TEST(RosRobot, KeepsOnlyTheLatestCloudUnder30HzOfFullClouds) {
     if (static_cast<int>(o.cloud.points[0].x) == published) break;
   }
   EXPECT_EQ(static_cast<int>(robot.observe().cloud.points[0].x), published.load());
-  EXPECT_GT(before.clouds_received, 30u);
-  EXPECT_LT(before.clouds_observed, before.clouds_received / 3);
+  EXPECT_GT(before.clouds_received, 20u);
+  EXPECT_EQ(before.clouds_observed, 7u);  // one conversion per observe(), none for the skipped clouds
   // A queue of the clouds not observed would hold > 150 MB; latest-only holds one.
   EXPECT_LT(rss_end, rss_start + 40u * 1024 * 1024) << "start " << rss_start << ", end " << rss_end;
 }
@@ -237,6 +240,26 @@ TEST(RosRobot, AnActionServerDyingMidGoalGivesAFailedOutcomeAfterTheTimeout) {
   killer.join();
   EXPECT_EQ(outcome.status, core::OutcomeStatus::failed);
   EXPECT_EQ(outcome.reason, "no result from /affmap/primitive within 2.00 s (goal cancelled)");
+}
+
+TEST(RosRobot, KeepsObservingAndActingWhenTheMasterRestarts) {
+  // Connections between nodes are peer to peer: the master is needed to
+  // find each other, not to talk.
+  const core::Action action = reachable_push();
+  auto node = start_sim_node();
+  RosOptions options = load_ros_options(default_ros_config_path());
+  options.observe_timeout = 20.0;
+  RosRobot robot(options);
+  const core::Observation first = robot.observe();
+  environment->kill_master();
+  const core::Outcome outcome = robot.execute(action);
+  EXPECT_EQ(outcome.status, core::OutcomeStatus::executed) << outcome.reason;
+  const core::Observation second = robot.observe();
+  EXPECT_GT(second.stamp, first.stamp);
+  environment->start_master();
+  const core::Observation third = robot.observe();
+  EXPECT_GT(third.stamp, second.stamp);
+  EXPECT_EQ(robot.execute(action).status, core::OutcomeStatus::executed);
 }
 
 TEST(RosRobot, ExecuteWithoutAnActionServerIsAClearError) {

@@ -88,19 +88,25 @@ class Child {
 class RosMasterEnvironment : public ::testing::Environment {
  public:
   void SetUp() override {
-    const int port = free_port();
+    port_ = free_port();
     home_ = std::filesystem::temp_directory_path() / ("affmap-ros-test-" + std::to_string(::getpid()));
     std::filesystem::create_directories(home_ / "log");
-    const std::string uri = "http://127.0.0.1:" + std::to_string(port);
+    const std::string uri = "http://127.0.0.1:" + std::to_string(port_);
     ::setenv("ROS_MASTER_URI", uri.c_str(), 1);
     ::setenv("ROS_IP", "127.0.0.1", 1);
     ::unsetenv("ROS_HOSTNAME");
     ::setenv("ROS_HOME", home_.c_str(), 1);
     ::setenv("ROS_LOG_DIR", (home_ / "log").c_str(), 1);
+    start_master();
+  }
+  /// A new master on the same port (the old one must be stopped): it knows
+  /// none of the nodes that registered with the old one.
+  void start_master() {
     master_ = std::make_unique<Child>(
-        std::vector<std::string>{"/usr/bin/rosmaster", "--core", "-p", std::to_string(port)},
+        std::vector<std::string>{"/usr/bin/rosmaster", "--core", "-p", std::to_string(port_)},
         (home_ / "master.log").string());
   }
+  void kill_master() { master_.reset(); }
   void TearDown() override {
     master_.reset();
     std::error_code ec;
@@ -109,6 +115,7 @@ class RosMasterEnvironment : public ::testing::Environment {
   const std::filesystem::path& home() const { return home_; }
 
  private:
+  int port_ = 0;
   std::filesystem::path home_;
   std::unique_ptr<Child> master_;
 };
