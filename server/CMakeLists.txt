@@ -29,6 +29,7 @@ affmap_library(affmap_server
     api/records_json.cpp
     live/map_frame.cpp
     live/run_manager.cpp
+    live/rviz_maps.cpp
     net/static_files.cpp
     net/access.cpp
     net/http_server.cpp

@@ -53,6 +53,7 @@ std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64
   MapSource& m = *source;
   m.run_ = run;
   m.iteration_ = iteration;
+  m.frame_id_ = cloud.frame_id;
   m.width_ = cloud.organised() ? cloud.width : 0;
   m.height_ = cloud.organised() ? cloud.height : 0;
   const std::size_t segments = scene.size();
@@ -200,6 +201,20 @@ std::shared_ptr<const std::string> MapSource::frame(MapStream stream, std::size_
   std::shared_ptr<const std::string> frame = std::move(out);
   std::lock_guard<std::mutex> lock(cache_mutex_);
   return cache_.emplace(std::make_pair(stream, max_points), frame).first->second;
+}
+
+MapSource::Points MapSource::points(MapStream stream) const {
+  Points out;
+  out.positions.reserve(size());
+  out.colours.reserve(size());
+  out.weights.reserve(size());
+  for (std::size_t i = 0; i < size(); ++i) {
+    const PointColour c = colour(stream, i);
+    out.positions.emplace_back(positions_[3 * i], positions_[3 * i + 1], positions_[3 * i + 2]);
+    out.colours.push_back({c.r, c.g, c.b});
+    out.weights.push_back(c.w / 255.0f);
+  }
+  return out;
 }
 
 nlohmann::json MapSource::to_json(MapStream stream, std::size_t max_points) const {

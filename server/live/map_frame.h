@@ -72,6 +72,22 @@ class MapSource {
   /// @param max_points ≥ 1
   std::shared_ptr<const std::string> frame(MapStream stream, std::size_t max_points) const;
 
+  /// One stream at full resolution as plain arrays (for RViz): positions,
+  /// colours and weights in [0, 1].
+  struct Points {
+    std::vector<Eigen::Vector3f> positions;
+    std::vector<core::Rgb> colours;
+    std::vector<float> weights;
+  };
+  Points points(MapStream stream) const;
+  /// The frame of the positions (the cloud's frame_id).
+  const std::string& frame_id() const { return frame_id_; }
+  /// The chosen target, if any.
+  std::optional<Eigen::Vector3f> target() const {
+    if (target_segment_ < 0) return std::nullopt;
+    return target_point_;
+  }
+
   /// The same content as JSON (the API's format=json).
   nlohmann::json to_json(MapStream stream, std::size_t max_points) const;
 
@@ -85,6 +101,7 @@ class MapSource {
   std::int64_t run_ = 0, iteration_ = 0;
   std::uint32_t width_ = 0, height_ = 0;
   std::int32_t target_segment_ = -1;
+  std::string frame_id_;
   /// Low 32 bits of the Unix time in ms at capture (latency measurements).
   std::uint32_t published_ms_ = 0;
   Eigen::Vector3f target_point_;

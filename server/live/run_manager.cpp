@@ -1,4 +1,5 @@
 #include "server/live/run_manager.h"
+#include "server/live/rviz_maps.h"
 
 #include <chrono>
 #include <filesystem>
@@ -109,8 +110,9 @@ core::Rgb colour_or(const std::string& text, core::Rgb fallback) {
 /// its maps, metrics, summary and new events.
 class RunManager::Publisher final : public RunListener {
  public:
-  Publisher(RunManager& manager, std::int64_t id, db::Store& store, std::vector<RequirementModel> extra)
-      : manager_(manager), id_(id), store_(store), extra_(std::move(extra)) {}
+  Publisher(RunManager& manager, std::int64_t id, db::Store& store, std::vector<RequirementModel> extra,
+            RvizMaps* rviz)
+      : manager_(manager), id_(id), store_(store), extra_(std::move(extra)), rviz_(rviz) {}
 
   void on_action(const core::Action& action, const engine::explore::Explorer& explorer) override {
     publish_maps(explorer.iteration() + 1, action, explorer);
@@ -147,6 +149,13 @@ class RunManager::Publisher final : public RunListener {
     }
     auto maps = MapSource::capture(id_, iteration, explorer, action, layers);
     if (!maps) return;
+    if (rviz_) {
+      try {
+        rviz_->publish(*maps);
+      } catch (const Error& e) {
+        spdlog::warn("run {}: maps for RViz not published: {}", id_, e.what());
+      }
+    }
     {
       std::lock_guard<std::mutex> lock(manager_.mutex_);
       Entry& e = manager_.entry_locked(id_);
@@ -165,6 +174,7 @@ class RunManager::Publisher final : public RunListener {
   std::int64_t id_;
   db::Store& store_;
   std::vector<RequirementModel> extra_;
+  RvizMaps* rviz_;
 };
 
 // ---- construction ------------------------------------------------------------
@@ -621,7 +631,7 @@ void RunManager::spawn(std::int64_t id) {
 void RunManager::require_robot_free_locked(std::int64_t id) const {
   // Each simulated or replayed run has a world of its own; any other robot
   // is one physical machine, which one run at a time may drive.
-  if (options_.robot.kind == RobotChoice::Kind::sim || options_.robot.kind == RobotChoice::Kind::replay) return;
+  if (options_.robot.kind != RobotChoice::Kind::ros) return;
   for (const auto& [other, l] : live_) {
     std::lock_guard<std::mutex> lock(l->m);
     if (other != id && l->state != Live::State::done) {
@@ -989,7 +999,15 @@ void RunManager::work(std::shared_ptr<Live> live) {
         run.robot().restore_state(resume.state.at("robot"));
       }
       StoreListener durable(*store, id, run.robot());
-      Publisher publisher(*this, id, *store, std::move(extra));
+      std::unique_ptr<RvizMaps> rviz;
+      if (stored.robot.kind == RobotChoice::Kind::ros) {
+        try {
+          rviz = std::make_unique<RvizMaps>(id, stored.requirements);
+        } catch (const Error& e) {
+          spdlog::warn("run {}: no maps for RViz: {}", id, e.what());
+        }
+      }
+      Publisher publisher(*this, id, *store, std::move(extra), rviz.get());
       run.add_listener(&durable);  // first: nothing is shown before it is durable
       run.add_listener(&publisher);
       {

@@ -12,6 +12,7 @@
 #include "server/run/run_builder.h"
 #include "server/run/run_files.h"
 #include "server/run/store_listener.h"
+#include "server/live/rviz_maps.h"
 #include "server/version.h"
 
 namespace affmap::server {
@@ -28,6 +29,19 @@ class AccuracyLog final : public RunListener {
   }
 };
 
+/// Maps for RViz while a run drives the robot over ROS (none otherwise, or
+/// with a warning when the master cannot take them).
+std::unique_ptr<RunListener> rviz_maps(const RobotChoice& robot, std::int64_t id,
+                                       const std::vector<engine::explore::Requirement>& requirements) {
+  if (robot.kind != RobotChoice::Kind::ros) return nullptr;
+  try {
+    return std::make_unique<live::RvizMaps>(id, requirements);
+  } catch (const Error& e) {
+    spdlog::warn("no maps for RViz: {}", e.what());
+    return nullptr;
+  }
+}
+
 struct Store {
   std::unique_ptr<db::Store> store;
   db::RunId id = 0;
@@ -35,8 +49,10 @@ struct Store {
 
 // Runs `built` up to config.iterations, recording into files and the store.
 ReplicationResult drive(const ExperimentConfig& config, BuiltRun& built, const std::string& dir,
-                        const HeadlessOptions& options, Store* store, bool append) {
+                        const HeadlessOptions& options, Store* store, bool append,
+                        std::unique_ptr<RunListener> rviz) {
   Run& run = *built.run;
+  if (rviz) run.add_listener(rviz.get());
   CsvOutputs csv(dir, append);
   cli::Progress progress(config.name + " seed " + std::to_string(config.seed), config.iterations,
                          10, options.plain_progress);
@@ -109,8 +125,9 @@ ReplicationResult run_to_folder(const ExperimentConfig& config, const RobotChoic
     store->store->begin_run(store->id, "cli");
     spdlog::info("{}: run {} in {}", config.name, store->id, options.db_path);
   }
+  std::unique_ptr<RunListener> rviz = rviz_maps(robot, store ? store->id : 0, requirements);
   BuiltRun built = build_run(config, robot, std::move(requirements));
-  return drive(config, built, dir, options, store ? &*store : nullptr, false);
+  return drive(config, built, dir, options, store ? &*store : nullptr, false, std::move(rviz));
 }
 
 ReplicationResult resume_run(const std::string& db_path, db::RunId id, std::int64_t iterations,
@@ -124,6 +141,7 @@ ReplicationResult resume_run(const std::string& db_path, db::RunId id, std::int6
   if (iterations > 0) config.iterations = iterations;
   const RobotChoice& robot = stored.robot;
   std::vector<engine::explore::Requirement>& requirements = stored.requirements;
+  std::unique_ptr<RunListener> rviz = rviz_maps(robot, id, requirements);
   BuiltRun built = build_run(config, robot, std::move(requirements));
   const db::ResumeState resume = store.store->begin_run(id, "cli");
   if (resume.model) {
@@ -134,7 +152,7 @@ ReplicationResult resume_run(const std::string& db_path, db::RunId id, std::int6
   }
   spdlog::info("{}: resuming run {} at iteration {} of {}", config.name, id, resume.next_iteration,
                config.iterations);
-  return drive(config, built, dir, options, &store, true);
+  return drive(config, built, dir, options, &store, true, std::move(rviz));
 }
 
 }  // namespace affmap::server

@@ -1,0 +1,48 @@
+#include "server/live/rviz_maps.h"
+
+#include "engine/explore/explorer.h"
+#include "robot/ros/ros_map_publisher.h"
+
+namespace affmap::server::live {
+
+std::vector<ExtraLayer> requirement_layers(const std::vector<engine::explore::Requirement>& requirements,
+                                           const engine::explore::Explorer& explorer,
+                                           const std::vector<core::Rgb>& colours) {
+  std::vector<ExtraLayer> layers;
+  const auto& features = explorer.scene().features;
+  if (features.cols() == 0) return layers;
+  for (std::size_t k = 0; k < requirements.size(); ++k) {
+    layers.push_back({requirements[k].name, k < colours.size() ? colours[k] : core::Rgb{245, 130, 48},
+                      requirements[k].model.evaluate(features).probability.cast<float>()});
+  }
+  return layers;
+}
+
+RvizMaps::RvizMaps(std::int64_t run, std::vector<engine::explore::Requirement> requirements)
+    : run_(run), requirements_(std::move(requirements)), publisher_(std::make_unique<robot::ros::RosMapPublisher>()) {}
+
+RvizMaps::~RvizMaps() = default;
+
+void RvizMaps::publish(const MapSource& maps) {
+  for (MapStream stream : {MapStream::relevance, MapStream::choice, MapStream::affordances}) {
+    const MapSource::Points p = maps.points(stream);
+    publisher_->publish_map(std::string(to_string(stream)), p.positions, p.colours, p.weights, maps.frame_id());
+  }
+  if (auto target = maps.target()) publisher_->publish_target(*target, maps.frame_id());
+}
+
+void RvizMaps::on_action(const core::Action& action, const engine::explore::Explorer& explorer) {
+  if (auto maps = MapSource::capture(run_, explorer.iteration() + 1, explorer, action,
+                                     requirement_layers(requirements_, explorer))) {
+    publish(*maps);
+  }
+}
+
+void RvizMaps::on_iteration(const IterationReport& report, const engine::explore::Explorer& explorer) {
+  if (auto maps = MapSource::capture(run_, report.interaction.iteration, explorer, report.interaction.action,
+                                     requirement_layers(requirements_, explorer))) {
+    publish(*maps);
+  }
+}
+
+}  // namespace affmap::server::live

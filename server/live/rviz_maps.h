@@ -1,0 +1,42 @@
+#pragma once
+/// @file
+/// A run's maps for RViz: while a run drives the robot over ROS, its
+/// relevance, choice and affordances maps go out as PointCloud2 (RGB and
+/// intensity = weight) on /affmap/<map> and the chosen target as a
+/// PointStamped on /affmap/target, as the dashboard shows them.
+
+#include <memory>
+
+#include "server/live/map_frame.h"
+#include "server/run/run.h"
+
+namespace affmap::robot::ros {
+class RosMapPublisher;
+}
+
+namespace affmap::server::live {
+
+class RvizMaps final : public RunListener {
+ public:
+  /// @param extra the requirements' layers, as the dashboard's affordances map
+  /// @throw affmap::Error when the ROS master does not answer
+  RvizMaps(std::int64_t run, std::vector<engine::explore::Requirement> requirements);
+  ~RvizMaps() override;
+
+  void on_action(const core::Action& action, const engine::explore::Explorer& explorer) override;
+  void on_iteration(const IterationReport& report, const engine::explore::Explorer& explorer) override;
+  /// Publishes maps captured elsewhere (the run manager captures once for both).
+  void publish(const MapSource& maps);
+
+ private:
+  std::int64_t run_;
+  std::vector<engine::explore::Requirement> requirements_;
+  std::unique_ptr<robot::ros::RosMapPublisher> publisher_;
+};
+
+/// The requirements' layers of an explorer's current scene.
+std::vector<ExtraLayer> requirement_layers(const std::vector<engine::explore::Requirement>& requirements,
+                                           const engine::explore::Explorer& explorer,
+                                           const std::vector<core::Rgb>& colours = {});
+
+}  // namespace affmap::server::live
