@@ -1,6 +1,10 @@
 #include "server/live/run_manager.h"
 #include "server/live/rviz_maps.h"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <filesystem>
 #include <set>
@@ -23,6 +27,9 @@ using api::conflict;
 using api::invalid_field;
 using db::RunStatus;
 using Clock = std::chrono::steady_clock;
+
+/// Nice value of run workers (I/O threads stay at the process's).
+constexpr int kWorkerNice = 5;
 
 struct RequirementModel {
   engine::explore::Requirement requirement;
@@ -972,6 +979,13 @@ void RunManager::remove(std::int64_t id, const std::string& origin) {
 
 void RunManager::work(std::shared_ptr<Live> live) {
   const std::int64_t id = live->id;
+  // Exploration is batch work; the I/O threads that deliver its maps and
+  // answer operators are not: they go first when the cores are busy. (On
+  // Linux the nice value is per thread, and perception's helper threads,
+  // created from this one, inherit it.)
+  if (setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kWorkerNice) != 0) {
+    spdlog::debug("run {}: could not lower the worker's priority", id);
+  }
   std::unique_ptr<db::Store> store;
   auto set_status = [&](RunStatus status, const std::string& who, const std::string& reason) {
     store->set_status(id, status, who, reason);
