@@ -135,7 +135,7 @@ BuiltRobot build_replay(const nlohmann::json& settings, std::string dir,
   return built;
 }
 
-/// No ground truth over ROS: the run's metrics are null.
+/// The ROS config file, with the experiment's robot.ros keys over it.
 robot::ros::RosOptions ros_options(const nlohmann::json& settings, const std::string& path) {
   robot::ros::RosOptions options = robot::ros::load_ros_options(path);
   try {
@@ -156,14 +156,30 @@ BuiltRobot build_bag(const nlohmann::json& settings, const std::string& file) {
   return built;
 }
 
-BuiltRobot build_ros(const nlohmann::json& settings, const std::string& config) {
+/// Ground truth over ROS only from a truth_topic (the simulator's); without
+/// one the run's metrics are null.
+BuiltRobot build_ros(const nlohmann::json& settings, const std::string& config, const std::string& affordance) {
   const std::string path = config.empty() ? robot::ros::default_ros_config_path() : config;
   const robot::ros::RosOptions options = ros_options(settings, path);
   BuiltRobot built;
-  built.robot = std::make_unique<robot::ros::RosRobot>(options);
+  auto ros = std::make_unique<robot::ros::RosRobot>(options);
+  if (!options.truth_topic.empty()) {
+    // The robot's truth topic (sim_pr2_node's), for the metrics only.
+    const robot::ros::RosRobot* source = ros.get();
+    built.truth = [source, affordance](const core::Cloud& cloud, const std::vector<std::uint32_t>&) {
+      std::vector<std::uint8_t> truth = source->ground_truth(affordance);
+      if (truth.size() != cloud.size()) {
+        throw Error("the ground truth on the truth topic has " + std::to_string(truth.size()) +
+                    " points, the cloud " + std::to_string(cloud.size()));
+      }
+      return truth;
+    };
+  }
+  built.robot = std::move(ros);
   built.description = {{"kind", "ros"},          {"config", path},
                        {"cloud_topic", options.cloud_topic}, {"action", options.action},
-                       {"base_frame", options.base_frame}, {"overrides", settings}};
+                       {"base_frame", options.base_frame}, {"truth_topic", options.truth_topic},
+                       {"overrides", settings}};
   return built;
 }
 
@@ -196,7 +212,7 @@ BuiltRobot build_robot(const RobotChoice& choice, const nlohmann::json& settings
     }
   }
   if (choice.kind == RobotChoice::Kind::sim) return build_sim(sub(settings, "sim"), affordance, seed);
-  if (choice.kind == RobotChoice::Kind::ros) return build_ros(sub(settings, "ros"), choice.path);
+  if (choice.kind == RobotChoice::Kind::ros) return build_ros(sub(settings, "ros"), choice.path, affordance);
   if (choice.kind == RobotChoice::Kind::bag) return build_bag(sub(settings, "ros"), choice.path);
   return build_replay(sub(settings, "replay"), choice.path, affordance, seed);
 }

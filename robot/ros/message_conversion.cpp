@@ -165,6 +165,61 @@ sensor_msgs::PointCloud2 map_to_message(const std::vector<Eigen::Vector3f>& posi
   return m;
 }
 
+sensor_msgs::PointCloud2 truth_to_message(std::uint32_t width, std::uint32_t height,
+                                          const std::vector<std::uint8_t>& push,
+                                          const std::vector<std::uint8_t>& press,
+                                          const std::vector<std::uint8_t>& lift) {
+  const std::size_t n = std::size_t(width) * height;
+  if (push.size() != n || press.size() != n || lift.size() != n) {
+    throw Error("truth: " + std::to_string(n) + " points but " + std::to_string(push.size()) + "/" +
+                std::to_string(press.size()) + "/" + std::to_string(lift.size()) + " values");
+  }
+  sensor_msgs::PointCloud2 m;
+  m.width = width;
+  m.height = height;
+  const char* names[3] = {"push", "press", "lift"};
+  for (std::uint32_t k = 0; k < 3; ++k) {
+    PointField f;
+    f.name = names[k];
+    f.offset = k;
+    f.datatype = PointField::UINT8;
+    f.count = 1;
+    m.fields.push_back(f);
+  }
+  m.point_step = 3;
+  m.row_step = 3 * width;
+  m.is_dense = true;
+  m.data.resize(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    m.data[3 * i] = push[i];
+    m.data[3 * i + 1] = press[i];
+    m.data[3 * i + 2] = lift[i];
+  }
+  return m;
+}
+
+std::vector<std::uint8_t> truth_from_message(const sensor_msgs::PointCloud2& m, const std::string& affordance) {
+  const std::size_t n = std::size_t(m.width) * m.height;
+  if (m.data.size() < std::size_t(m.row_step) * m.height || m.row_step < m.width * m.point_step) {
+    throw Error("truth message data is too small for " + std::to_string(n) + " points");
+  }
+  for (const PointField& f : m.fields) {
+    if (f.name != affordance) continue;
+    if (f.datatype != PointField::UINT8 || f.offset >= m.point_step) {
+      throw Error("truth field " + affordance + " must be UINT8 within the point");
+    }
+    std::vector<std::uint8_t> out(n);
+    for (std::uint32_t row = 0; row < m.height; ++row) {
+      for (std::uint32_t col = 0; col < m.width; ++col) {
+        out[std::size_t(row) * m.width + col] =
+            m.data[std::size_t(row) * m.row_step + std::size_t(col) * m.point_step + f.offset] ? 1 : 0;
+      }
+    }
+    return out;
+  }
+  throw Error("truth message has no field " + affordance);
+}
+
 core::Image image_from_message(const sensor_msgs::Image& m) {
   int channels = 0;
   bool bgr = false;

@@ -37,6 +37,18 @@ sensor_msgs::PointCloud2 map_to_message(const std::vector<Eigen::Vector3f>& posi
                                         const std::vector<core::Rgb>& colours,
                                         const std::vector<float>& weights);
 
+/// Ground truth for the metrics (never the learner): uint8 fields "push",
+/// "press", "lift" per point, width × height as the cloud's.
+/// @throw affmap::Error when the three vectors' sizes differ from width × height
+sensor_msgs::PointCloud2 truth_to_message(std::uint32_t width, std::uint32_t height,
+                                          const std::vector<std::uint8_t>& push,
+                                          const std::vector<std::uint8_t>& press,
+                                          const std::vector<std::uint8_t>& lift);
+/// One field of a truth message ("push", "press" or "lift").
+/// @throw affmap::Error naming the missing field or the inconsistent size
+std::vector<std::uint8_t> truth_from_message(const sensor_msgs::PointCloud2& message,
+                                             const std::string& affordance);
+
 /// rgb8, bgr8, rgba8 or bgra8.
 /// @throw affmap::Error naming the encoding or the inconsistent size
 core::Image image_from_message(const sensor_msgs::Image& message);

@@ -34,6 +34,7 @@ void RosOptions::validate() const {
   require_topic("image_topic", image_topic, true);
   require_topic("joint_states_topic", joint_states_topic, true);
   require_topic("action", action, false);
+  require_topic("truth_topic", truth_topic, true);
   require_topic("base_frame", base_frame, false);
   require_topic("map_topic_prefix", map_topic_prefix, false);
   if (!joint_states_topic.empty() && gripper_joint.empty()) {
@@ -70,7 +71,7 @@ RosOptions ros_options_from_json(const nlohmann::json& json, RosOptions o) {
       {"image_topic", &o.image_topic},   {"joint_states_topic", &o.joint_states_topic},
       {"gripper_joint", &o.gripper_joint}, {"action", &o.action},
       {"base_frame", &o.base_frame},     {"camera_frame", &o.camera_frame},
-      {"map_topic_prefix", &o.map_topic_prefix}};
+      {"map_topic_prefix", &o.map_topic_prefix}, {"truth_topic", &o.truth_topic}};
   const std::map<std::string, double*> numbers = {
       {"master_timeout", &o.master_timeout}, {"observe_timeout", &o.observe_timeout},
       {"settle_time", &o.settle_time},       {"server_timeout", &o.server_timeout},

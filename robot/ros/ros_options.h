@@ -26,6 +26,11 @@ struct RosOptions {
   std::string base_frame = "base_link";
   /// Camera frame expected on the clouds; empty: whatever header.frame_id says.
   std::string camera_frame;
+  /// Ground truth for the metrics only, never for the learner: a
+  /// PointCloud2 of uint8 fields push, press, lift, one point per cloud
+  /// point, stamped as its cloud (sim_pr2_node publishes it; a real robot
+  /// has none). Empty: no truth, the metrics are null.
+  std::string truth_topic;
   /// Prefix of the topics the maps are published on for RViz.
   std::string map_topic_prefix = "/affmap";
 

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
+#include <deque>
 #include <mutex>
 
 #include <Eigen/Geometry>
@@ -59,7 +60,7 @@ struct RosRobot::Impl {
   Client client;
   tf2_ros::Buffer tf_buffer;
   tf2_ros::TransformListener tf_listener{tf_buffer};  // spins its own thread
-  ::ros::Subscriber cloud_sub, image_sub, joint_sub;
+  ::ros::Subscriber cloud_sub, image_sub, joint_sub, truth_sub;
   ::ros::Publisher observed_pub;  // the header of each cloud observe() took
   ::ros::AsyncSpinner spinner{1, &queue};
 
@@ -69,13 +70,24 @@ struct RosRobot::Impl {
   sensor_msgs::PointCloud2ConstPtr cloud;
   sensor_msgs::ImageConstPtr image;
   sensor_msgs::JointStateConstPtr joints;
+  std::deque<sensor_msgs::PointCloud2ConstPtr> truths;  // the last few, matched to clouds by stamp
   Stats stats;
 
   // Worker thread only.
   ::ros::Time last_action_end;  // zero: no action yet
   bool have_observation = false;
   Eigen::Isometry3f base_from_camera = Eigen::Isometry3f::Identity();
+  sensor_msgs::PointCloud2ConstPtr truth;  // of the last observation (metrics only)
   std::atomic<bool> goal_active{false};
+
+  void on_truth(const sensor_msgs::PointCloud2ConstPtr& m) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      truths.push_back(m);
+      if (truths.size() > 4) truths.pop_front();
+    }
+    fresh.notify_all();
+  }
 
   void on_cloud(const sensor_msgs::PointCloud2ConstPtr& m) {
     {
@@ -118,6 +130,9 @@ RosRobot::RosRobot(const RosOptions& options) : options_(options) {
     i.joint_sub = i.nh.subscribe(options_.joint_states_topic, 10, &Impl::on_joints, &i, hints);
   }
   // Latched, so a recorder that connects late still gets the latest.
+  if (!options_.truth_topic.empty()) {
+    i.truth_sub = i.nh.subscribe(options_.truth_topic, 4, &Impl::on_truth, &i, hints);
+  }
   i.observed_pub = i.nh.advertise<std_msgs::Header>(observed_topic(options_), 10, true);
   i.spinner.start();
 }
@@ -145,7 +160,17 @@ core::Observation RosRobot::observe() {
     const auto image_fresh = [&] {
       return options_.image_topic.empty() || (i.image && i.image->header.stamp >= min_stamp);
     };
-    if (!i.fresh.wait_until(lock, deadline, [&] { return cloud_fresh() && image_fresh(); })) {
+    // With a truth topic, the latest cloud counts once its truth has come too
+    // (a newer cloud replaces it meanwhile: the match is by stamp).
+    const auto truth_found = [&] {
+      if (options_.truth_topic.empty()) return true;
+      i.truth = nullptr;
+      for (const auto& t : i.truths) {
+        if (t->header.stamp == i.cloud->header.stamp) i.truth = t;
+      }
+      return i.truth != nullptr;
+    };
+    if (!i.fresh.wait_until(lock, deadline, [&] { return cloud_fresh() && image_fresh() && truth_found(); })) {
       const std::string after =
           i.last_action_end.isZero() ? "" : " stamped " + seconds(options_.settle_time) + " after the last action";
       if (!cloud_fresh()) {
@@ -153,6 +178,10 @@ core::Observation RosRobot::observe() {
                     options_.cloud_topic + after + " within " + seconds(options_.observe_timeout) + " (" +
                     std::to_string(i.cloud_sub.getNumPublishers()) +
                     " publishers): is the camera driver running? (rostopic hz " + options_.cloud_topic + ")");
+      }
+      if (image_fresh()) {
+        throw Error("no ground truth on " + options_.truth_topic + " for the latest cloud within " +
+                    seconds(options_.observe_timeout) + "; set truth_topic to \"\" when the robot publishes none");
       }
       throw Error(std::string("no image on ") + options_.image_topic + after + " within " +
                   seconds(options_.observe_timeout) + " (" + std::to_string(i.image_sub.getNumPublishers()) +
@@ -271,6 +300,12 @@ core::Outcome RosRobot::execute(const core::Action& action) {
   if (outcome.duration <= 0.0) outcome.duration = (::ros::WallTime::now() - start).toSec();
   i.last_action_end = ::ros::Time::now();
   return outcome;
+}
+
+std::vector<std::uint8_t> RosRobot::ground_truth(const std::string& affordance) const {
+  if (options_.truth_topic.empty()) throw Error("ros: no truth_topic, so no ground truth");
+  if (!impl_->truth) throw Error("ros: ground truth asked before any observation");
+  return truth_from_message(*impl_->truth, affordance);
 }
 
 void RosRobot::cancel() {

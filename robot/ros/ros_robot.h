@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "robot/robot.h"
 #include "robot/ros/ros_options.h"
@@ -44,6 +45,11 @@ class RosRobot final : public Robot {
   core::Outcome execute(const core::Action& action) override;
 
   std::string name() const override { return "ros"; }
+
+  /// Ground truth of `affordance` on the last observed cloud, one value per
+  /// point, from truth_topic (metrics only: it never enters an Observation).
+  /// @throw affmap::Error when truth_topic is not set or before any observe()
+  std::vector<std::uint8_t> ground_truth(const std::string& affordance) const;
 
   /// Cancels the goal in flight, if any (pause or stop of the run); its
   /// execute() returns a failed outcome.

@@ -146,6 +146,12 @@ void serve_goal(Sim& sim, Server& server, const robot::ros::RosOptions& ros_opti
 void publish_frames(Sim& sim, const NodeArgs& args, const robot::ros::RosOptions& ros_options,
                     ros::NodeHandle& nh) {
   ros::Publisher cloud_pub = nh.advertise<sensor_msgs::PointCloud2>(ros_options.cloud_topic, 1);
+  // Ground truth for the metrics only (truth_topic), on a topic of its own:
+  // the learner's observations never carry it.
+  ros::Publisher truth_pub;
+  if (!ros_options.truth_topic.empty()) {
+    truth_pub = nh.advertise<sensor_msgs::PointCloud2>(ros_options.truth_topic, 4);
+  }
   ros::Publisher image_pub;
   if (!ros_options.image_topic.empty()) {
     image_pub = nh.advertise<sensor_msgs::Image>(ros_options.image_topic, 1);
@@ -155,10 +161,22 @@ void publish_frames(Sim& sim, const NodeArgs& args, const robot::ros::RosOptions
   while (ros::ok()) {
     core::Observation observation;
     ros::Time stamp;
+    sensor_msgs::PointCloud2 truth;
+    const bool with_truth = truth_pub && truth_pub.getNumSubscribers() > 0;
     {
       const std::lock_guard<std::mutex> lock(sim.mutex);
       stamp = ros::Time::now();
       observation = sim.robot->observe();
+      if (with_truth) {
+        truth = robot::ros::truth_to_message(
+            observation.cloud.width, observation.cloud.height, sim.robot->ground_truth("push", observation.cloud),
+            sim.robot->ground_truth("press", observation.cloud), sim.robot->ground_truth("lift", observation.cloud));
+      }
+    }
+    if (with_truth) {
+      truth.header.stamp = stamp;
+      truth.header.frame_id = args.camera_frame;
+      truth_pub.publish(truth);
     }
     if (cloud_pub.getNumSubscribers() > 0) {
       observation.cloud.frame_id = args.camera_frame;

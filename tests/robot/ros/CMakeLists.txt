@@ -15,6 +15,10 @@ add_test(NAME affmap_run_over_ros
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_over_ros_test.py
           $<TARGET_FILE:affmap> $<TARGET_FILE:sim_pr2_node> ${PROJECT_SOURCE_DIR})
 set_tests_properties(affmap_run_over_ros PROPERTIES LABELS ros TIMEOUT 300)
+add_test(NAME affmap_run_over_ros_with_truth
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_over_ros_test.py
+          $<TARGET_FILE:affmap> $<TARGET_FILE:sim_pr2_node> ${PROJECT_SOURCE_DIR} truth)
+set_tests_properties(affmap_run_over_ros_with_truth PROPERTIES LABELS ros TIMEOUT 300)
 
 # The messages through rosbag and back (no master needed).
 affmap_test(affmap_robot_ros_bag_test

@@ -173,3 +173,23 @@ TEST(MessageConversion, JointPositionByName) {
 
 }  // namespace
 }  // namespace affmap::robot::ros
+
+namespace affmap::robot::ros {
+namespace {
+
+TEST(MessageConversion, TruthRoundTripsFieldByField) {
+  const sensor_msgs::PointCloud2 m = truth_to_message(2, 2, {1, 0, 0, 1}, {0, 0, 1, 0}, {0, 1, 1, 0});
+  EXPECT_EQ(truth_from_message(m, "push"), (std::vector<std::uint8_t>{1, 0, 0, 1}));
+  EXPECT_EQ(truth_from_message(m, "press"), (std::vector<std::uint8_t>{0, 0, 1, 0}));
+  EXPECT_EQ(truth_from_message(m, "lift"), (std::vector<std::uint8_t>{0, 1, 1, 0}));
+  try {
+    truth_from_message(m, "open");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "truth message has no field open");
+  }
+  EXPECT_THROW(truth_to_message(2, 2, {1}, {0, 0, 1, 0}, {0, 1, 1, 0}), Error);
+}
+
+}  // namespace
+}  // namespace affmap::robot::ros

@@ -257,6 +257,8 @@ TEST(RosRobot, KeepsObservingAndActingWhenTheMasterRestarts) {
   const core::Observation second = robot.observe();
   EXPECT_GT(second.stamp, first.stamp);
   environment->start_master();
+  const std::uint64_t received = robot.stats().clouds_received;
+  for (int i = 0; i < 500 && robot.stats().clouds_received == received; ++i) ::ros::WallDuration(0.02).sleep();
   const core::Observation third = robot.observe();
   EXPECT_GT(third.stamp, second.stamp);
   EXPECT_EQ(robot.execute(action).status, core::OutcomeStatus::executed);

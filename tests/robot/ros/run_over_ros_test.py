@@ -4,7 +4,11 @@
 sample must be labelled by the detector from the observations that came
 over ROS, and the metrics must be null (no ground truth over ROS).
 
-usage: run_over_ros_test.py AFFMAP SIM_PR2_NODE SOURCE_DIR
+With "truth", both sides use configs/ros/sim_pr2.json, whose truth_topic
+carries the simulator's ground truth for the metrics (never the learner's
+observations): then the metrics are numbers.
+
+usage: run_over_ros_test.py AFFMAP SIM_PR2_NODE SOURCE_DIR [truth]
 """
 import csv
 import json
@@ -17,13 +21,15 @@ from ros_session import RosSession  # noqa: E402
 
 def main():
     affmap, node, source = sys.argv[1:4]
+    with_truth = sys.argv[4:] == ["truth"]
+    ros_config = os.path.join(source, "configs/ros", "sim_pr2.json" if with_truth else "pr2.json")
     iterations = 4
     with RosSession() as ros:
-        node_process = ros.start([node, "--cloud-rate", "10"], "node.log")
+        node_process = ros.start([node, "--cloud-rate", "10", "--config", ros_config], "node.log")
         out = os.path.join(ros.dir, "out")
         run = ros.run(
             [affmap, "run", "--config", os.path.join(source, "configs/experiments/push.json"),
-             "--robot", "ros:" + os.path.join(source, "configs/ros/pr2.json"),
+             "--robot", "ros:" + ros_config,
              "--iterations", str(iterations), "--out", out])
         assert run.returncode == 0, run.stderr
         with open(os.path.join(out, "samples.csv")) as f:
@@ -34,19 +40,24 @@ def main():
             assert s["outcome"] in ("executed", "unreachable"), s
             if s["outcome"] == "executed":
                 assert s["source"] == "detector" and s["label"] in ("0", "1"), s
-            assert s["truth"] == "", s  # the learner's side never sees a truth
+            if not with_truth:
+                assert s["truth"] == "", s  # no ground truth over ROS without a truth topic
         executed = [s for s in samples if s["outcome"] == "executed"]
         assert executed, "no push was executed over ROS"
         with open(os.path.join(out, "metrics.csv")) as f:
             metrics = list(csv.DictReader(f))
         assert len(metrics) == iterations
-        assert all(m["precision"] == "" and m["balanced_accuracy"] == "" for m in metrics), metrics
+        if with_truth:
+            assert all(0.0 <= float(m["balanced_accuracy"]) <= 1.0 for m in metrics), metrics
+            assert all(s["truth"] in ("0", "1") for s in executed), executed
+        else:
+            assert all(m["precision"] == "" and m["balanced_accuracy"] == "" for m in metrics), metrics
         assert all(float(m["segments"]) > 50 for m in metrics), metrics
         with open(os.path.join(out, "run.json")) as f:
             text = json.dumps(json.load(f))
         assert '"kind": "ros"' in text and "/kinect2/qhd/points" in text, text
         assert node_process.poll() is None, "sim_pr2_node died"
-    print(f"run over ROS: {iterations} iterations, {len(executed)} executed; 1 passed, 0 failed")
+    print(f"run over ROS{' with truth' if with_truth else ''}: {iterations} iterations, {len(executed)} executed; 1 passed, 0 failed")
 
 
 if __name__ == "__main__":
