@@ -20,6 +20,13 @@ foreach(tool /usr/lib/gencpp/gen_cpp.py /usr/lib/actionlib_msgs/genaction.py
   endif()
 endforeach()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import genmsg, gencpp"
+                RESULT_VARIABLE affmap_genmsg_missing OUTPUT_QUIET ERROR_QUIET)
+if(affmap_genmsg_missing)
+  message(FATAL_ERROR "robot/ros generates its messages with genmsg/gencpp, which ${Python3_EXECUTABLE} "
+    "cannot import: configure with -DPython3_EXECUTABLE=/usr/bin/python3 -DPYTHON_EXECUTABLE=/usr/bin/python3 "
+    "(Debian's python3-genmsg python3-gencpp)")
+endif()
 
 # --- affmap_msgs/Primitive: .action -> 7 .msg (genaction) -> C++ headers (gencpp).
 set(action_file ${CMAKE_CURRENT_SOURCE_DIR}/action/Primitive.action)
