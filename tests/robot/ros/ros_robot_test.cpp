@@ -264,6 +264,25 @@ TEST(RosRobot, KeepsObservingAndActingWhenTheMasterRestarts) {
   EXPECT_EQ(robot.execute(action).status, core::OutcomeStatus::executed);
 }
 
+TEST(RosRobot, CancelEndsTheGoalInFlightAsFailed) {
+  const core::Action action = reachable_push();
+  auto node = start_sim_node({"--pacing", "0.5"});  // the push takes a few seconds
+  RosOptions options = load_ros_options(default_ros_config_path());
+  options.observe_timeout = 20.0;
+  RosRobot robot(options);
+  robot.observe();
+  std::thread canceller([&] {
+    ::ros::WallDuration(0.5).sleep();
+    robot.cancel();
+  });
+  const core::Outcome outcome = robot.execute(action);
+  canceller.join();
+  EXPECT_EQ(outcome.status, core::OutcomeStatus::failed);
+  EXPECT_EQ(outcome.reason.rfind("goal PREEMPTED", 0), 0u) << outcome.reason;
+  // The robot goes on: the next observation shows the scene after the motion.
+  EXPECT_NO_THROW(robot.observe());
+}
+
 TEST(RosRobot, ExecuteWithoutAnActionServerIsAClearError) {
   start_node("affmap_test", 5.0);
   ::ros::NodeHandle nh;
