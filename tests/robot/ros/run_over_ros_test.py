@@ -13,10 +13,37 @@ usage: run_over_ros_test.py AFFMAP SIM_PR2_NODE SOURCE_DIR [truth]
 import csv
 import json
 import os
+import struct
+import subprocess
 import sys
+import textwrap
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from ros_session import RosSession  # noqa: E402
+
+
+# A subscriber in its own process (rospy reads ROS_MASTER_URI at start):
+# raw messages (AnyMsg, no Python message packages needed) of the maps the
+# run publishes for RViz; prints "topic type width" per message received.
+MAP_LISTENER = textwrap.dedent("""
+    import struct, sys, threading, rospy
+    rospy.init_node("map_listener", anonymous=True, disable_signals=True)
+    lock = threading.Lock()  # one callback thread per subscription
+    def on(topic):
+        def cb(m):
+            kind = m._connection_header["type"]
+            width = -1
+            if kind == "sensor_msgs/PointCloud2":
+                b = m._buff
+                frame = struct.unpack_from("<I", b, 12)[0]
+                width = struct.unpack_from("<I", b, 16 + frame + 4)[0]
+            with lock:
+                sys.stdout.write(f"{topic} {kind} {width}\\n")
+                sys.stdout.flush()
+        return cb
+    subs = [rospy.Subscriber(t, rospy.AnyMsg, on(t)) for t in sys.argv[1:]]
+    rospy.spin()
+""")
 
 
 def main():
@@ -26,6 +53,8 @@ def main():
     iterations = 4
     with RosSession() as ros:
         node_process = ros.start([node, "--cloud-rate", "10", "--config", ros_config], "node.log")
+        listener = ros.start(["/usr/bin/python3", "-c", MAP_LISTENER, "/affmap/relevance", "/affmap/choice",
+                              "/affmap/affordances", "/affmap/target"], "maps.log")
         out = os.path.join(ros.dir, "out")
         run = ros.run(
             [affmap, "run", "--config", os.path.join(source, "configs/experiments/push.json"),
@@ -57,6 +86,15 @@ def main():
             text = json.dumps(json.load(f))
         assert '"kind": "ros"' in text and "/kinect2/qhd/points" in text, text
         assert node_process.poll() is None, "sim_pr2_node died"
+        # The maps went out for RViz and reached a subscriber.
+        listener.terminate()
+        listener.wait(timeout=10)
+        received = [line.split() for line in open(os.path.join(ros.dir, "maps.log")) if line.startswith("/affmap/")]
+        topics = {r[0] for r in received}
+        assert {"/affmap/relevance", "/affmap/choice", "/affmap/target"} <= topics, received
+        assert all(r[1] == ("geometry_msgs/PointStamped" if r[0] == "/affmap/target" else "sensor_msgs/PointCloud2")
+                   for r in received), received
+        assert all(int(r[2]) > 50 for r in received if r[0] == "/affmap/relevance"), received
     print(f"run over ROS{' with truth' if with_truth else ''}: {iterations} iterations, {len(executed)} executed; 1 passed, 0 failed")
 
 
