@@ -43,6 +43,12 @@ class Robot {
   /// Takes back a state() of the same kind of robot.
   /// @throw affmap::Error on a state this robot cannot take
   virtual void restore_state(const nlohmann::json& state) { (void)state; }
+
+  /// Asks the robot to abandon the action in flight (an operator stopped
+  /// the run): its execute() then returns a failed outcome soon. Called from
+  /// another thread than execute(); robots whose actions are instantaneous
+  /// (the simulator, replays) ignore it.
+  virtual void cancel() {}
 };
 
 }  // namespace affmap::robot

@@ -53,7 +53,7 @@ class RosRobot final : public Robot {
 
   /// Cancels the goal in flight, if any (pause or stop of the run); its
   /// execute() returns a failed outcome.
-  void cancel();
+  void cancel() override;
 
   struct Stats {
     /// Messages delivered by ROS (each replaced the previous one).

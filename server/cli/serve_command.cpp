@@ -92,7 +92,7 @@ void add_serve_command(CLI::App& app) {
   cmd->add_option("--db", args->db, "the store (SQLite file, created if missing)")->capture_default_str();
   cmd->add_option("--token", args->token,
                   "access token (else $AFFMAP_TOKEN, else a generated one, printed)");
-  cmd->add_option("--robot", args->robot, "sim, or replay[:DIR] (recorded clouds)")->capture_default_str();
+  cmd->add_option("--robot", args->robot, "sim, replay[:DIR] (recorded clouds), ros[:CONFIG] (the PR2 over ROS1) or bag:FILE")->capture_default_str();
   cmd->add_option("--web", args->web, "the dashboard's folder")->capture_default_str();
   cmd->add_option("--presets", args->presets, "folder of experiment presets")->capture_default_str();
   cmd->add_option("--threads", args->threads, "I/O threads")->capture_default_str()->check(CLI::Range(1, 64));

@@ -64,6 +64,8 @@ struct RunManager::Live {
   bool pause_requested = false, stop_requested = false, shutdown = false, awaiting = false;
   std::string pause_origin, pause_reason, stop_origin, stop_reason;
   Clock::time_point awaiting_since;
+  /// The run's robot while the worker holds it (stop cancels its action).
+  robot::Robot* robot = nullptr;
   /// Commands run by the worker between iterations, with its store and
   /// run; the reply gets what the command returns (null: the run's summary).
   struct Command {
@@ -814,6 +816,9 @@ nlohmann::json RunManager::stop(std::int64_t id, const std::string& origin, cons
     live->stop_requested = true;
     live->stop_origin = who;
     live->stop_reason = reason;
+    // A robot's action in flight is abandoned (the iteration records a failed
+    // action); pause, by contrast, lets it complete.
+    if (live->robot) live->robot->cancel();
   }
   live->cv.notify_all();
   {
@@ -1027,7 +1032,16 @@ void RunManager::work(std::shared_ptr<Live> live) {
       {
         std::lock_guard<std::mutex> lock(live->m);
         live->state = Live::State::running;
+        live->robot = &run.robot();
       }
+      // Forgets the robot before it is destroyed (stop() may call cancel()).
+      struct ForgetRobot {
+        Live& live;
+        ~ForgetRobot() {
+          std::lock_guard<std::mutex> lock(live.m);
+          live.robot = nullptr;
+        }
+      } forget_robot{*live};
       spdlog::info("run {} live at iteration {} of {}", id, resume.next_iteration, stored.config.iterations);
       const std::int64_t iterations = stored.config.iterations;
       for (;;) {
@@ -1135,7 +1149,26 @@ void RunManager::work(std::shared_ptr<Live> live) {
           break;
         }
         lock.unlock();
-        run.step();  // the listeners record and publish it
+        try {
+          run.step();  // the listeners record and publish it
+        } catch (const db::StoreError&) {
+          throw;
+        } catch (const Error& e) {
+          // A physical robot's fault (a silent camera, a missing transform)
+          // pauses the run for an operator, when the explorer can take a new
+          // scene; anything else fails it.
+          const auto phase = run.explorer().phase();
+          if (stored.robot.kind != RobotChoice::Kind::ros ||
+              (phase != engine::explore::Phase::needs_observation && phase != engine::explore::Phase::ready)) {
+            throw;
+          }
+          spdlog::warn("run {} paused: robot: {}", id, e.what());
+          {
+            std::lock_guard<std::mutex> relock(live->m);
+            live->state = Live::State::paused;
+          }
+          set_status(RunStatus::paused, "run", std::string("robot: ") + e.what());
+        }
       }
     } catch (const std::exception& e) {
       spdlog::error("run {} failed: {}", id, e.what());
@@ -1152,6 +1185,7 @@ void RunManager::work(std::shared_ptr<Live> live) {
   std::deque<Live::Command> left;
   {
     std::lock_guard<std::mutex> lock(live->m);
+    live->robot = nullptr;
     live->state = Live::State::ending;
     live->awaiting = false;
     left.swap(live->commands);
