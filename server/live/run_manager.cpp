@@ -1157,11 +1157,17 @@ void RunManager::work(std::shared_ptr<Live> live) {
           // A physical robot's fault (a silent camera, a missing transform)
           // pauses the run for an operator, when the explorer can take a new
           // scene; anything else fails it.
-          const auto phase = run.explorer().phase();
-          if (stored.robot.kind != RobotChoice::Kind::ros ||
-              (phase != engine::explore::Phase::needs_observation && phase != engine::explore::Phase::ready)) {
-            throw;
+          if (stored.robot.kind != RobotChoice::Kind::ros) throw;
+          if (run.explorer().phase() == engine::explore::Phase::acting) {
+            // The robot could not act (its primitive server is gone): the
+            // target is set aside in this scene, nothing is learnt.
+            core::Outcome outcome;
+            outcome.status = core::OutcomeStatus::unreachable;
+            outcome.reason = e.what();
+            run.explorer().unreachable(outcome);
           }
+          const auto phase = run.explorer().phase();
+          if (phase != engine::explore::Phase::needs_observation && phase != engine::explore::Phase::ready) throw;
           spdlog::warn("run {} paused: robot: {}", id, e.what());
           {
             std::lock_guard<std::mutex> relock(live->m);

@@ -34,3 +34,9 @@ add_test(NAME affmap_bag_replay
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bag_replay_test.py
           $<TARGET_FILE:affmap> $<TARGET_FILE:sim_pr2_node> ${PROJECT_SOURCE_DIR})
 set_tests_properties(affmap_bag_replay PROPERTIES LABELS ros TIMEOUT 300)
+
+# `affmap serve --robot ros`: a served run over ROS, paused by a silent camera, resumed.
+add_test(NAME affmap_serve_over_ros
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serve_over_ros_test.py
+          $<TARGET_FILE:affmap> $<TARGET_FILE:sim_pr2_node> ${PROJECT_SOURCE_DIR})
+set_tests_properties(affmap_serve_over_ros PROPERTIES LABELS "ros;api" TIMEOUT 400 SKIP_RETURN_CODE 77)
