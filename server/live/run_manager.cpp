@@ -757,21 +757,19 @@ void RunManager::resume(std::int64_t id, const std::string& origin, const std::s
   live->cv.notify_all();
 }
 
+std::pair<std::shared_ptr<RunManager::Live>, std::string> RunManager::live_run(std::int64_t id,
+                                                                             const std::string& not_live) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const Entry& e = entry_locked(id);
+  std::string status(db::to_string(e.info.status));
+  auto it = live_.find(id);
+  if (it == live_.end()) throw conflict("run " + std::to_string(id) + " is " + status + not_live);
+  return {it->second, std::move(status)};
+}
+
 nlohmann::json RunManager::pause(std::int64_t id, const std::string& origin, const std::string& reason) {
   const std::string who = command_origin(origin);
-  std::shared_ptr<Live> live;
-  std::string status_text;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Entry& e = entry_locked(id);
-    auto it = live_.find(id);
-    if (it == live_.end()) {
-      throw conflict("run " + std::to_string(id) + " is " + std::string(db::to_string(e.info.status)) +
-                     ", not running");
-    }
-    live = it->second;
-    status_text = std::string(db::to_string(e.info.status));
-  }
+  auto [live, status_text] = live_run(id, ", not running");
   {
     std::lock_guard<std::mutex> llock(live->m);
     if (live->state == Live::State::ending || live->state == Live::State::done || live->stop_requested) {
@@ -794,19 +792,7 @@ nlohmann::json RunManager::pause(std::int64_t id, const std::string& origin, con
 
 nlohmann::json RunManager::stop(std::int64_t id, const std::string& origin, const std::string& reason) {
   const std::string who = command_origin(origin);
-  std::shared_ptr<Live> live;
-  std::string status_text;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Entry& e = entry_locked(id);
-    auto it = live_.find(id);
-    if (it == live_.end()) {
-      throw conflict("run " + std::to_string(id) + " is " + std::string(db::to_string(e.info.status)) +
-                     ", not live");
-    }
-    live = it->second;
-    status_text = std::string(db::to_string(e.info.status));
-  }
+  auto [live, status_text] = live_run(id, ", not live");
   {
     std::lock_guard<std::mutex> llock(live->m);
     if (live->state == Live::State::ending || live->state == Live::State::done) {

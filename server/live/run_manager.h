@@ -121,6 +121,9 @@ class RunManager {
   void refresh(std::int64_t id, db::Store& store, bool status_changed);
   void publish_events(std::int64_t id, db::Store& store);
   void spawn(std::int64_t id);
+  /// The live run and its stored status.
+  /// @throw ApiError 404; 409 "run N is STATUS" + not_live when it is not live
+  std::pair<std::shared_ptr<Live>, std::string> live_run(std::int64_t id, const std::string& not_live) const;
   std::shared_ptr<const MapSource> reconstruct_maps(std::int64_t id, std::int64_t iterations) const;
   /// @throw ApiError 409 when the robot is a physical one another live run drives
   void require_robot_free_locked(std::int64_t id) const;
