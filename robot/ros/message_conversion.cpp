@@ -111,20 +111,32 @@ core::Cloud cloud_from_message(const sensor_msgs::PointCloud2& m) {
   return cloud;
 }
 
-sensor_msgs::PointCloud2 cloud_to_message(const core::Cloud& cloud) {
-  sensor_msgs::PointCloud2 m;
-  m.header.frame_id = cloud.frame_id;
-  m.height = cloud.height;
-  m.width = cloud.size() / std::max<std::uint32_t>(cloud.height, 1);
+namespace {
+
+// float32 x, y, z, rgb (and intensity), little-endian, and the buffer for
+// width × height points.
+void set_layout(sensor_msgs::PointCloud2& m, std::uint32_t width, std::uint32_t height, bool intensity) {
+  m.height = height;
+  m.width = width;
   add_field(m, "x", 0);
   add_field(m, "y", 4);
   add_field(m, "z", 8);
   add_field(m, "rgb", 12);
+  if (intensity) add_field(m, "intensity", 16);
   m.is_bigendian = false;
-  m.point_step = 16;
+  m.point_step = intensity ? 20 : 16;
   m.row_step = m.point_step * m.width;
-  m.is_dense = false;
   m.data.resize(std::size_t(m.row_step) * m.height);
+}
+
+}  // namespace
+
+sensor_msgs::PointCloud2 cloud_to_message(const core::Cloud& cloud) {
+  sensor_msgs::PointCloud2 m;
+  m.header.frame_id = cloud.frame_id;
+  set_layout(m, static_cast<std::uint32_t>(cloud.size() / std::max<std::uint32_t>(cloud.height, 1)),
+             cloud.height, false);
+  m.is_dense = false;
   std::uint8_t* out = m.data.data();
   for (const core::Point& p : cloud.points) {
     const float v[4] = {p.x, p.y, p.z, packed_rgb(p.r, p.g, p.b)};
@@ -143,18 +155,8 @@ sensor_msgs::PointCloud2 map_to_message(const std::vector<Eigen::Vector3f>& posi
                 " weights; one of each per point");
   }
   sensor_msgs::PointCloud2 m;
-  m.height = 1;
-  m.width = positions.size();
-  add_field(m, "x", 0);
-  add_field(m, "y", 4);
-  add_field(m, "z", 8);
-  add_field(m, "rgb", 12);
-  add_field(m, "intensity", 16);
-  m.is_bigendian = false;
-  m.point_step = 20;
-  m.row_step = m.point_step * m.width;
+  set_layout(m, static_cast<std::uint32_t>(positions.size()), 1, true);
   m.is_dense = true;
-  m.data.resize(m.row_step);
   std::uint8_t* out = m.data.data();
   for (std::size_t i = 0; i < positions.size(); ++i) {
     const float v[5] = {positions[i].x(), positions[i].y(), positions[i].z(),
