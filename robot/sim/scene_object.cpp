@@ -21,14 +21,10 @@ std::string_view to_string(PartRole role) {
 }
 
 Eigen::AlignedBox3f transformed_box(const Shape& shape, const Eigen::Isometry3f& pose) {
-  const Eigen::Vector3f h = shape.half_extents();
-  Eigen::AlignedBox3f box;
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3f c((corner & 1) ? h.x() : -h.x(), (corner & 2) ? h.y() : -h.y(),
-                            (corner & 4) ? h.z() : -h.z());
-    box.extend(pose * c);
-  }
-  return box;
+  // The box of the eight corners: centre ± |R| h, without visiting them.
+  const Eigen::Vector3f reach = pose.linear().cwiseAbs() * shape.half_extents();
+  const Eigen::Vector3f centre = pose.translation();
+  return Eigen::AlignedBox3f(centre - reach, centre + reach);
 }
 
 Eigen::AlignedBox3f SceneObject::local_box() const {

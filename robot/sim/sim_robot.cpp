@@ -51,12 +51,30 @@ core::Outcome SimRobot::execute(const core::Action& action) {
 }
 
 std::vector<SurfacePoint> SimRobot::nearest_parts(const core::Cloud& cloud) const {
-  std::vector<Eigen::AlignedBox3f> boxes;
-  for (const SceneObject& object : scene_.objects) {
-    Eigen::AlignedBox3f box = object.world_box();
-    box.min().array() -= kTruthTolerance;
-    box.max().array() += kTruthTolerance;
-    boxes.push_back(box);
+  // Per part: the inverse of its world pose and its box grown by the
+  // tolerance. A point outside that box is farther than the tolerance from
+  // the part, so the part cannot be the nearest one within it.
+  struct PartFrame {
+    int object;
+    std::size_t part;
+    Eigen::Isometry3f world_to_part;
+    Eigen::AlignedBox3f box;
+  };
+  std::vector<Eigen::AlignedBox3f> object_boxes;
+  std::vector<PartFrame> frames;
+  for (std::size_t j = 0; j < scene_.objects.size(); ++j) {
+    const SceneObject& object = scene_.objects[j];
+    Eigen::AlignedBox3f whole;
+    for (std::size_t p = 0; p < object.parts.size(); ++p) {
+      Eigen::AlignedBox3f box = object.part_world_box(p);
+      whole.extend(box);
+      box.min().array() -= kTruthTolerance;
+      box.max().array() += kTruthTolerance;
+      frames.push_back({static_cast<int>(j), p, object.part_pose(p).inverse(Eigen::Isometry), box});
+    }
+    whole.min().array() -= kTruthTolerance;
+    whole.max().array() += kTruthTolerance;
+    object_boxes.push_back(whole);
   }
   std::vector<SurfacePoint> nearest(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -64,13 +82,28 @@ std::vector<SurfacePoint> SimRobot::nearest_parts(const core::Cloud& cloud) cons
     if (!p.valid()) continue;
     const Eigen::Vector3f world = world_from_camera() * Eigen::Vector3f(p.x, p.y, p.z);
     float best = kTruthTolerance;
-    for (std::size_t j = 0; j < scene_.objects.size(); ++j) {
-      if (!boxes[j].contains(world)) continue;
+    std::size_t f = 0;
+    while (f < frames.size()) {
+      // One object at a time: its distance is the smallest over its parts.
+      const int j = frames[f].object;
+      std::size_t end = f;
+      while (end < frames.size() && frames[end].object == j) ++end;
+      if (!object_boxes[static_cast<std::size_t>(j)].contains(world)) {
+        f = end;
+        continue;
+      }
+      float d = Shape::kMiss;
       std::size_t part = 0;
-      const float d = std::abs(scene_.objects[j].signed_distance(world, &part));
+      for (; f < end; ++f) {
+        if (!frames[f].box.contains(world)) continue;
+        const float dp = scene_.objects[static_cast<std::size_t>(j)].parts[frames[f].part].shape.signed_distance(
+            frames[f].world_to_part * world);
+        if (dp < d) d = dp, part = frames[f].part;
+      }
+      d = std::abs(d);
       if (d < best) {
         best = d;
-        nearest[i] = {static_cast<int>(j), part, world};
+        nearest[i] = {j, part, world};
       }
     }
   }

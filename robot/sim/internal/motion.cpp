@@ -25,21 +25,31 @@ std::vector<int> group_of(const Scene& scene, int i) {
 /// Whether any part of the group, its box grown by `margin` (metres),
 /// penetrates a fixed part that is not below it.
 bool blocked(const Scene& scene, const std::vector<int>& group, float margin = 0.0f) {
+  // Fixed parts do not move: their boxes once per call, not once per mover part.
+  thread_local std::vector<Eigen::AlignedBox3f> fixed_parts;
+  fixed_parts.clear();
+  for (const SceneObject& fixed : scene.objects) {
+    if (!fixed.fixed) continue;
+    for (std::size_t q = 0; q < fixed.parts.size(); ++q) fixed_parts.push_back(fixed.part_world_box(q));
+  }
   for (const int g : group) {
     const SceneObject& mover = scene.objects[g];
-    const float base = mover.world_box().min().z();
+    thread_local std::vector<Eigen::AlignedBox3f> part_boxes;
+    part_boxes.clear();
+    Eigen::AlignedBox3f whole;
     for (std::size_t p = 0; p < mover.parts.size(); ++p) {
-      Eigen::AlignedBox3f box = mover.part_world_box(p);
+      part_boxes.push_back(mover.part_world_box(p));
+      whole.extend(part_boxes.back());
+    }
+    const float base = whole.min().z();
+    for (std::size_t p = 0; p < mover.parts.size(); ++p) {
+      Eigen::AlignedBox3f box = part_boxes[p];
       box.min().head<2>().array() -= margin;
       box.max().head<2>().array() += margin;
-      for (const SceneObject& fixed : scene.objects) {
-        if (!fixed.fixed) continue;
-        for (std::size_t q = 0; q < fixed.parts.size(); ++q) {
-          const Eigen::AlignedBox3f other = fixed.part_world_box(q);
-          if (other.max().z() <= base + 0.003f) continue;  // the surface it stands on
-          const Eigen::AlignedBox3f common = box.intersection(other);
-          if (!common.isEmpty() && (common.sizes().array() > kPenetration).all()) return true;
-        }
+      for (const Eigen::AlignedBox3f& other : fixed_parts) {
+        if (other.max().z() <= base + 0.003f) continue;  // the surface it stands on
+        const Eigen::AlignedBox3f common = box.intersection(other);
+        if (!common.isEmpty() && (common.sizes().array() > kPenetration).all()) return true;
       }
     }
   }
