@@ -157,6 +157,9 @@ try {
   await page.evaluate(() => clearInterval(window.benchTimer));
   await page.screenshot({ path: path.join(tmp, 'bench.png') });
   result.page_errors = errors;
+} catch (e) {
+  console.error(`kept ${tmp} (the server's log and database)`);
+  throw e;
 } finally {
   if (context) await context.close().catch(() => {});
   await server.stop();

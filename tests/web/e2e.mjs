@@ -9,7 +9,7 @@
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { after, before, test } from 'node:test';
+import { after, afterEach, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { parseArgs } from 'node:util';
 import { Server, loadPlaywrightOrSkip, startBrowser, tempDir } from './harness.mjs';
@@ -30,7 +30,7 @@ const chromium = await loadPlaywrightOrSkip(webDir, args.affmap);
 fs.mkdirSync(args.out, { recursive: true });
 
 const WAIT = 120000; // ms, the bound of any one wait on the simulator
-const tmp = tempDir('affmap-web-');
+const tmp = tempDir('affmap-web-'); // the database and chromium's profile, kept when a test fails
 const server = new Server({ affmap: args.affmap, web: webDir, dir: tmp, log: path.join(args.out, 'server.log') });
 let base = null;
 let browser = null;
@@ -40,6 +40,7 @@ let expectedStatuses = new Set();
 // Once the reconnection test has stopped the server, refused connections are
 // expected (chromium reports them late, so they are not counted from then on).
 let refusalsExpected = false;
+let failed = false;
 const api = (...a) => server.api(...a);
 
 async function openBrowser() {
@@ -121,10 +122,14 @@ before(async () => {
   await openBrowser();
 });
 
+// t.passed is undefined before Node 20.12: then the folder is removed.
+afterEach((t) => { if (t.passed === false) failed = true; });
+
 after(async () => {
   if (browser) await browser.close().catch(() => {});
   await server.stop();
-  fs.rmSync(tmp, { recursive: true, force: true });
+  if (failed) console.error(`kept ${tmp} (the database; the server's log is ${path.join(args.out, 'server.log')})`);
+  else fs.rmSync(tmp, { recursive: true, force: true });
 });
 
 // --- tests -------------------------------------------------------------------

@@ -71,7 +71,8 @@ export class Server {
         }
         // A server that dies under a test would only show as waits running
         // out, one after the other: stop at once, saying so.
-        console.error(`affmap serve exited unexpectedly (${code ?? signal}); its output is in ${this.o.log}`);
+        console.error(`affmap serve exited unexpectedly (${code ?? signal}); its output is in ${this.o.log}, ` +
+          `its database is ${this.db}`);
         process.exit(1);
       });
     });

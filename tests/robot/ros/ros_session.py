@@ -1,8 +1,12 @@
 """A ROS master on a free port with ROS_HOME/ROS_LOG_DIR in a temporary
-folder, and child processes started in its environment, all stopped on exit."""
+folder, and child processes started in its environment, all stopped on exit;
+the folder is removed then, or kept (and named) when the session ends in an
+exception, for the master's and nodes' logs."""
 import os
+import shutil
 import socket
 import subprocess
+import sys
 import tempfile
 import time
 
@@ -15,8 +19,7 @@ def free_port():
 
 class RosSession:
     def __enter__(self):
-        self._tmp = tempfile.TemporaryDirectory(prefix="affmap-ros-")
-        self.dir = self._tmp.name
+        self.dir = tempfile.mkdtemp(prefix="affmap-ros-")
         port = free_port()
         self.env = dict(os.environ)
         self.env.update(ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1",
@@ -27,6 +30,7 @@ class RosSession:
         deadline = time.monotonic() + 20
         while subprocess.run(["rosnode", "list"], env=self.env, capture_output=True).returncode != 0:
             if time.monotonic() > deadline:
+                self.__exit__(SystemExit, None, None)
                 raise SystemExit("rosmaster did not answer")
             time.sleep(0.1)
         return self
@@ -40,7 +44,7 @@ class RosSession:
     def run(self, argv, timeout=240):
         return subprocess.run(argv, env=self.env, capture_output=True, text=True, timeout=timeout)
 
-    def __exit__(self, *exc):
+    def __exit__(self, failure, *_):
         for child in reversed(self.children):
             if child.poll() is None:
                 child.terminate()
@@ -49,5 +53,8 @@ class RosSession:
                 except subprocess.TimeoutExpired:
                     child.kill()
                     child.wait()
-        self._tmp.cleanup()
+        if failure:
+            print("kept %s" % self.dir, file=sys.stderr)
+        else:
+            shutil.rmtree(self.dir, ignore_errors=True)
         return False

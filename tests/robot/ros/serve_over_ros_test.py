@@ -15,7 +15,7 @@ from ros_session import RosSession  # noqa: E402
 ROOT = sys.argv[3] if len(sys.argv) > 3 else "."
 sys.path.insert(0, os.path.join(ROOT, "tests", "server", "api"))
 try:
-    from affmap_server import Server  # noqa: E402
+    from affmap_server import Server, remove_temporary  # noqa: E402
 except ImportError as e:
     print("skipped: %s (python3-requests and python3-websockets: scripts/setup)" % e)
     sys.exit(77)
@@ -63,4 +63,9 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except BaseException:
+        remove_temporary(keep=True)  # the server's log and database
+        raise
+    remove_temporary()

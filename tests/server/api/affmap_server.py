@@ -6,25 +6,46 @@ import json
 import os
 import re
 import secrets
+import shutil
 import signal
 import socket
 import struct
 import subprocess
+import sys
 import tempfile
 import time
 
 import requests
 import websockets
 
+_temporary = []  # folders of temporary_dir(), removed by remove_temporary()
 
+
+def temporary_dir(prefix):
+    """A fresh folder under the system's temporary folder, for remove_temporary()."""
+    path = tempfile.mkdtemp(prefix=prefix)
+    _temporary.append(path)
+    return path
+
+
+def remove_temporary(keep=False):
+    """Removes the folders of temporary_dir(); with keep (a test failed), leaves
+    them and prints where they are, for the server logs and databases."""
+    for path in _temporary:
+        if keep:
+            print("kept %s" % path, file=sys.stderr)
+        else:
+            shutil.rmtree(path, ignore_errors=True)
+    _temporary.clear()
 
 
 class Server:
-    """One `affmap serve` process on 127.0.0.1 with its own database."""
+    """One `affmap serve` process on 127.0.0.1 with its own database and log
+    in a temporary_dir() (the database outlives stop(), for a restart)."""
 
     def __init__(self, affmap, db=None, token=None, web=None, extra=()):
         self.affmap = affmap
-        self.dir = tempfile.mkdtemp(prefix="affmap-api-")
+        self.dir = temporary_dir("affmap-api-")
         self.db = db or os.path.join(self.dir, "affmap.db")
         self.token = token or secrets.token_hex(12)
         self.web = web

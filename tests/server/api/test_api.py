@@ -15,7 +15,6 @@ import os
 import re
 import sqlite3
 import sys
-import tempfile
 import time
 import unittest
 
@@ -28,7 +27,7 @@ except ImportError as e:  # pragma: no cover
     sys.exit(77)
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from affmap_server import Server, parse_map, receive_until  # noqa: E402
+from affmap_server import Server, parse_map, receive_until, remove_temporary, temporary_dir  # noqa: E402
 
 AFFMAP = None
 SOURCE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
@@ -45,13 +44,15 @@ class ServerTest(unittest.TestCase):
 
     @classmethod
     def setUpClass(cls):
-        cls.web = tempfile.mkdtemp(prefix="affmap-web-")
+        # The web root and, outside it, a file that a symlink in it points to.
+        outside = temporary_dir("affmap-web-")
+        cls.web = os.path.join(outside, "web")
+        os.makedirs(os.path.join(cls.web, "js"))
         with open(os.path.join(cls.web, "index.html"), "w") as f:
             f.write("<!doctype html><title>affmap</title>")
-        os.makedirs(os.path.join(cls.web, "js"))
         with open(os.path.join(cls.web, "js", "app.js"), "w") as f:
             f.write("export const x = 1;\n")
-        secret = os.path.join(os.path.dirname(cls.web), os.path.basename(cls.web) + "-secret.txt")
+        secret = os.path.join(outside, "secret.txt")
         with open(secret, "w") as f:
             f.write("outside the web root")
         os.symlink(secret, os.path.join(cls.web, "leak.txt"))
@@ -600,4 +601,6 @@ if __name__ == "__main__":
     parser.add_argument("--affmap", required=True)
     args, rest = parser.parse_known_args()
     AFFMAP = os.path.abspath(args.affmap)
-    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
+    passed = unittest.main(argv=[sys.argv[0]] + rest, verbosity=2, exit=False).result.wasSuccessful()
+    remove_temporary(keep=not passed)  # the servers' logs and databases, when a test failed
+    sys.exit(0 if passed else 1)
