@@ -57,6 +57,12 @@ BuiltRobot build_sim(const nlohmann::json& settings, const std::string& affordan
   built.truth = [truth_source, affordance](const core::Cloud& cloud, const std::vector<std::uint32_t>&) {
     return truth_source->ground_truth(affordance, cloud);
   };
+  built.objects = [truth_source](const core::Cloud& cloud) {
+    PointObjects objects;
+    for (const robot::sim::SceneObject& o : truth_source->scene().objects) objects.names.push_back(o.name);
+    objects.per_point = truth_source->object_labels(cloud);
+    return objects;
+  };
   built.description = {{"kind", "sim"}, {"scene", path}, {"seed", seed}};
   built.robot = std::move(sim);
   return built;

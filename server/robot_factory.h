@@ -43,6 +43,8 @@ struct BuiltRobot {
   std::unique_ptr<robot::Robot> robot;
   /// Ground truth of `affordance` on observed clouds (metrics only).
   TruthFunction truth;
+  /// The object each observed point lies on (simulator only; may be empty).
+  ObjectFunction objects;
   /// What was built, for run.json (scene name, files, seed...).
   nlohmann::json description;
   /// Recorded scenes kept out of the robot for evaluation, with the

@@ -47,7 +47,8 @@ CsvOutputs::CsvOutputs(const std::string& directory, bool append) {
               "components_effect,components_no_effect,segments,describe_ms,score_ms,choose_ms,"
               "detect_ms,learn_ms,observe_ms,execute_ms\n";
   samples_ << "iteration,segment,primitive,target_x,target_y,target_z,normal_x,normal_y,normal_z,"
-              "outcome,reason,label,source,bootstrap,choice_probability,unreachable_before,truth\n";
+              "outcome,reason,label,source,bootstrap,choice_probability,unreachable_before,truth,"
+              "target_object\n";
   metrics_.flush();
   samples_.flush();
 }
@@ -74,7 +75,8 @@ void CsvOutputs::on_iteration(const IterationReport& r, const engine::explore::E
            << (sample ? std::string(core::to_string(sample->source)) : "") << ','
            << (r.interaction.bootstrap ? 1 : 0) << ',' << number(r.interaction.choice_probability)
            << ',' << r.unreachable_before << ','
-           << (r.target_truth ? std::to_string(*r.target_truth ? 1 : 0) : "") << '\n';
+           << (r.target_truth ? std::to_string(*r.target_truth ? 1 : 0) : "") << ','
+           << cell(r.target_object) << '\n';
   metrics_.flush();
   samples_.flush();
   if (!metrics_ || !samples_) throw Error("writing the run's CSV files failed (disk full?)");

@@ -1,6 +1,8 @@
 #include "server/run/run.h"
 
+#include <algorithm>
 #include <chrono>
+#include <map>
 #include <utility>
 
 #include "engine/core/error.h"
@@ -27,6 +29,17 @@ Run::Run(std::unique_ptr<robot::Robot> robot, std::unique_ptr<engine::explore::E
   }
 }
 
+std::string PointObjects::majority(const std::vector<std::uint32_t>& points) const {
+  std::map<int, std::size_t> votes;
+  for (const std::uint32_t i : points) {
+    if (i < per_point.size()) ++votes[per_point[i]];
+  }
+  const auto most = std::max_element(votes.begin(), votes.end(),
+                                     [](const auto& a, const auto& b) { return a.second < b.second; });
+  if (most == votes.end() || most->first < 0 || static_cast<std::size_t>(most->first) >= names.size()) return "";
+  return names[static_cast<std::size_t>(most->first)];
+}
+
 std::optional<IterationReport> Run::step() {
   if (awaiting_label()) throw Error("the run awaits an operator's label");
   unreachable_ = 0;
@@ -41,6 +54,7 @@ std::optional<IterationReport> Run::step() {
       // then leave the observation.
       scene_truth_.clear();
       if (truth_) scene_truth_ = truth_(observation.cloud, observation.cloud.labels);
+      if (objects_) scene_objects_ = objects_(observation.cloud);
       observation.cloud.labels.clear();
       explorer_->observe(std::move(observation));
     }
@@ -97,6 +111,12 @@ IterationReport Run::complete(const engine::explore::Interaction& interaction) {
       const auto& points = segments[interaction.action.segment_id].point_indices;
       for (std::uint32_t i : points) yes += i < scene_truth_.size() && scene_truth_[i] ? 1 : 0;
       report.target_truth = 2 * yes > points.size();
+    }
+  }
+  if (objects_) {
+    const auto& segments = explorer_->scene().segmentation.segments;
+    if (interaction.action.segment_id < segments.size()) {
+      report.target_object = scene_objects_.majority(segments[interaction.action.segment_id].point_indices);
     }
   }
   for (RunListener* listener : listeners_) listener->on_iteration(report, *explorer_);

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "engine/explore/explorer.h"
@@ -27,6 +28,17 @@ namespace affmap::server {
 using TruthFunction = std::function<std::vector<std::uint8_t>(
     const core::Cloud& cloud, const std::vector<std::uint32_t>& labels)>;
 
+/// The object each point of an observed cloud lies on, for diagnosis (the
+/// simulator's side door): `names[per_point[i]]`, or -1 for none.
+struct PointObjects {
+  std::vector<std::string> names;
+  std::vector<int> per_point;
+
+  /// The name of the object most of these points lie on ("" when none).
+  std::string majority(const std::vector<std::uint32_t>& points) const;
+};
+using ObjectFunction = std::function<PointObjects(const core::Cloud& cloud)>;
+
 /// What one completed iteration produced, as listeners record it.
 struct IterationReport {
   engine::explore::Interaction interaction;
@@ -40,6 +52,8 @@ struct IterationReport {
   /// Ground truth of the target supervoxel (majority of its points), for
   /// diagnosing the detector against the truth; absent without ground truth.
   std::optional<bool> target_truth;
+  /// The object the target lies on (simulator only; empty elsewhere).
+  std::string target_object;
   engine::explore::StageTimes times;
   /// Robot time: observe and execute, milliseconds.
   double observe_ms = 0, execute_ms = 0;
@@ -68,6 +82,10 @@ class Run {
   Run(std::unique_ptr<robot::Robot> robot, std::unique_ptr<engine::explore::Explorer> explorer,
       TruthFunction truth, RunLimits limits = {});
 
+  /// Where the objects of each observed scene are known (the simulator), the
+  /// run takes them with the truth, for DIR/supervoxels.csv.
+  void set_object_source(ObjectFunction objects) { objects_ = std::move(objects); }
+
   /// Adds a listener (not owned; must outlive the run).
   void add_listener(RunListener* listener) { listeners_.push_back(listener); }
 
@@ -89,6 +107,11 @@ class Run {
   const engine::explore::Explorer& explorer() const { return *explorer_; }
   engine::explore::Explorer& explorer() { return *explorer_; }
   robot::Robot& robot() { return *robot_; }
+  /// Per-point ground truth of the scene the explorer acts on (empty without
+  /// a truth source): for metrics and diagnosis, never for the learner.
+  const std::vector<std::uint8_t>& scene_truth() const { return scene_truth_; }
+  /// The objects of that scene's points (empty without an object source).
+  const PointObjects& scene_objects() const { return scene_objects_; }
 
  private:
   IterationReport complete(const engine::explore::Interaction& interaction);
@@ -100,6 +123,8 @@ class Run {
   std::vector<RunListener*> listeners_;
   /// Per-point truth of the scene the explorer acts on, taken when observed.
   std::vector<std::uint8_t> scene_truth_;
+  ObjectFunction objects_;
+  PointObjects scene_objects_;
   int unreachable_ = 0;
   double observe_ms_ = 0, execute_ms_ = 0;
 };

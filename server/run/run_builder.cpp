@@ -78,6 +78,7 @@ BuiltRun build_run(const engine::explore::ExperimentConfig& config, const RobotC
     }
   }
   out.run = std::make_unique<Run>(std::move(built.robot), std::move(explorer), std::move(built.truth));
+  if (built.objects) out.run->set_object_source(std::move(built.objects));
   return out;
 }
 

@@ -18,7 +18,12 @@ void write_run_json(const std::string& dir, const nlohmann::json& record);
 /// The relevance map of the run's last scene: DIR/relevance.ply (every input
 /// point, coloured blue → red by P(affordance), label = supervoxel id + 1)
 /// and DIR/relevance.png (a top view), plus DIR/affordances.png with the
-/// affordance's colour where its relevance reaches the threshold.
+/// affordance's colour where its relevance reaches the threshold, and
+/// DIR/supervoxels.csv: per supervoxel of that scene its id, points,
+/// centroid and normal (camera frame, metres), relevance, and the fraction of
+/// its points that afford the affordance in truth (empty without a truth
+/// source) and the object most of its points lie on (the simulator's
+/// objects; empty elsewhere) — where the map is wrong, and on what.
 /// @throw affmap::Error when a file cannot be written
 void write_maps(const std::string& dir, const Run& run);
 

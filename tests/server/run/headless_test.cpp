@@ -2,8 +2,11 @@
 
 #include "server/run/headless.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -55,6 +58,37 @@ TEST(HeadlessRun, ShortSimPushRunLearns) {
   EXPECT_EQ(record["model"]["format"], "affmap.cmm.model");
   EXPECT_TRUE(std::filesystem::exists(dir.file("push/relevance.ply")));
   EXPECT_TRUE(std::filesystem::exists(dir.file("push/affordances.png")));
+
+  // The last scene's supervoxels with their truth and object: one row per
+  // segment of the last iteration (metrics.csv's "segments").
+  const auto metrics = lines_of(dir.file("push/metrics.csv"));
+  const std::string last = metrics.back();
+  std::vector<std::string> cells;
+  for (std::size_t at = 0, next; at <= last.size(); at = next + 1) {
+    next = std::min(last.find(',', at), last.size());
+    cells.push_back(last.substr(at, next - at));
+  }
+  const auto supervoxels = lines_of(dir.file("push/supervoxels.csv"));
+  ASSERT_FALSE(supervoxels.empty());
+  EXPECT_EQ(supervoxels.front(), "id,points,x,y,z,nx,ny,nz,relevance,truth,object");
+  EXPECT_EQ(std::to_string(supervoxels.size() - 1), cells.at(8));
+  int on_table = 0, pushable = 0;
+  for (std::size_t i = 1; i < supervoxels.size(); ++i) {
+    const std::string& row = supervoxels[i];
+    const std::string object = row.substr(row.rfind(',') + 1);
+    const std::string before_object = row.substr(0, row.rfind(','));
+    const double truth = std::stod(before_object.substr(before_object.rfind(',') + 1));
+    EXPECT_GE(truth, 0.0);
+    EXPECT_LE(truth, 1.0);
+    on_table += object == "table" ? 1 : 0;
+    pushable += truth > 0.5 ? 1 : 0;
+  }
+  EXPECT_GT(on_table, 0);
+  EXPECT_GT(pushable, 0);
+  // samples.csv names the object each target lay on (its last column).
+  EXPECT_EQ(lines_of(dir.file("push/samples.csv")).front().substr(
+                lines_of(dir.file("push/samples.csv")).front().rfind(',') + 1),
+            "target_object");
 }
 
 TEST(HeadlessRun, SameSeedSameRun) {
