@@ -112,15 +112,21 @@ Effect Physics::apply(Scene& scene, core::Primitive primitive, const Eigen::Vect
     case core::Primitive::press: effect = press(scene, target, n, arm, time, rng); break;
     case core::Primitive::lift: effect = lift(scene, target, arm, rng); break;
   }
-  std::vector<int> reset;
-  internal::settle(scene, rng, &reset);
+  internal::drop_unsupported(scene);
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     if (same_pose(before[i], scene.objects[i].pose)) continue;
     effect.moved.push_back(scene.objects[i].name);
     effect.moved_by.push_back(scene.objects[i].pose.translation() - before[i].translation());
   }
-  for (const int r : reset) effect.reset.push_back(scene.objects[r].name);
   return effect;
+}
+
+std::vector<std::string> Physics::reset(Scene& scene, internal::Rng& rng) const {
+  std::vector<int> reset;
+  internal::put_back_strays(scene, rng, &reset);
+  std::vector<std::string> names;
+  for (const int r : reset) names.push_back(scene.objects[r].name);
+  return names;
 }
 
 void Physics::shove(Scene& scene, int i, const Eigen::Vector3f& contact, const Eigen::Vector2f& d,
@@ -237,8 +243,7 @@ Effect Physics::lift(Scene& scene, const Eigen::Vector3f& target, core::Arm arm,
   // Up (what rested on it falls), then released: it lands near where it was.
   const Eigen::Isometry3f start = object.pose;
   object.pose.translation().z() += 10.0f;
-  std::vector<int> none;
-  internal::settle(scene, rng, &none);
+  internal::drop_unsupported(scene);
   const Eigen::Vector3f centre = start.translation();
   const float yaw = static_cast<float>(rng.normal() * options_.release_yaw_deg) * kDegree;
   const Eigen::Vector3f shift(static_cast<float>(rng.normal() * options_.release_scatter),

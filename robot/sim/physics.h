@@ -25,7 +25,9 @@ struct Effect {
   /// Object the fingertip or fingers touched first ("" for none).
   std::string contact;
   /// Objects whose pose changed, with the displacement of their base
-  /// (world frame, metres; same order), and those the experimenter put back.
+  /// (world frame, metres; same order), and those the experimenter put back
+  /// after the robot looked at the result (SimRobot: at the first observe()
+  /// after the action; empty until then).
   std::vector<std::string> moved;
   std::vector<Eigen::Vector3f> moved_by;
   std::vector<std::string> reset;
@@ -53,10 +55,16 @@ class Physics {
 
   /// Applies a primitive at `target` with surface normal `normal` (world
   /// frame, metres) at simulated time `time`; draws its perturbations from
-  /// `rng`. Unreachable targets change nothing.
+  /// `rng`. Unreachable targets change nothing. What lost its support falls;
+  /// nothing is put back (that is reset(), once the robot has looked).
   Effect apply(Scene& scene, core::Primitive primitive, const Eigen::Vector3f& target,
                const Eigen::Vector3f& normal, core::Arm arm, double time,
                internal::Rng& rng) const;
+
+  /// The experimenter between two interactions: puts back what fell, left
+  /// the workspace or was left pressed against a fixed object, by the
+  /// scene's reset policy. Returns the names of the objects put back.
+  std::vector<std::string> reset(Scene& scene, internal::Rng& rng) const;
 
   const PhysicsOptions& options() const { return options_; }
 

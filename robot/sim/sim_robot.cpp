@@ -31,6 +31,12 @@ core::Observation SimRobot::observe() {
   observation.gripper_opening = last_opening_;
   observation.stamp = time_;
   time_ += options_.frame_period;
+  if (reset_pending_) {
+    // The robot has seen what its action did; now the experimenter puts
+    // back what fell or strayed, before the next interaction.
+    last_effect_.reset = physics_.reset(scene_, rng_);
+    reset_pending_ = false;
+  }
   return observation;
 }
 
@@ -42,6 +48,7 @@ core::Outcome SimRobot::execute(const core::Action& action) {
   const Eigen::Vector3f normal = world_from_camera().linear() * action.normal;
   last_effect_ = physics_.apply(scene_, action.primitive, target, normal, action.arm, time_, rng_);
   last_opening_ = last_effect_.outcome.gripper_opening.value_or(0.0);
+  reset_pending_ = true;
   time_ += last_effect_.outcome.duration;
   if (options_.pacing > 0.0) {
     std::this_thread::sleep_for(

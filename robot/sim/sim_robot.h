@@ -31,7 +31,10 @@ class SimRobot final : public Robot, public GroundTruth {
   SimRobot(Scene scene, const SimOptions& options);
 
   /// Renders a fresh frame (noise drawn for this frame), then advances the
-  /// simulated clock by one frame period. gripper_opening: the opening
+  /// simulated clock by one frame period. The first frame after an action
+  /// shows what the action did; then the experimenter puts back what fell,
+  /// left the workspace or was left pinned (Physics::reset), so the next
+  /// frame starts the next interaction from a reset scene. gripper_opening: the opening
   /// measured at the end of the last grasp (0 when the last primitive did
   /// not grasp or nothing was held).
   core::Observation observe() override;
@@ -84,6 +87,9 @@ class SimRobot final : public Robot, public GroundTruth {
   std::uint64_t frame_ = 0;
   double time_ = 0.0;
   double last_opening_ = 0.0;
+  /// An action ran and nobody has looked since: the experimenter's reset
+  /// waits for the next observe().
+  bool reset_pending_ = false;
   Effect last_effect_;
 };
 

@@ -54,6 +54,7 @@ json SimRobot::state() const {
           {"frame", frame_},
           {"rng", rng_.state()},
           {"gripper_opening", last_opening_},
+          {"reset_pending", reset_pending_},
           {"screen_active_until", active ? json(scene_.screen_active_until) : json()},
           {"objects", objects}};
 }
@@ -86,11 +87,15 @@ void SimRobot::restore_state(const json& state) {
   if (!time.is_number() || !frame.is_number_unsigned() || !rng.is_number_unsigned() || !opening.is_number()) {
     throw Error("sim state: time and gripper_opening must be numbers, frame and rng non-negative integers");
   }
+  // States written before the reset waited for a look have no such field.
+  const auto pending = state.find("reset_pending");
+  if (pending != state.end() && !pending->is_boolean()) throw Error("sim state: reset_pending must be true or false");
   scene_ = std::move(scene);
   time_ = time.get<double>();
   frame_ = frame.get<std::uint64_t>();
   rng_ = internal::Rng(rng.get<std::uint64_t>());
   last_opening_ = opening.get<double>();
+  reset_pending_ = pending != state.end() && pending->get<bool>();
 }
 
 }  // namespace affmap::robot::sim

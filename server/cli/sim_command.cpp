@@ -85,8 +85,11 @@ void act(const SimArgs& sim, const ActArgs& args) {
   action.target = target;
   action.normal = normal.normalized();
   robot->execute(action);
+  // The frame after the action shows its result; then the experimenter puts
+  // back what strayed, which the printed effect reports.
+  const core::Observation after = robot->observe();
   std::printf("%s\n", robot::sim::to_string(action.primitive, robot->last_effect()).c_str());
-  if (!args.out.empty()) engine::perception::save_cloud(args.out, robot->observe().cloud);
+  if (!args.out.empty()) engine::perception::save_cloud(args.out, after.cloud);
 }
 
 }  // namespace

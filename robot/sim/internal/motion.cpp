@@ -292,7 +292,6 @@ void topple(Scene& scene, int i, const Eigen::Vector2f& direction) {
   rest_at(scene, i, pivot.z());
 }
 
-/// Drops every movable object that lost its support, until none falls.
 void drop_unsupported(Scene& scene) {
   for (int pass = 0; pass < 4; ++pass) {
     bool changed = false;
@@ -306,7 +305,7 @@ void drop_unsupported(Scene& scene) {
   }
 }
 
-void settle(Scene& scene, Rng& rng, std::vector<int>* reset) {
+void put_back_strays(Scene& scene, Rng& rng, std::vector<int>* reset) {
   drop_unsupported(scene);
   if (scene.reset_policy == ResetPolicy::leave) return;
   const Eigen::Vector2f middle = 0.5f * (scene.workspace.min + scene.workspace.max);

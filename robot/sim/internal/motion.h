@@ -45,11 +45,13 @@ float slide(Scene& scene, int i, const Eigen::Vector2f& delta, float yaw, int kn
 /// `direction` (its riders fall with it).
 void topple(Scene& scene, int i, const Eigen::Vector2f& direction);
 
-/// Objects that lost their support fall onto what is below; objects that
-/// left the workspace, and those left pressed against a fixed object that
-/// stands on the table (within 6 mm of it: a push stopped there), are put
-/// back by the scene's reset policy. Appends the indices of objects put back
-/// to *reset.
-void settle(Scene& scene, Rng& rng, std::vector<int>* reset);
+/// Objects that lost their support fall onto what is below, until none falls.
+void drop_unsupported(Scene& scene);
+
+/// The experimenter's reset: objects that fell or left the workspace, and
+/// those left pressed against a fixed object that stands on the table
+/// (within 6 mm of it: a push stopped there), are put back by the scene's
+/// reset policy. Appends the indices of objects put back to *reset.
+void put_back_strays(Scene& scene, Rng& rng, std::vector<int>* reset);
 
 }  // namespace affmap::robot::sim::internal

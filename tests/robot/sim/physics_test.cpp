@@ -216,6 +216,10 @@ TEST(Physics, ObjectsLeavingTheWorkspaceArePutBackByThePolicy) {
     SimRobot robot(edge_scene(policy), options);
     robot.execute(action_at(robot, Primitive::push, {0.5f, 0.43f, 0.74f}, -Eigen::Vector3f::UnitY()));
     const SceneObject& cube = object(robot, "cube");
+    // Until the robot has looked, the cube lies where the push left it.
+    EXPECT_TRUE(robot.last_effect().reset.empty());
+    EXPECT_NEAR(cube.pose.translation().z(), 0.0f, 1e-4f);
+    robot.observe();
     if (policy == ResetPolicy::random_free) {
       ASSERT_EQ(robot.last_effect().reset, std::vector<std::string>{"cube"});
       EXPECT_TRUE(robot.scene().workspace.contains(cube.pose.translation().head<2>()));

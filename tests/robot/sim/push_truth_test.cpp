@@ -95,6 +95,7 @@ TEST(PushTruth, AnObjectPushedAgainstAFixedOneIsPutBackUnlessThePolicyLeavesIt) 
     robot.execute(action_at(robot, Primitive::push, start + Eigen::Vector3f(0.0f, 0.0f, 2 * kHalf),
                             Eigen::Vector3f::UnitZ()));
     ASSERT_EQ(robot.last_effect().contact, "free");
+    robot.observe();  // the experimenter's reset waits for the robot's look
     const Eigen::AlignedBox3f box = object(robot, "free").world_box();
     if (policy == ResetPolicy::random_free) {
       EXPECT_EQ(robot.last_effect().reset, std::vector<std::string>{"free"});
