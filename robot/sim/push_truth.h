@@ -3,7 +3,9 @@
 /// The ground truth of push: what the robot's push can do, not what the
 /// object is made of. A point affords push when the push primitive applied
 /// at it, into the surface there (Physics::push), moves the object the point
-/// lies on in the scene as it is now. A movable object that earlier pushes
+/// lies on in the scene as it is now, by at least 2 cm at some point of the
+/// object (a stroke stopped after a few millimetres by a chain of objects
+/// moves nothing anyone can see). A movable object that earlier pushes
 /// pressed against the button panel or the screen does not afford push on
 /// the faces whose stroke drives it further into them, though it still does
 /// on a face whose stroke runs along or away from the obstacle.
@@ -38,9 +40,10 @@ class PushTruth {
   /// One value per point: 1 when a push there moves its object. Points that
   /// share an object, a kind of face (top or side, as the push tells them
   /// apart) and a stroke direction within the same 15° are decided together
-  /// by one simulated push at the point of theirs nearest to their mean, on
-  /// a copy of the scene: `scene` is not changed, and no generator of the
-  /// robot is drawn from.
+  /// by a simulated push at the point of theirs nearest to their mean — and
+  /// when it moves nothing, at the two farthest from it and each other: they
+  /// afford push when one of these does — on a copy of the scene: `scene`
+  /// is not changed, and no generator of the robot is drawn from.
   std::vector<std::uint8_t> evaluate(const Scene& scene, const std::vector<SurfacePoint>& points) const;
 
  private:
