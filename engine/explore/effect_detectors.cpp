@@ -70,7 +70,11 @@ ChangeEffectDetector::ChangeEffectDetector(perception::ChangeOptions options,
 
 Detection ChangeEffectDetector::detect(const EffectEvidence& e) {
   const core::Cloud after = perception::crop(e.after.cloud, workspace_);
-  return Detection::of(detector_.detect(e.before.observation.cloud, after, e.target).changed);
+  const core::Cloud& before = e.before.observation.cloud;
+  if (detector_.options().surface_colour_distance == 0.0f) {
+    return Detection::of(detector_.detect(before, after, e.target).changed);
+  }
+  return Detection::of(detector_.detect_on_surface(before, after, e.before.segmentation, e.target.id).changed);
 }
 
 ScreenEffectDetector::ScreenEffectDetector(perception::ScreenOptions options)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include <pcl/kdtree/kdtree_flann.h>
@@ -147,6 +148,7 @@ void ChangeOptions::validate() const {
   check_range("min_neighbours", min_neighbours, 0, 100);
   check_range("min_fraction", min_fraction, 0.0, 1.0, true);
   if (colour_distance != 0.0f) check_range("colour_distance", colour_distance, 5.0, 200.0);
+  if (surface_colour_distance != 0.0f) check_range("surface_colour_distance", surface_colour_distance, 1.0, 100.0);
 }
 
 ChangeDetector::ChangeDetector(ChangeOptions options) : options_(options) { options_.validate(); }
@@ -213,6 +215,81 @@ ChangeResult ChangeDetector::detect(const core::Cloud& before, const core::Cloud
     }
   }
   return decide(before, states(before, after, &target.point_indices), target);
+}
+
+std::vector<std::uint32_t> ChangeDetector::same_surface(const core::Cloud& before,
+                                                        const core::Segmentation& segmentation,
+                                                        std::uint32_t target_id) const {
+  if (target_id >= segmentation.segments.size()) {
+    throw Error("target segment " + std::to_string(target_id) + " is not one of the " +
+                std::to_string(segmentation.segments.size()) + " segments");
+  }
+  std::vector<std::uint32_t> out;
+  if (options_.surface_colour_distance == 0.0f || target_id >= segmentation.adjacency.size()) return out;
+  const auto mean_lab = [&](const core::Segment& s) {
+    double r = 0, g = 0, b = 0;
+    std::size_t n = 0;
+    for (const std::uint32_t i : s.point_indices) {
+      if (i >= before.size() || !before.points[i].valid()) continue;
+      r += before.points[i].r, g += before.points[i].g, b += before.points[i].b, ++n;
+    }
+    if (n == 0) return std::optional<Lab>();
+    const auto channel = [n](double v) { return static_cast<std::uint8_t>(std::lround(v / static_cast<double>(n))); };
+    return std::optional<Lab>(srgb_to_lab(channel(r), channel(g), channel(b)));
+  };
+  const core::Segment& target = segmentation.segments[target_id];
+  const std::optional<Lab> colour = mean_lab(target);
+  if (!colour) return out;
+  const float cos_30 = 0.8660254f;
+  for (const std::uint32_t j : segmentation.adjacency[target_id]) {
+    if (j >= segmentation.segments.size()) continue;
+    const core::Segment& s = segmentation.segments[j];
+    if (s.normal.dot(target.normal) < cos_30) continue;
+    if (std::abs((s.centroid - target.centroid).dot(target.normal)) > options_.distance) continue;
+    const std::optional<Lab> other = mean_lab(s);
+    if (!other) continue;
+    const float de = std::sqrt((other->l - colour->l) * (other->l - colour->l) +
+                               (other->a - colour->a) * (other->a - colour->a) +
+                               (other->b - colour->b) * (other->b - colour->b));
+    if (de <= options_.surface_colour_distance) out.push_back(j);
+  }
+  return out;
+}
+
+ChangeResult ChangeDetector::detect_on_surface(const core::Cloud& before, const core::Cloud& after,
+                                               const core::Segmentation& segmentation,
+                                               std::uint32_t target_id) const {
+  const std::vector<std::uint32_t> surface = same_surface(before, segmentation, target_id);
+  const core::Segment& target = segmentation.segments[target_id];
+  if (surface.empty()) return detect(before, after, target);
+  std::vector<std::uint32_t> points = target.point_indices;
+  for (const std::uint32_t j : surface) {
+    const auto& more = segmentation.segments[j].point_indices;
+    points.insert(points.end(), more.begin(), more.end());
+  }
+  for (std::uint32_t i : points) {
+    if (i >= before.size()) {
+      throw Error("segment point index " + std::to_string(i) + " outside the before cloud (" +
+                  std::to_string(before.size()) + " points)");
+    }
+  }
+  return decide_on_surface(before, states(before, after, &points), segmentation, target_id);
+}
+
+ChangeResult ChangeDetector::decide_on_surface(const core::Cloud& before, const std::vector<std::uint8_t>& gone,
+                                               const core::Segmentation& segmentation,
+                                               std::uint32_t target_id) const {
+  const std::vector<std::uint32_t> surface = same_surface(before, segmentation, target_id);
+  ChangeResult r = decide(before, gone, segmentation.segments[target_id]);
+  if (r.changed) return r;
+  for (const std::uint32_t j : surface) {
+    if (decide(before, gone, segmentation.segments[j]).changed) {
+      r.changed = true;
+      r.surface_neighbour = static_cast<int>(j);
+      break;
+    }
+  }
+  return r;
 }
 
 std::vector<ChangeResult> ChangeDetector::detect_all(const core::Cloud& before, const core::Cloud& after,

@@ -49,13 +49,21 @@ struct ChangeOptions {
   float colour_distance = 30.0f;
   /// Fraction of the target's visible points that must be gone. Range (0, 1].
   float min_fraction = 0.25f;
+  /// When not 0, the surface the target lies on counts too: an adjacent
+  /// supervoxel of the same surface — mean colour within this CIE ΔE*ab of
+  /// the target's, normal within 30° of it, centroid within `distance` of
+  /// the target's plane — that changed makes the target changed. A large
+  /// flat face pushed within its own plane (a bowl's top moved 5 cm) changes
+  /// at its edges, not where it was pushed. 0 (the default): the target
+  /// alone. Range 0 or [1, 100].
+  float surface_colour_distance = 0.0f;
 
   /// @throw affmap::Error naming the field and value when out of range
   void validate() const;
 };
 
 /// {"resolution", "distance", "outlier_radius", "min_neighbours",
-///  "colour_distance", "min_fraction"}
+///  "colour_distance", "min_fraction", "surface_colour_distance"}
 nlohmann::json to_json(const ChangeOptions& options);
 /// @throw affmap::Error on an unknown key, a wrong type or a bad value, naming the key
 ChangeOptions change_options_from_json(const nlohmann::json& json);
@@ -68,6 +76,10 @@ struct ChangeResult {
   std::size_t gone_points = 0;
   std::size_t valid_points = 0;
   std::size_t occluded_points = 0;
+  /// The adjacent supervoxel of the target's surface whose change decided
+  /// (ChangeOptions::surface_colour_distance); -1 when the target's own
+  /// points decided.
+  int surface_neighbour = -1;
 };
 
 class ChangeDetector {
@@ -87,6 +99,23 @@ class ChangeDetector {
   ///        outside `before`
   ChangeResult detect(const core::Cloud& before, const core::Cloud& after,
                       const core::Segment& target) const;
+
+  /// Did the target, or (when ChangeOptions::surface_colour_distance is not
+  /// 0) an adjacent supervoxel of its surface, change? The counts are the
+  /// target's own.
+  /// @throw affmap::Error as detect(), or when target_id is not a segment
+  ChangeResult detect_on_surface(const core::Cloud& before, const core::Cloud& after,
+                                 const core::Segmentation& segmentation, std::uint32_t target_id) const;
+
+  /// detect_on_surface() from precomputed point states (gone_points()).
+  /// @throw affmap::Error as decide(), or when target_id is not a segment
+  ChangeResult decide_on_surface(const core::Cloud& before, const std::vector<std::uint8_t>& gone,
+                                 const core::Segmentation& segmentation, std::uint32_t target_id) const;
+
+  /// The adjacent supervoxels of `target_id` that lie on its surface (see
+  /// ChangeOptions::surface_colour_distance), ascending; empty when that is 0.
+  std::vector<std::uint32_t> same_surface(const core::Cloud& before, const core::Segmentation& segmentation,
+                                          std::uint32_t target_id) const;
 
   /// The decision for every segment of `before`, from one gone_points() pass.
   /// @throw affmap::Error as detect()

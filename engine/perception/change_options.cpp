@@ -8,7 +8,8 @@ namespace affmap::engine::perception {
 nlohmann::json to_json(const ChangeOptions& o) {
   return {{"resolution", o.resolution},         {"distance", o.distance},
           {"outlier_radius", o.outlier_radius}, {"min_neighbours", o.min_neighbours},
-          {"colour_distance", o.colour_distance}, {"min_fraction", o.min_fraction}};
+          {"colour_distance", o.colour_distance}, {"min_fraction", o.min_fraction},
+          {"surface_colour_distance", o.surface_colour_distance}};
 }
 
 ChangeOptions change_options_from_json(const nlohmann::json& json) {
@@ -20,6 +21,7 @@ ChangeOptions change_options_from_json(const nlohmann::json& json) {
                     : key == "outlier_radius" ? &o.outlier_radius
                     : key == "min_fraction"   ? &o.min_fraction
                     : key == "colour_distance" ? &o.colour_distance
+                    : key == "surface_colour_distance" ? &o.surface_colour_distance
                                               : nullptr;
     if (target) {
       if (!value.is_number()) throw Error("change detector option " + key + " must be a number");
@@ -29,7 +31,8 @@ ChangeOptions change_options_from_json(const nlohmann::json& json) {
       o.min_neighbours = static_cast<int>(std::max<long long>(-1, std::min<long long>(value.get<long long>(), 1000)));
     } else {
       throw Error("unknown change detector option \"" + key +
-                  "\" (expected resolution, distance, outlier_radius, min_neighbours, colour_distance, min_fraction)");
+                  "\" (expected resolution, distance, outlier_radius, min_neighbours, colour_distance, min_fraction, "
+                  "surface_colour_distance)");
     }
   }
   o.validate();

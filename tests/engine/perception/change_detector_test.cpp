@@ -66,7 +66,7 @@ TEST(ChangeOptions, DefaultsValidateAndBadValuesAreNamed) {
   EXPECT_EQ(message_of([&] { o.validate(); }), "change detector option colour_distance must be in [5, 200], got 2");
   EXPECT_EQ(message_of([] { change_options_from_json({{"res", 1}}); }),
             "unknown change detector option \"res\" (expected resolution, distance, outlier_radius, "
-            "min_neighbours, colour_distance, min_fraction)");
+            "min_neighbours, colour_distance, min_fraction, surface_colour_distance)");
   EXPECT_FLOAT_EQ(change_options_from_json({{"min_fraction", 0.5}}).min_fraction, 0.5f);
 }
 
@@ -108,6 +108,90 @@ TEST(ChangeDetector, OccludedPointsAreNotCounted) {
   EXPECT_FALSE(r.changed);
 }
 
+/// The same plane with a 10 cm square top (half `half`) 5 cm above it,
+/// centred at x = cx, cut into 2 × 2 cm cells: segment id = row * 10 + column,
+/// adjacent to its 4 neighbours, normals facing the camera.
+core::Cloud flat_top(float cx, float half, core::Rgb colour) {
+  core::Cloud c;
+  c.width = c.height = 100;
+  for (int v = 0; v < 100; ++v) {
+    for (int u = 0; u < 100; ++u) {
+      core::Point p;
+      p.x = -0.1f + 0.002f * u + 0.001f;
+      p.y = -0.1f + 0.002f * v + 0.001f;
+      const bool on_top = std::abs(p.x - cx) < half && std::abs(p.y) < half;
+      p.z = on_top ? 0.95f : 1.0f;
+      const core::Rgb col = on_top ? colour : core::Rgb{150, 150, 150};
+      p.r = col.r, p.g = col.g, p.b = col.b;
+      c.points.push_back(p);
+    }
+  }
+  return c;
+}
+
+core::Segmentation cells(const core::Cloud& c) {
+  core::Segmentation s;
+  s.segments.resize(100);
+  s.adjacency.resize(100);
+  for (std::uint32_t i = 0; i < c.size(); ++i) {
+    const int column = std::min(9, static_cast<int>((c.points[i].x + 0.1f) / 0.02f));
+    const int row = std::min(9, static_cast<int>((c.points[i].y + 0.1f) / 0.02f));
+    s.segments[static_cast<std::size_t>(row * 10 + column)].point_indices.push_back(i);
+  }
+  for (std::uint32_t id = 0; id < 100; ++id) {
+    core::Segment& seg = s.segments[id];
+    seg.id = id;
+    seg.normal = Eigen::Vector3f(0, 0, -1);
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (const std::uint32_t i : seg.point_indices) sum += Eigen::Vector3f(c.points[i].x, c.points[i].y, c.points[i].z);
+    seg.centroid = sum / static_cast<float>(seg.point_indices.size());
+    const int row = static_cast<int>(id / 10), column = static_cast<int>(id % 10);
+    if (row > 0) s.adjacency[id].push_back(id - 10);
+    if (column > 0) s.adjacency[id].push_back(id - 1);
+    if (column < 9) s.adjacency[id].push_back(id + 1);
+    if (row < 9) s.adjacency[id].push_back(id + 10);
+  }
+  return s;
+}
+
+TEST(ChangeDetector, AFlatTopMovedInItsOwnPlaneChangesAtItsEdgeWhenTheSurfaceCounts) {
+  // A 10 cm top slid 3 cm to the right: the cell pushed (x in [-4, -2] cm)
+  // still sees the top; the cell behind it (x in [-6, -4] cm) sees the plane.
+  const core::Cloud before = flat_top(-0.02f, 0.05f, {110, 170, 210});
+  const core::Cloud after = flat_top(0.01f, 0.05f, {110, 170, 210});
+  const core::Segmentation segmentation = cells(before);
+  const std::uint32_t target = 5 * 10 + 3, behind = 5 * 10 + 2;
+  const ChangeDetector alone;
+  EXPECT_FALSE(alone.detect(before, after, segmentation.segments[target]).changed);
+  EXPECT_TRUE(alone.detect(before, after, segmentation.segments[behind]).changed);
+  EXPECT_FALSE(alone.detect_on_surface(before, after, segmentation, target).changed);  // off by default
+
+  ChangeOptions options;
+  options.surface_colour_distance = 10;
+  const ChangeDetector with_surface(options);
+  // Its surface: the top's cells around it, not the plane's.
+  EXPECT_EQ(with_surface.same_surface(before, segmentation, target),
+            (std::vector<std::uint32_t>{4 * 10 + 3, 5 * 10 + 2, 5 * 10 + 4, 6 * 10 + 3}));
+  const ChangeResult r = with_surface.detect_on_surface(before, after, segmentation, target);
+  EXPECT_TRUE(r.changed);
+  EXPECT_EQ(r.surface_neighbour, static_cast<int>(behind));
+  EXPECT_EQ(r.gone_points, 0u);  // the counts stay the target's own
+
+  // A plane cell beside the top's trailing edge, which changed: that cell
+  // lies 2.5 cm nearer on average and in another colour, so the top's
+  // motion is not the plane's change.
+  const std::uint32_t plane = 5 * 10 + 0;
+  EXPECT_EQ(with_surface.same_surface(before, segmentation, plane), (std::vector<std::uint32_t>{4 * 10, 6 * 10}));
+  EXPECT_TRUE(alone.detect(before, after, segmentation.segments[5 * 10 + 1]).changed);
+  EXPECT_FALSE(with_surface.detect_on_surface(before, after, segmentation, plane).changed);
+}
+
+TEST(ChangeOptions, TheSurfaceOptionIsReadAndChecked) {
+  EXPECT_FLOAT_EQ(change_options_from_json({{"surface_colour_distance", 12}}).surface_colour_distance, 12.0f);
+  EXPECT_EQ(message_of([] { change_options_from_json({{"surface_colour_distance", 0.5}}); }),
+            "change detector option surface_colour_distance must be in [1, 100], got 0.5");
+}
+
 TEST(ChangeDetector, TargetOutsideTheCloudIsRejected) {
   const core::Cloud c = scene(0.0f, 0.0f, {200, 30, 30});
   core::Segment s;
@@ -143,30 +227,40 @@ TEST(ChangeDetector, MosdPairsMovedObjectChangedTableNot) {
   AFFMAP_REQUIRE_REAL_DATA();
   const std::vector<Pair> pairs = {{"learn6", "learn7", 20}, {"learn9", "learn10", 20},
                                    {"learn11", "learn12", 30}, {"learn14", "learn15", 40}};
-  std::size_t moved = 0, moved_changed = 0, table = 0, table_changed = 0;
+  std::size_t moved = 0, moved_changed = 0, table = 0, table_changed = 0, table_surface = 0;
   for (const Pair& p : pairs) {
     SCOPED_TRACE(p.before);
     const core::Cloud before = load_cloud(real_data(std::string("mosd/") + p.before + ".pcd"));
     const core::Cloud after = load_cloud(real_data(std::string("mosd/") + p.after + ".pcd"));
     const core::Segmentation s = segment(before, SupervoxelOptions{});
     const std::vector<ChangeResult> results = ChangeDetector().detect_all(before, after, s);
-    std::size_t m = 0, mc = 0, t = 0, tc = 0;
+    // With the target's surface counted too (the push preset's choice on the
+    // simulator): the table must not change more for it.
+    ChangeOptions surface_options;
+    surface_options.surface_colour_distance = 10;
+    const ChangeDetector with_surface(surface_options);
+    const std::vector<std::uint8_t> gone = with_surface.gone_points(before, after);
+    std::size_t m = 0, mc = 0, t = 0, tc = 0, mcs = 0, tcs = 0;
     for (const core::Segment& seg : s.segments) {
       std::map<std::uint32_t, std::size_t> counts;
       for (std::uint32_t i : seg.point_indices) ++counts[mosd_object(before.labels[i])];
       const auto best = std::max_element(counts.begin(), counts.end(),
                                          [](auto& a, auto& b) { return a.second < b.second; });
-      if (best->first == p.moved) ++m, mc += results[seg.id].changed;
-      if (best->first == 1) ++t, tc += results[seg.id].changed;
+      if (best->first != p.moved && best->first != 1) continue;
+      const bool surface_changed = with_surface.decide_on_surface(before, gone, s, seg.id).changed;
+      if (best->first == p.moved) ++m, mc += results[seg.id].changed, mcs += surface_changed;
+      if (best->first == 1) ++t, tc += results[seg.id].changed, tcs += surface_changed;
     }
-    std::printf("[ measured ] %s->%s moved %zu/%zu changed, table %zu/%zu changed\n", p.before,
-                p.after, mc, m, tc, t);
+    std::printf("[ measured ] %s->%s moved %zu/%zu changed, table %zu/%zu changed; with the surface: "
+                "moved %zu, table %zu\n", p.before, p.after, mc, m, tc, t, mcs, tcs);
     EXPECT_GE(mc * 10, m * 8);
     EXPECT_LE(tc * 100, t * 2);
-    moved += m, moved_changed += mc, table += t, table_changed += tc;
+    EXPECT_GE(mcs, mc);
+    moved += m, moved_changed += mc, table += t, table_changed += tc, table_surface += tcs;
   }
   EXPECT_GE(static_cast<double>(moved_changed) / moved, 0.9);
   EXPECT_LE(static_cast<double>(table_changed) / table, 0.05);
+  EXPECT_LE(static_cast<double>(table_surface) / table, 0.05);
 }
 
 // PCL's grabber_sequences frames: the camera moves slightly, nothing else.
