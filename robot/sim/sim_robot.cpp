@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <thread>
 #include <utility>
 
@@ -36,6 +37,7 @@ core::Observation SimRobot::observe() {
     // back what fell or strayed, before the next interaction.
     last_effect_.reset = physics_.reset(scene_, rng_);
     reset_pending_ = false;
+    ++world_version_;
   }
   return observation;
 }
@@ -49,6 +51,7 @@ core::Outcome SimRobot::execute(const core::Action& action) {
   last_effect_ = physics_.apply(scene_, action.primitive, target, normal, action.arm, time_, rng_);
   last_opening_ = last_effect_.outcome.gripper_opening.value_or(0.0);
   reset_pending_ = true;
+  ++world_version_;
   time_ += last_effect_.outcome.duration;
   if (options_.pacing > 0.0) {
     std::this_thread::sleep_for(
@@ -57,7 +60,22 @@ core::Outcome SimRobot::execute(const core::Action& action) {
   return last_effect_.outcome;
 }
 
-std::vector<SurfacePoint> SimRobot::nearest_parts(const core::Cloud& cloud) const {
+namespace {
+
+bool same_point(const core::Point& a, const core::Point& b) {
+  return std::memcmp(&a, &b, sizeof(core::Point)) == 0;
+}
+
+}  // namespace
+
+const std::vector<SurfacePoint>& SimRobot::nearest_parts(const core::Cloud& cloud) const {
+  NearestMemo& memo = nearest_memo_;
+  const std::size_t n = cloud.size();
+  if (n > 0 && memo.data == cloud.points.data() && memo.size == n && memo.world_version == world_version_ &&
+      same_point(memo.first, cloud.points.front()) && same_point(memo.middle, cloud.points[n / 2]) &&
+      same_point(memo.last, cloud.points.back())) {
+    return memo.parts;
+  }
   // Per part: the inverse of its world pose and its box grown by the
   // tolerance. A point outside that box is farther than the tolerance from
   // the part, so the part cannot be the nearest one within it.
@@ -83,7 +101,9 @@ std::vector<SurfacePoint> SimRobot::nearest_parts(const core::Cloud& cloud) cons
     whole.max().array() += kTruthTolerance;
     object_boxes.push_back(whole);
   }
-  std::vector<SurfacePoint> nearest(cloud.size());
+  std::vector<SurfacePoint>& nearest = memo.parts;
+  nearest.assign(cloud.size(), SurfacePoint{});
+  memo.data = nullptr;  // valid again once filled
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const core::Point& p = cloud.points[i];
     if (!p.valid()) continue;
@@ -114,6 +134,14 @@ std::vector<SurfacePoint> SimRobot::nearest_parts(const core::Cloud& cloud) cons
       }
     }
   }
+  if (n > 0) {
+    memo.data = cloud.points.data();
+    memo.size = n;
+    memo.world_version = world_version_;
+    memo.first = cloud.points.front();
+    memo.middle = cloud.points[n / 2];
+    memo.last = cloud.points.back();
+  }
   return nearest;
 }
 
@@ -123,7 +151,7 @@ std::vector<std::uint8_t> SimRobot::ground_truth(std::string_view affordance,
     throw Error("ground truth: affordance must be \"push\", \"press\" or \"lift\", got \"" +
                 std::string(affordance) + "\"");
   }
-  const std::vector<SurfacePoint> nearest = nearest_parts(cloud);
+  const std::vector<SurfacePoint>& nearest = nearest_parts(cloud);
   if (affordance == "push") return push_truth_.evaluate(scene_, nearest);
   std::vector<std::uint8_t> truth(cloud.size(), 0);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -136,7 +164,7 @@ std::vector<std::uint8_t> SimRobot::ground_truth(std::string_view affordance,
 }
 
 std::vector<int> SimRobot::object_labels(const core::Cloud& cloud) const {
-  const std::vector<SurfacePoint> nearest = nearest_parts(cloud);
+  const std::vector<SurfacePoint>& nearest = nearest_parts(cloud);
   std::vector<int> labels(cloud.size(), -1);
   for (std::size_t i = 0; i < cloud.size(); ++i) labels[i] = nearest[i].object;
   return labels;

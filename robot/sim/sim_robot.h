@@ -76,7 +76,10 @@ class SimRobot final : public Robot, public GroundTruth {
 
  private:
   /// Part nearest to each point (world frame), object -1 for none.
-  std::vector<SurfacePoint> nearest_parts(const core::Cloud& cloud) const;
+  /// The part each point lies on, remembered for the last cloud asked about
+  /// while the world stays as it is (truth and object labels of one frame
+  /// share one pass over its 217k points).
+  const std::vector<SurfacePoint>& nearest_parts(const core::Cloud& cloud) const;
 
   Scene scene_;
   SimOptions options_;
@@ -85,6 +88,16 @@ class SimRobot final : public Robot, public GroundTruth {
   PushTruth push_truth_;
   internal::Rng rng_;
   std::uint64_t frame_ = 0;
+  /// Bumped whenever the scene may change (an action, a reset, a restore).
+  std::uint64_t world_version_ = 0;
+  struct NearestMemo {
+    const core::Point* data = nullptr;
+    std::size_t size = 0;
+    std::uint64_t world_version = ~0ULL;
+    core::Point first, middle, last;
+    std::vector<SurfacePoint> parts;
+  };
+  mutable NearestMemo nearest_memo_;
   double time_ = 0.0;
   double last_opening_ = 0.0;
   /// An action ran and nobody has looked since: the experimenter's reset

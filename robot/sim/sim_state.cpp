@@ -96,6 +96,7 @@ void SimRobot::restore_state(const json& state) {
   rng_ = internal::Rng(rng.get<std::uint64_t>());
   last_opening_ = opening.get<double>();
   reset_pending_ = pending != state.end() && pending->get<bool>();
+  ++world_version_;
 }
 
 }  // namespace affmap::robot::sim
