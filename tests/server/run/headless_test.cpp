@@ -38,7 +38,7 @@ HeadlessOptions quiet() {
   return o;
 }
 
-// Measured: balanced accuracy 0.73 after 60 interactions with seed 1 (the
+// Measured: balanced accuracy 0.81 after 60 interactions with seed 1 (the
 // curve keeps rising; see the README for full runs). The bound leaves room
 // for the small changes of a different machine's rounding.
 TEST(HeadlessRun, ShortSimPushRunLearns) {
@@ -48,7 +48,7 @@ TEST(HeadlessRun, ShortSimPushRunLearns) {
   EXPECT_EQ(result.iterations, 60);
   ASSERT_EQ(result.balanced_accuracy.size(), 60u);
   ASSERT_TRUE(result.balanced_accuracy.back());
-  EXPECT_GE(*result.balanced_accuracy.back(), 0.65);
+  EXPECT_GE(*result.balanced_accuracy.back(), 0.72);
   EXPECT_EQ(lines_of(dir.file("push/metrics.csv")).size(), 61u);
   EXPECT_EQ(lines_of(dir.file("push/samples.csv")).size(), 61u);
   std::ifstream in(dir.file("push/run.json"));
