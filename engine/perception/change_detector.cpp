@@ -273,13 +273,18 @@ ChangeResult ChangeDetector::detect_on_surface(const core::Cloud& before, const 
                   std::to_string(before.size()) + " points)");
     }
   }
-  return decide_on_surface(before, states(before, after, &points), segmentation, target_id);
+  return decide_with_surface(before, states(before, after, &points), segmentation, target_id, surface);
 }
 
 ChangeResult ChangeDetector::decide_on_surface(const core::Cloud& before, const std::vector<std::uint8_t>& gone,
                                                const core::Segmentation& segmentation,
                                                std::uint32_t target_id) const {
-  const std::vector<std::uint32_t> surface = same_surface(before, segmentation, target_id);
+  return decide_with_surface(before, gone, segmentation, target_id, same_surface(before, segmentation, target_id));
+}
+
+ChangeResult ChangeDetector::decide_with_surface(const core::Cloud& before, const std::vector<std::uint8_t>& gone,
+                                                 const core::Segmentation& segmentation, std::uint32_t target_id,
+                                                 const std::vector<std::uint32_t>& surface) const {
   ChangeResult r = decide(before, gone, segmentation.segments[target_id]);
   if (r.changed) return r;
   for (const std::uint32_t j : surface) {

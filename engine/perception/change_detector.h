@@ -134,6 +134,10 @@ class ChangeDetector {
   /// are examined, against the after points near them.
   std::vector<std::uint8_t> states(const core::Cloud& before, const core::Cloud& after,
                                    const std::vector<std::uint32_t>* only) const;
+  /// The target's decision, then its surface's (`surface`: same_surface()).
+  ChangeResult decide_with_surface(const core::Cloud& before, const std::vector<std::uint8_t>& gone,
+                                   const core::Segmentation& segmentation, std::uint32_t target_id,
+                                   const std::vector<std::uint32_t>& surface) const;
 
   ChangeOptions options_;
 };
