@@ -105,9 +105,14 @@ async function createPushRun({ name, iterations, detector = null }) {
   return Number(await page.evaluate(() => location.hash.split('/').pop()));
 }
 
-/** Presses Tab until `selector` has the focus (at most `max` times). */
+/**
+ * Presses Tab from the start of the page's content (main, focusable by
+ * script) until `selector` has the focus (at most `max` times). Starting
+ * there, not from wherever the focus was, keeps the count independent of
+ * how many sample rows (each with its buttons) a run has shown by then.
+ */
 async function tabTo(selector, max = 40) {
-  await page.evaluate(() => document.activeElement && document.activeElement.blur());
+  await page.focus('#page');
   for (let i = 0; i < max; i += 1) {
     await page.keyboard.press('Tab');
     if (await page.evaluate((s) => Boolean(document.activeElement && document.activeElement.matches(s)), selector)) return;
@@ -165,7 +170,8 @@ test('a push run from the preset: maps, plots, pause, relabel, resume, stop', { 
   await shot('02-form-error');
   expectedStatuses = new Set();
 
-  const id = await createPushRun({ name: 'e2e push', iterations: 60 });
+  // Long enough to be still live when it is paused (it is stopped below).
+  const id = await createPushRun({ name: 'e2e push', iterations: 300 });
   assert.equal((await state()).runId, id);
   // The 3D view receives maps and draws their points.
   await until(() => window.affmapState.framesDrawn >= 1 && window.affmapState.pointsDrawn > 0);
