@@ -40,6 +40,12 @@ std::string PointObjects::majority(const std::vector<std::uint32_t>& points) con
   return names[static_cast<std::size_t>(most->first)];
 }
 
+double Run::truth_fraction(const std::vector<std::uint32_t>& points) const {
+  std::size_t yes = 0;
+  for (const std::uint32_t i : points) yes += i < scene_truth_.size() && scene_truth_[i] ? 1 : 0;
+  return points.empty() ? 0.0 : static_cast<double>(yes) / static_cast<double>(points.size());
+}
+
 std::optional<IterationReport> Run::step() {
   if (awaiting_label()) throw Error("the run awaits an operator's label");
   unreachable_ = 0;
@@ -103,21 +109,12 @@ IterationReport Run::complete(const engine::explore::Interaction& interaction) {
   report.times = explorer_->stage_times();
   report.observe_ms = observe_ms_;
   report.execute_ms = execute_ms_;
-  if (truth_) {
-    report.quality = explorer_->quality(scene_truth_);
-    const auto& segments = explorer_->scene().segmentation.segments;
-    if (interaction.action.segment_id < segments.size()) {
-      std::size_t yes = 0;
-      const auto& points = segments[interaction.action.segment_id].point_indices;
-      for (std::uint32_t i : points) yes += i < scene_truth_.size() && scene_truth_[i] ? 1 : 0;
-      report.target_truth = 2 * yes > points.size();
-    }
-  }
-  if (objects_) {
-    const auto& segments = explorer_->scene().segmentation.segments;
-    if (interaction.action.segment_id < segments.size()) {
-      report.target_object = scene_objects_.majority(segments[interaction.action.segment_id].point_indices);
-    }
+  if (truth_) report.quality = explorer_->quality(scene_truth_);
+  const auto& segments = explorer_->scene().segmentation.segments;
+  if (interaction.action.segment_id < segments.size()) {
+    const auto& points = segments[interaction.action.segment_id].point_indices;
+    if (truth_) report.target_truth = truth_fraction(points) > 0.5;
+    if (objects_) report.target_object = scene_objects_.majority(points);
   }
   for (RunListener* listener : listeners_) listener->on_iteration(report, *explorer_);
   return report;

@@ -110,6 +110,9 @@ class Run {
   /// Per-point ground truth of the scene the explorer acts on (empty without
   /// a truth source): for metrics and diagnosis, never for the learner.
   const std::vector<std::uint8_t>& scene_truth() const { return scene_truth_; }
+  /// The fraction of these points of that scene that afford in truth (0
+  /// without a truth source or for no points).
+  double truth_fraction(const std::vector<std::uint32_t>& points) const;
   /// The objects of that scene's points (empty without an object source).
   const PointObjects& scene_objects() const { return scene_objects_; }
 

@@ -1,6 +1,5 @@
 #include "server/run/run_files.h"
 
-#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -24,8 +23,7 @@ std::string quoted(const std::string& s) {
 }
 
 void write_supervoxels_csv(const std::string& path, const core::Segmentation& segmentation,
-                           const Eigen::VectorXf& relevance, const std::vector<std::uint8_t>& truth,
-                           const PointObjects& objects) {
+                           const Eigen::VectorXf& relevance, const Run& run) {
   std::ofstream out(path, std::ios::trunc);
   if (!out) throw Error(path + ": cannot create");
   out << "id,points,x,y,z,nx,ny,nz,relevance,truth,object\n";
@@ -34,14 +32,8 @@ void write_supervoxels_csv(const std::string& path, const core::Segmentation& se
     out << s.id << ',' << s.point_indices.size() << ',' << s.centroid.x() << ',' << s.centroid.y() << ','
         << s.centroid.z() << ',' << s.normal.x() << ',' << s.normal.y() << ',' << s.normal.z() << ','
         << relevance(s.id) << ',';
-    if (!truth.empty()) {
-      std::size_t yes = 0;
-      for (const std::uint32_t i : s.point_indices) yes += i < truth.size() && truth[i] ? 1 : 0;
-      out << static_cast<double>(yes) / static_cast<double>(std::max<std::size_t>(1, s.point_indices.size()));
-    }
-    out << ',';
-    out << objects.majority(s.point_indices);
-    out << '\n';
+    if (!run.scene_truth().empty()) out << run.truth_fraction(s.point_indices);
+    out << ',' << run.scene_objects().majority(s.point_indices) << '\n';
   }
   out.close();
   if (!out) throw Error(path + ": write failed (disk full?)");
@@ -79,8 +71,7 @@ void write_maps(const std::string& dir, const Run& run) {
       {{explorer.spec().name, relevance, explorer.spec().colour}}, perception::AffordancesMapOptions{});
   perception::write_png((base / "affordances.png").string(),
                         perception::top_view(perception::colour_by_map(cloud, scene.segmentation, map)));
-  write_supervoxels_csv((base / "supervoxels.csv").string(), scene.segmentation, relevance, run.scene_truth(),
-                        run.scene_objects());
+  write_supervoxels_csv((base / "supervoxels.csv").string(), scene.segmentation, relevance, run);
 }
 
 bool plot_curves(const std::string& png, const std::vector<std::string>& run_dirs) {
