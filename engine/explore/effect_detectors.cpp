@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/perception/screen_locator.h"
 
 namespace affmap::engine::explore {
 namespace {
@@ -77,9 +78,10 @@ Detection ChangeEffectDetector::detect(const EffectEvidence& e) {
   return Detection::of(detector_.detect_on_surface(before, after, e.before.segmentation, e.target.id).changed);
 }
 
-ScreenEffectDetector::ScreenEffectDetector(perception::ScreenOptions options)
-    : options_(std::move(options)) {
+ScreenEffectDetector::ScreenEffectDetector(perception::ScreenOptions options, perception::WorkspaceBox workspace)
+    : options_(std::move(options)), workspace_(std::move(workspace)) {
   options_.validate();
+  workspace_.validate();
 }
 
 Detection ScreenEffectDetector::detect(const EffectEvidence& e) {
@@ -87,12 +89,21 @@ Detection ScreenEffectDetector::detect(const EffectEvidence& e) {
     throw Error("the screen detector needs the camera's RGB image, and the robot sent none");
   }
   using perception::ScreenState;
-  const perception::ScreenReading before = perception::read_screen(*e.before.observation.rgb, options_);
+  perception::ScreenOptions options = options_;
+  if (!options.region.is_set()) {
+    const bool within = options.locate.within_workspace;
+    const perception::ScreenLocation where =
+        perception::locate_screen(*e.before.observation.rgb, options, within ? &e.before.observation.cloud : nullptr,
+                                  within ? &workspace_ : nullptr);
+    if (!where.region) return Detection::undecided("no status display found in the image: " + where.why_not);
+    options.region = *where.region;
+  }
+  const perception::ScreenReading before = perception::read_screen(*e.before.observation.rgb, options);
   if (before.state != ScreenState::red) {
     return Detection::undecided("the screen read " + std::string(perception::to_string(before.state)) +
                                 " before the press, not red");
   }
-  const perception::ScreenReading after = perception::read_screen(*e.after.rgb, options_);
+  const perception::ScreenReading after = perception::read_screen(*e.after.rgb, options);
   if (after.state == ScreenState::unknown) {
     return Detection::undecided("the screen read unknown after the press (red " + percent(after.red) +
                                 ", green " + percent(after.green) + ")");
@@ -117,7 +128,7 @@ std::unique_ptr<EffectDetector> make_detector(DetectorKind kind, const DetectorO
   switch (kind) {
     case DetectorKind::change:
       return std::make_unique<ChangeEffectDetector>(options.change, workspace);
-    case DetectorKind::screen: return std::make_unique<ScreenEffectDetector>(options.screen);
+    case DetectorKind::screen: return std::make_unique<ScreenEffectDetector>(options.screen, workspace);
     case DetectorKind::gripper: return std::make_unique<GripperEffectDetector>(options.gripper);
     case DetectorKind::operator_: return std::make_unique<OperatorDetector>();
   }

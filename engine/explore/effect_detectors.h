@@ -42,15 +42,23 @@ class ChangeEffectDetector final : public EffectDetector {
 
 /// Press: the status screen turned green. It must read red before the press
 /// (a screen still green from an earlier press proves nothing) and red or
-/// green after; anything else is undecided.
+/// green after; anything else is undecided. Without a configured region the
+/// display is located (perception::locate_screen) on the "before" image of
+/// each interaction and read there in both images: nothing is kept between
+/// interactions, so a resumed run decides as an uninterrupted one. No
+/// display found is undecided, with the locator's reason.
 class ScreenEffectDetector final : public EffectDetector {
  public:
-  explicit ScreenEffectDetector(perception::ScreenOptions options);
-  /// @throw affmap::Error when an observation has no RGB image
+  /// @param workspace the perception's crop, for locate.within_workspace
+  explicit ScreenEffectDetector(perception::ScreenOptions options, perception::WorkspaceBox workspace = {});
+  /// @throw affmap::Error when an observation has no RGB image, or
+  ///        within_workspace is set and the before cloud is not registered
+  ///        with the image
   Detection detect(const EffectEvidence& evidence) override;
 
  private:
   perception::ScreenOptions options_;
+  perception::WorkspaceBox workspace_;
 };
 
 /// Lift: the gripper did not close fully (the outcome's opening, else the

@@ -54,10 +54,6 @@ void ExperimentConfig::validate() const {
   if (!robot.is_object()) throw Error("robot must be an object");
   if (!requirements.is_object()) throw Error("requirements must be an object");
   if (affordance.detector == DetectorKind::screen) {
-    if (detectors.screen.region.width <= 0 || detectors.screen.region.height <= 0) {
-      throw Error("detectors.screen.region must be set for the screen detector: the status "
-                  "rectangle's pixels in the camera image, {\"x\", \"y\", \"width\", \"height\"}");
-    }
     try {
       detectors.screen.validate();
     } catch (const Error& e) {

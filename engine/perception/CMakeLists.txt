@@ -19,6 +19,8 @@ affmap_library(affmap_engine_perception
     change_detector.cpp
     change_options.cpp
     screen_detector.cpp
+    screen_options.cpp
+    screen_locator.cpp
     gripper_detector.cpp
     reference_features.cpp
     internal/pcl_convert.cpp

@@ -101,6 +101,59 @@ TEST(ScreenEffectDetector, RedToGreenIsAnEffect) {
   EXPECT_THROW(run_detector(detector, before, target, after), Error);
 }
 
+/// A 200 × 150 light wall with a display at x0: a 40 × 30 status rectangle
+/// of `colour` in a dark bezel; a red box on the wall when `box`.
+core::Image wall(int x0, core::Rgb colour, bool box = false) {
+  core::Image image(200, 150);
+  for (int y = 0; y < 150; ++y) {
+    for (int x = 0; x < 200; ++x) {
+      const bool bezel = x >= x0 - 10 && x < x0 + 50 && y >= 20 && y < 70;
+      const bool screen = x >= x0 && x < x0 + 40 && y >= 30 && y < 60;
+      const bool red_box = box && x >= 20 && x < 180 && y >= 90 && y < 140;
+      image.set(x, y, screen ? colour : bezel ? core::Rgb{28, 28, 30} : red_box ? core::Rgb{200, 30, 30}
+                                                                              : core::Rgb{180, 180, 175});
+    }
+  }
+  return image;
+}
+
+TEST(ScreenEffectDetector, WithoutARegionItFindsTheDisplayOnTheBeforeImage) {
+  ScreenEffectDetector detector({});
+  const core::Rgb red{220, 30, 30}, green{30, 200, 40};
+  const core::Segment target;
+  for (int x0 : {20, 140}) {
+    SCOPED_TRACE(x0);
+    Scene before;
+    before.observation.rgb = wall(x0, red, true);
+    core::Observation after;
+    after.rgb = wall(x0, green, true);
+    EXPECT_EQ(run_detector(detector, before, target, after).label, core::Label::effect);
+    after.rgb = wall(x0, red, true);
+    EXPECT_EQ(run_detector(detector, before, target, after).label, core::Label::no_effect);
+  }
+  Scene blank;
+  blank.observation.rgb = wall(-100, red, true);  // the red box alone
+  core::Observation after;
+  after.rgb = wall(20, green);
+  const Detection none = run_detector(detector, blank, target, after);
+  EXPECT_EQ(none.kind, Detection::Kind::undecided);
+  EXPECT_EQ(none.reason.rfind("no status display found in the image: 1 red or green region, none a display: ", 0), 0u)
+      << none.reason;
+  // Only where the registered points lie in the workspace: this before
+  // scene has no cloud registered with its image.
+  perception::ScreenOptions within;
+  within.locate.within_workspace = true;
+  ScreenEffectDetector restricted(within);
+  blank.observation.rgb = wall(20, red);
+  try {
+    run_detector(restricted, blank, target, after);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "screen locator: locate.within_workspace needs an organised cloud registered with the "
+                           "200x150 image, got 0x1");
+  }
+}
+
 TEST(GripperEffectDetector, AnOpenGripperHoldsSomething) {
   GripperEffectDetector detector({});
   const Scene before;

@@ -54,9 +54,11 @@ TEST(ExperimentConfig, ErrorsNameTheKeyPath) {
             "iterations must be in [1, 100000], got 0");
   EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "seed": -3})"),
             "seed must be a non-negative integer");
-  EXPECT_EQ(error_of(R"({"affordance": {"name": "press", "detector": "screen"}})").rfind(
-                "detectors.screen.region must be set for the screen detector", 0),
-            0u);
+  // Without a region the press detector locates the display itself.
+  EXPECT_EQ(error_of(R"({"affordance": {"name": "press", "detector": "screen"}})"), "(accepted)");
+  EXPECT_EQ(error_of(R"({"affordance": {"name": "press", "detector": "screen"},
+                         "detectors": {"screen": {"region": "auto", "locate": {"min_area": 2}}}})"),
+            "detectors.screen: screen detector option locate.min_area must be in [16, 100000], got 2");
   EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "perception": {"supervoxels": {"seed_resolution": 5}}})")
                 .rfind("perception.supervoxels: ", 0),
             0u);

@@ -9,4 +9,5 @@ affmap_test(affmap_engine_perception_test
     change_detector_test.cpp
     maps_test.cpp
     detectors_test.cpp
+    screen_locator_test.cpp
   LINKS affmap_engine_perception LABELS engine perception)

@@ -1,0 +1,165 @@
+#include <algorithm>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+#include "engine/perception/screen_detector.h"
+
+namespace affmap::engine::perception {
+namespace {
+
+std::string show(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+void check_range(const std::string& name, double value, double lo, double hi, bool open_lo = false) {
+  if (!((open_lo ? value > lo : value >= lo) && value <= hi)) {
+    throw Error("screen detector option " + name + " must be in " + (open_lo ? "(" : "[") + show(lo) + ", " +
+                show(hi) + "], got " + show(value));
+  }
+}
+
+std::string describe(const ScreenRegion& r) {
+  return "x " + std::to_string(r.x) + ", y " + std::to_string(r.y) + ", " + std::to_string(r.width) + "x" +
+         std::to_string(r.height);
+}
+
+/// An integer clamped to [-1, hi] (a value past the range stays out of it).
+int clamped_int(const nlohmann::json& value, long long hi) {
+  return static_cast<int>(std::max<long long>(-1, std::min<long long>(value.get<long long>(), hi)));
+}
+
+ScreenRegion region_from_json(const nlohmann::json& json) {
+  if (json.is_string()) {
+    if (json.get<std::string>() != "auto") {
+      throw Error("screen detector option region must be \"auto\" or {x, y, width, height}, got \"" +
+                  json.get<std::string>() + "\"");
+    }
+    return {};
+  }
+  if (!json.is_object()) throw Error("screen detector option region must be \"auto\" or an object {x, y, width, height}");
+  ScreenRegion r;
+  for (const auto& [key, value] : json.items()) {
+    int* target = key == "x" ? &r.x : key == "y" ? &r.y : key == "width" ? &r.width
+                : key == "height" ? &r.height : nullptr;
+    if (!target) throw Error("unknown screen region key \"" + key + "\" (expected x, y, width, height)");
+    if (!value.is_number_integer()) throw Error("screen region key " + key + " must be an integer");
+    *target = clamped_int(value, 1 << 20);
+  }
+  return r;
+}
+
+ScreenLocatorOptions locator_from_json(const nlohmann::json& json) {
+  if (!json.is_object()) throw Error("screen detector option locate must be an object");
+  ScreenLocatorOptions o;
+  for (const auto& [key, value] : json.items()) {
+    float* target = key == "min_quad_fill"        ? &o.min_quad_fill
+                    : key == "max_aspect"         ? &o.max_aspect
+                    : key == "bezel_width"        ? &o.bezel_width
+                    : key == "bezel_max_value"    ? &o.bezel_max_value
+                    : key == "min_bezel_fraction" ? &o.min_bezel_fraction
+                                                  : nullptr;
+    if (target) {
+      if (!value.is_number()) throw Error("screen detector option locate." + key + " must be a number");
+      *target = value.get<float>();
+    } else if (key == "min_area") {
+      if (!value.is_number_integer()) throw Error("screen detector option locate.min_area must be an integer");
+      o.min_area = clamped_int(value, 1 << 30);
+    } else if (key == "within_workspace") {
+      if (!value.is_boolean()) throw Error("screen detector option locate.within_workspace must be true or false");
+      o.within_workspace = value.get<bool>();
+    } else {
+      throw Error("unknown screen detector option \"locate." + key +
+                  "\" (expected min_area, min_quad_fill, max_aspect, bezel_width, bezel_max_value, "
+                  "min_bezel_fraction, within_workspace)");
+    }
+  }
+  return o;
+}
+
+}  // namespace
+
+void ScreenLocatorOptions::validate() const {
+  check_range("locate.min_area", min_area, 16, 100000);
+  check_range("locate.min_quad_fill", min_quad_fill, 0, 1, true);
+  check_range("locate.max_aspect", max_aspect, 1, 50);
+  check_range("locate.bezel_width", bezel_width, 0, 1, true);
+  check_range("locate.bezel_max_value", bezel_max_value, 0, 1);
+  check_range("locate.min_bezel_fraction", min_bezel_fraction, 0, 1);
+}
+
+void ScreenOptions::validate() const {
+  if (region.is_set() && (region.width <= 0 || region.height <= 0 || region.x < 0 || region.y < 0)) {
+    throw Error("screen detector option region must have x, y >= 0 and a positive size, got " +
+                describe(region));
+  }
+  check_range("min_saturation", min_saturation, 0, 1);
+  check_range("min_value", min_value, 0, 1);
+  check_range("red_hue_tolerance", red_hue_tolerance, 1, 60);
+  check_range("green_hue_tolerance", green_hue_tolerance, 1, 60);
+  check_range("min_fraction", min_fraction, 0, 1, true);
+  check_range("dominance", dominance, 1, 100);
+  if (median_aperture != 1 && median_aperture != 3 && median_aperture != 5 && median_aperture != 7) {
+    throw Error("screen detector option median_aperture must be 1, 3, 5 or 7, got " +
+                std::to_string(median_aperture));
+  }
+  locate.validate();
+}
+
+nlohmann::json to_json(const ScreenOptions& o) {
+  const ScreenRegion& r = o.region;
+  const ScreenLocatorOptions& l = o.locate;
+  return {{"region", r.is_set() ? nlohmann::json{{"x", r.x}, {"y", r.y}, {"width", r.width}, {"height", r.height}}
+                                : nlohmann::json("auto")},
+          {"min_saturation", o.min_saturation},
+          {"min_value", o.min_value},
+          {"red_hue_tolerance", o.red_hue_tolerance},
+          {"green_hue_tolerance", o.green_hue_tolerance},
+          {"min_fraction", o.min_fraction},
+          {"dominance", o.dominance},
+          {"median_aperture", o.median_aperture},
+          {"locate",
+           {{"min_area", l.min_area},
+            {"min_quad_fill", l.min_quad_fill},
+            {"max_aspect", l.max_aspect},
+            {"bezel_width", l.bezel_width},
+            {"bezel_max_value", l.bezel_max_value},
+            {"min_bezel_fraction", l.min_bezel_fraction},
+            {"within_workspace", l.within_workspace}}}};
+}
+
+ScreenOptions screen_options_from_json(const nlohmann::json& json) {
+  if (!json.is_object()) throw Error("screen detector options must be a JSON object");
+  ScreenOptions o;
+  for (const auto& [key, value] : json.items()) {
+    float* target = key == "min_saturation"        ? &o.min_saturation
+                    : key == "min_value"           ? &o.min_value
+                    : key == "red_hue_tolerance"   ? &o.red_hue_tolerance
+                    : key == "green_hue_tolerance" ? &o.green_hue_tolerance
+                    : key == "min_fraction"        ? &o.min_fraction
+                    : key == "dominance"           ? &o.dominance
+                                                   : nullptr;
+    if (target) {
+      if (!value.is_number()) throw Error("screen detector option " + key + " must be a number");
+      *target = value.get<float>();
+    } else if (key == "region") {
+      o.region = region_from_json(value);
+    } else if (key == "locate") {
+      o.locate = locator_from_json(value);
+    } else if (key == "median_aperture") {
+      if (!value.is_number_integer()) throw Error("screen detector option median_aperture must be an integer");
+      o.median_aperture = clamped_int(value, 99);
+    } else {
+      throw Error("unknown screen detector option \"" + key +
+                  "\" (expected region, min_saturation, min_value, red_hue_tolerance, "
+                  "green_hue_tolerance, min_fraction, dominance, median_aperture, locate)");
+    }
+  }
+  o.validate();
+  return o;
+}
+
+}  // namespace affmap::engine::perception
