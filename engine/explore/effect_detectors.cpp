@@ -70,12 +70,18 @@ ChangeEffectDetector::ChangeEffectDetector(perception::ChangeOptions options,
 }
 
 Detection ChangeEffectDetector::detect(const EffectEvidence& e) {
-  const core::Cloud after = perception::crop(e.after.cloud, workspace_);
   const core::Cloud& before = e.before.observation.cloud;
-  if (detector_.options().surface_colour_distance == 0.0f) {
-    return Detection::of(detector_.detect(before, after, e.target).changed);
-  }
-  return Detection::of(detector_.detect_on_surface(before, after, e.before.segmentation, e.target.id).changed);
+  const core::Cloud after = detector_.crop_after(e.after.cloud, before, workspace_);
+  const perception::ChangeResult r =
+      detector_.options().surface_colour_distance == 0.0f
+          ? detector_.detect(before, after, e.target)
+          : detector_.detect_on_surface(before, after, e.before.segmentation, e.target.id);
+  if (r.decided) return Detection::of(r.changed);
+  if (r.valid_points == 0) return Detection::undecided("the target has no valid point in the before cloud");
+  return Detection::undecided("nothing of the target is visible after the action: of its " +
+                              std::to_string(r.valid_points) + " points, " + std::to_string(r.occluded_points) +
+                              " are hidden behind surfaces that were already there and " +
+                              std::to_string(r.unseen_points) + " have no depth");
 }
 
 ScreenEffectDetector::ScreenEffectDetector(perception::ScreenOptions options, perception::WorkspaceBox workspace)

@@ -29,7 +29,9 @@ nlohmann::json to_json(const DetectorOptions& options);
 DetectorOptions detectors_from_json(const nlohmann::json& json);
 
 /// Push: the target supervoxel changed between the clouds before and after
-/// (both cropped to the same workspace).
+/// (both cropped to the same workspace, ChangeDetector::crop_after).
+/// Undecided when none of the target's points is visible after (every one
+/// hidden behind a surface that was already there, or without depth).
 class ChangeEffectDetector final : public EffectDetector {
  public:
   ChangeEffectDetector(perception::ChangeOptions options, perception::WorkspaceBox workspace);

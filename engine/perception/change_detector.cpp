@@ -11,6 +11,7 @@
 #include "engine/core/error.h"
 #include "engine/perception/internal/pcl_convert.h"
 #include "engine/perception/lab.h"
+#include "engine/perception/workspace.h"
 
 namespace affmap::engine::perception {
 namespace {
@@ -69,22 +70,29 @@ float delta_e(const core::Point& p, const core::Point& q) {
   return std::sqrt((a.l - b.l) * (a.l - b.l) + (a.a - b.a) * (a.a - b.a) + (a.b - b.b) * (a.b - b.b));
 }
 
-/// Before points (indices into `b`) that moved away or changed colour.
-pcl::Indices moved_or_recoloured(const Cloud::Ptr& a, const Cloud& b, const std::vector<int>& a_index,
-                                 const std::vector<int>& b_index, const core::Cloud& after,
-                                 const core::Cloud& before, const std::vector<std::uint8_t>& in_new_leaf,
-                                 const ChangeOptions& o) {
+/// Why a before point has no after point like it nearby.
+enum class Miss : std::uint8_t {
+  none,        ///< an after point within `distance` has a similar colour
+  moved,       ///< its leaf holds no after point, and none lies within `distance`
+  recoloured,  ///< after points lie within `distance`, none of a similar colour
+};
+
+/// The Miss of every point of `b` against the after points `a`.
+std::vector<Miss> misses(const Cloud::Ptr& a, const Cloud& b, const std::vector<int>& a_index,
+                         const std::vector<int>& b_index, const core::Cloud& after, const core::Cloud& before,
+                         const std::vector<std::uint8_t>& in_new_leaf, const ChangeOptions& o) {
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(a);
   constexpr int kColourNeighbours = 8;
-  pcl::Indices nn(kColourNeighbours), out;
+  pcl::Indices nn(kColourNeighbours);
   std::vector<float> d2(kColourNeighbours);
+  std::vector<Miss> out(b.size(), Miss::none);
   const float limit = o.distance * o.distance;
   for (std::size_t i = 0; i < b.size(); ++i) {
     if (!in_new_leaf[i] && o.colour_distance <= 0.0f) continue;
     const int k = tree.nearestKSearch(b[i], o.colour_distance > 0.0f ? kColourNeighbours : 1, nn, d2);
     if (k == 0 || d2[0] > limit) {
-      if (in_new_leaf[i]) out.push_back(static_cast<pcl::index_t>(i));
+      if (in_new_leaf[i]) out[i] = Miss::moved;
       continue;
     }
     if (o.colour_distance <= 0.0f) continue;
@@ -96,16 +104,31 @@ pcl::Indices moved_or_recoloured(const Cloud::Ptr& a, const Cloud& b, const std:
       const auto q = static_cast<std::size_t>(a_index[static_cast<std::size_t>(nn[static_cast<std::size_t>(j)])]);
       best = std::min(best, delta_e(p, after.points[q]));
     }
-    if (best > o.colour_distance) out.push_back(static_cast<pcl::index_t>(i));
+    if (best > o.colour_distance) out[i] = Miss::recoloured;
   }
   return out;
 }
 
-/// Same camera grid: before point i is hidden behind something nearer.
-bool occluded(const core::Cloud& before, const core::Cloud& after, std::size_t i, float distance) {
-  if (!before.organised() || before.width != after.width || before.height != after.height) return false;
-  const core::Point& q = after.points[i];
-  return q.valid() && q.z < before.points[i].z - distance;
+/// For each point of `surfaces` (after points, camera frame): did the before
+/// cloud have a point within `radius` of it, i.e. was that surface there?
+std::vector<bool> existed_before(const core::Cloud& before, const Cloud& surfaces, float radius) {
+  std::vector<bool> out(surfaces.size(), false);
+  if (surfaces.empty()) return out;
+  std::vector<int> index;
+  const Cloud::Ptr near_before = near(before, surfaces, radius, &index);
+  if (near_before->empty()) return out;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(near_before);
+  pcl::Indices nn(1);
+  std::vector<float> d2(1);
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    out[i] = tree.nearestKSearch(surfaces[i], 1, nn, d2) > 0 && d2[0] <= radius * radius;
+  }
+  return out;
+}
+
+bool same_grid(const core::Cloud& before, const core::Cloud& after) {
+  return before.organised() && before.width == after.width && before.height == after.height;
 }
 
 /// The members of `points` (indices into `b`) with ≥ k others within r.
@@ -147,11 +170,26 @@ void ChangeOptions::validate() const {
   check_range("outlier_radius", outlier_radius, 0.002, 0.5);
   check_range("min_neighbours", min_neighbours, 0, 100);
   check_range("min_fraction", min_fraction, 0.0, 1.0, true);
+  check_range("new_surface_distance", new_surface_distance, distance, 0.5);
   if (colour_distance != 0.0f) check_range("colour_distance", colour_distance, 5.0, 200.0);
   if (surface_colour_distance != 0.0f) check_range("surface_colour_distance", surface_colour_distance, 1.0, 100.0);
 }
 
 ChangeDetector::ChangeDetector(ChangeOptions options) : options_(options) { options_.validate(); }
+
+core::Cloud ChangeDetector::crop_after(const core::Cloud& after, const core::Cloud& before,
+                                      const WorkspaceBox& box) const {
+  core::Cloud out = crop(after, box);
+  if (!same_grid(before, after)) return out;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const core::Point& q = after.points[i];
+    const core::Point& p = before.points[i];
+    // Beyond the box but not in front of what the pixel saw: the floor where
+    // a pushed object stood is evidence that it left.
+    if (!out.points[i].valid() && q.valid() && p.valid() && q.z >= p.z - options_.distance) out.points[i] = q;
+  }
+  return out;
+}
 
 std::vector<std::uint8_t> ChangeDetector::gone_points(const core::Cloud& before,
                                                       const core::Cloud& after) const {
@@ -162,46 +200,73 @@ std::vector<std::uint8_t> ChangeDetector::states(const core::Cloud& before, cons
                                                  const std::vector<std::uint32_t>* only) const {
   before.validate();
   after.validate();
-  std::vector<std::uint8_t> gone(before.size(), kKept);
+  std::vector<std::uint8_t> out(before.size(), kKept);
   std::vector<int> b_index;
   const Cloud::Ptr b = only ? subset(before, *only, &b_index) : internal::to_pcl_xyz_valid(before, &b_index);
-  if (b->empty()) return gone;
+  if (b->empty()) return out;
   std::vector<int> a_index;
   const Cloud::Ptr a = only ? near(after, *b, options_.distance + options_.resolution, &a_index)
                             : internal::to_pcl_xyz_valid(after, &a_index);
-  if (a->empty()) {
-    for (int i : b_index) gone[static_cast<std::size_t>(i)] = kGone;
-  } else {
+  std::vector<Miss> miss(b->size(), Miss::moved);  // no after point near: every one moved
+  if (!a->empty()) {
     std::vector<std::uint8_t> in_new_leaf(b->size(), 0);
     for (pcl::index_t i : in_new_leaves(a, b, options_.resolution)) in_new_leaf[static_cast<std::size_t>(i)] = 1;
-    const pcl::Indices changed = moved_or_recoloured(a, *b, a_index, b_index, after, before, in_new_leaf, options_);
-    for (pcl::index_t i : without_outliers(*b, changed, options_.outlier_radius, options_.min_neighbours)) {
-      gone[static_cast<std::size_t>(b_index[static_cast<std::size_t>(i)])] = kGone;
+    miss = misses(a, *b, a_index, b_index, after, before, in_new_leaf, options_);
+  }
+  std::vector<std::uint8_t> state(b->size(), kKept);
+  for (std::size_t j = 0; j < b->size(); ++j) state[j] = miss[j] == Miss::none ? kKept : kGone;
+  if (same_grid(before, after)) {
+    // The camera's own evidence at each point's pixel: nothing (no depth),
+    // or something nearer — there before (occluded) or not (covered).
+    Cloud in_front;
+    std::vector<std::size_t> in_front_of;
+    for (std::size_t j = 0; j < b->size(); ++j) {
+      const auto i = static_cast<std::size_t>(b_index[j]);
+      const core::Point& q = after.points[i];
+      if (!q.valid()) {
+        if (miss[j] == Miss::moved) state[j] = kUnseen;
+      } else if (q.z < before.points[i].z - options_.distance) {
+        in_front.push_back(pcl::PointXYZ(q.x, q.y, q.z));
+        in_front_of.push_back(j);
+      }
     }
+    const std::vector<bool> existed = existed_before(before, in_front, options_.new_surface_distance);
+    for (std::size_t k = 0; k < in_front_of.size(); ++k) state[in_front_of[k]] = existed[k] ? kOccluded : kCovered;
   }
-  for (int i : b_index) {
-    if (occluded(before, after, static_cast<std::size_t>(i), options_.distance)) gone[static_cast<std::size_t>(i)] = kOccluded;
+  pcl::Indices changed;
+  for (std::size_t j = 0; j < b->size(); ++j) {
+    if (state[j] == kGone || state[j] == kCovered) changed.push_back(static_cast<pcl::index_t>(j));
   }
-  return gone;
+  // An isolated change is flicker at a depth edge: kept.
+  std::vector<std::uint8_t> filtered = state;
+  for (pcl::index_t j : changed) filtered[static_cast<std::size_t>(j)] = kKept;
+  for (pcl::index_t j : without_outliers(*b, changed, options_.outlier_radius, options_.min_neighbours)) {
+    filtered[static_cast<std::size_t>(j)] = state[static_cast<std::size_t>(j)];
+  }
+  for (std::size_t j = 0; j < b->size(); ++j) out[static_cast<std::size_t>(b_index[j])] = filtered[j];
+  return out;
 }
 
-ChangeResult ChangeDetector::decide(const core::Cloud& before, const std::vector<std::uint8_t>& gone,
+ChangeResult ChangeDetector::decide(const core::Cloud& before, const std::vector<std::uint8_t>& states,
                                     const core::Segment& target) const {
   ChangeResult r;
   for (std::uint32_t i : target.point_indices) {
-    if (i >= gone.size() || i >= before.size()) {
+    if (i >= states.size() || i >= before.size()) {
       throw Error("target segment " + std::to_string(target.id) + " has point index " +
                   std::to_string(i) + " outside the before cloud (" + std::to_string(before.size()) +
                   " points)");
     }
     if (!before.points[i].valid()) continue;
     ++r.valid_points;
-    r.gone_points += gone[i] == kGone;
-    r.occluded_points += gone[i] == kOccluded;
+    r.gone_points += states[i] == kGone;
+    r.covered_points += states[i] == kCovered;
+    r.occluded_points += states[i] == kOccluded;
+    r.unseen_points += states[i] == kUnseen;
   }
-  const std::size_t visible = r.valid_points - r.occluded_points;
-  r.fraction = visible ? static_cast<float>(r.gone_points) / static_cast<float>(visible) : 0.0f;
-  r.changed = visible > 0 && r.fraction >= options_.min_fraction;
+  const std::size_t evidence = r.evidence();
+  r.decided = evidence > 0;
+  r.fraction = r.decided ? static_cast<float>(r.gone_points + r.covered_points) / static_cast<float>(evidence) : 0.0f;
+  r.changed = r.decided && r.fraction >= options_.min_fraction;
   return r;
 }
 
@@ -288,8 +353,12 @@ ChangeResult ChangeDetector::decide_with_surface(const core::Cloud& before, cons
   ChangeResult r = decide(before, gone, segmentation.segments[target_id]);
   if (r.changed) return r;
   for (const std::uint32_t j : surface) {
-    if (decide(before, gone, segmentation.segments[j]).changed) {
-      r.changed = true;
+    // A neighbour counts when its surface left it (gone points); one that
+    // something else came to cover says nothing of the target's surface.
+    ChangeResult n = decide(before, gone, segmentation.segments[j]);
+    n.fraction = n.decided ? static_cast<float>(n.gone_points) / static_cast<float>(n.evidence()) : 0.0f;
+    if (n.decided && n.fraction >= options_.min_fraction) {
+      r.changed = r.decided = true;  // the surface's change is evidence enough
       r.surface_neighbour = static_cast<int>(j);
       break;
     }

@@ -12,12 +12,28 @@
 /// - it was replaced: after points lie within `distance` but none of its 8
 ///   nearest there has a colour within `colour_distance` (CIE ΔE*ab) of its
 ///   own, e.g. a green box swapped for a red one in the same place;
-/// and it survives an outlier filter: at least `min_neighbours` other gone
-/// points within `outlier_radius` (isolated flicker at depth edges is not a
-/// change). When both clouds are organised with the same grid (a fixed
-/// camera), a before point whose pixel now sees something nearer than it
-/// (by more than `distance`) is *occluded*: neither gone nor counted. The
-/// target changed when gone / (valid − occluded) ≥ `min_fraction`.
+/// When both clouds are organised with the same grid (a fixed camera), what
+/// the camera sees at the point's own pixel after is evidence too:
+/// - no depth there (a missing return) and no after point within `distance`:
+///   *unseen* — no evidence either way, not counted;
+/// - a surface nearer than the point (by more than `distance`) that the
+///   before cloud already had (a before point within `new_surface_distance`
+///   of it): the point is *occluded* by something that was there and is now
+///   seen across that pixel — camera jitter, which shifts surfaces by up to
+///   2–3 cm in camera coordinates at 1.5 m and, on a surface seen at a
+///   grazing angle, a pixel's depth by 5–10 cm; not counted;
+/// - a nearer surface the before cloud did not have: the point is *covered*
+///   by something new in front of it — the target itself toppled or stood
+///   up toward the camera, or another object came in front — which is a
+///   change of the scene at that pixel, and counts as one (the simulator's
+///   ground truth calls a target covered by others changed too).
+/// Gone and covered points must survive an outlier filter: at least
+/// `min_neighbours` other changed points within `outlier_radius` (isolated
+/// flicker at depth edges is not a change). The *evidence* is the valid
+/// points less the occluded and unseen ones; the target changed when
+/// (gone + covered) / evidence ≥ `min_fraction`, and is *undecided* when
+/// there is no evidence at all (no valid point before, or every one occluded
+/// or unseen): that is not "no change".
 ///
 /// Kinect noise on a static table is 0 mm typically and 3–4 mm at the 95th
 /// percentile, well under the 1.5 cm default distance.
@@ -30,6 +46,7 @@
 
 #include "engine/core/cloud.h"
 #include "engine/core/segmentation.h"
+#include "engine/perception/workspace.h"
 
 namespace affmap::engine::perception {
 
@@ -47,15 +64,21 @@ struct ChangeOptions {
   /// Colour change (CIE ΔE*ab between a point and its nearest after point)
   /// that makes a point gone; 0 disables the colour test. Range 0 or [5, 200].
   float colour_distance = 30.0f;
-  /// Fraction of the target's visible points that must be gone. Range (0, 1].
+  /// Fraction of the target's points with evidence that must be gone or
+  /// covered. Range (0, 1].
   float min_fraction = 0.25f;
+  /// A surface seen in front of a before point is new (the point is
+  /// covered) when no before point lies within this distance of it, metres;
+  /// else it was there (the point is occluded). Range [distance, 0.5].
+  float new_surface_distance = 0.03f;
   /// When not 0, the surface the target lies on counts too: an adjacent
   /// supervoxel of the same surface — mean colour within this CIE ΔE*ab of
   /// the target's, normal within 30° of it, centroid within `distance` of
-  /// the target's plane — that changed makes the target changed. A large
-  /// flat face pushed within its own plane (a bowl's top moved 5 cm) changes
-  /// at its edges, not where it was pushed. 0 (the default): the target
-  /// alone. Range 0 or [1, 100].
+  /// the target's plane — that changed by its gone points (one that
+  /// something else came to cover says nothing of the target's surface)
+  /// makes the target changed. A large flat face pushed within its own plane
+  /// (a bowl's top moved 5 cm) changes at its edges, not where it was
+  /// pushed. 0 (the default): the target alone. Range 0 or [1, 100].
   float surface_colour_distance = 0.0f;
 
   /// @throw affmap::Error naming the field and value when out of range
@@ -63,7 +86,8 @@ struct ChangeOptions {
 };
 
 /// {"resolution", "distance", "outlier_radius", "min_neighbours",
-///  "colour_distance", "min_fraction", "surface_colour_distance"}
+///  "colour_distance", "min_fraction", "new_surface_distance",
+///  "surface_colour_distance"}
 nlohmann::json to_json(const ChangeOptions& options);
 /// @throw affmap::Error on an unknown key, a wrong type or a bad value, naming the key
 ChangeOptions change_options_from_json(const nlohmann::json& json);
@@ -71,11 +95,18 @@ ChangeOptions change_options_from_json(const nlohmann::json& json);
 /// The decision for one supervoxel.
 struct ChangeResult {
   bool changed = false;
-  /// gone_points / visible points (valid − occluded; 0 when none).
+  /// False when none of its points gave evidence (see the file comment):
+  /// then `changed` is false but means "undecided", not "no change".
+  bool decided = false;
+  /// (gone + covered) / evidence; 0 when undecided.
   float fraction = 0;
   std::size_t gone_points = 0;
+  std::size_t covered_points = 0;
   std::size_t valid_points = 0;
   std::size_t occluded_points = 0;
+  std::size_t unseen_points = 0;
+  /// Valid points less the occluded and unseen ones.
+  std::size_t evidence() const { return valid_points - occluded_points - unseen_points; }
   /// The adjacent supervoxel of the target's surface whose change decided
   /// (ChangeOptions::surface_colour_distance); -1 when the target's own
   /// points decided.
@@ -87,8 +118,17 @@ class ChangeDetector {
   /// @throw affmap::Error when the options are invalid
   explicit ChangeDetector(ChangeOptions options = {});
 
-  /// Point states, one per point of `before`.
-  enum PointState : std::uint8_t { kKept = 0, kGone = 1, kOccluded = 2 };
+  /// Point states, one per point of `before` (see the file comment).
+  enum PointState : std::uint8_t { kKept = 0, kGone = 1, kOccluded = 2, kCovered = 3, kUnseen = 4 };
+
+  /// `after` cropped to compare with a `before` cropped to `box` (the
+  /// explorer's scenes are): as crop(), except that, on a shared camera grid,
+  /// a point beyond the box that is not in front of the before point of its
+  /// pixel is kept — the floor where a pushed object stood is evidence that
+  /// it left. One in front of it (an occluder outside the workspace, such as
+  /// an arm above the table) stays missing: no evidence.
+  /// @throw affmap::Error when a cloud or the box is invalid
+  core::Cloud crop_after(const core::Cloud& after, const core::Cloud& before, const WorkspaceBox& box) const;
 
   /// The state of every point of `before` (missing points: kKept).
   /// @throw affmap::Error when a cloud is inconsistent

@@ -9,6 +9,7 @@ nlohmann::json to_json(const ChangeOptions& o) {
   return {{"resolution", o.resolution},         {"distance", o.distance},
           {"outlier_radius", o.outlier_radius}, {"min_neighbours", o.min_neighbours},
           {"colour_distance", o.colour_distance}, {"min_fraction", o.min_fraction},
+          {"new_surface_distance", o.new_surface_distance},
           {"surface_colour_distance", o.surface_colour_distance}};
 }
 
@@ -20,6 +21,7 @@ ChangeOptions change_options_from_json(const nlohmann::json& json) {
                     : key == "distance"       ? &o.distance
                     : key == "outlier_radius" ? &o.outlier_radius
                     : key == "min_fraction"   ? &o.min_fraction
+                    : key == "new_surface_distance" ? &o.new_surface_distance
                     : key == "colour_distance" ? &o.colour_distance
                     : key == "surface_colour_distance" ? &o.surface_colour_distance
                                               : nullptr;
@@ -32,7 +34,7 @@ ChangeOptions change_options_from_json(const nlohmann::json& json) {
     } else {
       throw Error("unknown change detector option \"" + key +
                   "\" (expected resolution, distance, outlier_radius, min_neighbours, colour_distance, min_fraction, "
-                  "surface_colour_distance)");
+                  "new_surface_distance, surface_colour_distance)");
     }
   }
   o.validate();

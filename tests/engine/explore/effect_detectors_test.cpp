@@ -64,6 +64,29 @@ TEST(ChangeEffectDetector, TheMovedBoxChangedTheTableDidNot) {
             core::Label::no_effect);
 }
 
+TEST(ChangeEffectDetector, NothingOfTheTargetVisibleAfterIsUndecided) {
+  Scene before;
+  before.observation.cloud = table(0.0f);
+  const core::Segment box = segment_where(before.observation.cloud, true);
+  core::Observation after;
+  after.cloud = table(0.0f);
+  for (core::Point& p : after.cloud.points) {
+    if (p.z < 0.95f) p.z = NAN;  // no depth on the box
+  }
+  ChangeEffectDetector detector({}, {});
+  const Detection d = run_detector(detector, before, box, after);
+  EXPECT_EQ(d.kind, Detection::Kind::undecided);
+  EXPECT_EQ(d.reason, "nothing of the target is visible after the action: of its 30 points, 0 are hidden behind "
+                      "surfaces that were already there and 30 have no depth");
+  // Something new in front of it: a change.
+  for (std::uint32_t i : box.point_indices) after.cloud.points[i].z = 0.7f;
+  EXPECT_EQ(run_detector(detector, before, box, after).label, core::Label::effect);
+  core::Segment nothing;
+  nothing.point_indices = {0};
+  before.observation.cloud.points[0].x = NAN;
+  EXPECT_EQ(run_detector(detector, before, nothing, after).reason, "the target has no valid point in the before cloud");
+}
+
 core::Image screen(core::Rgb colour) {
   core::Image image(64, 48);
   for (int y = 0; y < 48; ++y) {

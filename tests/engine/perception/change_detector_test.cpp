@@ -10,6 +10,7 @@
 #include "engine/core/image.h"
 #include "engine/perception/cloud_io.h"
 #include "engine/perception/supervoxels.h"
+#include "engine/perception/workspace.h"
 #include "tests/engine/perception/real_data.h"
 #include "tests/support/error_message.h"
 
@@ -66,7 +67,11 @@ TEST(ChangeOptions, DefaultsValidateAndBadValuesAreNamed) {
   EXPECT_EQ(message_of([&] { o.validate(); }), "change detector option colour_distance must be in [5, 200], got 2");
   EXPECT_EQ(message_of([] { change_options_from_json({{"res", 1}}); }),
             "unknown change detector option \"res\" (expected resolution, distance, outlier_radius, "
-            "min_neighbours, colour_distance, min_fraction, surface_colour_distance)");
+            "min_neighbours, colour_distance, min_fraction, new_surface_distance, surface_colour_distance)");
+  o = ChangeOptions{};
+  o.new_surface_distance = 0.01f;
+  EXPECT_EQ(message_of([&] { o.validate(); }),
+            "change detector option new_surface_distance must be in [0.015, 0.5], got 0.01");
   EXPECT_FLOAT_EQ(change_options_from_json({{"min_fraction", 0.5}}).min_fraction, 0.5f);
 }
 
@@ -99,13 +104,98 @@ TEST(ChangeDetector, RecolouredObjectInPlaceIsChangedUnlessTheColourTestIsOff) {
   EXPECT_FALSE(ChangeDetector(geometric_only).detect(before, after, box).changed);
 }
 
-TEST(ChangeDetector, OccludedPointsAreNotCounted) {
-  // The box moves in front of the table patch we watch.
+TEST(ChangeDetector, ATargetHiddenByANewSurfaceChanged) {
+  // The box moves in front of the table patch we watch: every one of its
+  // pixels now sees a surface that was not there.
   const core::Cloud before = scene(0.06f, 0.06f, {200, 30, 30});
   const core::Cloud after = scene(0.0f, 0.0f, {200, 30, 30});
   const ChangeResult r = ChangeDetector().detect(before, after, region(before, 0.0f, 0.0f, 0.01f));
+  EXPECT_TRUE(r.decided);
+  EXPECT_TRUE(r.changed);
+  EXPECT_EQ(r.covered_points, r.valid_points);
+  EXPECT_EQ(r.gone_points + r.occluded_points + r.unseen_points, 0u);
+  EXPECT_FLOAT_EQ(r.fraction, 1.0f);
+}
+
+TEST(ChangeDetector, ATargetHiddenBySomethingThatWasAlreadyThereIsUndecided) {
+  // The box shifts 1 cm (under the change distance) over the table strip
+  // beside it: that surface was there, so the strip is occluded, and with
+  // nothing of it left in view there is no evidence either way.
+  const core::Cloud before = scene(0.0f, 0.0f, {200, 30, 30});
+  const core::Cloud after = scene(0.01f, 0.0f, {200, 30, 30});
+  core::Segment strip;
+  for (std::uint32_t i = 0; i < before.size(); ++i) {
+    const core::Point& p = before.points[i];
+    if (p.x > 0.0205f && p.x < 0.0295f && std::abs(p.y) < 0.015f) strip.point_indices.push_back(i);
+  }
+  ASSERT_GT(strip.point_indices.size(), 20u);
+  const ChangeResult r = ChangeDetector().detect(before, after, strip);
   EXPECT_EQ(r.occluded_points, r.valid_points);
+  EXPECT_FALSE(r.decided);
   EXPECT_FALSE(r.changed);
+  // The box itself, shifted less than the change distance, did not change.
+  const ChangeResult box = ChangeDetector().detect(before, after, region(before, 0.0f, 0.0f, 0.015f));
+  EXPECT_TRUE(box.decided);
+  EXPECT_FALSE(box.changed);
+}
+
+TEST(ChangeDetector, ATargetWithoutDepthAfterIsUndecided) {
+  const core::Cloud before = scene(0.0f, 0.0f, {200, 30, 30});
+  core::Cloud after = before;
+  const core::Segment box = region(before, 0.0f, 0.0f, 0.015f);
+  for (std::uint32_t i : region(before, 0.0f, 0.0f, 0.025f).point_indices) after.points[i].x = NAN;
+  const ChangeResult r = ChangeDetector().detect(before, after, box);
+  EXPECT_EQ(r.unseen_points, r.valid_points);
+  EXPECT_FALSE(r.decided);
+  EXPECT_FALSE(r.changed);
+  // Without a shared camera grid nothing says where the camera looked: the
+  // points without an after point near them are gone.
+  core::Cloud before_flat = before, after_flat = after;
+  before_flat.height = after_flat.height = 1;
+  before_flat.width = after_flat.width = static_cast<std::uint32_t>(before.size());
+  const ChangeResult flat = ChangeDetector().detect(before_flat, after_flat, box);
+  EXPECT_TRUE(flat.decided);
+  EXPECT_TRUE(flat.changed);
+  EXPECT_EQ(flat.gone_points, flat.valid_points);
+}
+
+TEST(ChangeDetector, AStaticSceneIsDecidedUnchanged) {
+  const core::Cloud before = scene(0.0f, 0.0f, {200, 30, 30});
+  const core::Cloud after = scene(0.0f, 0.0f, {200, 30, 30}, 4.0f);
+  for (const float x : {0.0f, 0.06f}) {
+    const ChangeResult r = ChangeDetector().detect(before, after, region(before, x, 0.0f, 0.015f));
+    EXPECT_TRUE(r.decided);
+    EXPECT_FALSE(r.changed);
+    EXPECT_EQ(r.evidence(), r.valid_points);
+    EXPECT_EQ(r.gone_points + r.covered_points, 0u);
+  }
+  core::Segment none;
+  none.point_indices = {0};
+  core::Cloud hole = before;
+  hole.points[0].z = NAN;
+  EXPECT_FALSE(ChangeDetector().detect(hole, after, none).decided) << "no valid point before: undecided";
+}
+
+TEST(ChangeDetector, CropAfterKeepsWhatLiesBeyondTheBoxButNotWhatIsInFrontOfIt) {
+  // Only the box's top (z 0.95 m) is inside the workspace; the table (1 m) is beyond it.
+  WorkspaceBox box;
+  box.min.z() = 0.9f;
+  box.max.z() = 0.97f;
+  const core::Cloud before = crop(scene(0.0f, 0.0f, {200, 30, 30}), box);
+  const core::Segment top = region(before, 0.0f, 0.0f, 0.015f);
+  const ChangeDetector d;
+  // Pushed away: where the box stood the table shows, beyond the box.
+  const core::Cloud away = scene(0.09f, 0.09f, {200, 30, 30});
+  EXPECT_FALSE(d.detect(before, crop(away, box), top).decided) << "cropped like the before cloud, it is unseen";
+  const ChangeResult pushed = d.detect(before, d.crop_after(away, before, box), top);
+  EXPECT_TRUE(pushed.decided);
+  EXPECT_TRUE(pushed.changed);
+  // Something in front of the box, nearer than the workspace (an arm above
+  // the table): no evidence.
+  core::Cloud arm = scene(0.0f, 0.0f, {200, 30, 30});
+  for (std::uint32_t i : region(arm, 0.0f, 0.0f, 0.03f).point_indices) arm.points[i].z = 0.5f;
+  EXPECT_FALSE(d.detect(before, d.crop_after(arm, before, box), top).decided);
+  EXPECT_FALSE(d.crop_after(arm, before, box).points[top.point_indices[0]].valid());
 }
 
 /// The same plane with a 10 cm square top (half `half`) 5 cm above it,
@@ -207,66 +297,164 @@ struct Pair {
   std::uint32_t moved;  // mOSD object (label decade) of `before` that moved
 };
 
+/// A supervoxel of a before frame as the labels see it: its object (the
+/// majority label's) and whether an object stands in front of it after (at
+/// least a quarter of its points' pixels labelled with an object in the
+/// after frame: the table where the moved object came to lie).
+struct Truth {
+  std::uint32_t object = 0;
+  bool covered_after = false;
+};
+
+Truth truth_of(const core::Segment& seg, const core::Cloud& before, const core::Cloud& after) {
+  std::map<std::uint32_t, std::size_t> counts;
+  std::size_t valid = 0, covered = 0;
+  for (std::uint32_t i : seg.point_indices) {
+    ++counts[mosd_object(before.labels[i])];
+    if (!before.points[i].valid()) continue;
+    ++valid;
+    covered += mosd_object(after.labels[i]) >= 20;
+  }
+  const auto best = std::max_element(counts.begin(), counts.end(), [](auto& a, auto& b) { return a.second < b.second; });
+  return {best->first, covered * 4 >= valid};
+}
+
+struct Tally {
+  std::size_t moved = 0, moved_changed = 0, table = 0, table_changed = 0, table_covered = 0,
+              table_changed_covered = 0, undecided = 0;
+  /// Table supervoxels changed though nothing came in front of them.
+  std::size_t table_false() const { return table_changed - table_changed_covered; }
+};
+
+/// Tally of the moved object's and the table's supervoxels of one pair.
+Tally tally(const Pair& p, const core::Cloud& before, const core::Cloud& after, const core::Segmentation& s,
+            const std::vector<ChangeResult>& results) {
+  Tally t;
+  for (const core::Segment& seg : s.segments) {
+    const Truth truth = truth_of(seg, before, after);
+    const ChangeResult& r = results[seg.id];
+    if (truth.object == p.moved) ++t.moved, t.moved_changed += r.changed;
+    if (truth.object != 1) continue;
+    ++t.table;
+    t.table_changed += r.changed;
+    t.table_covered += truth.covered_after;
+    t.table_changed_covered += r.changed && truth.covered_after;
+    t.undecided += !r.decided;
+  }
+  return t;
+}
+
 // Which object moved was read off the images (mOSD renumbers objects between
 // frames, so labels cannot be matched across a pair):
 //   learn6→7 object 20 (small box to behind the big box), learn9→10 object 20
 //   (knocked over), learn11→12 object 30 (green box replaced by a red one),
 //   learn14→15 object 40 (small box from behind to the front right).
 // Measured at the default options (a supervoxel of the before frame belongs to
-// the object of its majority label):
-//   pair        moved object changed   table changed
-//   learn6→7    14/14                  0/492
-//   learn9→10   13/15                  0/480   (the lying box fills part of
-//                                               where it stood)
-//   learn11→12  9/9                    2/505   (found by colour: the red box
-//                                               covers the green one's place)
-//   learn14→15  7/7                    0/480
-//   all         43/45 = 95.6%          2/1957 = 0.1%
-// Without the colour test (colour_distance 0) the moved rate drops to 33/45.
+// the object of its majority label; "covered": an object stands in front of
+// at least a quarter of its points after):
+//   pair        moved object changed   table changed (covered by an object after / not)
+//   learn6→7    14/14                  15/492 (15 / 0; 15 covered in all)
+//   learn9→10   13/15                  10/480 (10 / 0; 12)   the lying box fills
+//                                                            part of where it stood
+//   learn11→12  9/9                    19/505 (19 / 0; 22)
+//   learn14→15  7/7                    6/480  (6 / 0; 7)
+//   all         43/45 = 95.6%          50/1957 = 2.6%, every one of them covered by the
+//                                      moved object after; none changed elsewhere
+// With the target's surface counted (ΔE 10): the same 43/45 and 50/1957, none
+// elsewhere. Before covered points counted, the table's figure was 2/1957
+// (both covered by the red box) and 7/1957 with the surface.
+// Without the colour test (colour_distance 0) the moved rate drops.
 TEST(ChangeDetector, MosdPairsMovedObjectChangedTableNot) {
   AFFMAP_REQUIRE_REAL_DATA();
   const std::vector<Pair> pairs = {{"learn6", "learn7", 20}, {"learn9", "learn10", 20},
                                    {"learn11", "learn12", 30}, {"learn14", "learn15", 40}};
-  std::size_t moved = 0, moved_changed = 0, table = 0, table_changed = 0, table_surface = 0;
+  Tally all, all_surface;
   for (const Pair& p : pairs) {
     SCOPED_TRACE(p.before);
     const core::Cloud before = load_cloud(real_data(std::string("mosd/") + p.before + ".pcd"));
     const core::Cloud after = load_cloud(real_data(std::string("mosd/") + p.after + ".pcd"));
     const core::Segmentation s = segment(before, SupervoxelOptions{});
-    const std::vector<ChangeResult> results = ChangeDetector().detect_all(before, after, s);
+    const Tally t = tally(p, before, after, s, ChangeDetector().detect_all(before, after, s));
     // With the target's surface counted too (the push preset's choice on the
     // simulator): the table must not change more for it.
     ChangeOptions surface_options;
     surface_options.surface_colour_distance = 10;
     const ChangeDetector with_surface(surface_options);
-    const std::vector<std::uint8_t> gone = with_surface.gone_points(before, after);
-    std::size_t m = 0, mc = 0, t = 0, tc = 0, mcs = 0, tcs = 0;
+    const std::vector<std::uint8_t> states = with_surface.gone_points(before, after);
+    std::vector<ChangeResult> surface_results;
     for (const core::Segment& seg : s.segments) {
-      std::map<std::uint32_t, std::size_t> counts;
-      for (std::uint32_t i : seg.point_indices) ++counts[mosd_object(before.labels[i])];
-      const auto best = std::max_element(counts.begin(), counts.end(),
-                                         [](auto& a, auto& b) { return a.second < b.second; });
-      if (best->first != p.moved && best->first != 1) continue;
-      const bool surface_changed = with_surface.decide_on_surface(before, gone, s, seg.id).changed;
-      if (best->first == p.moved) ++m, mc += results[seg.id].changed, mcs += surface_changed;
-      if (best->first == 1) ++t, tc += results[seg.id].changed, tcs += surface_changed;
+      surface_results.push_back(with_surface.decide_on_surface(before, states, s, seg.id));
     }
-    std::printf("[ measured ] %s->%s moved %zu/%zu changed, table %zu/%zu changed; with the surface: "
-                "moved %zu, table %zu\n", p.before, p.after, mc, m, tc, t, mcs, tcs);
-    EXPECT_GE(mc * 10, m * 8);
-    EXPECT_LE(tc * 100, t * 2);
-    EXPECT_GE(mcs, mc);
-    moved += m, moved_changed += mc, table += t, table_changed += tc, table_surface += tcs;
+    const Tally ts = tally(p, before, after, s, surface_results);
+    std::printf("[ measured ] %s->%s moved %zu/%zu changed, table %zu/%zu changed (%zu covered by an object "
+                "after, %zu not; %zu covered in all; %zu undecided); with the surface: moved %zu, table %zu "
+                "(%zu not covered)\n",
+                p.before, p.after, t.moved_changed, t.moved, t.table_changed, t.table, t.table_changed_covered,
+                t.table_false(), t.table_covered, t.undecided, ts.moved_changed, ts.table_changed, ts.table_false());
+    EXPECT_GE(t.moved_changed * 10, t.moved * 8);
+    EXPECT_LE(t.table_false() * 100, t.table);
+    EXPECT_LE(ts.table_false() * 100, t.table);
+    EXPECT_GE(ts.moved_changed, t.moved_changed);
+    for (Tally* sum : {&all, &all_surface}) {
+      const Tally& x = sum == &all ? t : ts;
+      sum->moved += x.moved, sum->moved_changed += x.moved_changed, sum->table += x.table;
+      sum->table_changed += x.table_changed, sum->table_changed_covered += x.table_changed_covered;
+      sum->table_covered += x.table_covered;
+    }
   }
-  EXPECT_GE(static_cast<double>(moved_changed) / moved, 0.9);
-  EXPECT_LE(static_cast<double>(table_changed) / table, 0.05);
-  EXPECT_LE(static_cast<double>(table_surface) / table, 0.05);
+  std::printf("[ measured ] all pairs: moved %zu/%zu changed, table %zu/%zu changed of which %zu not covered; "
+              "with the surface %zu/%zu, %zu not covered\n",
+              all.moved_changed, all.moved, all.table_changed, all.table, all.table_false(),
+              all_surface.table_changed, all_surface.table, all_surface.table_false());
+  EXPECT_GE(static_cast<double>(all.moved_changed) / static_cast<double>(all.moved), 0.9);
+  EXPECT_LE(static_cast<double>(all.table_false()) / static_cast<double>(all.table), 0.01);
+  EXPECT_LE(static_cast<double>(all_surface.table_false()) / static_cast<double>(all.table), 0.01);
+  // The table supervoxels the moved objects came to cover are, most of them, seen changed.
+  EXPECT_GE(all.table_changed_covered * 10, all.table_covered * 8);
+}
+
+// The small box knocked over (learn9 → learn10: standing → lying) and the
+// reverse (learn10 → learn9: lying → standing up, toward the camera). Per
+// supervoxel of the box, measured at the defaults:
+//   learn9→10 (standing box, 15 supervoxels): 13 changed; the two that are
+//     not are the box's foot, which the lying box still fills;
+//   learn10→9 (lying box, 15 supervoxels): 15 changed — where the box stood
+//     up, its new front face covers what was its top;
+// table: 10/480 and 1/476 changed, every one covered by the box after.
+TEST(ChangeDetector, MosdBoxKnockedOverAndStoodUpAgainIsSeenBothWays) {
+  AFFMAP_REQUIRE_REAL_DATA();
+  for (const Pair& p : {Pair{"learn9", "learn10", 20}, Pair{"learn10", "learn9", 20}}) {
+    SCOPED_TRACE(p.before);
+    const core::Cloud before = load_cloud(real_data(std::string("mosd/") + p.before + ".pcd"));
+    const core::Cloud after = load_cloud(real_data(std::string("mosd/") + p.after + ".pcd"));
+    const core::Segmentation s = segment(before, SupervoxelOptions{});
+    const std::vector<ChangeResult> results = ChangeDetector().detect_all(before, after, s);
+    for (const core::Segment& seg : s.segments) {
+      if (truth_of(seg, before, after).object != p.moved) continue;
+      const ChangeResult& r = results[seg.id];
+      std::printf("[ measured ] %s->%s box supervoxel %u: %zu points, %zu gone, %zu covered, %zu occluded, "
+                  "%zu unseen: %.0f%% %s\n",
+                  p.before, p.after, seg.id, r.valid_points, r.gone_points, r.covered_points, r.occluded_points,
+                  r.unseen_points, 100.0 * r.fraction, !r.decided ? "undecided" : r.changed ? "changed" : "unchanged");
+    }
+    const Tally t = tally(p, before, after, s, results);
+    std::printf("[ measured ] %s->%s box %zu/%zu changed; table %zu/%zu changed, %zu of them covered by an "
+                "object after, %zu undecided\n",
+                p.before, p.after, t.moved_changed, t.moved, t.table_changed, t.table, t.table_changed_covered,
+                t.undecided);
+    EXPECT_GE(t.moved_changed * 10, t.moved * 8);
+    EXPECT_EQ(t.table_false(), 0u);
+  }
 }
 
 // PCL's grabber_sequences frames: the camera moves slightly, nothing else.
 // Measured false changes (supervoxels of the first frame flagged): frames
-// 0→1 22/995 = 2.2%, 1→2 43/989 = 4.3% (colour edges of the textured carpet
-// and a motion-blurred laptop); the bound is 5%.
+// 0→1 20/995 = 2.0%, 1→2 28/989 = 2.8% (colour edges of the textured carpet
+// and a motion-blurred laptop; 22 and 43 before points without depth after
+// stopped counting as gone); the bound is 5%. The camera's motion shifts
+// surfaces 1.5–3 cm and, on a wall seen at a grazing angle, a pixel's depth
+// by 3–10 cm: new_surface_distance (3 cm) keeps those from counting as
+// covered (at 1.5 cm, 82 and 268 supervoxels changed).
 TEST(ChangeDetector, GrabberSequenceCameraJitterRaisesFewFalseChanges) {
   AFFMAP_REQUIRE_REAL_DATA();
   const char* frames[] = {"pcl/frame_20121214T142255.814212.pcd", "pcl/frame_20121214T142256.068683.pcd",
