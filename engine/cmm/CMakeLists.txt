@@ -1,6 +1,7 @@
 affmap_library(affmap_engine_cmm
   SOURCES
     options.cpp
+    covariance_prior.cpp
     gaussian.cpp
     component.cpp
     intersection.cpp

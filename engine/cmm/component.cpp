@@ -7,7 +7,7 @@
 namespace affmap::engine::cmm {
 
 Component make_component(core::Label label, std::vector<std::size_t> members,
-                         const std::vector<core::Feature>& features, double initial_variance) {
+                         const std::vector<core::Feature>& features, const CovarianceRule& rule) {
   AFFMAP_CHECK(!members.empty());
   std::vector<const core::Feature*> points;
   points.reserve(members.size());
@@ -17,9 +17,15 @@ Component make_component(core::Label label, std::vector<std::size_t> members,
   }
   Component component;
   component.label = label;
-  component.gaussian = Gaussian::estimate(points, initial_variance);
+  component.gaussian = Gaussian::estimate(points, rule);
   component.members = std::move(members);
   return component;
+}
+
+Component make_component(core::Label label, std::vector<std::size_t> members,
+                         const std::vector<core::Feature>& features, double initial_variance) {
+  return make_component(label, std::move(members), features,
+                        CovarianceRule::paper(initial_variance));
 }
 
 }  // namespace affmap::engine::cmm

@@ -23,6 +23,11 @@ struct Component {
 
 /// Builds a component and estimates its Gaussian from the members' features.
 /// @param features the model's features, indexed by members
+/// @param rule how the covariance is formed (CovarianceRule)
+Component make_component(core::Label label, std::vector<std::size_t> members,
+                         const std::vector<core::Feature>& features, const CovarianceRule& rule);
+
+/// make_component() with the paper's rule, Σ = (S + c·I) / n.
 /// @param initial_variance c of Options
 Component make_component(core::Label label, std::vector<std::size_t> members,
                          const std::vector<core::Feature>& features, double initial_variance);

@@ -16,6 +16,9 @@ namespace {
 
 constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 constexpr double kMinusInf = -std::numeric_limits<double>::infinity();
+/// Variance per dimension the data density unit standardises the features
+/// to: the scale the paper's default c = 0.01 assumes (histogram features).
+constexpr double kReferenceVariance = 0.01;
 
 /// log(e^a + e^b), exact for −inf operands.
 double log_add_exp(double a, double b) {
@@ -44,9 +47,42 @@ std::size_t closest_in_metric_of(const std::vector<Component>& components,
 }  // namespace
 
 Model::Model(std::size_t dimension, Options options)
-    : dimension_(dimension), options_(options), rng_(options.seed) {
+    : dimension_(dimension), options_(options), moments_(dimension), rng_(options.seed) {
   if (dimension == 0) throw Error("cmm model dimension must be at least 1");
   options_.validate();
+  rules_[0] = rules_[1] = CovarianceRule::paper(options_.initial_variance);
+}
+
+bool Model::keeps_moments() const {
+  return options_.covariance == CovarianceEstimator::prior ||
+         options_.density_unit == DensityUnit::data;
+}
+
+void Model::update_priors(core::Label label) {
+  if (options_.covariance == CovarianceEstimator::prior) {
+    const double nu0 = options_.prior_strength * static_cast<double>(dimension_);
+    for (core::Label c : {core::Label::no_effect, core::Label::effect}) {
+      PriorScale& prior = priors_[core::to_int(c)];
+      // A class's own covariance moves with its own samples only; a borrowed
+      // one with any sample.
+      if (c != label && prior.source == PriorSource::own_class) continue;
+      prior = class_prior_scale(moments_, c);
+      rules_[core::to_int(c)] = CovarianceRule::prior(prior.psi, nu0);
+    }
+  }
+  if (options_.density_unit == DensityUnit::data) {
+    log_unit_ = 0.5 * static_cast<double>(dimension_) *
+                std::log(mean_variance(moments_) / kReferenceVariance);
+  }
+}
+
+std::optional<Predictive> Model::predictive(std::size_t n) const {
+  if (n <= dimension_) return std::nullopt;
+  if (options_.covariance == CovarianceEstimator::prior) {
+    return prior_predictive(n, dimension_,
+                            options_.prior_strength * static_cast<double>(dimension_));
+  }
+  return paper_predictive(n, dimension_);
 }
 
 Model Model::rebuild(std::size_t dimension, const Options& options,
@@ -75,8 +111,22 @@ void Model::add(const core::Feature& feature, core::Label label) {
   labels_.push_back(label);
 
   std::size_t k = closest_component(feature.cast<double>(), label, kNone);
+  if (keeps_moments()) {
+    const PriorSource other_before = priors_[core::to_int(core::opposite(label))].source;
+    moments_.add(feature, label);
+    update_priors(label);
+    if (options_.covariance == CovarianceEstimator::prior) {
+      // Ψ of the sample's class moved (and the other's, if it was borrowed):
+      // its components are re-estimated with it, k below with its new member.
+      for (std::size_t j = 0; j < components_.size(); ++j) {
+        Component& c = components_[j];
+        const bool moved = c.label == label || other_before != PriorSource::own_class;
+        if (j != k && moved) c.gaussian = c.gaussian.reestimated(rule(c.label));
+      }
+    }
+  }
   if (k == kNone) {
-    components_.push_back(make_component(label, {index}, features_, options_.initial_variance));
+    components_.push_back(make_component(label, {index}, features_, rule(label)));
     k = components_.size() - 1;
   } else {
     components_[k].members.push_back(index);
@@ -117,7 +167,7 @@ std::size_t Model::closest_component(const Eigen::VectorXd& x, core::Label label
 
 void Model::refit(std::size_t k) {
   Component& c = components_[k];
-  c = make_component(c.label, std::move(c.members), features_, options_.initial_variance);
+  c = make_component(c.label, std::move(c.members), features_, rule(c.label));
 }
 
 void Model::try_split_or_merge(std::size_t k) {
@@ -130,7 +180,10 @@ bool Model::try_split(std::size_t k) {
   if (component_count(candidate.label) >= static_cast<std::size_t>(options_.k_max)) return false;
   const std::size_t other = closest_in_metric_of(components_, k, core::opposite(candidate.label));
   if (other == kNone) return false;
-  if (!intersects(candidate, components_[other].gaussian.mean(), options_.alpha)) return false;
+  if (!intersects(candidate, components_[other].gaussian.mean(), options_.alpha,
+                  predictive(candidate.size()))) {
+    return false;
+  }
 
   std::vector<const core::Feature*> points;
   points.reserve(candidate.size());
@@ -145,10 +198,8 @@ bool Model::try_split(std::size_t k) {
     return members;
   };
   const core::Label label = candidate.label;
-  Component first = make_component(label, members_at(groups->first), features_,
-                                   options_.initial_variance);
-  Component second = make_component(label, members_at(groups->second), features_,
-                                    options_.initial_variance);
+  Component first = make_component(label, members_at(groups->first), features_, rule(label));
+  Component second = make_component(label, members_at(groups->second), features_, rule(label));
   components_[k] = std::move(first);
   components_.push_back(std::move(second));
   ++statistics_.splits;
@@ -160,13 +211,16 @@ bool Model::try_merge(std::size_t k) {
   if (candidate.size() <= dimension_) return false;
   const std::size_t other = closest_in_metric_of(components_, k, candidate.label);
   if (other == kNone) return false;
-  if (!intersects(candidate, components_[other].gaussian.mean(), options_.alpha)) return false;
+  if (!intersects(candidate, components_[other].gaussian.mean(), options_.alpha,
+                  predictive(candidate.size()))) {
+    return false;
+  }
 
   std::vector<std::size_t> members = candidate.members;
   const auto& more = components_[other].members;
   members.insert(members.end(), more.begin(), more.end());
-  components_[k] = make_component(candidate.label, std::move(members), features_,
-                                  options_.initial_variance);
+  components_[k] =
+      make_component(candidate.label, std::move(members), features_, rule(candidate.label));
   components_.erase(components_.begin() + static_cast<std::ptrdiff_t>(other));
   ++statistics_.merges;
   return true;
@@ -216,7 +270,7 @@ Scores Model::evaluate(const Eigen::MatrixXf& features) const {
     const double log_weight =
         std::log(static_cast<double>(c.size()) / class_size[core::to_int(c.label)]);
     for (Eigen::Index j = 0; j < mi; ++j) {
-      log_terms(j, ki) = log_weight + c.gaussian.log_density_from_d2(d2(j, ki));
+      log_terms(j, ki) = log_weight + c.gaussian.log_density_from_d2(d2(j, ki)) + log_unit_;
     }
   }
   // log Γ per class by log-sum-exp over its components, in component order.
@@ -233,6 +287,8 @@ Scores Model::evaluate(const Eigen::MatrixXf& features) const {
     return top + std::log(sum);
   };
 
+  std::vector<std::optional<Predictive>> laws;
+  for (const Component& c : components_) laws.push_back(predictive(c.size()));
   const bool effect_is_minority = class_size[1] <= class_size[0];
   const double log2 = std::log(2.0);
   Scores scores;
@@ -249,8 +305,8 @@ Scores Model::evaluate(const Eigen::MatrixXf& features) const {
     if (count > 0) {
       Eigen::Index k = 0;
       d2.row(j).minCoeff(&k);
-      c = membership_probability(components_[static_cast<std::size_t>(k)].size(), dimension_,
-                                 d2(j, k));
+      const auto& law = laws[static_cast<std::size_t>(k)];
+      c = law ? membership_probability(*law, dimension_, d2(j, k)) : 0.0;
     }
     const double u = cmm::uncertainty(p, effect_is_minority);
     scores.probability[j] = p;

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "engine/cmm/component.h"
+#include "engine/cmm/covariance_prior.h"
+#include "engine/cmm/intersection.h"
 #include "engine/cmm/options.h"
 #include "engine/core/feature.h"
 #include "engine/core/label.h"
@@ -56,10 +59,13 @@ class Model {
 
   /// Learns one sample. The sample joins the closest component of its class
   /// (squared Mahalanobis distance under each component), or founds the
-  /// class's first component with covariance c·I. Then SPLIT is tried on
-  /// that component and MERGE if it did not split; then the same on one
-  /// random component of each class (effect first), drawn from the model's
-  /// generator.
+  /// class's first component (covariance c·I, or ν₀Ψ_c/(1 + ν₀) under the
+  /// prior estimator). Under the prior estimator the sample then updates its
+  /// class's Ψ_c (and a class's borrowed one, see class_prior_scale()) and
+  /// every component of those classes is re-estimated with it. Then SPLIT is
+  /// tried on that component and MERGE if it did not split; then the same on
+  /// one random component of each class (effect first), drawn from the
+  /// model's generator.
   /// - SPLIT: when the class has fewer than k_max components and the closest
   ///   component of the other class has its mean in this one's prediction
   ///   ellipsoid, the samples are shared between two new components by the
@@ -68,7 +74,8 @@ class Model {
   /// - MERGE: when the closest other component of the same class has its
   ///   mean in this one's prediction ellipsoid, the two become one.
   /// "Closest" is by squared Mahalanobis distance of the other mean under
-  /// the candidate; both tests need n > p (intersects()).
+  /// the candidate; both tests need n > p (intersects(), with the predictive
+  /// of the covariance estimator, predictive()).
   /// @throw affmap::Error on a wrong size or a NaN/infinite value; the model
   ///        is then unchanged
   void add(const core::Feature& feature, core::Label label);
@@ -100,12 +107,26 @@ class Model {
   const std::vector<core::Feature>& features() const { return features_; }
   const std::vector<core::Label>& labels() const { return labels_; }
   const Statistics& statistics() const { return statistics_; }
+  /// Ψ_c of the components of a class (covariance_prior.h), from the
+  /// samples seen so far; estimated under the prior estimator only, otherwise
+  /// empty.
+  const PriorScale& prior_scale(core::Label label) const { return priors_[core::to_int(label)]; }
+  /// The law of a new sample's d² under a component of n samples, which the
+  /// intersection test and the confidence use: the paper's F(p, n−p), or the
+  /// prior estimator's F(p, ν₀+n−p+1); none when n ≤ p.
+  std::optional<Predictive> predictive(std::size_t n) const;
+  /// What is added to the log of every class density: 0 in feature units,
+  /// (p/2)·log(v̄ / 0.01) in data units, v̄ the mean variance per dimension of
+  /// all samples seen (mean_variance()): the densities of features rescaled
+  /// to a variance of 0.01 (Options::density_unit).
+  double log_density_unit() const { return log_unit_; }
 
   /// The complete state: options, dimension, every sample, every
   /// component's members, the generator's state and the statistics. Means
   /// and covariances are re-estimated from the members on load with the same
-  /// arithmetic, so a restored model predicts bit-identically and continues
-  /// training identically.
+  /// arithmetic (and the class moments and Ψ_c from the samples in order),
+  /// so a restored model predicts bit-identically and continues training
+  /// identically.
   nlohmann::json to_json() const;
   /// @throw affmap::Error naming the first thing wrong (path and value) on a
   ///        state that is malformed, inconsistent or from a newer version
@@ -120,6 +141,10 @@ class Model {
   std::size_t closest_component(const Eigen::VectorXd& x, core::Label label,
                                 std::size_t exclude) const;
   void refit(std::size_t k);
+  bool keeps_moments() const;
+  /// Ψ_c and the covariance rules of the classes whose Ψ_c moved after a
+  /// sample of `label` joined moments_, and the density unit.
+  void update_priors(core::Label label);
   void try_split_or_merge(std::size_t k);
   bool try_split(std::size_t k);
   bool try_merge(std::size_t k);
@@ -130,6 +155,14 @@ class Model {
   std::vector<core::Feature> features_;
   std::vector<core::Label> labels_;
   std::vector<Component> components_;
+  /// Moments of every sample, in order (only kept when keeps_moments()).
+  SampleMoments moments_;
+  PriorScale priors_[2];
+  /// How every component's covariance is formed now, per class.
+  CovarianceRule rules_[2];
+  const CovarianceRule& rule(core::Label label) const { return rules_[core::to_int(label)]; }
+  /// log_density_unit()
+  double log_unit_ = 0.0;
   core::Rng rng_;
   Statistics statistics_;
 };

@@ -117,6 +117,15 @@ Model Model::from_json(const nlohmann::json& json) {
     model.labels_.push_back(as_label(labels[i], "labels[" + std::to_string(i) + "]"));
   }
 
+  // The moments of the samples in order, and Ψ_c from them, as training left them.
+  if (model.keeps_moments()) {
+    for (std::size_t i = 0; i < model.features_.size(); ++i) {
+      model.moments_.add(model.features_[i], model.labels_[i]);
+    }
+    // Both classes' Ψ_c are computed: neither has one yet.
+    if (!model.features_.empty()) model.update_priors(model.labels_.back());
+  }
+
   const auto& components = field(json, "components", "");
   if (!components.is_array()) fail("components must be an array");
   std::vector<int> owner(model.features_.size(), -1);
@@ -152,7 +161,7 @@ Model Model::from_json(const nlohmann::json& json) {
            std::string(core::to_string(label)));
     }
     model.components_.push_back(
-        make_component(label, std::move(members), model.features_, options.initial_variance));
+        make_component(label, std::move(members), model.features_, model.rule(label)));
   }
   for (std::size_t i = 0; i < owner.size(); ++i) {
     if (owner[i] == -1) fail("sample " + std::to_string(i) + " belongs to no component");

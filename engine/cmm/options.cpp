@@ -16,6 +16,16 @@ std::string show(double value) {
   return out.str();
 }
 
+double number(const std::string& key, const nlohmann::json& value) {
+  if (!value.is_number()) throw Error("cmm option " + key + " must be a number");
+  return value.get<double>();
+}
+
+std::string text(const std::string& key, const nlohmann::json& value) {
+  if (!value.is_string()) throw Error("cmm option " + key + " must be a string");
+  return value.get<std::string>();
+}
+
 }  // namespace
 
 void Options::validate() const {
@@ -28,12 +38,44 @@ void Options::validate() const {
   if (!(initial_variance > 0.0 && initial_variance <= 1e6) || !std::isfinite(initial_variance)) {
     throw Error("cmm option initial_variance must be in (0, 1e6], got " + show(initial_variance));
   }
+  if (!(prior_strength >= 0.05 && prior_strength <= 100.0)) {
+    throw Error("cmm option prior_strength must be in [0.05, 100], got " + show(prior_strength));
+  }
+  if (covariance != CovarianceEstimator::paper && covariance != CovarianceEstimator::prior) {
+    throw Error("cmm option covariance has an invalid value " +
+                std::to_string(static_cast<int>(covariance)));
+  }
+  if (density_unit != DensityUnit::feature && density_unit != DensityUnit::data) {
+    throw Error("cmm option density_unit has an invalid value " +
+                std::to_string(static_cast<int>(density_unit)));
+  }
+}
+
+const char* to_string(CovarianceEstimator estimator) {
+  return estimator == CovarianceEstimator::prior ? "prior" : "paper";
+}
+
+const char* to_string(DensityUnit unit) { return unit == DensityUnit::data ? "data" : "feature"; }
+
+CovarianceEstimator covariance_estimator_from_string(const std::string& name) {
+  if (name == "paper") return CovarianceEstimator::paper;
+  if (name == "prior") return CovarianceEstimator::prior;
+  throw Error("cmm option covariance must be \"paper\" or \"prior\", got \"" + name + "\"");
+}
+
+DensityUnit density_unit_from_string(const std::string& name) {
+  if (name == "feature") return DensityUnit::feature;
+  if (name == "data") return DensityUnit::data;
+  throw Error("cmm option density_unit must be \"feature\" or \"data\", got \"" + name + "\"");
 }
 
 nlohmann::json to_json(const Options& options) {
   return {{"alpha", options.alpha},
           {"k_max", options.k_max},
+          {"covariance", to_string(options.covariance)},
           {"initial_variance", options.initial_variance},
+          {"prior_strength", options.prior_strength},
+          {"density_unit", to_string(options.density_unit)},
           {"seed", options.seed}};
 }
 
@@ -41,9 +83,16 @@ Options options_from_json(const nlohmann::json& json) {
   if (!json.is_object()) throw Error("cmm options must be a JSON object");
   Options options;
   for (const auto& [key, value] : json.items()) {
-    if (key == "alpha" || key == "initial_variance") {
-      if (!value.is_number()) throw Error("cmm option " + key + " must be a number");
-      (key == "alpha" ? options.alpha : options.initial_variance) = value.get<double>();
+    if (key == "alpha") {
+      options.alpha = number(key, value);
+    } else if (key == "initial_variance") {
+      options.initial_variance = number(key, value);
+    } else if (key == "prior_strength") {
+      options.prior_strength = number(key, value);
+    } else if (key == "covariance") {
+      options.covariance = covariance_estimator_from_string(text(key, value));
+    } else if (key == "density_unit") {
+      options.density_unit = density_unit_from_string(text(key, value));
     } else if (key == "k_max") {
       if (!value.is_number_integer()) throw Error("cmm option k_max must be an integer");
       const auto k = value.get<long long>();
@@ -58,7 +107,8 @@ Options options_from_json(const nlohmann::json& json) {
       options.seed = value.get<std::uint64_t>();
     } else {
       throw Error("unknown cmm option \"" + key +
-                  "\" (expected alpha, k_max, initial_variance, seed)");
+                  "\" (expected alpha, k_max, covariance, initial_variance, prior_strength, "
+                  "density_unit, seed)");
     }
   }
   options.validate();

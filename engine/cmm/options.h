@@ -3,10 +3,35 @@
 /// Parameters of the Collaborative Mixture Models classifier.
 
 #include <cstdint>
+#include <string>
 
 #include <nlohmann/json_fwd.hpp>
 
 namespace affmap::engine::cmm {
+
+/// How a component's covariance is estimated from its n members, whose
+/// scatter about their mean is S = Σᵢ(xᵢ−μ)(xᵢ−μ)ᵀ (see gaussian.h).
+enum class CovarianceEstimator {
+  /// The seed paper's: Σ = (S + c·I) / n, with c = initial_variance.
+  paper,
+  /// Shrunk toward a prior scale Ψ estimated from every sample seen:
+  /// Σ = (S + ν₀·Ψ) / (n + ν₀), ν₀ = prior_strength · p (covariance_prior.h).
+  /// Free of any variance set by the user, and invariant to the features'
+  /// scale.
+  prior,
+};
+
+/// The unit the class densities Γ(x) are measured in, which sets what the
+/// "1 +" terms of P(e|x) = (1 + Γe) / (2 + Γe + Γē) weigh.
+enum class DensityUnit {
+  /// Per unit volume of feature space (the seed paper): P depends on the
+  /// features' scale.
+  feature,
+  /// Per the effective volume of the prior Gaussian N(·; Ψ), exp of its
+  /// entropy, |2πeΨ|^½: the "1" is the density a single Gaussian over all the
+  /// data gives a typical sample, and P is invariant to the features' scale.
+  data,
+};
 
 /// Every parameter of a Model, with the seed paper's defaults.
 struct Options {
@@ -17,12 +42,21 @@ struct Options {
   /// Maximum number of components per class (seed paper: 4). At K_max a
   /// class's components only merge. Range [1, 64].
   int k_max = 4;
-  /// Variance c of the isotropic covariance c·I of a component created from
-  /// one sample, in squared feature units. It is also the prior the sample
-  /// covariance is shrunk toward with the weight of one sample, which keeps
-  /// every covariance positive definite: Σ = ((n−1)·S + c·I) / n.
-  /// Range (0, 1e6].
+  /// Covariance estimator of every component (the seed paper's by default).
+  CovarianceEstimator covariance = CovarianceEstimator::paper;
+  /// Paper estimator only: variance c of the isotropic covariance c·I of a
+  /// component created from one sample, in squared feature units. It is also
+  /// the prior the sample covariance is shrunk toward with the weight of one
+  /// sample, which keeps every covariance positive definite:
+  /// Σ = ((n−1)·S + c·I) / n. Range (0, 1e6].
   double initial_variance = 0.01;
+  /// Prior estimator only: the weight ν₀ of the prior scale Ψ, in samples,
+  /// as a multiple of the dimension p (ν₀ = prior_strength · p): a component
+  /// of n = ν₀ samples is half its own scatter, half the prior. Range
+  /// [0.05, 100].
+  double prior_strength = 1.0;
+  /// Unit of the densities in P(e|x) (feature: the seed paper's).
+  DensityUnit density_unit = DensityUnit::feature;
   /// Seed of the model's random generator (the random component picked for a
   /// split/merge attempt after each update).
   std::uint64_t seed = 0;
@@ -31,12 +65,25 @@ struct Options {
   void validate() const;
 };
 
-/// {"alpha":…, "k_max":…, "initial_variance":…, "seed":…}
+/// "paper" / "prior"
+const char* to_string(CovarianceEstimator estimator);
+/// "feature" / "data"
+const char* to_string(DensityUnit unit);
+
+/// {"alpha":…, "k_max":…, "covariance":…, "initial_variance":…,
+///  "prior_strength":…, "density_unit":…, "seed":…}
 nlohmann::json to_json(const Options& options);
 
 /// Reads the fields present over the defaults, then validates.
 /// @throw affmap::Error on an unknown key, a wrong type or an out-of-range value,
 ///        naming the key
 Options options_from_json(const nlohmann::json& json);
+
+/// Parses a covariance estimator's name.
+/// @throw affmap::Error naming the value and the accepted ones
+CovarianceEstimator covariance_estimator_from_string(const std::string& name);
+/// Parses a density unit's name.
+/// @throw affmap::Error naming the value and the accepted ones
+DensityUnit density_unit_from_string(const std::string& name);
 
 }  // namespace affmap::engine::cmm

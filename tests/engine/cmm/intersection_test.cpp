@@ -56,6 +56,30 @@ TEST(MembershipProbability, EvenDimensionsMatchBoostsIncompleteBeta) {
   }
 }
 
+TEST(PriorPredictive, IsTheFDistributionWithThePriorsDegreesOfFreedom) {
+  // d² = (ν₀+n)p(n+1)/(n·dof) · F,  F ~ F(p, dof),  dof = ν₀ + n − p + 1.
+  for (std::size_t p : {3u, 48u}) {
+    for (std::size_t n : {std::size_t{1}, p / 2, p + 1, 5 * p}) {
+      const double nu0 = static_cast<double>(p);
+      const Predictive law = prior_predictive(n, p, nu0);
+      const double dof = nu0 + static_cast<double>(n) - static_cast<double>(p) + 1.0;
+      EXPECT_EQ(law.dof, dof);
+      EXPECT_NEAR(law.scale, (nu0 + n) * p * (n + 1.0) / (n * dof), 1e-9 * law.scale);
+      const boost::math::fisher_f f(static_cast<double>(p), dof);
+      for (double d2 : {0.0, 0.5 * p, 1.0 * p, 3.0 * p}) {
+        const double expected = boost::math::cdf(boost::math::complement(f, d2 / law.scale));
+        EXPECT_NEAR(membership_probability(law, p, d2), expected, 1e-12 + 1e-10 * expected);
+      }
+      const double threshold = intersection_threshold(law, p, 0.6);
+      EXPECT_NEAR(membership_probability(law, p, threshold), 0.6, 1e-9);
+    }
+  }
+  // The paper's predictive through the same functions.
+  const Predictive paper = paper_predictive(60, 48);
+  EXPECT_EQ(intersection_threshold(paper, 48, 0.6), intersection_threshold(60, 48, 0.6));
+  EXPECT_EQ(membership_probability(paper, 48, 30.0), membership_probability(60, 48, 30.0));
+}
+
 TEST(Intersects, NeedsMoreSamplesThanDimensions) {
   std::vector<core::Feature> features;
   for (int i = 0; i < 3; ++i) features.push_back(testing::point({float(i), float(i % 2)}));

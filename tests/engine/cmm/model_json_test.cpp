@@ -44,6 +44,24 @@ Trained trained_2d_with_splits(std::size_t n) {
   return {std::move(model), std::move(rest)};
 }
 
+// 48-d overlapping mixtures under the prior estimator (splits and merges
+// within the first hundred samples).
+Trained trained_prior(std::size_t n, DensityUnit unit) {
+  Options options;
+  options.covariance = CovarianceEstimator::prior;
+  options.density_unit = unit;
+  options.seed = 5;
+  testing::MixtureSpec spec;
+  spec.between = 0.03;
+  testing::Mixture mixture(spec, 8);
+  testing::Stream s = mixture.draw(n + 100);
+  Model model(48, options);
+  for (std::size_t i = 0; i < n; ++i) model.add(s.features[i], s.labels[i]);
+  testing::Stream rest{{s.features.begin() + static_cast<std::ptrdiff_t>(n), s.features.end()},
+                       {s.labels.begin() + static_cast<std::ptrdiff_t>(n), s.labels.end()}};
+  return {std::move(model), std::move(rest)};
+}
+
 void expect_round_trip_exact(const Trained& t) {
   const std::string text = t.model.to_json_string();
   const Model restored = Model::from_json_string(text);
@@ -68,6 +86,38 @@ TEST(ModelJson, RoundTripIsExactWithSplits) {
   const Trained t = trained_2d_with_splits(200);
   ASSERT_GE(t.model.statistics().splits, 1u);
   expect_round_trip_exact(t);
+}
+
+TEST(ModelJson, RoundTripIsExactWithThePriorEstimator) {
+  for (DensityUnit unit : {DensityUnit::feature, DensityUnit::data}) {
+    const Trained t = trained_prior(150, unit);
+    ASSERT_GE(t.model.statistics().splits, 1u);
+    expect_round_trip_exact(t);
+    const Model restored = Model::from_json_string(t.model.to_json_string());
+    EXPECT_EQ(restored.log_density_unit(), t.model.log_density_unit());
+    for (core::Label label : {Label::effect, Label::no_effect}) {
+      EXPECT_EQ(restored.prior_scale(label).psi, t.model.prior_scale(label).psi);
+    }
+  }
+}
+
+TEST(ModelJson, PriorEstimatorContinuesIdenticallyFromAnyPoint) {
+  // Early cuts restore classes whose Ψ is still borrowed from the others.
+  for (std::size_t cut : {1u, 2u, 3u, 7u, 60u, 120u}) {
+    Trained t = trained_prior(cut, DensityUnit::data);
+    Model resumed = Model::from_json_string(t.model.to_json_string());
+    for (std::size_t i = 0; i < t.rest.features.size(); ++i) {
+      t.model.add(t.rest.features[i], t.rest.labels[i]);
+      resumed.add(t.rest.features[i], t.rest.labels[i]);
+    }
+    EXPECT_EQ(resumed.to_json_string(), t.model.to_json_string()) << "cut " << cut;
+    const Eigen::MatrixXf q = testing::as_matrix(t.rest.features);
+    const Scores a = t.model.evaluate(q), b = resumed.evaluate(q);
+    for (Eigen::Index i = 0; i < q.cols(); ++i) {
+      ASSERT_EQ(a.probability[i], b.probability[i]) << "cut " << cut;
+      ASSERT_EQ(a.confidence[i], b.confidence[i]) << "cut " << cut;
+    }
+  }
 }
 
 TEST(ModelJson, EmptyModelRoundTrips) {
