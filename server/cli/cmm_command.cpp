@@ -27,6 +27,8 @@ struct TrainArgs {
   std::string queries;
   std::string out;
   Options options;
+  std::string covariance = engine::cmm::to_string(Options{}.covariance);
+  std::string density_unit = engine::cmm::to_string(Options{}.density_unit);
 };
 
 struct PredictArgs {
@@ -79,7 +81,9 @@ std::string read_file(const std::string& path) {
   return text.str();
 }
 
-void run_train(const TrainArgs& args) {
+void run_train(TrainArgs args) {
+  args.options.covariance = engine::cmm::covariance_estimator_from_string(args.covariance);
+  args.options.density_unit = engine::cmm::density_unit_from_string(args.density_unit);
   args.options.validate();
   const FeatureTable samples = read_labelled_csv(args.samples);
   std::optional<FeatureTable> queries;
@@ -103,10 +107,11 @@ void run_train(const TrainArgs& args) {
     std::printf("\n");
   }
   std::fflush(stdout);
-  spdlog::info("trained on {} samples ({} effect, {} no effect) in {:.3f} s: {} + {} components, "
-               "{} splits, {} merges",
+  spdlog::info("trained on {} samples ({} effect, {} no effect) in {:.3f} s with the {} covariance "
+               "estimator: {} + {} components, {} splits, {} merges",
                model.sample_count(), model.sample_count(core::Label::effect),
                model.sample_count(core::Label::no_effect), seconds,
+               engine::cmm::to_string(model.options().covariance),
                model.component_count(core::Label::effect),
                model.component_count(core::Label::no_effect), model.statistics().splits,
                model.statistics().merges);
@@ -154,8 +159,19 @@ void add_cmm_command(CLI::App& app) {
       ->capture_default_str();
   train->add_option("--kmax", train_args->options.k_max, "maximum components per class")
       ->capture_default_str();
+  train->add_option("--covariance", train_args->covariance,
+                    "covariance estimator: paper, (S + c*I)/n with c = --initial-variance; or "
+                    "prior, (S + nu0*Psi)/(n + nu0) with Psi estimated from the class's samples")
+      ->capture_default_str();
   train->add_option("--initial-variance", train_args->options.initial_variance,
-                    "variance c of a one-sample component c*I")
+                    "paper estimator: variance c of a one-sample component c*I")
+      ->capture_default_str();
+  train->add_option("--prior-strength", train_args->options.prior_strength,
+                    "prior estimator: nu0 / dimension, the weight of Psi in samples per dimension")
+      ->capture_default_str();
+  train->add_option("--density-unit", train_args->density_unit,
+                    "unit of the densities in P(e|x): feature (per unit feature volume) or data "
+                    "(features rescaled to a mean variance of 0.01)")
       ->capture_default_str();
   train->add_option("--seed", train_args->options.seed, "seed of the model's generator")
       ->capture_default_str();
