@@ -8,7 +8,7 @@
 ///   T²(x) = (x−μ)ᵀ Σ⁻¹ (x−μ) · n(n−p) / ((n−1) p (n+1))  ~  F(p, n−p),
 /// which is defined only when n > p. That is the posterior predictive of a
 /// normal-inverse-Wishart model under a flat prior (Σ = S/(n−1)). Under the
-/// prior estimator, Σ = (S + ν₀Ψ)/(n + ν₀), the same predictive has
+/// prior estimator, Σ = (S + ν₀Ψ_c)/(n + ν₀), the same predictive has
 /// ν₀ + n − p + 1 degrees of freedom instead of n − p:
 ///   (x−μ)ᵀ Σ⁻¹ (x−μ) · n(ν₀+n−p+1) / ((ν₀+n) p (n+1))  ~  F(p, ν₀+n−p+1).
 

@@ -14,10 +14,10 @@ namespace affmap::engine::cmm {
 enum class CovarianceEstimator {
   /// The seed paper's: Σ = (S + c·I) / n, with c = initial_variance.
   paper,
-  /// Shrunk toward a prior scale Ψ estimated from every sample seen:
-  /// Σ = (S + ν₀·Ψ) / (n + ν₀), ν₀ = prior_strength · p (covariance_prior.h).
-  /// Free of any variance set by the user, and invariant to the features'
-  /// scale.
+  /// Shrunk toward a prior scale Ψ_c estimated from all the samples of the
+  /// component's class: Σ = (S + ν₀·Ψ_c) / (n + ν₀), ν₀ = prior_strength · p
+  /// (covariance_prior.h). Free of any variance set by the user; distances,
+  /// tests and decisions are invariant to the features' scale.
   prior,
 };
 
@@ -27,9 +27,11 @@ enum class DensityUnit {
   /// Per unit volume of feature space (the seed paper): P depends on the
   /// features' scale.
   feature,
-  /// Per the effective volume of the prior Gaussian N(·; Ψ), exp of its
-  /// entropy, |2πeΨ|^½: the "1" is the density a single Gaussian over all the
-  /// data gives a typical sample, and P is invariant to the features' scale.
+  /// The densities of the features rescaled to a mean variance of 0.01 per
+  /// dimension (the scale the paper's c = 0.01 assumes): log Γ is raised by
+  /// (p/2)·log(v̄/0.01), v̄ the mean variance per dimension of all samples seen
+  /// (mean_variance()). With the prior estimator, P is then invariant to the
+  /// features' scale too; at v̄ ≈ 0.01 it is the feature unit's.
   data,
 };
 
@@ -50,7 +52,7 @@ struct Options {
   /// sample, which keeps every covariance positive definite:
   /// Σ = ((n−1)·S + c·I) / n. Range (0, 1e6].
   double initial_variance = 0.01;
-  /// Prior estimator only: the weight ν₀ of the prior scale Ψ, in samples,
+  /// Prior estimator only: the weight ν₀ of the prior scale Ψ_c, in samples,
   /// as a multiple of the dimension p (ν₀ = prior_strength · p): a component
   /// of n = ν₀ samples is half its own scatter, half the prior. Range
   /// [0.05, 100].
