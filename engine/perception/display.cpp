@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include <opencv2/core.hpp>
@@ -143,6 +144,24 @@ void write_png(const std::string& path, const core::Image& image) {
     throw Error("cannot write \"" + path + "\": " + e.what());
   }
   if (!ok) throw Error("cannot write \"" + path + "\" (is the folder writable and the extension .png?)");
+}
+
+core::Image read_image(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw Error("cannot read \"" + path + "\": no such file");
+  cv::Mat bgr;
+  try {
+    bgr = cv::imread(path, cv::IMREAD_COLOR);
+  } catch (const cv::Exception& e) {
+    throw Error("cannot read \"" + path + "\": " + e.what());
+  }
+  if (bgr.empty()) throw Error("cannot read \"" + path + "\" as an image (missing, unreadable or not an image)");
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  core::Image image(rgb.cols, rgb.rows);
+  for (int y = 0; y < rgb.rows; ++y) {
+    std::copy_n(rgb.ptr<std::uint8_t>(y), 3 * rgb.cols, image.rgb.begin() + 3 * static_cast<std::ptrdiff_t>(y) * rgb.cols);
+  }
+  return image;
 }
 
 }  // namespace affmap::engine::perception

@@ -52,4 +52,8 @@ core::Image top_view(const core::Cloud& cloud, float pixel_size = 0.004f);
 /// @throw affmap::Error when the image is empty or cannot be written, naming the path
 void write_png(const std::string& path, const core::Image& image);
 
+/// Reads an 8-bit colour image (PNG, JPEG, ...: OpenCV) as RGB.
+/// @throw affmap::Error when the file is missing or not an image, naming the path
+core::Image read_image(const std::string& path);
+
 }  // namespace affmap::engine::perception

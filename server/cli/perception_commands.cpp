@@ -1,5 +1,6 @@
 #include "server/cli/perception_commands.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <limits>
@@ -15,6 +16,7 @@
 #include "engine/perception/cloud_io.h"
 #include "engine/perception/display.h"
 #include "engine/perception/features.h"
+#include "engine/perception/screen_locator.h"
 #include "engine/perception/supervoxels.h"
 #include "engine/perception/workspace.h"
 
@@ -124,7 +126,7 @@ void run_change(const ChangeArgs& a) {
   const perception::ChangeDetector detector(a.change);
   const perception::WorkspaceBox box = box_of(a.common);
   const core::Cloud before = perception::crop(perception::load_cloud(a.before), box);
-  const core::Cloud after = perception::crop(perception::load_cloud(a.after), box);
+  const core::Cloud after = detector.crop_after(perception::load_cloud(a.after), before, box);
   const double t_load = lap.next();
   const core::Segmentation s = perception::segment(before, a.common.supervoxels);
   const double t_segment = lap.next();
@@ -136,13 +138,67 @@ void run_change(const ChangeArgs& a) {
   const Eigen::Vector3f c = s.segments[*target].centroid;
   std::printf("supervoxel %u at (%.3f, %.3f, %.3f), %.3f m from the query\n", *target, c.x(), c.y(),
               c.z(), (c - at).norm());
-  std::printf("changed: %s  (%zu of %zu visible points gone, %.1f%%; %zu occluded; threshold %.0f%%)\n",
-              r.changed ? "yes" : "no", r.gone_points, r.valid_points - r.occluded_points,
-              100.0 * r.fraction, r.occluded_points, 100.0 * detector.options().min_fraction);
+  std::printf("changed: %s  (%zu gone and %zu covered of %zu points with evidence, %.1f%%; %zu occluded, "
+              "%zu unseen; threshold %.0f%%)\n",
+              !r.decided ? "undecided" : r.changed ? "yes" : "no", r.gone_points, r.covered_points, r.evidence(),
+              100.0 * r.fraction, r.occluded_points, r.unseen_points, 100.0 * detector.options().min_fraction);
   std::printf("time ms: load+crop %.1f  supervoxels %.1f  change %.1f\n", t_load, t_segment, t_detect);
 }
 
+struct ScreenArgs {
+  std::string image;
+  std::vector<int> region;  // empty, or x y width height
+  int repetitions = 1;
+};
+
+void run_screen(const ScreenArgs& a) {
+  if (a.repetitions < 1 || a.repetitions > 1000) {
+    throw Error("--repetitions must be in [1, 1000], got " + std::to_string(a.repetitions));
+  }
+  const core::Image image = perception::read_image(a.image);
+  perception::ScreenOptions options;
+  if (a.region.size() == 4) options.region = {a.region[0], a.region[1], a.region[2], a.region[3]};
+  options.validate();
+  if (!options.region.is_set()) {
+    std::vector<double> ms;
+    perception::ScreenLocation where;
+    for (int k = 0; k < a.repetitions; ++k) {
+      Lap lap;
+      where = perception::locate_screen(image, options);
+      ms.push_back(lap.next());
+    }
+    std::sort(ms.begin(), ms.end());
+    for (const perception::ScreenCandidate& c : where.candidates) {
+      std::printf("candidate %s%s%s\n", perception::describe(c).c_str(), c.rejected.empty() ? ": the display" : ": ",
+                  c.rejected.c_str());
+    }
+    std::printf("time ms: locate %.2f (median of %d, %dx%d image)\n", ms[ms.size() / 2], a.repetitions, image.width,
+                image.height);
+    if (!where.region) {
+      std::printf("no status display found: %s\n", where.why_not.c_str());
+      return;
+    }
+    options.region = *where.region;
+  }
+  const perception::ScreenReading r = perception::read_screen(image, options);
+  std::printf("region x %d, y %d, %dx%d reads %s (red %.0f%%, green %.0f%%)\n", options.region.x, options.region.y,
+              options.region.width, options.region.height, std::string(perception::to_string(r.state)).c_str(),
+              100.0 * r.red, 100.0 * r.green);
+}
+
 }  // namespace
+
+void add_screen_command(CLI::App& app) {
+  auto args = std::make_shared<ScreenArgs>();
+  CLI::App* cmd = app.add_subcommand("screen", "find the status display in a camera image and read its colour");
+  cmd->add_option("image", args->image, "RGB image (.png, e.g. from affmap sim snapshot --png)")->required();
+  cmd->add_option("--region", args->region, "read this rectangle instead: X,Y,WIDTH,HEIGHT in pixels")
+      ->delimiter(',')
+      ->expected(4);
+  cmd->add_option("--repetitions", args->repetitions, "locate this many times, print the median time")
+      ->capture_default_str();
+  cmd->callback([args] { run_screen(*args); });
+}
 
 void add_segment_command(CLI::App& app) {
   auto args = std::make_shared<SegmentArgs>();
@@ -173,6 +229,7 @@ void add_change_command(CLI::App& app) {
 void add_perception_commands(CLI::App& app) {
   add_segment_command(app);
   add_change_command(app);
+  add_screen_command(app);
 }
 
 }  // namespace affmap::server::cli

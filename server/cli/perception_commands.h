@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// `affmap segment` and `affmap change`: the perception pipeline on cloud
-/// files (PCD/PLY), printing counts and per-stage times.
+/// `affmap segment`, `affmap change` and `affmap screen`: the perception
+/// pipeline on cloud and image files, printing counts and per-stage times.
 
 #include <CLI/App.hpp>
 
@@ -18,7 +18,12 @@ void add_segment_command(CLI::App& app);
 /// changed in AFTER.
 void add_change_command(CLI::App& app);
 
-/// Both of the above.
+/// Adds `screen IMAGE [--region X,Y,W,H] [--repetitions N]`: locates the
+/// status display (screen_locator.h), printing every candidate and why it
+/// was or was not taken, the time to locate, and the colour read there.
+void add_screen_command(CLI::App& app);
+
+/// All of the above.
 void add_perception_commands(CLI::App& app);
 
 }  // namespace affmap::server::cli
