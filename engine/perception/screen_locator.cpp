@@ -127,6 +127,53 @@ ScreenCandidate examine(const cv::Mat& labels, int label, const cv::Rect& box, i
   return c;
 }
 
+/// `rgb` median-filtered into a new buffer (never the caller's pixels), or
+/// `rgb` itself when the aperture is 1.
+cv::Mat median_filtered(const cv::Mat& rgb, int aperture) {
+  if (aperture <= 1) return rgb;
+  cv::Mat filtered;
+  cv::medianBlur(rgb, filtered, aperture);
+  return filtered;
+}
+
+/// 255 where an allowed pixel of `rgb` is red (green), as read_screen()
+/// classes pixels. 8-bit all through: a float copy of a whole 512 × 424
+/// image costs more than everything else here.
+void colour_masks(const cv::Mat& rgb, const cv::Mat& allowed, const ScreenOptions& options, cv::Mat* red,
+                  cv::Mat* green) {
+  *red = cv::Mat::zeros(rgb.size(), CV_8U);
+  *green = cv::Mat::zeros(rgb.size(), CV_8U);
+  for (int v = 0; v < rgb.rows; ++v) {
+    const std::uint8_t* row = rgb.ptr<std::uint8_t>(v);
+    const std::uint8_t* ok = allowed.ptr<std::uint8_t>(v);
+    std::uint8_t* r = red->ptr<std::uint8_t>(v);
+    std::uint8_t* g = green->ptr<std::uint8_t>(v);
+    for (int u = 0; u < rgb.cols; ++u) {
+      if (!ok[u]) continue;
+      const ScreenState s = internal::pixel_class(internal::hsv_of(row + 3 * u), options);
+      r[u] = s == ScreenState::red ? 255 : 0;
+      g[u] = s == ScreenState::green ? 255 : 0;
+    }
+  }
+}
+
+/// Why none of `candidates` (largest first) is the display.
+std::string why_not(const std::vector<ScreenCandidate>& candidates, int largest, const ScreenLocatorOptions& o) {
+  const std::string where = o.within_workspace ? " inside the workspace" : "";
+  if (candidates.empty()) {
+    return "no red or green region of " + std::to_string(o.min_area) + " pixels or more" + where +
+           (largest ? " (the largest has " + std::to_string(largest) + ")" : "");
+  }
+  std::string out = std::to_string(candidates.size()) + " red or green region" + (candidates.size() > 1 ? "s" : "") +
+                    where + ", none a display:";
+  constexpr std::size_t kShown = 3;
+  for (std::size_t i = 0; i < std::min(kShown, candidates.size()); ++i) {
+    out += (i ? "; " : " ") + describe(candidates[i]) + ": " + candidates[i].rejected;
+  }
+  if (candidates.size() > kShown) out += "; ...";
+  return out;
+}
+
 }  // namespace
 
 std::string describe(const ScreenCandidate& c) {
@@ -145,22 +192,9 @@ ScreenLocation locate_screen(const core::Image& image, const ScreenOptions& opti
   const ScreenLocatorOptions& o = options.locate;
   const cv::Mat allowed = allowed_pixels(image, o, registered, workspace);
   const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
-  // 8-bit all through: a float copy of a whole 512 × 424 image costs more
-  // than everything else here.
-  cv::Mat filtered;  // never the caller's pixels: medianBlur into a new buffer
-  if (options.median_aperture > 1) cv::medianBlur(rgb, filtered, options.median_aperture);
-  else filtered = rgb;
-  cv::Mat red = cv::Mat::zeros(filtered.size(), CV_8U), green = cv::Mat::zeros(filtered.size(), CV_8U);
-  for (int v = 0; v < filtered.rows; ++v) {
-    const std::uint8_t* row = filtered.ptr<std::uint8_t>(v);
-    const std::uint8_t* ok = allowed.ptr<std::uint8_t>(v);
-    for (int u = 0; u < filtered.cols; ++u) {
-      if (!ok[u]) continue;
-      const ScreenState s = internal::pixel_class(internal::hsv_of(row + 3 * u), options);
-      if (s == ScreenState::red) red.at<std::uint8_t>(v, u) = 255;
-      if (s == ScreenState::green) green.at<std::uint8_t>(v, u) = 255;
-    }
-  }
+  const cv::Mat filtered = median_filtered(rgb, options.median_aperture);
+  cv::Mat red, green;
+  colour_masks(filtered, allowed, options, &red, &green);
   ScreenLocation out;
   int largest = 0;
   for (const auto& [mask, colour] : {std::pair{red, ScreenState::red}, std::pair{green, ScreenState::green}}) {
@@ -184,19 +218,7 @@ ScreenLocation locate_screen(const core::Image& image, const ScreenOptions& opti
     out.colour = c.colour;
     return out;
   }
-  const std::string where = o.within_workspace ? " inside the workspace" : "";
-  if (out.candidates.empty()) {
-    out.why_not = "no red or green region of " + std::to_string(o.min_area) + " pixels or more" + where +
-                  (largest ? " (the largest has " + std::to_string(largest) + ")" : "");
-    return out;
-  }
-  out.why_not = std::to_string(out.candidates.size()) + " red or green region" +
-                (out.candidates.size() > 1 ? "s" : "") + where + ", none a display:";
-  constexpr std::size_t kShown = 3;
-  for (std::size_t i = 0; i < std::min(kShown, out.candidates.size()); ++i) {
-    out.why_not += (i ? "; " : " ") + describe(out.candidates[i]) + ": " + out.candidates[i].rejected;
-  }
-  if (out.candidates.size() > kShown) out.why_not += "; ...";
+  out.why_not = why_not(out.candidates, largest, o);
   return out;
 }
 
