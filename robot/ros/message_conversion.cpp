@@ -167,35 +167,32 @@ sensor_msgs::PointCloud2 map_to_message(const std::vector<Eigen::Vector3f>& posi
   return m;
 }
 
-sensor_msgs::PointCloud2 truth_to_message(std::uint32_t width, std::uint32_t height,
-                                          const std::vector<std::uint8_t>& push,
-                                          const std::vector<std::uint8_t>& press,
-                                          const std::vector<std::uint8_t>& lift) {
+sensor_msgs::PointCloud2 truth_to_message(std::uint32_t width, std::uint32_t height, const TruthFields& fields) {
   const std::size_t n = std::size_t(width) * height;
-  if (push.size() != n || press.size() != n || lift.size() != n) {
-    throw Error("truth: " + std::to_string(n) + " points but " + std::to_string(push.size()) + "/" +
-                std::to_string(press.size()) + "/" + std::to_string(lift.size()) + " values");
+  if (fields.empty()) throw Error("truth: no affordance to publish");
+  for (const auto& [name, values] : fields) {
+    if (values.size() != n) {
+      throw Error("truth: " + std::to_string(n) + " points but " + std::to_string(values.size()) + " values of " + name);
+    }
   }
   sensor_msgs::PointCloud2 m;
   m.width = width;
   m.height = height;
-  const char* names[3] = {"push", "press", "lift"};
-  for (std::uint32_t k = 0; k < 3; ++k) {
-    PointField f;
-    f.name = names[k];
-    f.offset = k;
-    f.datatype = PointField::UINT8;
-    f.count = 1;
-    m.fields.push_back(f);
+  const auto k = static_cast<std::uint32_t>(fields.size());
+  for (std::uint32_t f = 0; f < k; ++f) {
+    PointField field;
+    field.name = fields[f].first;
+    field.offset = f;
+    field.datatype = PointField::UINT8;
+    field.count = 1;
+    m.fields.push_back(field);
   }
-  m.point_step = 3;
-  m.row_step = 3 * width;
+  m.point_step = k;
+  m.row_step = k * width;
   m.is_dense = true;
-  m.data.resize(3 * n);
+  m.data.resize(k * n);
   for (std::size_t i = 0; i < n; ++i) {
-    m.data[3 * i] = push[i];
-    m.data[3 * i + 1] = press[i];
-    m.data[3 * i + 2] = lift[i];
+    for (std::uint32_t f = 0; f < k; ++f) m.data[k * i + f] = fields[f].second[i] ? 1 : 0;
   }
   return m;
 }

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,13 +38,14 @@ sensor_msgs::PointCloud2 map_to_message(const std::vector<Eigen::Vector3f>& posi
                                         const std::vector<core::Rgb>& colours,
                                         const std::vector<float>& weights);
 
-/// Ground truth for the metrics (never the learner): uint8 fields "push",
-/// "press", "lift" per point, width × height as the cloud's.
-/// @throw affmap::Error when the three vectors' sizes differ from width × height
-sensor_msgs::PointCloud2 truth_to_message(std::uint32_t width, std::uint32_t height,
-                                          const std::vector<std::uint8_t>& push,
-                                          const std::vector<std::uint8_t>& press,
-                                          const std::vector<std::uint8_t>& lift);
+/// Affordance name and its per-point truth (1: affords), in field order.
+using TruthFields = std::vector<std::pair<std::string, std::vector<std::uint8_t>>>;
+
+/// Ground truth for the metrics (never the learner): one uint8 field per
+/// affordance (e.g. "push", "press", "lift") per point, width × height as
+/// the cloud's.
+/// @throw affmap::Error when there is no field or a field's size differs from width × height
+sensor_msgs::PointCloud2 truth_to_message(std::uint32_t width, std::uint32_t height, const TruthFields& fields);
 /// One field of a truth message ("push", "press" or "lift").
 /// @throw affmap::Error naming the missing field or the inconsistent size
 std::vector<std::uint8_t> truth_from_message(const sensor_msgs::PointCloud2& message,

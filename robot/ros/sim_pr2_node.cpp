@@ -43,6 +43,10 @@ struct NodeArgs {
   double image_rate = 10.0;
   double joint_rate = 20.0;
   std::string camera_frame = "kinect2_rgb_optical_frame";
+  /// Affordances whose ground truth goes on the truth topic: each is
+  /// simulated (MuJoCo rollouts) for the frames that follow a change, so
+  /// publish only what a run measures.
+  std::vector<std::string> truth{"push", "press", "lift"};
 };
 
 /// The simulator and its lock: the publishing loop and the action server's
@@ -161,28 +165,18 @@ void publish_frames(Sim& sim, const NodeArgs& args, const robot::ros::RosOptions
   while (ros::ok()) {
     core::Observation observation;
     ros::Time stamp;
-    sensor_msgs::PointCloud2 truth;
     const bool with_truth = truth_pub && truth_pub.getNumSubscribers() > 0;
     {
       const std::lock_guard<std::mutex> lock(sim.mutex);
       stamp = ros::Time::now();
       observation = sim.robot->observe();
-      if (with_truth) {
-        truth = robot::ros::truth_to_message(
-            observation.cloud.width, observation.cloud.height, sim.robot->ground_truth("push", observation.cloud),
-            sim.robot->ground_truth("press", observation.cloud), sim.robot->ground_truth("lift", observation.cloud));
-      }
-    }
-    if (with_truth) {
-      truth.header.stamp = stamp;
-      truth.header.frame_id = args.camera_frame;
-      truth_pub.publish(truth);
     }
     if (cloud_pub.getNumSubscribers() > 0) {
-      observation.cloud.frame_id = args.camera_frame;
-      sensor_msgs::PointCloud2 cloud = robot::ros::cloud_to_message(observation.cloud);
-      cloud.header.stamp = stamp;
-      cloud_pub.publish(cloud);
+      core::Cloud cloud = observation.cloud;
+      cloud.frame_id = args.camera_frame;
+      sensor_msgs::PointCloud2 message = robot::ros::cloud_to_message(cloud);
+      message.header.stamp = stamp;
+      cloud_pub.publish(message);
     }
     const ros::WallTime now = ros::WallTime::now();
     if (image_pub && observation.rgb && (now - last_image).toSec() >= 1.0 / args.image_rate) {
@@ -191,6 +185,22 @@ void publish_frames(Sim& sim, const NodeArgs& args, const robot::ros::RosOptions
       image.header.frame_id = args.camera_frame;
       image_pub.publish(image);
       last_image = now;
+    }
+    // The truth after the cloud: simulating it must not hold the cloud back
+    // (a run waits for the cloud and then for its truth, matched by stamp).
+    if (with_truth) {
+      robot::ros::TruthFields fields;
+      {
+        const std::lock_guard<std::mutex> lock(sim.mutex);
+        for (const std::string& affordance : args.truth) {
+          fields.emplace_back(affordance, sim.robot->ground_truth(affordance, observation.cloud));
+        }
+      }
+      sensor_msgs::PointCloud2 truth =
+          robot::ros::truth_to_message(observation.cloud.width, observation.cloud.height, fields);
+      truth.header.stamp = stamp;
+      truth.header.frame_id = args.camera_frame;
+      truth_pub.publish(truth);
     }
     rate.sleep();
   }
@@ -261,6 +271,10 @@ int main(int argc, char** argv) {
   app.add_option("--image-rate", args.image_rate, "Hz")->check(CLI::Range(0.1, 120.0))->capture_default_str();
   app.add_option("--joint-rate", args.joint_rate, "Hz")->check(CLI::Range(0.1, 1000.0))->capture_default_str();
   app.add_option("--camera-frame", args.camera_frame, "frame of the cloud and image")->capture_default_str();
+  app.add_option("--truth", args.truth, "affordances whose ground truth goes on the truth topic (push, press, lift)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"push", "press", "lift"}))
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
     return run(args);

@@ -1,5 +1,7 @@
-# robot/sim: the built-in simulator (scene, virtual Kinect, primitives,
-# ground truth). Depends on engine/core, Eigen and nlohmann_json only.
+# robot/sim: the built-in simulator (scene, MuJoCo physics, virtual Kinect,
+# primitives, ground truth). Depends on engine/core, Eigen, nlohmann_json
+# and MuJoCo (Debian's libmujoco-dev: the physics core, no OpenGL).
+find_package(mujoco 2.2 REQUIRED)
 affmap_library(affmap_robot_sim
   SOURCES
     shape.cpp
@@ -10,12 +12,14 @@ affmap_library(affmap_robot_sim
     virtual_kinect.cpp
     physics_options.cpp
     arm_model.cpp
-    internal/motion.cpp
+    mjcf.cpp
+    world.cpp
+    internal/placement.cpp
     physics.cpp
-    push_truth.cpp
+    rollout_truth.cpp
     sim_options.cpp
     sim_robot.cpp
     sim_state.cpp
-  LINKS affmap_robot affmap_engine_core Eigen3::Eigen nlohmann_json::nlohmann_json)
+  LINKS affmap_robot affmap_engine_core Eigen3::Eigen nlohmann_json::nlohmann_json mujoco::mujoco)
 target_compile_definitions(affmap_robot_sim PRIVATE
   AFFMAP_SCENES_DIR="${PROJECT_SOURCE_DIR}/configs/scenes")

@@ -3,45 +3,218 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 
 #include <Eigen/Geometry>
 
-#include "robot/sim/internal/motion.h"
+#include "robot/sim/internal/placement.h"
+#include "robot/sim/mjcf.h"
 
 namespace affmap::robot::sim {
 namespace {
 
-constexpr float kDegree = 3.14159265f / 180.0f;
+/// The arm's controller gives up on a motion when the end effector lags its
+/// target by more than this for this long (something stops it).
+constexpr double kStallLag = 0.02;
+constexpr double kStallSeconds = 0.25;
+/// An object pressed this close to a fixed one is put back (no later push
+/// could move it there). Metres.
+constexpr float kPinnedMargin = 0.006f;
+/// An object none of whose box corners moved this far did not move (soft
+/// contacts let resting objects tremble by a fraction of a millimetre). Metres.
+constexpr double kStill = 1e-3;
 
+Eigen::Vector3d d3(const Eigen::Vector3f& v) { return v.cast<double>(); }
 Eigen::Vector3f lift3(const Eigen::Vector2f& v, float z = 0.0f) { return {v.x(), v.y(), z}; }
 
-/// The cap's pressing axis in the world: a cylinder's axis, a box's thinnest axis.
-Eigen::Vector3f cap_axis(const SceneObject& object, std::size_t part) {
-  const Part& p = object.parts[part];
-  Eigen::Vector3f::Index axis = 2;
-  if (p.shape.kind() == ShapeKind::box) p.shape.half_extents().minCoeff(&axis);
-  return object.part_pose(part).linear().col(axis);
+/// Moves one end effector along polylines at the arm's speed, one physics
+/// step at a time, calling `watch` after each (it may end the motion).
+class Follower {
+ public:
+  Follower(World& world, Effector effector, double speed, double yaw)
+      : world_(world), effector_(effector), speed_(speed), yaw_(yaw) {}
+
+  /// Follows `path` from its first point (where the servo's target is).
+  /// Returns false when the effector stalled; it then stays where it was
+  /// stopped, its servo holding it there.
+  bool go(const std::vector<Eigen::Vector3d>& path, const std::function<bool()>& watch = {}) {
+    const double dt = world_.options().timestep;
+    double lagging = 0.0;
+    for (std::size_t k = 1; k < path.size(); ++k) {
+      const Eigen::Vector3d segment = path[k] - path[k - 1];
+      const int steps = std::max(1, static_cast<int>(std::ceil(segment.norm() / (speed_ * dt))));
+      for (int s = 1; s <= steps; ++s) {
+        const Eigen::Vector3d target = path[k - 1] + segment * (static_cast<double>(s) / steps);
+        world_.command(effector_, target, yaw_);
+        last_ = target;
+        world_.step();
+        elapsed_ += dt;
+        if (watch && watch()) return true;
+        lagging = (target - world_.position(effector_)).norm() > kStallLag ? lagging + dt : 0.0;
+        if (lagging >= kStallSeconds) {
+          last_ = world_.position(effector_);
+          world_.command(effector_, last_, yaw_);
+          return false;
+        }
+      }
+    }
+    return true;
+  }
+
+  void hold(double seconds, const std::function<bool()>& watch = {}) {
+    const double dt = world_.options().timestep;
+    for (double t = 0.0; t < seconds; t += dt) {
+      world_.step();
+      elapsed_ += dt;
+      if (watch && watch()) return;
+    }
+  }
+
+  /// Waits until the effector is within 2 mm of where it was sent, or has
+  /// stopped short of it (held back by something), for at most 0.5 s.
+  void catch_up(const std::function<bool()>& watch = {}) {
+    const double dt = world_.options().timestep;
+    Eigen::Vector3d was = world_.position(effector_);
+    for (double t = 0.0; t < 0.5; t += dt) {
+      world_.step();
+      elapsed_ += dt;
+      if (watch && watch()) return;
+      const Eigen::Vector3d now = world_.position(effector_);
+      if ((now - last_).norm() < 0.002 || ((now - was).norm() < 1e-5 && t > 0.05)) return;
+      was = now;
+    }
+  }
+
+  /// Simulated seconds of motion so far.
+  double elapsed() const { return elapsed_; }
+  /// Where the servo was last sent.
+  const Eigen::Vector3d& last_target() const { return last_; }
+  void set_speed(double speed) { speed_ = speed; }
+
+ private:
+  World& world_;
+  Effector effector_;
+  double speed_, yaw_;
+  double elapsed_ = 0.0;
+  Eigen::Vector3d last_ = Eigen::Vector3d::Zero();
+};
+
+/// Brings an effector to `start` the way an arm does: from above, down the
+/// vertical through it, starting clear of whatever stands there (what is
+/// under the path is met on the way). `reach`: how far its geometry extends
+/// sideways from its origin.
+void arrive(World& world, const Scene& scene, Follower& motion, Effector effector, const Eigen::Vector3d& start,
+            double reach, double yaw, double opening, const std::function<bool()>& watch = {}) {
+  const float top = internal::highest_top(scene, start.head<2>().cast<float>(), static_cast<float>(reach));
+  const double clear = std::max(start.z(), static_cast<double>(top) + 0.02);
+  const Eigen::Vector3d above(start.x(), start.y(), clear);
+  world.put(effector, above, yaw, opening);
+  if (clear > start.z()) {
+    motion.go({above, start}, watch);
+  } else {
+    motion.go({start}, watch);  // there already
+  }
 }
 
-/// What the fingers close on: the narrowest side of the object's box among
-/// its (nearly) horizontal axes — the wrist turns to grasp across it.
-double grasp_width(const SceneObject& object) {
+/// The box (world) around a path, grown by `margin`.
+Eigen::AlignedBox3d around(const std::vector<Eigen::Vector3d>& path, double margin) {
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& p : path) box.extend(p);
+  box.min().array() -= margin;
+  box.max().array() += margin;
+  return box;
+}
+
+/// Remembers the first object an effector touches.
+std::function<bool()> first_contact(World& world, Effector effector, const Scene& scene, std::string& contact) {
+  return [&world, effector, &scene, &contact] {
+    if (contact.empty()) {
+      const std::vector<int> touched = world.touching(effector);
+      if (!touched.empty()) contact = scene.objects[static_cast<std::size_t>(touched.front())].name;
+    }
+    return false;
+  };
+}
+
+/// The largest displacement of a corner of the object's box between poses.
+double largest_move(const SceneObject& object, const Eigen::Isometry3d& from, const Eigen::Isometry3d& to) {
+  const Eigen::AlignedBox3f box = object.local_box();
+  double largest = 0.0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d c = box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(corner)).cast<double>();
+    largest = std::max(largest, (to * c - from * c).norm());
+  }
+  return largest;
+}
+
+struct PushPath {
+  Eigen::Vector2f direction;
+  std::vector<Eigen::Vector3f> points;  // above the approach, approach, through the target, stroke end
+};
+
+/// The push's path at `target` with a stroke of `travel` past it.
+PushPath push_path(const Scene& scene, const PhysicsOptions& o, const Eigen::Vector3f& target,
+                   const Eigen::Vector3f& normal, double travel) {
+  PushPath path;
+  path.direction = push_stroke_direction(target, normal);
+  const Eigen::Vector3f d = lift3(path.direction);
+  const auto tip = static_cast<float>(o.tip_radius);
+  float z = push_is_on_top(normal) ? target.z() - static_cast<float>(o.push_depth) : target.z();
+  z = std::max(z, internal::fixed_surface_below(scene, target.head<2>(), target.z()) + tip + 0.002f);
+  const Eigen::Vector3f through(target.x(), target.y(), z);
+  const Eigen::Vector3f a = through - d * static_cast<float>(o.approach_distance);
+  path.points = {a + Eigen::Vector3f(0.0f, 0.0f, 0.05f), a, through, through + d * static_cast<float>(travel)};
+  return path;
+}
+
+/// The grasp a lift makes at `target`: where the gripper closes (between
+/// its fingertips) and how it is turned (yaw of its closing axis + 90°).
+struct Grasp {
+  Eigen::Vector3f point;
+  double yaw = 0.0;
+};
+
+Grasp plan_grasp(const Scene& scene, const PhysicsOptions& o, const Eigen::Vector3f& target) {
+  const float floor = internal::fixed_surface_below(scene, target.head<2>(), target.z());
+  Grasp grasp;
+  grasp.point = Eigen::Vector3f(target.x(), target.y(),
+                                std::max(target.z() - static_cast<float>(o.grasp_depth), floor + 0.005f));
+  // What lies under the target: the part nearest the grasp point, within 1 cm.
+  int held = -1;
+  float best = 0.01f;
+  for (std::size_t j = 0; j < scene.objects.size(); ++j) {
+    const float dist = scene.objects[j].signed_distance(grasp.point);
+    if (dist < best) best = dist, held = static_cast<int>(j);
+  }
+  if (held < 0) return grasp;
+  const SceneObject& object = scene.objects[static_cast<std::size_t>(held)];
+  // The closing axis: the narrowest (nearly) horizontal axis of its box.
+  Eigen::Vector2f axis = Eigen::Vector2f::UnitX();
+  float width = std::numeric_limits<float>::infinity();
+  Eigen::Vector2f centre;
   if (object.fixed) {
-    const Eigen::Vector3f size = object.world_box().sizes();
-    return std::min(size.x(), size.y());
+    const Eigen::AlignedBox3f box = object.world_box();
+    centre = box.center().head<2>();
+    if (box.sizes().x() <= box.sizes().y()) width = box.sizes().x(), axis = Eigen::Vector2f::UnitX();
+    else width = box.sizes().y(), axis = Eigen::Vector2f::UnitY();
+  } else {
+    const Eigen::AlignedBox3f local = object.local_box();
+    centre = (object.pose * local.center()).head<2>();
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3f column = object.pose.linear().col(k);
+      if (std::abs(column.z()) >= 0.7f || local.sizes()[k] >= width) continue;
+      width = local.sizes()[k];
+      axis = column.head<2>().normalized();
+    }
   }
-  const Eigen::Vector3f size = object.local_box().sizes();
-  double width = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(object.pose.linear().col(k).z()) < 0.7f) width = std::min<double>(width, size[k]);
+  grasp.yaw = std::atan2(-axis.x(), axis.y());  // the gripper's local y along the axis
+  if (width < o.gripper_max_opening) {
+    // Centred across it, as a grasp planner centres the fingers.
+    const Eigen::Vector2f xy = grasp.point.head<2>();
+    grasp.point.head<2>() = xy - axis * (xy - centre).dot(axis);
   }
-  return width;
-}
-
-bool same_pose(const Eigen::Isometry3f& a, const Eigen::Isometry3f& b) {
-  return (a.translation() - b.translation()).norm() < 5e-4f &&
-         (a.linear() - b.linear()).cwiseAbs().maxCoeff() < 1e-3f;
+  return grasp;
 }
 
 }  // namespace
@@ -79,9 +252,7 @@ std::string to_string(core::Primitive primitive, const Effect& effect) {
   return text;
 }
 
-Physics::Physics(const PhysicsOptions& options) : options_(options), arms_(options) {
-  options_.validate();
-}
+Physics::Physics(const PhysicsOptions& options) : options_(options), arms_(options) { options_.validate(); }
 
 bool Physics::plan(Effect& effect, core::Arm arm, const Eigen::Vector3f& target,
                    const std::vector<Eigen::Vector3f>& waypoints) const {
@@ -99,159 +270,252 @@ bool Physics::plan(Effect& effect, core::Arm arm, const Eigen::Vector3f& target,
   return true;
 }
 
-Effect Physics::apply(Scene& scene, core::Primitive primitive, const Eigen::Vector3f& target,
-                      const Eigen::Vector3f& normal, core::Arm arm, double time,
-                      internal::Rng& rng) const {
-  std::vector<Eigen::Isometry3f> before;
-  for (const SceneObject& object : scene.objects) before.push_back(object.pose);
-  const Eigen::Vector3f n = normal.norm() > 1e-6f ? Eigen::Vector3f(normal.normalized())
-                                                  : Eigen::Vector3f::UnitZ();
+Effect Physics::apply(World& world, Scene& scene, core::Primitive primitive, const Eigen::Vector3f& target,
+                      const Eigen::Vector3f& normal, core::Arm arm, double time, internal::Rng& rng) const {
+  std::vector<Eigen::Isometry3d> before;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) before.push_back(world.pose(i));
+  const Eigen::Vector3f n = normal.norm() > 1e-6f ? Eigen::Vector3f(normal.normalized()) : Eigen::Vector3f::UnitZ();
   Effect effect;
   switch (primitive) {
-    case core::Primitive::push: effect = push(scene, target, n, arm, rng); break;
-    case core::Primitive::press: effect = press(scene, target, n, arm, time, rng); break;
-    case core::Primitive::lift: effect = lift(scene, target, arm, rng); break;
+    case core::Primitive::push: effect = push(world, scene, target, n, arm, &rng); break;
+    case core::Primitive::press: effect = press(world, scene, target, n, arm, time); break;
+    case core::Primitive::lift: effect = lift(world, scene, target, arm); break;
   }
-  internal::drop_unsupported(scene);
+  world.wake_all();
+  world.write_poses(scene);
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    if (same_pose(before[i], scene.objects[i].pose)) continue;
+    const Eigen::Isometry3d after = world.pose(i);
+    if (scene.objects[i].fixed || largest_move(scene.objects[i], before[i], after) < kStill) continue;
     effect.moved.push_back(scene.objects[i].name);
-    effect.moved_by.push_back(scene.objects[i].pose.translation() - before[i].translation());
+    effect.moved_by.push_back((after.translation() - before[i].translation()).cast<float>());
   }
   return effect;
 }
 
-std::vector<std::string> Physics::reset(Scene& scene, internal::Rng& rng) const {
-  std::vector<int> reset;
-  internal::put_back_strays(scene, rng, &reset);
-  std::vector<std::string> names;
-  for (const int r : reset) names.push_back(scene.objects[r].name);
-  return names;
-}
-
-void Physics::shove(Scene& scene, int i, const Eigen::Vector3f& contact, const Eigen::Vector2f& d,
-                    float distance, internal::Rng& rng) const {
-  if (distance <= 0.0f) return;
-  const SceneObject& object = scene.objects[i];
-  const Eigen::AlignedBox3f box = object.world_box();
-  const float height = box.sizes().z();
-  const float r = std::max(internal::footprint_radius(object), 0.005f);
-  const float depth_along = box.sizes().head<2>().dot(d.cwiseAbs());
-  if (height > 1.5f * depth_along && contact.z() - box.min().z() > 0.6f * height) {
-    internal::topple(scene, i, d);
-    return;
-  }
-  const Eigen::Vector2f offset = contact.head<2>() - box.center().head<2>();
-  const float lateral = d.x() * offset.y() - d.y() * offset.x();
-  float yaw = -static_cast<float>(options_.turn_gain) * (lateral / r) * (distance / r);
-  yaw = std::clamp(yaw, -45.0f * kDegree, 45.0f * kDegree) +
-        static_cast<float>(rng.normal() * options_.push_yaw_scatter_deg) * kDegree;
-  const Eigen::Vector2f side(-d.y(), d.x());
-  const Eigen::Vector2f delta = d * distance + side * static_cast<float>(rng.normal() * options_.push_scatter);
-  internal::slide(scene, i, delta, yaw);
-}
-
-Effect Physics::push(Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,
-                     core::Arm arm, internal::Rng& rng) const {
+Effect Physics::push(World& world, const Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,
+                     core::Arm arm, internal::Rng* rng) const {
   Effect effect;
-  const Eigen::Vector2f d = push_stroke_direction(target, normal);
-  const auto tip = static_cast<float>(options_.tip_radius);
-  float z = push_is_on_top(normal) ? target.z() - static_cast<float>(options_.push_depth) : target.z();
-  z = std::max(z, internal::fixed_surface_below(scene, target.head<2>(), target.z()) + tip + 0.002f);
-  const Eigen::Vector3f through(target.x(), target.y(), z);
-  const Eigen::Vector3f a = through - lift3(d) * static_cast<float>(options_.approach_distance);
-  const Eigen::Vector3f above = a + Eigen::Vector3f(0.0f, 0.0f, 0.05f);
   // A stroke whose end is out of reach is shortened to what the arm reaches,
   // in quarters of push_travel, never short of the target.
-  Eigen::Vector3f b = through;
+  PushPath path;
   for (int quarter = 4; quarter >= 0; --quarter) {
-    b = through + lift3(d) * static_cast<float>(options_.push_travel * quarter / 4.0);
-    if (quarter == 0 || arms_.choose(arm, target, {above, a, through, b}).reachable()) break;
+    path = push_path(scene, options_, target, normal, options_.push_travel * quarter / 4.0);
+    if (quarter == 0 || arms_.choose(arm, target, path.points).reachable()) break;
   }
-  if (!plan(effect, arm, target, {above, a, through, b})) return effect;
-  const internal::Contact contact = internal::sweep(scene, a, b, tip);
-  if (contact.object < 0) return effect;
-  effect.contact = scene.objects[contact.object].name;
-  if (scene.objects[contact.object].fixed) return effect;  // the hand is stopped
-  shove(scene, contact.object, contact.point, d, (b - a).norm() - contact.distance, rng);
+  if (!plan(effect, arm, target, path.points)) return effect;
+  // The arm's execution error: the whole path a little to one side.
+  const Eigen::Vector3f side(-path.direction.y(), path.direction.x(), 0.0f);
+  const auto offset = side * static_cast<float>(rng->normal() * options_.push_scatter);
+  std::vector<Eigen::Vector3d> points;
+  for (const Eigen::Vector3f& p : path.points) points.push_back(d3(p + offset));
+  world.sleep_outside(around(points, options_.tip_radius));
+  Follower arm_motion(world, Effector::pusher, options_.arm_speed, 0.0);
+  const auto watch = first_contact(world, Effector::pusher, scene, effect.contact);
+  arrive(world, scene, arm_motion, Effector::pusher, points.front(), options_.tip_radius, 0.0, 0.0, watch);
+  arm_motion.go(points, watch);
+  // Away from what it pushed, then up (rising while pressed against a face
+  // would drag it along).
+  const Eigen::Vector3d stopped = arm_motion.last_target();
+  const Eigen::Vector3d back = stopped - d3(lift3(path.direction)) * 0.03;
+  arm_motion.go({stopped, back, back + Eigen::Vector3d(0.0, 0.0, 0.1)}, watch);
+  world.park(Effector::pusher);
+  world.settle(options_.settle_seconds);
   return effect;
 }
 
-Effect Physics::press(Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,
-                      core::Arm arm, double time, internal::Rng& rng) const {
+double Physics::push_displacement(World& world, const Scene& scene, const Eigen::Vector3f& target,
+                                  const Eigen::Vector3f& normal, std::size_t watch, double enough) const {
+  const PushPath path = push_path(scene, options_, target, normal, options_.push_travel);
+  const Eigen::Vector3d d = d3(lift3(path.direction));
+  const Eigen::Vector3d a = d3(path.points[1]), through = d3(path.points[2]);
+  const SceneObject& object = scene.objects[watch];
+  const Eigen::Isometry3d start = world.pose(watch);
+  double moved = 0.0;
+  world.sleep_outside(around({a, d3(path.points[3])}, options_.tip_radius));
+  Follower arm_motion(world, Effector::pusher, options_.arm_speed, 0.0);
+  const auto far_enough = [&] {
+    moved = largest_move(object, start, world.pose(watch));
+    return moved >= enough;
+  };
+  // The same stroke as push(), from the approach pose (the descent to it
+  // meets what the stroke would), faster through free space: until the
+  // fingertip touches something it moves at four times the arm's speed, as
+  // nothing it could meet there depends on how fast it went.
+  arrive(world, scene, arm_motion, Effector::pusher, a, options_.tip_radius, 0.0, 0.0, far_enough);
+  if (moved >= enough) return moved;
+  arm_motion.set_speed(4.0 * options_.arm_speed);
+  const Eigen::Vector3d near = through - d * (options_.tip_radius + 0.02);
+  if ((near - a).dot(d) > 0.0) {
+    arm_motion.go({a, near}, [&] { return far_enough() || !world.touching(Effector::pusher).empty(); });
+    if (moved >= enough) return moved;
+  }
+  // Then at the arm's speed through the target: an object the push moves
+  // goes along from the first centimetres on; one that has not moved 2 cm
+  // when the fingertip is 4 cm past the target is held by something (or the
+  // fingertip slid off it).
+  arm_motion.set_speed(options_.arm_speed);
+  if (arm_motion.go({arm_motion.last_target(), through + d * 0.04}, far_enough) && moved < enough) {
+    arm_motion.hold(0.1, far_enough);
+  }
+  return moved;
+}
+
+Effect Physics::press(World& world, Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,
+                      core::Arm arm, double time) const {
   Effect effect;
   // Only two orientations: straight down, or horizontal into the surface.
   const bool vertical = std::abs(normal.z()) >= 0.7071f;
-  const Eigen::Vector3f d = vertical ? Eigen::Vector3f(0.0f, 0.0f, -1.0f)
-                                     : lift3(push_stroke_direction(target, normal));
-  const auto tip = static_cast<float>(options_.tip_radius);
+  const Eigen::Vector3f d = vertical ? Eigen::Vector3f(0.0f, 0.0f, -1.0f) : lift3(push_stroke_direction(target, normal));
   const Eigen::Vector3f a = target - d * static_cast<float>(options_.approach_distance);
   const Eigen::Vector3f b = target + d * static_cast<float>(options_.press_depth);
   if (!plan(effect, arm, target, {a, target, b})) return effect;
-  const internal::Contact contact = internal::sweep(scene, a, b, tip);
-  if (contact.object < 0) return effect;
-  const SceneObject& object = scene.objects[contact.object];
-  effect.contact = object.name;
-  const float remaining = (b - a).norm() - contact.distance;
-  if (object.parts[contact.part].role == PartRole::cap) {
-    const float along = std::abs(cap_axis(object, contact.part).dot(d));
-    if (along >= std::cos(static_cast<float>(options_.press_angle_tolerance_deg) * kDegree) &&
-        remaining >= options_.press_activation) {
-      effect.pressed = true;
-      const Eigen::Vector3f home =
-          arms_.shoulder(effect.outcome.arm) + Eigen::Vector3f(0.25f, 0.0f, -0.25f);
-      const double at = time + 0.5 * options_.overhead_seconds +
-                        ((a - home).norm() + contact.distance) / options_.arm_speed;
-      scene.screen_active_until = at + scene.screen.active_seconds;
-    }
-  }
-  if (!object.fixed && !vertical) {
-    shove(scene, contact.object, contact.point, d.head<2>().normalized(), remaining, rng);
+  world.sleep_outside(around({d3(a), d3(b)}, options_.tip_radius));
+  Follower arm_motion(world, Effector::pusher, options_.arm_speed, 0.0);
+  const auto contact = first_contact(world, Effector::pusher, scene, effect.contact);
+  double switched = -1.0;
+  const auto watch = [&] {
+    contact();
+    if (switched < 0.0 && world.deepest_cap_travel() >= options_.press_activation) switched = arm_motion.elapsed();
+    return false;
+  };
+  arrive(world, scene, arm_motion, Effector::pusher, d3(a), options_.tip_radius, 0.0, 0.0, watch);
+  arm_motion.go({d3(a), d3(b)}, watch);
+  arm_motion.hold(0.2, watch);
+  const Eigen::Vector3d stopped = world.position(Effector::pusher);
+  arm_motion.go({stopped, d3(a)}, watch);
+  world.park(Effector::pusher);
+  world.settle(options_.settle_seconds);
+  if (switched >= 0.0) {
+    effect.pressed = true;
+    const Eigen::Vector3f home = arms_.shoulder(effect.outcome.arm) + Eigen::Vector3f(0.25f, 0.0f, -0.25f);
+    const double at = time + 0.5 * options_.overhead_seconds + (a - home).norm() / options_.arm_speed + switched;
+    scene.screen_active_until = at + scene.screen.active_seconds;
   }
   return effect;
 }
 
-Effect Physics::lift(Scene& scene, const Eigen::Vector3f& target, core::Arm arm,
-                     internal::Rng& rng) const {
+namespace {
+
+/// What the lift's grasp did: the fingers' opening at the top, how far below
+/// the top the gripper stayed, and where the fingers closed.
+struct Raise {
+  double opening = 0.0;
+  double short_by = 0.0;
+  Eigen::Vector3d closed = Eigen::Vector3d::Zero();
+};
+
+/// Down open to the grasp, close until the fingers stop, up by `rise`.
+/// `quick` (the ground truth): through free space at four times the arm's
+/// speed, and no rise when the fingers closed on nothing.
+Raise grasp_and_raise(World& world, const Scene& scene, const PhysicsOptions& o, const Grasp& grasp, double rise,
+                      bool quick, const std::function<bool()>& watch) {
+  const Eigen::Vector3d g = d3(grasp.point);
+  const Eigen::Vector3d above = g + Eigen::Vector3d(0.0, 0.0, o.lift_height);
+  Follower arm_motion(world, Effector::gripper, quick ? 4.0 * o.arm_speed : o.arm_speed, grasp.yaw);
+  arrive(world, scene, arm_motion, Effector::gripper, above, 0.5 * o.gripper_max_opening + kFingerThickness + 0.01,
+         grasp.yaw, o.gripper_max_opening, quick ? [&] { return !world.touching(Effector::gripper).empty(); } : watch);
+  if (quick) {
+    arm_motion.set_speed(4.0 * o.arm_speed);
+    arm_motion.go({above, g}, [&] { return !world.touching(Effector::gripper).empty(); });
+    arm_motion.set_speed(o.arm_speed);
+    arm_motion.go({arm_motion.last_target(), g});
+  } else {
+    arm_motion.go({above, g}, watch);
+  }
+  // The controller lets the hand get there (or stop against something),
+  // then closes until the fingers stop (on the object, or shut).
+  arm_motion.catch_up(watch);
+  world.command_fingers(0.0);
+  double last = world.opening(), still = 0.0;
+  arm_motion.hold(0.5, [&] {
+    if (watch) watch();
+    // Stopped: slower than 2 cm/s for 50 ms (pads on an object tremble).
+    still = std::abs(world.opening() - last) < 0.02 * o.timestep ? still + o.timestep : 0.0;
+    last = world.opening();
+    return still >= 0.05;
+  });
+  Raise raise;
+  raise.closed = world.position(Effector::gripper);
+  if (quick && world.opening() < 0.005) return raise;
+  const Eigen::Vector3d top = raise.closed + Eigen::Vector3d(0.0, 0.0, rise);
+  arm_motion.go({raise.closed, top}, watch);
+  arm_motion.hold(quick ? 0.05 : 0.3, watch);
+  raise.opening = world.opening();
+  raise.short_by = top.z() - world.position(Effector::gripper).z();
+  return raise;
+}
+
+}  // namespace
+
+Effect Physics::lift(World& world, const Scene& scene, const Eigen::Vector3f& target, core::Arm arm) const {
   Effect effect;
-  const float floor = internal::fixed_surface_below(scene, target.head<2>(), target.z());
-  const float grasp_z = std::max(target.z() - static_cast<float>(options_.grasp_depth), floor + 0.005f);
-  const Eigen::Vector3f grasp(target.x(), target.y(), grasp_z);
-  const Eigen::Vector3f above = target + Eigen::Vector3f(0.0f, 0.0f, static_cast<float>(options_.lift_height));
-  if (!plan(effect, arm, target, {above, grasp, above})) return effect;
-  effect.outcome.gripper_opening = 0.0;
-  int held = -1;
-  float best = 0.01f;  // the fingers close on what is within 1 cm of the grasp point
-  for (std::size_t j = 0; j < scene.objects.size(); ++j) {
-    std::size_t part = 0;
-    const float dist = scene.objects[j].signed_distance(grasp, &part);
-    if (dist < best) best = dist, held = static_cast<int>(j);
-  }
-  if (held < 0) return effect;  // closed on air
-  SceneObject& object = scene.objects[held];
-  effect.contact = object.name;
-  const double width = grasp_width(object);
-  if (width > options_.gripper_max_opening - 0.002) return effect;  // fingers land on top of it
-  if (object.fixed) {
+  const Grasp grasp = plan_grasp(scene, options_, target);
+  const Eigen::Vector3d g = d3(grasp.point);
+  const Eigen::Vector3d above = g + Eigen::Vector3d(0.0, 0.0, options_.lift_height);
+  if (!plan(effect, arm, target, {above.cast<float>(), grasp.point, above.cast<float>()})) return effect;
+  world.sleep_outside(around({above, g}, 0.5 * options_.gripper_max_opening + 0.02));
+  const auto watch = first_contact(world, Effector::gripper, scene, effect.contact);
+  const Raise raise = grasp_and_raise(world, scene, options_, grasp, options_.lift_height, false, watch);
+  effect.outcome.gripper_opening = raise.opening;
+  if (raise.short_by > 0.02) {
     effect.outcome.status = core::OutcomeStatus::failed;
-    effect.outcome.reason = "the arm could not rise: \"" + object.name + "\" is fixed to the scene";
-    effect.outcome.gripper_opening = width;
-    return effect;
+    char text[96];
+    std::snprintf(text, sizeof text, "it stalled %.0f cm below its lift height", 100.0 * raise.short_by);
+    effect.outcome.reason = "the arm could not rise" +
+                            (effect.contact.empty() ? std::string() : " with \"" + effect.contact + "\"") + ": " + text;
   }
-  if (!object.liftable) return effect;  // it slips out of the fingers: closed
-  effect.outcome.gripper_opening = width;
-  // Up (what rested on it falls), then released: it lands near where it was.
-  const Eigen::Isometry3f start = object.pose;
-  object.pose.translation().z() += 10.0f;
-  internal::drop_unsupported(scene);
-  const Eigen::Vector3f centre = start.translation();
-  const float yaw = static_cast<float>(rng.normal() * options_.release_yaw_deg) * kDegree;
-  const Eigen::Vector3f shift(static_cast<float>(rng.normal() * options_.release_scatter),
-                              static_cast<float>(rng.normal() * options_.release_scatter), 0.01f);
-  object.pose = Eigen::Translation3f(centre + shift) * Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitZ()) *
-                Eigen::Translation3f(-centre) * start;
-  object.support = -1;
+  // Put it back down where it was taken, and let go.
+  Follower arm_motion(world, Effector::gripper, options_.arm_speed, grasp.yaw);
+  const Eigen::Vector3d now = world.position(Effector::gripper);
+  arm_motion.go({now, raise.closed + Eigen::Vector3d(0.0, 0.0, 0.01)}, watch);
+  world.command_fingers(options_.gripper_max_opening);
+  arm_motion.hold(0.3, watch);
+  const Eigen::Vector3d released = world.position(Effector::gripper);
+  arm_motion.go({released, released + Eigen::Vector3d(0.0, 0.0, options_.lift_height)}, watch);
+  world.park(Effector::gripper);
+  world.settle(options_.settle_seconds);
   return effect;
+}
+
+bool Physics::lift_holds(World& world, const Scene& scene, const Eigen::Vector3f& target) const {
+  const Grasp grasp = plan_grasp(scene, options_, target);
+  const Eigen::Vector3d g = d3(grasp.point);
+  world.sleep_outside(around({g, g + Eigen::Vector3d(0.0, 0.0, options_.lift_height)},
+                             0.5 * options_.gripper_max_opening + 0.02));
+  // A short rise tells: what the fingers hold 3 cm up they hold 10 cm up,
+  // and what the arm cannot raise stays where it is.
+  const Raise raise = grasp_and_raise(world, scene, options_, grasp, 0.03, true, {});
+  return raise.opening > 0.005 && raise.short_by <= 0.015;
+}
+
+std::vector<std::string> Physics::reset(World& world, Scene& scene, internal::Rng& rng) const {
+  std::vector<std::string> names;
+  if (scene.reset_policy == ResetPolicy::leave) return names;
+  const Eigen::Vector2f middle = 0.5f * (scene.workspace.min + scene.workspace.max);
+  const float surface = internal::fixed_surface_below(scene, middle, std::numeric_limits<float>::infinity());
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    SceneObject& object = scene.objects[i];
+    if (object.fixed) continue;
+    const int ii = static_cast<int>(i);
+    const Eigen::AlignedBox3f box = object.world_box();
+    const bool fell = box.min().z() < surface - 0.05f;
+    // Pressed against a fixed object standing on the table (the panel,
+    // the screen): the push that left it there could not move it again.
+    const bool pinned = internal::near_fixed(scene, ii, kPinnedMargin);
+    if (!fell && !pinned && scene.workspace.contains(box.center().head<2>())) continue;
+    const Eigen::Isometry3f was = object.pose;
+    if (!internal::free_place(scene, ii, surface, kPinnedMargin, rng)) {
+      object.pose = was;
+      continue;
+    }
+    world.place(i, object.pose.cast<double>());
+    names.push_back(object.name);
+  }
+  if (!names.empty()) {
+    world.settle(options_.settle_seconds);
+    world.write_poses(scene);
+  }
+  return names;
 }
 
 }  // namespace affmap::robot::sim

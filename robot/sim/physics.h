@@ -1,7 +1,9 @@
 #pragma once
 /// @file
-/// The three primitives of the seed paper applied to the simulated world,
-/// with simple rigid-body rules (internal/motion.h).
+/// The three primitives of the seed paper performed in the simulated world:
+/// the arm's end effector (world.h) follows each primitive's path through
+/// force-bounded servos and MuJoCo does the rest — what slides, turns,
+/// topples, falls, is carried or stays put.
 
 #include <optional>
 #include <string>
@@ -14,6 +16,7 @@
 #include "robot/sim/internal/hash.h"
 #include "robot/sim/physics_options.h"
 #include "robot/sim/scene.h"
+#include "robot/sim/world.h"
 
 namespace affmap::robot::sim {
 
@@ -54,30 +57,54 @@ class Physics {
   explicit Physics(const PhysicsOptions& options);
 
   /// Applies a primitive at `target` with surface normal `normal` (world
-  /// frame, metres) at simulated time `time`; draws its perturbations from
-  /// `rng`. Unreachable targets change nothing. What lost its support falls;
-  /// nothing is put back (that is reset(), once the robot has looked).
-  Effect apply(Scene& scene, core::Primitive primitive, const Eigen::Vector3f& target,
-               const Eigen::Vector3f& normal, core::Arm arm, double time,
-               internal::Rng& rng) const;
+  /// frame, metres) at simulated time `time` (the screen's clock), then lets
+  /// the world settle and writes its poses into `scene`. The arm's execution
+  /// error is drawn from `rng`. Unreachable targets change nothing. Nothing
+  /// is put back (that is reset(), once the robot has looked).
+  /// - push: from the approach pose, straight through the target and past
+  ///   it by push_travel (less when the arm does not reach that far), then
+  ///   up and away; a stroke that stalls (the fingertip held back by more
+  ///   than 2 cm for a quarter second: something too heavy, or fixed) ends
+  ///   there.
+  /// - press: straight down on a top, else horizontally into the surface,
+  ///   press_depth past the target and back; a button whose cap travels
+  ///   press_activation turns the screen to its active colour.
+  /// - lift: the gripper, turned to close across the narrowest side of what
+  ///   lies under the target and centred on it (a grasp planner's choice),
+  ///   descends open, closes, rises by lift_height, reports the opening its
+  ///   fingers hold there, puts the object back down and lets go; it fails
+  ///   when the arm cannot rise with what it holds.
+  Effect apply(World& world, Scene& scene, core::Primitive primitive, const Eigen::Vector3f& target,
+               const Eigen::Vector3f& normal, core::Arm arm, double time, internal::Rng& rng) const;
 
   /// The experimenter between two interactions: puts back what fell, left
-  /// the workspace or was left pressed against a fixed object, by the
-  /// scene's reset policy. Returns the names of the objects put back.
-  std::vector<std::string> reset(Scene& scene, internal::Rng& rng) const;
+  /// the workspace or was left pressed against a fixed object standing on
+  /// the table (within 6 mm of it), by the scene's reset policy, lets the
+  /// world settle and writes its poses into `scene`. Returns the names of
+  /// the objects put back.
+  std::vector<std::string> reset(World& world, Scene& scene, internal::Rng& rng) const;
+
+  /// The push stroke of apply() at `target` for the ground truth: from the
+  /// approach pose, without reach limits or execution error, stopping as
+  /// soon as object `watch` has moved `enough` somewhere (the largest
+  /// displacement of its box corners), or at the end of the stroke. Returns
+  /// that displacement. `world` is changed (pass a copy).
+  double push_displacement(World& world, const Scene& scene, const Eigen::Vector3f& target,
+                           const Eigen::Vector3f& normal, std::size_t watch, double enough) const;
+
+  /// The lift of apply() on object `object` at `target` for the ground
+  /// truth, without reach limits: whether the fingers still hold it open at
+  /// the top (the gripper detector's 5 mm) and the arm rose. `world` is changed.
+  bool lift_holds(World& world, const Scene& scene, const Eigen::Vector3f& target) const;
 
   const PhysicsOptions& options() const { return options_; }
 
  private:
-  Effect push(Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,
-              core::Arm arm, internal::Rng& rng) const;
-  Effect press(Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,
-               core::Arm arm, double time, internal::Rng& rng) const;
-  Effect lift(Scene& scene, const Eigen::Vector3f& target, core::Arm arm,
-              internal::Rng& rng) const;
-  /// Moves object i by the rest of a stroke of direction d after contact.
-  void shove(Scene& scene, int i, const Eigen::Vector3f& contact, const Eigen::Vector2f& d,
-             float distance, internal::Rng& rng) const;
+  Effect push(World& world, const Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,
+              core::Arm arm, internal::Rng* rng) const;
+  Effect press(World& world, Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,
+               core::Arm arm, double time) const;
+  Effect lift(World& world, const Scene& scene, const Eigen::Vector3f& target, core::Arm arm) const;
   /// Fills duration and arm; returns false (with the outcome set) when no
   /// arm reaches the waypoints.
   bool plan(Effect& effect, core::Arm arm, const Eigen::Vector3f& target,

@@ -96,7 +96,8 @@ Eigen::Matrix3f rotation_deg(const Eigen::Vector3f& rpy) {
 
 /// The keys every part may have, plus those of its shape.
 std::vector<std::string> part_keys(std::initializer_list<const char*> shape_keys) {
-  std::vector<std::string> keys = {"shape", "position", "rotation", "colour", "texture", "role"};
+  std::vector<std::string> keys = {"shape", "position", "rotation", "colour", "texture", "role", "collides",
+                                   "visible"};
   keys.insert(keys.end(), shape_keys.begin(), shape_keys.end());
   return keys;
 }
@@ -122,7 +123,86 @@ Shape shape_of(const json& j, const Where& at) {
     reject_unknown(j, at, part_keys({"radius"}));
     return Shape::sphere(static_cast<float>(positive(j, "radius", at)));
   }
-  at.fail("unknown shape \"" + name + "\" (box, cylinder or sphere)");
+  if (name == "capsule") {
+    reject_unknown(j, at, part_keys({"radius", "length"}));
+    return Shape::capsule(static_cast<float>(positive(j, "radius", at)), static_cast<float>(positive(j, "length", at)));
+  }
+  at.fail("unknown shape \"" + name + "\" (box, cylinder, sphere, capsule or bowl)");
+}
+
+double number_or(const json& j, const char* key, double fallback, const Where& at) {
+  return j.contains(key) ? number(j, key, at) : fallback;
+}
+
+/// A bowl: an open vessel of `segments` slanted walls around a base disc,
+/// its frame at the centre of its bottom, z up. The outer wall runs from
+/// base_radius at the bottom to radius at the rim, `height` above. Each wall
+/// is a box the camera sees and, along its middle, a capsule the physics
+/// uses (collision proxies: cheap, rounded contacts between nested bowls).
+std::vector<Part> bowl_parts(const json& j, const Part& like, const Where& at) {
+  reject_unknown(j, at, part_keys({"radius", "base_radius", "height", "wall", "segments"}));
+  const double rim = positive(j, "radius", at);
+  const double height = positive(j, "height", at);
+  const double base = number_or(j, "base_radius", 0.6 * rim, at);
+  const double wall = number_or(j, "wall", 0.005, at);
+  const double segments = number_or(j, "segments", 12, at);
+  if (!(base > wall && base <= rim)) {
+    at.fail("\"base_radius\" must be above \"wall\" and at most \"radius\", got " + show(base));
+  }
+  if (!(wall >= 0.001 && wall < 0.5 * height)) at.fail("\"wall\" must be in [0.001, height / 2), got " + show(wall));
+  if (!(segments >= 6 && segments <= 32) || segments != std::floor(segments)) {
+    at.fail("\"segments\" must be a whole number in [6, 32], got " + show(segments));
+  }
+  const int n = static_cast<int>(segments);
+  constexpr double kPi = 3.14159265358979323846;
+  const double slant = std::atan2(rim - base, height);  // from vertical
+  const double length = std::hypot(rim - base, height) * (1.0 - 0.0015 / height);
+  // Tangential width: the chord at the rim, so neighbouring walls close.
+  const double width = 2.0 * rim * std::tan(kPi / n);
+  const Eigen::Vector2d outward(std::cos(slant), -std::sin(slant));  // (r, z) normal of the wall
+  // The walls start just above the bottom: the floor alone stands on the
+  // table (walls resting on it too would make a dozen contacts for nothing).
+  const double lift = 0.0015;
+  const double mid_z = lift + 0.5 * (height - lift);
+  const Eigen::Vector2d middle = Eigen::Vector2d(base + (rim - base) * mid_z / height, mid_z) - 0.5 * wall * outward;
+  std::vector<Part> parts;
+  // The floor the camera sees, and the square plate inside it that the
+  // physics uses (a box meets the table and the capsules without the
+  // general convex collision a cylinder needs).
+  Part floor = like;
+  floor.shape = Shape::cylinder(static_cast<float>(base), static_cast<float>(wall));
+  floor.pose = like.pose * Eigen::Translation3f(0.0f, 0.0f, static_cast<float>(0.5 * wall));
+  floor.collides = false;
+  parts.push_back(floor);
+  Part plate = floor;
+  const auto side_length = static_cast<float>(std::sqrt(2.0) * base);
+  plate.shape = Shape::box(Eigen::Vector3f(side_length, side_length, static_cast<float>(wall)));
+  plate.visible = false;
+  plate.collides = like.collides;
+  parts.push_back(plate);
+  for (int k = 0; k < n; ++k) {
+    const double phi = 2.0 * kPi * k / n;
+    const Eigen::Isometry3f along = Eigen::Translation3f(static_cast<float>(middle.x() * std::cos(phi)),
+                                                         static_cast<float>(middle.x() * std::sin(phi)),
+                                                         static_cast<float>(middle.y())) *
+                                    Eigen::AngleAxisf(static_cast<float>(phi), Eigen::Vector3f::UnitZ()) *
+                                    Eigen::AngleAxisf(static_cast<float>(slant), Eigen::Vector3f::UnitY());
+    // The wall the camera sees…
+    Part side = like;
+    side.shape = Shape::box(Eigen::Vector3f(static_cast<float>(wall), static_cast<float>(width),
+                                            static_cast<float>(length)));
+    side.pose = like.pose * along;
+    side.collides = false;
+    parts.push_back(side);
+    // …and the capsule along its middle that the physics uses.
+    Part proxy = like;
+    proxy.shape = Shape::capsule(static_cast<float>(0.5 * wall), static_cast<float>(length - wall));
+    proxy.pose = like.pose * along;
+    proxy.visible = false;
+    proxy.collides = like.collides;
+    parts.push_back(proxy);
+  }
+  return parts;
 }
 
 template <typename Enum>
@@ -138,9 +218,11 @@ Enum choice(const json& j, const char* key, Enum fallback,
   at.fail("\"" + std::string(key) + "\" must be one of " + list + ", got " + v.dump());
 }
 
-Part part_of(const json& j, const Where& at) {
+/// The parts one JSON part stands for: itself, or a bowl's walls and floor.
+std::vector<Part> parts_of(const json& j, const Where& at) {
   Part part;
-  part.shape = shape_of(j, at);
+  const bool bowl = j.is_object() && j.contains("shape") && j.at("shape") == "bowl";
+  if (!bowl) part.shape = shape_of(j, at);
   part.pose = Eigen::Isometry3f::Identity();
   if (j.contains("position")) part.pose.translation() = numbers(j, "position", 3, at);
   if (j.contains("rotation")) part.pose.linear() = rotation_deg(numbers(j, "rotation", 3, at));
@@ -151,7 +233,25 @@ Part part_of(const json& j, const Where& at) {
   part.role = choice(j, "role", PartRole::body,
                      {{"body", PartRole::body}, {"cap", PartRole::cap},
                       {"status", PartRole::status}}, at);
-  return part;
+  if (j.contains("collides")) part.collides = flag(j, "collides", at);
+  if (j.contains("visible")) part.visible = flag(j, "visible", at);
+  if (!part.visible && !part.collides) at.fail("a part that is not visible must collide");
+  if (!bowl) return {part};
+  if (part.role != PartRole::body) at.fail("a bowl can only be a body part");
+  return bowl_parts(j, part, at);
+}
+
+Material material_of(const json& j, const Where& at) {
+  Material m;
+  m.mass = number_or(j, "mass", m.mass, at);
+  m.density = number_or(j, "density", m.density, at);
+  m.friction = number_or(j, "friction", m.friction, at);
+  m.restitution = number_or(j, "restitution", m.restitution, at);
+  if (j.contains("mass") && !(m.mass > 0.0 && m.mass <= 1000.0)) at.fail("\"mass\" must be in (0, 1000] kg, got " + show(m.mass));
+  if (!(m.density > 0.0 && m.density <= 20000.0)) at.fail("\"density\" must be in (0, 20000] kg/m³, got " + show(m.density));
+  if (!(m.friction > 0.0 && m.friction <= 2.0)) at.fail("\"friction\" must be in (0, 2], got " + show(m.friction));
+  if (!(m.restitution >= 0.0 && m.restitution <= 0.9)) at.fail("\"restitution\" must be in [0, 0.9], got " + show(m.restitution));
+  return m;
 }
 
 SceneObject object_of(const json& j, std::size_t index, std::string* on) {
@@ -162,15 +262,21 @@ SceneObject object_of(const json& j, std::size_t index, std::string* on) {
   SceneObject object;
   object.name = name.get<std::string>();
   at.text = "object \"" + object.name + "\"";
-  reject_unknown(j, at, {"name", "position", "yaw", "fixed", "pushable", "liftable", "on", "parts"});
+  for (const char* gone : {"pushable", "liftable"}) {
+    if (j.contains(gone)) {
+      at.fail("\"" + std::string(gone) + "\" is not a scene field: what an object affords is what the physics "
+              "does when the robot acts on it (give it a \"mass\" or \"density\", a \"friction\")");
+    }
+  }
+  reject_unknown(j, at, {"name", "position", "yaw", "fixed", "on", "parts", "mass", "density", "friction",
+                         "restitution"});
   object.pose.translation() = numbers(j, "position", 3, at);
   const float yaw = j.contains("yaw") ? static_cast<float>(number(j, "yaw", at)) : 0.0f;
   object.pose.linear() = rotation_deg(Eigen::Vector3f(0.0f, 0.0f, yaw));
   object.fixed = flag(j, "fixed", at);
-  object.pushable = flag(j, "pushable", at);
-  object.liftable = flag(j, "liftable", at);
-  if (object.fixed && (object.pushable || object.liftable)) {
-    at.fail("a fixed object cannot be pushable or liftable");
+  object.material = material_of(j, at);
+  if (object.fixed && (j.contains("mass") || j.contains("density"))) {
+    at.fail("a fixed object has no \"mass\" or \"density\": it never moves");
   }
   if (j.contains("on")) {
     if (!j.at("on").is_string()) at.fail("\"on\" must be an object's name");
@@ -179,8 +285,18 @@ SceneObject object_of(const json& j, std::size_t index, std::string* on) {
   const json& parts = field(j, "parts", at);
   if (!parts.is_array() || parts.empty()) at.fail("\"parts\" must be a non-empty array");
   for (std::size_t p = 0; p < parts.size(); ++p) {
-    object.parts.push_back(part_of(parts[p], Where{at.text + ": part " + std::to_string(p)}));
+    const Where where{at.text + ": part " + std::to_string(p)};
+    for (Part& part : parts_of(parts[p], where)) {
+      if (part.role != PartRole::body && !object.fixed) {
+        where.fail("a \"" + std::string(to_string(part.role)) + "\" part belongs to a fixed object (a panel, a screen)");
+      }
+      object.parts.push_back(std::move(part));
+    }
   }
+  bool collides = false, visible = false;
+  for (const Part& part : object.parts) collides = collides || part.collides, visible = visible || part.visible;
+  if (!collides) at.fail("at least one part must collide (\"collides\": true)");
+  if (!visible) at.fail("at least one part must be visible (\"visible\": true)");
   return object;
 }
 

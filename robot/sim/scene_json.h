@@ -7,14 +7,26 @@
 ///      "workspace": {"min": [x,y], "max": [x,y]},
 ///      "reset": "random_free" | "leave",
 ///      "objects": [{"name": "cube_1", "position": [x,y,z], "yaw": deg,
-///                   "fixed": false, "pushable": true, "liftable": true,
+///                   "fixed": false,
+///                   "mass": kg | "density": kg/m³ (default 600),
+///                   "friction": μ (0.5), "restitution": e (0.2),
 ///                   "on": "other object" (optional; default: what is below),
 ///                   "parts": [{"shape": "box", "size": [x,y,z],
 ///                              | "shape": "cylinder", "radius": r, "height": h,
 ///                              | "shape": "sphere", "radius": r,
+///                              | "shape": "capsule", "radius": r, "length": l (along z),
+///                              | "shape": "bowl", "radius": rim r, "height": h,
+///                                "base_radius": r (0.6 rim), "wall": t (0.005),
+///                                "segments": n (12),
 ///                              "position": [x,y,z], "rotation": [roll,pitch,yaw] (deg),
 ///                              "colour": [r,g,b], "texture": "none"|"wood"|"speckle",
-///                              "role": "body"|"cap"|"status"}]}]}
+///                              "role": "body"|"cap"|"status",
+///                              "collides": true, "visible": true}]}]}
+///
+/// A bowl is not a primitive: it is read as its floor (a disc) and its
+/// slanted walls (boxes), so that bowls nest and hold things. Caps and
+/// status rectangles belong to fixed objects. What an object affords is not
+/// in the file: it is what the physics does (MuJoCo, see world.h).
 ///
 /// World frame: x forward from the robot, y left, z up, floor at 0, metres.
 /// An object's position is the centre of its base; part positions are in

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// One rigid object of the simulated world: composed primitives with colours,
-/// a pose on the table, and the affordances it really has (ground truth).
+/// a pose on the table and its physical parameters. What it affords is not
+/// declared: it is what the physics does when the robot acts on it.
 
 #include <string>
 #include <string_view>
@@ -32,6 +33,29 @@ struct Part {
   core::Rgb colour;
   Texture texture = Texture::none;
   PartRole role = PartRole::body;
+  /// Whether the part takes part in contacts. Small decorative parts (the
+  /// studs of a toy brick, a chimney) may leave it false: they are seen by
+  /// the camera but cost contact computations for nothing.
+  bool collides = true;
+  /// Whether the camera sees it. An invisible part is a collision proxy: the
+  /// capsules along a bowl's walls, which the physics uses instead of the
+  /// seen walls (a capsule meets a capsule at one point, two boxes at eight).
+  bool visible = true;
+};
+
+/// What the physics needs to know of a movable object. Defaults: a
+/// hard-plastic or wooden toy on a wooden table.
+struct Material {
+  /// Mass, kg; 0 means density × the volume of the colliding parts.
+  double mass = 0.0;
+  /// Density, kg/m³, used when mass is 0 (600: pine or a hollow plastic
+  /// toy; ceramic 2000–2400, cast iron 7200). Range (0, 20000].
+  double density = 600.0;
+  /// Coulomb sliding friction coefficient against the table and other
+  /// objects (a contact takes the larger of its two geoms'). Range (0, 2].
+  double friction = 0.5;
+  /// Coefficient of restitution of a bounce, [0, 0.9]: 0 is a dead stop.
+  double restitution = 0.2;
 };
 
 struct SceneObject {
@@ -41,13 +65,13 @@ struct SceneObject {
   /// centre of its base.
   Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
   std::vector<Part> parts;
-  /// Fixed to the world (table, floor, panel, screen): never moves.
+  /// Fixed to the world (table, floor, panel, screen): static geometry that
+  /// never moves (but its button caps do).
   bool fixed = false;
-  /// Ground-truth affordances.
-  bool pushable = false;
-  bool liftable = false;
-  /// Index of the object it rests on (-1: nothing, e.g. the floor). Objects
-  /// resting on an object move with it (piles).
+  Material material;
+  /// Index of the object it rests on in the scene file (-1: nothing, e.g.
+  /// the floor): what the file's validation allows it to overlap. Where it
+  /// rests after that is the physics' business.
   int support = -1;
 
   /// World pose of part i.

@@ -27,23 +27,28 @@ float box_hit(const Eigen::Vector3f& h, const Eigen::Vector3f& o, const Eigen::V
   return t1 > t_min ? t1 : Shape::kMiss;
 }
 
+/// The nearest hit beyond t_min of the side of a cylinder of radius r along
+/// local z, between z = −hz and hz; +inf when missed.
+float side_hit(float r, float hz, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min) {
+  float best = Shape::kMiss;
+  const float a = d.x() * d.x() + d.y() * d.y();
+  if (a <= 1e-12f) return best;
+  const float b = o.x() * d.x() + o.y() * d.y();
+  const float c = o.x() * o.x() + o.y() * o.y() - r * r;
+  const float disc = b * b - a * c;
+  if (disc < 0.0f) return best;
+  const float s = std::sqrt(disc);
+  for (const float t : {(-b - s) / a, (-b + s) / a}) {
+    if (t > t_min && t < best && std::abs(o.z() + t * d.z()) <= hz) best = t;
+  }
+  return best;
+}
+
 float cylinder_hit(const Eigen::Vector3f& h, const Eigen::Vector3f& o, const Eigen::Vector3f& d,
                    float t_min) {
   const float r = h.x();
   const float hz = h.z();
-  float best = Shape::kMiss;
-  const float a = d.x() * d.x() + d.y() * d.y();
-  if (a > 1e-12f) {
-    const float b = o.x() * d.x() + o.y() * d.y();
-    const float c = o.x() * o.x() + o.y() * o.y() - r * r;
-    const float disc = b * b - a * c;
-    if (disc >= 0.0f) {
-      const float s = std::sqrt(disc);
-      for (const float t : {(-b - s) / a, (-b + s) / a}) {
-        if (t > t_min && t < best && std::abs(o.z() + t * d.z()) <= hz) best = t;
-      }
-    }
-  }
+  float best = side_hit(r, hz, o, d, t_min);
   if (std::abs(d.z()) > 1e-12f) {
     for (const float zc : {-hz, hz}) {
       const float t = (zc - o.z()) / d.z();
@@ -69,6 +74,18 @@ float sphere_hit(float r, const Eigen::Vector3f& o, const Eigen::Vector3f& d, fl
   return t1 > t_min ? t1 : Shape::kMiss;
 }
 
+float capsule_hit(const Eigen::Vector3f& h, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min) {
+  const float r = h.x();
+  const float hl = h.z() - h.x();
+  // The side, between the segment's ends, then the ends: two spheres.
+  float best = side_hit(r, hl, o, d, t_min);
+  for (const float zc : {-hl, hl}) {
+    const float t = sphere_hit(r, o - Eigen::Vector3f(0.0f, 0.0f, zc), d, t_min);
+    if (t < best) best = t;
+  }
+  return best;
+}
+
 }  // namespace
 
 std::string_view to_string(ShapeKind kind) {
@@ -76,6 +93,7 @@ std::string_view to_string(ShapeKind kind) {
     case ShapeKind::box: return "box";
     case ShapeKind::cylinder: return "cylinder";
     case ShapeKind::sphere: return "sphere";
+    case ShapeKind::capsule: return "capsule";
   }
   return "box";
 }
@@ -90,12 +108,17 @@ Shape Shape::sphere(float radius) {
   return Shape(ShapeKind::sphere, Eigen::Vector3f(radius, radius, radius));
 }
 
+Shape Shape::capsule(float radius, float length) {
+  return Shape(ShapeKind::capsule, Eigen::Vector3f(radius, radius, 0.5f * length + radius));
+}
+
 float Shape::intersect(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
                        float t_min) const {
   switch (kind_) {
     case ShapeKind::box: return box_hit(half_, origin, direction, t_min);
     case ShapeKind::cylinder: return cylinder_hit(half_, origin, direction, t_min);
     case ShapeKind::sphere: return sphere_hit(half_.x(), origin, direction, t_min);
+    case ShapeKind::capsule: return capsule_hit(half_, origin, direction, t_min);
   }
   return kMiss;
 }
@@ -123,6 +146,12 @@ Eigen::Vector3f Shape::normal_at(const Eigen::Vector3f& p) const {
       const float n = p.norm();
       return n > 1e-9f ? Eigen::Vector3f(p / n) : Eigen::Vector3f::UnitZ();
     }
+    case ShapeKind::capsule: {
+      const float hl = half_.z() - half_.x();
+      const Eigen::Vector3f q = p - Eigen::Vector3f(0.0f, 0.0f, std::clamp(p.z(), -hl, hl));
+      const float n = q.norm();
+      return n > 1e-9f ? Eigen::Vector3f(q / n) : Eigen::Vector3f::UnitX();
+    }
   }
   return Eigen::Vector3f::UnitZ();
 }
@@ -138,6 +167,10 @@ float Shape::signed_distance(const Eigen::Vector3f& p) const {
       return q.cwiseMax(0.0f).norm() + std::min(q.maxCoeff(), 0.0f);
     }
     case ShapeKind::sphere: return p.norm() - half_.x();
+    case ShapeKind::capsule: {
+      const float hl = half_.z() - half_.x();
+      return (p - Eigen::Vector3f(0.0f, 0.0f, std::clamp(p.z(), -hl, hl))).norm() - half_.x();
+    }
   }
   return kMiss;
 }

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The analytic primitives the simulated world is made of: boxes, cylinders
-/// and spheres, each centred on the origin of its own frame.
+/// The analytic primitives the simulated world is made of: boxes, cylinders,
+/// spheres and capsules, each centred on the origin of its own frame.
 
 #include <limits>
 #include <string_view>
@@ -10,17 +10,20 @@
 
 namespace affmap::robot::sim {
 
-enum class ShapeKind { box, cylinder, sphere };
+enum class ShapeKind { box, cylinder, sphere, capsule };
 std::string_view to_string(ShapeKind kind);
 
 /// A primitive in its local frame, metres. Box: centred, half extents
 /// `half`. Cylinder: axis along local z, radius half.x(), half height
-/// half.z(). Sphere: radius half.x().
+/// half.z(). Sphere: radius half.x(). Capsule: the points within radius
+/// half.x() of the segment along local z of half length half.z() − half.x().
 class Shape {
  public:
   static Shape box(const Eigen::Vector3f& size);
   static Shape cylinder(float radius, float height);
   static Shape sphere(float radius);
+  /// A capsule of `radius` around a segment of `length` (end caps not counted).
+  static Shape capsule(float radius, float length);
 
   ShapeKind kind() const { return kind_; }
   /// Half extents of the local axis-aligned bounding box.

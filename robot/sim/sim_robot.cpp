@@ -20,9 +20,12 @@ SimRobot::SimRobot(Scene scene, const SimOptions& options)
     : scene_(std::move(scene)),
       options_(options),
       kinect_((options.validate(), options.kinect)),
+      world_(scene_, options.physics),
       physics_(options.physics),
-      push_truth_(options.physics),
-      rng_(internal::mix64(options.seed ^ 0x5eed5eed5eedULL)) {}
+      truth_(options.physics),
+      rng_(internal::mix64(options.seed ^ 0x5eed5eed5eedULL)) {
+  world_.write_poses(scene_);  // as it settled
+}
 
 core::Observation SimRobot::observe() {
   Frame frame = kinect_.render(scene_, time_, options_.seed, frame_++);
@@ -35,9 +38,13 @@ core::Observation SimRobot::observe() {
   if (reset_pending_) {
     // The robot has seen what its action did; now the experimenter puts
     // back what fell or strayed, before the next interaction.
-    last_effect_.reset = physics_.reset(scene_, rng_);
+    const Scene before = scene_;
+    last_effect_.reset = physics_.reset(world_, scene_, rng_);
     reset_pending_ = false;
-    ++world_version_;
+    if (!last_effect_.reset.empty()) {
+      truth_.forget(before, scene_);
+      ++world_version_;
+    }
   }
   return observation;
 }
@@ -48,7 +55,9 @@ core::Outcome SimRobot::execute(const core::Action& action) {
   }
   const Eigen::Vector3f target = world_from_camera() * action.target;
   const Eigen::Vector3f normal = world_from_camera().linear() * action.normal;
-  last_effect_ = physics_.apply(scene_, action.primitive, target, normal, action.arm, time_, rng_);
+  const Scene before = scene_;
+  last_effect_ = physics_.apply(world_, scene_, action.primitive, target, normal, action.arm, time_, rng_);
+  truth_.forget(before, scene_);
   last_opening_ = last_effect_.outcome.gripper_opening.value_or(0.0);
   reset_pending_ = true;
   ++world_version_;
@@ -152,13 +161,14 @@ std::vector<std::uint8_t> SimRobot::ground_truth(std::string_view affordance,
                 std::string(affordance) + "\"");
   }
   const std::vector<SurfacePoint>& nearest = nearest_parts(cloud);
-  if (affordance == "push") return push_truth_.evaluate(scene_, nearest);
+  if (affordance == "push") return truth_.push(world_, scene_, nearest);
+  if (affordance == "lift") return truth_.lift(world_, scene_, nearest);
   std::vector<std::uint8_t> truth(cloud.size(), 0);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const SurfacePoint& p = nearest[i];
     if (p.object < 0) continue;
     const SceneObject& object = scene_.objects[static_cast<std::size_t>(p.object)];
-    truth[i] = (affordance == "lift" ? object.liftable : object.parts[p.part].role == PartRole::cap) ? 1 : 0;
+    truth[i] = object.parts[p.part].role == PartRole::cap ? 1 : 0;
   }
   return truth;
 }

@@ -17,17 +17,21 @@
 #include "robot/robot.h"
 #include "robot/sim/internal/hash.h"
 #include "robot/sim/physics.h"
-#include "robot/sim/push_truth.h"
+#include "robot/sim/rollout_truth.h"
 #include "robot/sim/scene.h"
 #include "robot/sim/sim_options.h"
 #include "robot/sim/virtual_kinect.h"
+#include "robot/sim/world.h"
 
 namespace affmap::robot::sim {
 
 /// Not thread-safe: one run's worker thread owns it.
 class SimRobot final : public Robot, public GroundTruth {
  public:
-  /// @throw affmap::Error when the options do not validate
+  /// Builds the scene's physics and lets it settle (World).
+  /// @throw affmap::Error when the options do not validate or the scene is
+  ///        not physically valid (objects interpenetrate, or do not rest
+  ///        where the scene puts them)
   SimRobot(Scene scene, const SimOptions& options);
 
   /// Renders a fresh frame (noise drawn for this frame), then advances the
@@ -45,9 +49,9 @@ class SimRobot final : public Robot, public GroundTruth {
   std::string name() const override { return "sim"; }
 
   /// push: points where the robot's push moves the object they lie on, in
-  /// the scene as it is (push_truth.h: not where a movable object is pinned
-  /// against a fixed one); lift: points on liftable objects; press: on
-  /// button caps. A point belongs to the part nearest to it within 1.5 cm.
+  /// the scene as it is; lift: points on objects the robot's lift holds
+  /// (both simulated, rollout_truth.h); press: points on button caps. A
+  /// point belongs to the part nearest to it within 1.5 cm.
   std::vector<std::uint8_t> ground_truth(std::string_view affordance,
                                          const core::Cloud& cloud) const override;
 
@@ -55,11 +59,11 @@ class SimRobot final : public Robot, public GroundTruth {
   /// lies on (nearest part within 1.5 cm), -1 for none and missing points.
   std::vector<int> object_labels(const core::Cloud& cloud) const;
 
-  /// Everything that changes while the robot runs — object poses and
-  /// supports, the screen, the clocks, the generator — so that a run
-  /// resumed from it continues exactly as the uninterrupted one (same
-  /// frames, same physics). Poses are stored as full 3 × 4 matrices so the
-  /// round trip is exact.
+  /// Everything that changes while the robot runs — the physics' state
+  /// (World::state), the screen, the clocks, the generator, the ground
+  /// truth's remembered answers — so that a run resumed from it continues
+  /// exactly as the uninterrupted one (same frames, same physics, same
+  /// metrics) on the same build.
   nlohmann::json state() const override;
   /// @throw affmap::Error when the state does not fit this robot's scene
   ///        (object names), naming the field
@@ -68,6 +72,9 @@ class SimRobot final : public Robot, public GroundTruth {
   /// The simulator's own account of the last execute() (tests, CLI, logs).
   const Effect& last_effect() const { return last_effect_; }
   const Scene& scene() const { return scene_; }
+  const World& world() const { return world_; }
+  /// Rollouts the ground truth simulated so far.
+  std::size_t truth_rollouts() const { return truth_.rollouts(); }
   /// Simulated time, seconds since construction.
   double time() const { return time_; }
   const VirtualKinect& kinect() const { return kinect_; }
@@ -84,8 +91,10 @@ class SimRobot final : public Robot, public GroundTruth {
   Scene scene_;
   SimOptions options_;
   VirtualKinect kinect_;
+  World world_;
   Physics physics_;
-  PushTruth push_truth_;
+  /// mutable: answering a question about the truth simulates and remembers.
+  mutable RolloutTruth truth_;
   internal::Rng rng_;
   std::uint64_t frame_ = 0;
   /// Bumped whenever the scene may change (an action, a reset, a restore).

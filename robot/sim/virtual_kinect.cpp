@@ -55,6 +55,7 @@ std::vector<PreparedPart> prepare(const Scene& scene, const KinectOptions& o,
   const Eigen::Isometry3f camera_from_world = world_from_camera.inverse(Eigen::Isometry);
   for (const SceneObject& object : scene.objects) {
     for (std::size_t i = 0; i < object.parts.size(); ++i) {
+      if (!object.parts[i].visible) continue;
       const Eigen::Isometry3f world_from_part = object.part_pose(i);
       const Eigen::Isometry3f camera_from_part = camera_from_world * world_from_part;
       const Eigen::Isometry3f part_from_camera = camera_from_part.inverse(Eigen::Isometry);

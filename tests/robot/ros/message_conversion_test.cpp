@@ -178,7 +178,8 @@ namespace affmap::robot::ros {
 namespace {
 
 TEST(MessageConversion, TruthRoundTripsFieldByField) {
-  const sensor_msgs::PointCloud2 m = truth_to_message(2, 2, {1, 0, 0, 1}, {0, 0, 1, 0}, {0, 1, 1, 0});
+  const sensor_msgs::PointCloud2 m =
+      truth_to_message(2, 2, {{"push", {1, 0, 0, 1}}, {"press", {0, 0, 1, 0}}, {"lift", {0, 1, 1, 0}}});
   EXPECT_EQ(truth_from_message(m, "push"), (std::vector<std::uint8_t>{1, 0, 0, 1}));
   EXPECT_EQ(truth_from_message(m, "press"), (std::vector<std::uint8_t>{0, 0, 1, 0}));
   EXPECT_EQ(truth_from_message(m, "lift"), (std::vector<std::uint8_t>{0, 1, 1, 0}));
@@ -188,7 +189,12 @@ TEST(MessageConversion, TruthRoundTripsFieldByField) {
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "truth message has no field open");
   }
-  EXPECT_THROW(truth_to_message(2, 2, {1}, {0, 0, 1, 0}, {0, 1, 1, 0}), Error);
+  EXPECT_THROW(truth_to_message(2, 2, {{"push", {1}}, {"press", {0, 0, 1, 0}}}), Error);
+  EXPECT_THROW(truth_to_message(2, 2, {}), Error);
+  // Only what the simulator was asked for: a truth of push alone has no lift.
+  const sensor_msgs::PointCloud2 push_only = truth_to_message(2, 2, {{"push", {0, 1, 1, 0}}});
+  EXPECT_EQ(truth_from_message(push_only, "push"), (std::vector<std::uint8_t>{0, 1, 1, 0}));
+  EXPECT_THROW(truth_from_message(push_only, "lift"), Error);
 }
 
 }  // namespace

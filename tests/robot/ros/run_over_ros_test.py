@@ -52,7 +52,8 @@ def main():
     ros_config = os.path.join(source, "configs/ros", "sim_pr2.json" if with_truth else "pr2.json")
     iterations = 4
     with RosSession() as ros:
-        node_process = ros.start([node, "--cloud-rate", "10", "--config", ros_config], "node.log")
+        # The run measures push: the node simulates the truth of push alone.
+        node_process = ros.start([node, "--cloud-rate", "10", "--config", ros_config, "--truth", "push"], "node.log")
         listener = ros.start(["/usr/bin/python3", "-c", MAP_LISTENER, "/affmap/relevance", "/affmap/choice",
                               "/affmap/affordances", "/affmap/target"], "maps.log")
         out = os.path.join(ros.dir, "out")

@@ -1,5 +1,7 @@
-// The primitives on the kitchen, through the robot port: targets are given
-// in the camera frame as the engine gives them.
+// The primitives on the kitchen and on small scenes, through the robot port
+// (targets in the camera frame, as the engine gives them). MuJoCo does the
+// physics, so the expectations are behaviours with tolerances — a pushed
+// cube slides about as far as the stroke went past it — never exact poses.
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -50,7 +52,7 @@ core::Rgb screen_colour(SimRobot& robot) {
 bool green(core::Rgb c) { return c.g > 120 && c.r < 90; }
 bool red(core::Rgb c) { return c.r > 120 && c.g < 90; }
 
-TEST(Physics, PushMovesAPushableObjectAlongThePush) {
+TEST(Physics, PushSlidesAnObjectAlongThePush) {
   SimRobot robot(testing::kitchen(), SimOptions{});
   const Eigen::Vector3f before = position(robot, "wooden_cube_2");
   // The cube's face toward the robot, halfway up.
@@ -61,13 +63,13 @@ TEST(Physics, PushMovesAPushableObjectAlongThePush) {
   EXPECT_GT(outcome.duration, 2.0);
   EXPECT_EQ(robot.last_effect().contact, "wooden_cube_2");
   const Eigen::Vector3f after = position(robot, "wooden_cube_2");
-  EXPECT_GT(after.x() - before.x(), 0.06f);  // stroke past the target: 8 cm, minus the tip
-  EXPECT_LT(after.x() - before.x(), 0.11f);
-  EXPECT_NEAR(after.y(), before.y(), 0.02f);
-  EXPECT_NEAR(after.z(), before.z(), 1e-4f);  // still on the table
-  EXPECT_FALSE(moved(robot.last_effect(), "table"));
-  ASSERT_EQ(robot.last_effect().moved_by.size(), robot.last_effect().moved.size());
-  EXPECT_TRUE(robot.last_effect().moved_by[0].isApprox(after - before));
+  EXPECT_GT(after.x() - before.x(), 0.05f);  // the stroke goes 8 cm past the target
+  EXPECT_LT(after.x() - before.x(), 0.12f);
+  EXPECT_NEAR(after.y(), before.y(), 0.04f);
+  EXPECT_NEAR(after.z(), before.z(), 0.002f);  // still on the table
+  EXPECT_EQ(robot.last_effect().moved, std::vector<std::string>{"wooden_cube_2"});
+  ASSERT_EQ(robot.last_effect().moved_by.size(), 1u);
+  EXPECT_TRUE(robot.last_effect().moved_by[0].isApprox(after - before, 1e-3f));
   const std::string text = to_string(Primitive::push, robot.last_effect());
   EXPECT_EQ(text.rfind("push executed by the left arm in ", 0), 0u) << text;
   EXPECT_NE(text.find("; touched wooden_cube_2; moved wooden_cube_2 by (+0.0"), std::string::npos) << text;
@@ -87,20 +89,21 @@ TEST(Physics, PushOnTheTableOrAButtonHousingMovesNothing) {
   EXPECT_FALSE(robot.last_effect().pressed);
 }
 
-TEST(Physics, PushingTheTopBowlTakesThePileApart) {
+TEST(Physics, PushingTheNestedBowlsAtTheirRimsMovesThem) {
   SimRobot robot(testing::kitchen(), SimOptions{});
-  const Scene& scene = robot.scene();
-  const Eigen::Vector3f bowl = position(robot, "bowl_3");
-  robot.execute(action_at(robot, Primitive::push, bowl + Eigen::Vector3f(-0.078f, 0.0f, 0.045f),
+  const Eigen::Vector3f top = position(robot, "bowl_3");
+  robot.execute(action_at(robot, Primitive::push, top + Eigen::Vector3f(-0.069f, 0.0f, 0.054f),
                           -Eigen::Vector3f::UnitX()));
-  EXPECT_EQ(robot.last_effect().contact, "bowl_3");
-  EXPECT_TRUE(moved(robot.last_effect(), "bowl_3"));
-  EXPECT_EQ(scene.objects[scene.find("bowl_3")].support, scene.find("table"));
-  EXPECT_NEAR(position(robot, "bowl_3").z(), 0.72f, 1e-4f);  // fell onto the table
-  EXPECT_EQ(scene.objects[scene.find("bowl_2")].support, scene.find("bowl_1"));
+  const std::string touched = robot.last_effect().contact;
+  ASSERT_EQ(touched.rfind("bowl_", 0), 0u) << touched;
+  const Eigen::Vector3f before = object(testing::kitchen(), touched).pose.translation();
+  EXPECT_GT((position(robot, touched) - before).norm(), 0.01f) << to_string(Primitive::push, robot.last_effect());
+  for (const char* bowl : {"bowl_1", "bowl_2", "bowl_3"}) {
+    EXPECT_GE(position(robot, bowl).z(), 0.72f - 0.002f) << bowl;  // in a bowl, or on the table
+  }
 }
 
-TEST(Physics, PushingTheBottomMugMovesTheWholePile) {
+TEST(Physics, PushingTheBottomMugCarriesTheStack) {
   SimRobot robot(testing::kitchen(), SimOptions{});
   const Eigen::Vector3f mug = position(robot, "mug_1");
   const Eigen::Vector3f top = position(robot, "mug_3");
@@ -109,7 +112,7 @@ TEST(Physics, PushingTheBottomMugMovesTheWholePile) {
   EXPECT_EQ(robot.last_effect().contact, "mug_1");
   EXPECT_GT((position(robot, "mug_1") - mug).norm(), 0.05f);
   EXPECT_GT((position(robot, "mug_3") - top).norm(), 0.05f);
-  EXPECT_NEAR(position(robot, "mug_3").z(), top.z(), 1e-4f);
+  EXPECT_NEAR(position(robot, "mug_3").z(), top.z(), 0.005f);  // still on top
 }
 
 TEST(Physics, PressOnACapTurnsTheScreenGreenAndOnTheHousingDoesNot) {
@@ -137,30 +140,65 @@ TEST(Physics, PressOnACapTurnsTheScreenGreenAndOnTheHousingDoesNot) {
   }
 }
 
-TEST(Physics, LiftOnACubeReportsItsWidthAndOnTheBowlsNothing) {
+TEST(Physics, LiftHoldsACubeAcrossItsWidthAndPutsItBackWhereItWas) {
   SimRobot robot(testing::kitchen(), SimOptions{});
   const Eigen::Vector3f cube = position(robot, "wooden_cube_1");
   const core::Outcome lifted =
       robot.execute(action_at(robot, Primitive::lift, cube + Eigen::Vector3f(0, 0, 0.045f), Eigen::Vector3f::UnitZ()));
-  EXPECT_EQ(lifted.status, core::OutcomeStatus::executed);
+  EXPECT_EQ(lifted.status, core::OutcomeStatus::executed) << lifted.reason;
+  EXPECT_EQ(robot.last_effect().contact, "wooden_cube_1");
   ASSERT_TRUE(lifted.gripper_opening.has_value());
-  EXPECT_NEAR(*lifted.gripper_opening, 0.045, 1e-4);
+  EXPECT_NEAR(*lifted.gripper_opening, 0.045, 0.005);  // the pads give a little under the grip
   EXPECT_GT(*lifted.gripper_opening, kLiftedThreshold);
-  EXPECT_NEAR(*robot.observe().gripper_opening, 0.045, 1e-6);
+  EXPECT_DOUBLE_EQ(*robot.observe().gripper_opening, *lifted.gripper_opening);
   const Eigen::Vector3f after = position(robot, "wooden_cube_1");
-  EXPECT_LT((after - cube).head<2>().norm(), 0.05f);  // fell back nearby
-  EXPECT_NEAR(after.z(), cube.z(), 1e-4f);
+  EXPECT_LT((after - cube).head<2>().norm(), 0.02f);  // put down where it was taken
+  EXPECT_NEAR(after.z(), cube.z(), 0.002f);
+}
 
-  const Eigen::Vector3f bowls = position(robot, "bowl_3") + Eigen::Vector3f(0.02f, 0.0f, 0.055f);
-  const core::Outcome pile = robot.execute(action_at(robot, Primitive::lift, bowls, Eigen::Vector3f::UnitZ()));
-  EXPECT_EQ(pile.status, core::OutcomeStatus::executed);
-  EXPECT_EQ(robot.last_effect().contact, "bowl_3");
-  EXPECT_LT(*pile.gripper_opening, kLiftedThreshold);
-  EXPECT_DOUBLE_EQ(*robot.observe().gripper_opening, 0.0);
-  // A mug fits between the fingers but is not liftable: it slips out.
-  const core::Outcome mug = robot.execute(action_at(
-      robot, Primitive::lift, position(robot, "mug_3") + Eigen::Vector3f(0, 0, 0.095f), Eigen::Vector3f::UnitZ()));
-  EXPECT_LT(*mug.gripper_opening, kLiftedThreshold);
+TEST(Physics, LiftInTheMiddleOfABowlClosesOnNothing) {
+  SimRobot robot(load_scene(scene_path("tabletop")), SimOptions{});
+  // Over the middle of the bowl the fingers go down into it and meet
+  // nothing they can close on: it is far wider than the gripper opens.
+  const Eigen::Vector3f middle = position(robot, "bowl_1") + Eigen::Vector3f(0.0f, 0.0f, 0.055f);
+  const core::Outcome inside = robot.execute(action_at(robot, Primitive::lift, middle, Eigen::Vector3f::UnitZ()));
+  EXPECT_EQ(inside.status, core::OutcomeStatus::executed) << inside.reason;
+  ASSERT_TRUE(inside.gripper_opening.has_value());
+  EXPECT_LT(*inside.gripper_opening, kLiftedThreshold);
+}
+
+/// A table, a light cube and a heavy block (6 kg of iron, 5 cm wide).
+Scene heavy_scene() {
+  return scene_from_json(nlohmann::json::parse(R"({"name": "heavy", "objects": [
+      {"name": "table", "fixed": true, "position": [0.6, 0, 0], "parts": [
+        {"shape": "box", "size": [0.5, 1.0, 0.72], "position": [0, 0, 0.36], "colour": [180, 150, 110]}]},
+      {"name": "block", "mass": 6.0, "friction": 0.6, "position": [0.55, 0.15, 0.72], "parts": [
+        {"shape": "box", "size": [0.05, 0.05, 0.08], "position": [0, 0, 0.04], "colour": [60, 60, 70]}]},
+      {"name": "cube", "position": [0.55, -0.15, 0.72], "parts": [
+        {"shape": "box", "size": [0.05, 0.05, 0.08], "position": [0, 0, 0.04], "colour": [200, 160, 110]}]}]})"));
+}
+
+TEST(Physics, AHeavyObjectStallsThePushAndTheLiftWhereALightOneGoes) {
+  SimRobot robot(heavy_scene(), SimOptions{});
+  for (const char* name : {"block", "cube"}) {
+    const Eigen::Vector3f start = position(robot, name);
+    robot.execute(action_at(robot, Primitive::push, start + Eigen::Vector3f(-0.025f, 0, 0.04f), -Eigen::Vector3f::UnitX()));
+    EXPECT_EQ(robot.last_effect().contact, name);
+    const float went = (position(robot, name) - start).norm();
+    if (std::string(name) == "block") {
+      EXPECT_LT(went, 0.005f) << "36 N of friction against a bounded push";
+    } else {
+      EXPECT_GT(went, 0.05f);
+    }
+  }
+  const core::Outcome heavy = robot.execute(
+      action_at(robot, Primitive::lift, position(robot, "block") + Eigen::Vector3f(0, 0, 0.08f), Eigen::Vector3f::UnitZ()));
+  EXPECT_EQ(heavy.status, core::OutcomeStatus::failed);
+  EXPECT_NE(heavy.reason.find("the arm could not rise with \"block\""), std::string::npos) << heavy.reason;
+  const core::Outcome light = robot.execute(
+      action_at(robot, Primitive::lift, position(robot, "cube") + Eigen::Vector3f(0, 0, 0.08f), Eigen::Vector3f::UnitZ()));
+  EXPECT_EQ(light.status, core::OutcomeStatus::executed) << light.reason;
+  EXPECT_GT(light.gripper_opening.value_or(0.0), kLiftedThreshold);
 }
 
 TEST(Physics, FarTargetsAreUnreachableAndChangeNothing) {
@@ -203,7 +241,7 @@ Scene edge_scene(ResetPolicy policy) {
         {"shape": "box", "size": [6, 6, 0.02], "position": [0, 0, -0.01], "colour": [100, 100, 100]}]},
       {"name": "table", "fixed": true, "position": [0.6, 0, 0], "parts": [
         {"shape": "box", "size": [0.5, 1.0, 0.72], "position": [0, 0, 0.36], "colour": [180, 150, 110]}]},
-      {"name": "cube", "pushable": true, "liftable": true, "position": [0.5, 0.45, 0.72], "parts": [
+      {"name": "cube", "position": [0.5, 0.45, 0.72], "parts": [
         {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [200, 160, 110]}]}]})");
   j["reset"] = to_string(policy);
   return scene_from_json(j);
@@ -216,17 +254,17 @@ TEST(Physics, ObjectsLeavingTheWorkspaceArePutBackByThePolicy) {
     SimRobot robot(edge_scene(policy), options);
     robot.execute(action_at(robot, Primitive::push, {0.5f, 0.43f, 0.74f}, -Eigen::Vector3f::UnitY()));
     const SceneObject& cube = object(robot, "cube");
-    // Until the robot has looked, the cube lies where the push left it.
+    // Until the robot has looked, the cube lies where the push left it: on the floor.
     EXPECT_TRUE(robot.last_effect().reset.empty());
-    EXPECT_NEAR(cube.pose.translation().z(), 0.0f, 1e-4f);
+    EXPECT_LT(cube.pose.translation().z(), 0.1f);
     robot.observe();
     if (policy == ResetPolicy::random_free) {
       ASSERT_EQ(robot.last_effect().reset, std::vector<std::string>{"cube"});
       EXPECT_TRUE(robot.scene().workspace.contains(cube.pose.translation().head<2>()));
-      EXPECT_NEAR(cube.pose.translation().z(), 0.72f, 1e-4f);
+      EXPECT_NEAR(cube.world_box().min().z(), 0.72f, 0.002f);  // standing on the table
     } else {
       EXPECT_TRUE(robot.last_effect().reset.empty());
-      EXPECT_NEAR(cube.pose.translation().z(), 0.0f, 1e-4f);  // on the floor
+      EXPECT_LT(cube.pose.translation().z(), 0.1f);  // on the floor
       EXPECT_GT(cube.pose.translation().y(), 0.5f);
     }
   }
@@ -237,11 +275,11 @@ Scene tabletop() {
   return scene_from_json(nlohmann::json::parse(R"({"name": "tabletop", "objects": [
       {"name": "table", "fixed": true, "position": [0.6, 0, 0], "parts": [
         {"shape": "box", "size": [0.5, 1.0, 0.72], "position": [0, 0, 0.36], "colour": [180, 150, 110]}]},
-      {"name": "post", "pushable": true, "liftable": true, "position": [0.55, 0.2, 0.72], "parts": [
+      {"name": "post", "position": [0.55, 0.2, 0.72], "parts": [
         {"shape": "box", "size": [0.03, 0.03, 0.15], "position": [0, 0, 0.075], "colour": [200, 60, 60]}]},
-      {"name": "cube_a", "pushable": true, "position": [0.5, -0.1, 0.72], "parts": [
+      {"name": "cube_a", "position": [0.5, -0.1, 0.72], "parts": [
         {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [200, 160, 110]}]},
-      {"name": "cube_b", "pushable": true, "position": [0.56, -0.1, 0.72], "parts": [
+      {"name": "cube_b", "position": [0.56, -0.1, 0.72], "parts": [
         {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [200, 160, 110]}]}]})"));
 }
 
@@ -250,15 +288,14 @@ TEST(Physics, ATallObjectPushedHighTopplesAlongThePush) {
   robot.execute(action_at(robot, Primitive::push, {0.535f, 0.2f, 0.84f}, -Eigen::Vector3f::UnitX()));
   EXPECT_EQ(robot.last_effect().contact, "post");
   const Eigen::AlignedBox3f box = object(robot, "post").world_box();
-  EXPECT_NEAR(box.sizes().z(), 0.03f, 1e-3f);   // lying down
-  EXPECT_NEAR(box.sizes().x(), 0.15f, 1e-3f);   // along the push (+x)
-  EXPECT_NEAR(box.min().z(), 0.72f, 1e-4f);
-  EXPECT_GT(box.center().x(), 0.6f);
+  EXPECT_LT(box.sizes().z(), 0.045f);  // lying down
+  EXPECT_NEAR(box.min().z(), 0.72f, 0.003f);
+  EXPECT_GT(box.center().x(), 0.6f);   // fallen along the push (+x)
   // Lying down it is still grasped across its 3 cm side.
   const core::Outcome lift =
       robot.execute(action_at(robot, Primitive::lift, box.center() + Eigen::Vector3f(0, 0, 0.015f), Eigen::Vector3f::UnitZ()));
   EXPECT_EQ(robot.last_effect().contact, "post");
-  EXPECT_NEAR(lift.gripper_opening.value_or(0.0), 0.03, 1e-4);
+  EXPECT_NEAR(lift.gripper_opening.value_or(0.0), 0.03, 0.005);
 }
 
 TEST(Physics, APushedObjectKnocksItsNeighbour) {
@@ -268,9 +305,9 @@ TEST(Physics, APushedObjectKnocksItsNeighbour) {
   EXPECT_EQ(robot.last_effect().contact, "cube_a");
   EXPECT_TRUE(moved(robot.last_effect(), "cube_b"));
   EXPECT_GT(position(robot, "cube_b").x() - b.x(), 0.03f);
-  // Their footprints no longer overlap.
+  // They do not interpenetrate.
   const auto common = object(robot, "cube_a").world_box().intersection(object(robot, "cube_b").world_box());
-  EXPECT_TRUE(common.isEmpty() || common.sizes().x() < 0.01f);
+  EXPECT_TRUE(common.isEmpty() || common.sizes().minCoeff() < 0.003f);
 }
 
 TEST(Physics, TheSameSeedReplaysTheSameWorld) {
@@ -284,7 +321,7 @@ TEST(Physics, TheSameSeedReplaysTheSameWorld) {
                              Eigen::Vector3f::UnitZ()));
   }
   for (std::size_t i = 0; i < a.scene().objects.size(); ++i) {
-    EXPECT_TRUE(a.scene().objects[i].pose.isApprox(b.scene().objects[i].pose)) << a.scene().objects[i].name;
+    EXPECT_EQ(a.scene().objects[i].pose.matrix(), b.scene().objects[i].pose.matrix()) << a.scene().objects[i].name;
   }
   EXPECT_EQ(a.observe().cloud.points.size(), b.observe().cloud.points.size());
   options.seed = 43;

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "robot/sim/world.h"
 #include "sim_fixtures.h"
 
 namespace affmap::robot::sim {
@@ -22,7 +23,7 @@ json table() {
 }
 
 json cube(const std::string& name, double x) {
-  json c = json::parse(R"({"pushable": true, "liftable": true, "position": [0.5, 0, 0.7], "parts": [
+  json c = json::parse(R"({"position": [0.5, 0, 0.7], "parts": [
       {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [200, 160, 110]}]})");
   c["name"] = name;
   c["position"][0] = x;
@@ -47,11 +48,15 @@ TEST(SceneJson, TheKitchenHasThePapersObjects) {
   for (const Part& part : panel.parts) caps += part.role == PartRole::cap;
   EXPECT_EQ(caps, 5);
   EXPECT_TRUE(panel.fixed);
+  // A bowl is its floor and 12 slanted walls, so that bowls nest.
   const auto& bowl = scene.objects[scene.find("bowl_1")];
-  EXPECT_TRUE(bowl.pushable);
-  EXPECT_FALSE(bowl.liftable);
-  EXPECT_FALSE(scene.objects[scene.find("toy_car")].liftable);
-  EXPECT_TRUE(scene.objects[scene.find("locomotive_1")].liftable);
+  EXPECT_EQ(bowl.parts.size(), 26u);  // the floor and 12 walls seen, a plate and 12 capsules the physics uses
+  EXPECT_NEAR(bowl.world_box().sizes().x(), 2 * 0.078f, 0.004f);
+  EXPECT_NEAR(bowl.world_box().sizes().z(), 0.055f, 0.003f);
+  EXPECT_DOUBLE_EQ(bowl.material.mass, 0.28);
+  EXPECT_DOUBLE_EQ(scene.objects[scene.find("wooden_cube_1")].material.density, 600.0);
+  EXPECT_DOUBLE_EQ(scene.objects[scene.find("wooden_cube_1")].material.friction, 0.5);
+  EXPECT_FALSE(scene.objects[scene.find("duplo_red")].parts[1].collides);  // a stud
   EXPECT_EQ(scene.objects[scene.find("bowl_3")].support, scene.find("bowl_2"));
   EXPECT_TRUE(scene.rests_on(scene.find("mug_3"), scene.find("mug_1")));
   EXPECT_EQ(scene.objects[scene.find("wooden_cube_1")].support, scene.find("table"));
@@ -72,7 +77,7 @@ TEST(SceneJson, AnUnknownShapeIsNamed) {
   json c = cube("cube", 0.5);
   c["parts"][0]["shape"] = "cone";
   EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
-            "object \"cube\": part 0: unknown shape \"cone\" (box, cylinder or sphere)");
+            "object \"cube\": part 0: unknown shape \"cone\" (box, cylinder, sphere, capsule or bowl)");
 }
 
 TEST(SceneJson, AMissingFieldIsNamed) {
@@ -132,10 +137,51 @@ TEST(SceneJson, OtherMistakesAreNamed) {
             "object \"cube\": part 0: \"colour\" values must be in [0, 255], got 300");
   c = cube("cube", 0.5);
   c["fixed"] = true;
+  c["mass"] = 0.1;
   EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
-            "object \"cube\": a fixed object cannot be pushable or liftable");
+            "object \"cube\": a fixed object has no \"mass\" or \"density\": it never moves");
+  c = cube("cube", 0.5);
+  c["pushable"] = true;
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }).rfind(
+                "object \"cube\": \"pushable\" is not a scene field: what an object affords is what the physics does", 0),
+            0u);
+  c = cube("cube", 0.5);
+  c["friction"] = 0;
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }), "object \"cube\": \"friction\" must be in (0, 2], got 0");
+  c = cube("cube", 0.5);
+  c["restitution"] = 1.5;
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": \"restitution\" must be in [0, 0.9], got 1.5");
+  c = cube("cube", 0.5);
+  c["parts"][0]["role"] = "cap";
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": part 0: a \"cap\" part belongs to a fixed object (a panel, a screen)");
+  c = cube("cube", 0.5);
+  c["parts"][0]["collides"] = false;
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": at least one part must collide (\"collides\": true)");
+  c = cube("cube", 0.5);
+  c["parts"][0] = json::parse(R"({"shape": "bowl", "radius": 0.05, "height": 0.04, "base_radius": 0.06, "colour": [1, 2, 3]})");
+  EXPECT_EQ(message_of([&] { scene_from_json(scene_with(c)); }),
+            "object \"cube\": part 0: \"base_radius\" must be above \"wall\" and at most \"radius\", got 0.06");
   json s = scene_with(cube("table", 0.5));
   EXPECT_EQ(message_of([&] { scene_from_json(s); }), "object \"table\": \"name\" is used twice");
+}
+
+TEST(SceneJson, APhysicallyImpossibleSceneIsRefusedWhenItsWorldIsBuilt) {
+  // Parsed as a file, simulated as a world: two cubes in one another are
+  // refused by the physics, and so is a cube floating in the air.
+  json a = cube("a", 0.5), b = cube("b", 0.52);
+  b["on"] = "a";  // the file's overlap check lets a declared pile pass
+  EXPECT_EQ(message_of([&] { World(scene_from_json(json{{"name", "t"}, {"objects", {table(), a, b}}}), PhysicsOptions{}); }),
+            "objects \"a\" and \"b\" interpenetrate by 10.0 mm; move one of them");
+  json high = cube("high", 0.5);
+  high["position"][2] = 0.74;
+  high["on"] = "table";
+  const std::string why = message_of([&] { World(scene_from_json(scene_with(high)), PhysicsOptions{}); });
+  EXPECT_EQ(why.rfind("object \"high\" does not rest where the scene puts it: it moved 4.0 cm", 0), 0u) << why;
+  // The kitchen is valid: it settles where its file puts it.
+  EXPECT_NO_THROW(World(testing::kitchen(), PhysicsOptions{}));
 }
 
 TEST(SceneJson, FilesAreReadAndTheirErrorsNameThePath) {
@@ -148,7 +194,7 @@ TEST(SceneJson, FilesAreReadAndTheirErrorsNameThePath) {
   c["parts"][0]["shape"] = "cone";
   std::ofstream(path) << scene_with(c).dump();
   EXPECT_EQ(message_of([&] { load_scene(path); }),
-            "scene file " + path + ": object \"cube\": part 0: unknown shape \"cone\" (box, cylinder or sphere)");
+            "scene file " + path + ": object \"cube\": part 0: unknown shape \"cone\" (box, cylinder, sphere, capsule or bowl)");
   std::ofstream(path) << "{\"objects\": [";
   EXPECT_NE(message_of([&] { load_scene(path); }).find("is not valid JSON"), std::string::npos);
   std::filesystem::remove_all(dir);

@@ -28,10 +28,12 @@ inline core::Action action_at(const SimRobot& robot, core::Primitive primitive,
   return action;
 }
 
-inline const SceneObject& object(const SimRobot& robot, const std::string& name) {
-  const int i = robot.scene().find(name);
+inline const SceneObject& object(const Scene& scene, const std::string& name) {
+  const int i = scene.find(name);
   if (i < 0) throw Error("no object " + name);
-  return robot.scene().objects[i];
+  return scene.objects[static_cast<std::size_t>(i)];
 }
+
+inline const SceneObject& object(const SimRobot& robot, const std::string& name) { return object(robot.scene(), name); }
 
 }  // namespace affmap::robot::sim::testing

@@ -59,7 +59,8 @@ TEST(SimRobot, GroundTruthMarksWhatAffordsEachPrimitive) {
   three.width = 3;
   three.points = {on_cube, on_table, on_car};
   EXPECT_EQ(robot.ground_truth("push", three), (std::vector<std::uint8_t>{1, 0, 1}));
-  EXPECT_EQ(robot.ground_truth("lift", three), (std::vector<std::uint8_t>{1, 0, 0}));
+  // The car is 7 cm across its body: the gripper holds it too.
+  EXPECT_EQ(robot.ground_truth("lift", three), (std::vector<std::uint8_t>{1, 0, 1}));
   EXPECT_EQ(robot.ground_truth("press", three), (std::vector<std::uint8_t>{0, 0, 0}));
   EXPECT_EQ(robot.ground_truth("push", one_point(core::Point{})), std::vector<std::uint8_t>{0});
   const Scene& scene = robot.scene();

@@ -46,7 +46,6 @@ TEST(SimState, AResumedRobotContinuesExactlyAsTheUninterruptedOne) {
   for (std::size_t i = 0; i < straight.scene().objects.size(); ++i) {
     EXPECT_EQ(straight.scene().objects[i].pose.matrix(), resumed.scene().objects[i].pose.matrix())
         << straight.scene().objects[i].name;
-    EXPECT_EQ(straight.scene().objects[i].support, resumed.scene().objects[i].support);
   }
   const core::Observation x = straight.observe(), y = resumed.observe();
   EXPECT_EQ(x.rgb->rgb, y.rgb->rgb);
@@ -62,7 +61,7 @@ TEST(SimState, AResumedRobotContinuesExactlyAsTheUninterruptedOne) {
 TEST(SimState, AStateOfAnotherSceneIsRejected) {
   SimRobot robot(testing::kitchen(), SimOptions{});
   nlohmann::json state = robot.state();
-  state["objects"][3]["name"] = "fridge";
+  state["objects"][3] = "fridge";
   EXPECT_EQ(testing::message_of([&] { robot.restore_state(state); }),
             "sim state: object 3 must be \"screen\", got \"fridge\"");
   state = robot.state();
@@ -72,6 +71,9 @@ TEST(SimState, AStateOfAnotherSceneIsRejected) {
   state = robot.state();
   state.erase("rng");
   EXPECT_EQ(testing::message_of([&] { robot.restore_state(state); }), "sim state: missing field \"rng\"");
+  state = robot.state();
+  state["physics"]["qpos"].erase(0);
+  EXPECT_EQ(testing::message_of([&] { robot.restore_state(state); }).rfind("sim state: physics \"qpos\" must hold ", 0), 0u);
   EXPECT_TRUE(robot.state()["screen_active_until"].is_null());
 }
 

@@ -135,7 +135,11 @@ TEST(RunCrash, KilledRunsResumeToTheEndWithEveryAcknowledgedIteration) {
   const std::string binary = AFFMAP_BINARY;
   const std::string config = std::string(AFFMAP_SOURCE_DIR) + "/configs/experiments/push.json";
   std::mt19937 rng(2024);
-  std::uniform_int_distribution<int> delay_ms(400, 2000);
+  // A run's first iteration simulates the ground truth of the whole first
+  // frame (seconds): the first kill leaves it time to commit a few; later
+  // iterations, and resumed runs (their truth comes back from the store),
+  // take about a second.
+  std::uniform_int_distribution<int> delay_ms(1500, 5000);
   const int kills = 10;
 
   // A long run, killed 10 times at random moments and resumed each time.
@@ -144,7 +148,7 @@ TEST(RunCrash, KilledRunsResumeToTheEndWithEveryAcknowledgedIteration) {
                                       "--db", db, "--out", out};
   std::int64_t acknowledged = 0;
   for (int k = 0; k < kills; ++k) {
-    ASSERT_FALSE(run_and_kill(command, delay_ms(rng), log, &status)) << "ended by itself; log in " << log;
+    ASSERT_FALSE(run_and_kill(command, k == 0 ? 15000 : delay_ms(rng), log, &status)) << "ended by itself; log in " << log;
     auto store = db::Store::open_reader(db);
     ASSERT_EQ(store->integrity_check(), "ok");
     const db::RunInfo run = store->run(1);

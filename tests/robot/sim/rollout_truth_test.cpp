@@ -1,8 +1,8 @@
-// The ground truth of push is what the robot's push can do in the scene as
-// it is, and the experimenter does not leave an object pinned against a
-// fixed one.
+// The ground truth of push and lift is what the robot's primitive does in
+// the scene as it is (a MuJoCo rollout), and the experimenter does not leave
+// an object pinned against a fixed one.
 
-#include "robot/sim/push_truth.h"
+#include "robot/sim/rollout_truth.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -17,7 +17,7 @@ using testing::action_at;
 using testing::object;
 
 /// A table with a fixed wall across its back (front face at x = 0.70), a
-/// cube pressed against the wall, a free cube and a cube that is not pushable.
+/// cube pressed against the wall, a free cube, a heavy one and a wide box.
 Scene wall_scene(ResetPolicy policy, bool with_pinned = true) {
   auto j = nlohmann::json::parse(R"({"name": "wall", "workspace": {"min": [0.4, -0.4], "max": [0.75, 0.4]},
     "objects": [
@@ -25,12 +25,14 @@ Scene wall_scene(ResetPolicy policy, bool with_pinned = true) {
         {"shape": "box", "size": [0.5, 1.0, 0.72], "position": [0, 0, 0.36], "colour": [180, 150, 110]}]},
       {"name": "wall", "fixed": true, "position": [0.72, 0, 0.72], "parts": [
         {"shape": "box", "size": [0.04, 0.8, 0.2], "position": [0, 0, 0.1], "colour": [150, 150, 160]}]},
-      {"name": "pinned", "pushable": true, "position": [0.678, 0.1, 0.72], "parts": [
+      {"name": "pinned", "position": [0.678, 0.1, 0.72], "parts": [
         {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [200, 60, 60]}]},
-      {"name": "free", "pushable": true, "position": [0.5, -0.1, 0.72], "parts": [
+      {"name": "free", "position": [0.5, -0.1, 0.72], "parts": [
         {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [60, 60, 200]}]},
-      {"name": "heavy", "position": [0.5, 0.25, 0.72], "parts": [
-        {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [60, 200, 60]}]}]})");
+      {"name": "heavy", "mass": 6.0, "friction": 0.6, "position": [0.5, 0.25, 0.72], "parts": [
+        {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [60, 200, 60]}]},
+      {"name": "wide", "position": [0.5, -0.3, 0.72], "parts": [
+        {"shape": "box", "size": [0.12, 0.12, 0.04], "position": [0, 0, 0.02], "colour": [200, 200, 60]}]}]})");
   j["reset"] = to_string(policy);
   if (!with_pinned) {
     j["objects"].erase(2);
@@ -47,25 +49,66 @@ SurfacePoint on(const Scene& scene, const std::string& name, const Eigen::Vector
 
 constexpr float kHalf = 0.02f;
 
-TEST(PushTruth, IsWhereThePushMovesTheObjectNotWhereTheObjectIsMovable) {
+TEST(RolloutTruth, IsWhereThePushMovesTheObjectNotWhereTheObjectIsMovable) {
   const Scene scene = wall_scene(ResetPolicy::leave);
-  const PushTruth truth{PhysicsOptions{}};
+  const World world(scene, PhysicsOptions{});
+  RolloutTruth truth{PhysicsOptions{}};
   const std::vector<SurfacePoint> points = {
       on(scene, "pinned", {-kHalf, 0, kHalf}),          // front face: the stroke drives it into the wall
       on(scene, "pinned", {0, 0, 2 * kHalf}),           // top: the stroke goes away from the robot, into the wall
       on(scene, "pinned", {0, -kHalf, kHalf}),          // right side: the stroke runs along the wall
       on(scene, "free", {-kHalf, 0, kHalf}),            // front face of a free cube
       on(scene, "free", {0, 0, 2 * kHalf}),             // its top
-      on(scene, "heavy", {-kHalf, 0, kHalf}),           // not movable at all
+      on(scene, "heavy", {-kHalf, 0, kHalf}),           // too heavy for the arm
       {scene.find("table"), 0, {0.45f, 0.0f, 0.72f}},   // the table
       {-1, 0, {0.0f, 0.0f, 0.0f}}};                     // on nothing
-  EXPECT_EQ(truth.evaluate(scene, points), (std::vector<std::uint8_t>{0, 0, 1, 1, 1, 0, 0, 0}));
-  // The scene it was asked about is left as it was.
-  EXPECT_TRUE(scene.objects[static_cast<std::size_t>(scene.find("pinned"))].pose.isApprox(
-      wall_scene(ResetPolicy::leave).objects[static_cast<std::size_t>(scene.find("pinned"))].pose));
+  EXPECT_EQ(truth.push(world, scene, points), (std::vector<std::uint8_t>{0, 0, 1, 1, 1, 0, 0, 0}));
+  // Asked again about the same scene, it remembers: no new rollout.
+  const std::size_t rollouts = truth.rollouts();
+  EXPECT_GT(rollouts, 5u);
+  truth.push(world, scene, points);
+  EXPECT_EQ(truth.rollouts(), rollouts);
+  // The world it was asked about is left as it was.
+  EXPECT_EQ(world.pose(static_cast<std::size_t>(scene.find("free"))).matrix(),
+            World(scene, PhysicsOptions{}).pose(static_cast<std::size_t>(scene.find("free"))).matrix());
 }
 
-TEST(PushTruth, TheSimRobotsTruthFollowsIt) {
+TEST(RolloutTruth, LiftIsWhatTheGripperHolds) {
+  const Scene scene = wall_scene(ResetPolicy::leave);
+  const World world(scene, PhysicsOptions{});
+  RolloutTruth truth{PhysicsOptions{}};
+  const std::vector<SurfacePoint> points = {on(scene, "free", {0, 0, 2 * kHalf}),    // 4 cm and light
+                                            on(scene, "heavy", {0, 0, 2 * kHalf}),   // 6 kg
+                                            on(scene, "wide", {0, 0, 2 * kHalf}),    // wider than the gripper opens
+                                            {scene.find("table"), 0, {0.45f, 0.0f, 0.72f}}};
+  EXPECT_EQ(truth.lift(world, scene, points), (std::vector<std::uint8_t>{1, 0, 0, 0}));
+}
+
+TEST(RolloutTruth, ForgetsOnlyWhatIsNearAChangeAndResumesFromItsState) {
+  Scene scene = wall_scene(ResetPolicy::leave);
+  const World world(scene, PhysicsOptions{});
+  RolloutTruth truth{PhysicsOptions{}};
+  const std::vector<SurfacePoint> points = {on(scene, "free", {-kHalf, 0, kHalf}), on(scene, "heavy", {-kHalf, 0, kHalf}),
+                                            on(scene, "pinned", {-kHalf, 0, kHalf})};
+  const std::vector<std::uint8_t> first = truth.push(world, scene, points);
+  const nlohmann::json saved = nlohmann::json::parse(truth.state().dump());
+  // "heavy" moved 1 cm: it and what is within 12 cm of it are asked again;
+  // "free", 35 cm away, is not.
+  Scene after = scene;
+  after.objects[static_cast<std::size_t>(after.find("heavy"))].pose.translation().x() += 0.01f;
+  truth.forget(scene, after);
+  std::size_t before = truth.rollouts();
+  truth.push(world, scene, points);
+  EXPECT_EQ(truth.rollouts() - before, 1u) << "heavy's front and nothing else";
+  // A restored truth answers from what it remembered.
+  RolloutTruth resumed{PhysicsOptions{}};
+  resumed.restore(saved);
+  EXPECT_EQ(resumed.push(world, scene, points), first);
+  EXPECT_EQ(resumed.rollouts(), 0u);
+  EXPECT_EQ(testing::message_of([&] { resumed.restore(nlohmann::json::object()); }).rfind("sim state: \"truth\" must hold", 0), 0u);
+}
+
+TEST(RolloutTruth, TheSimRobotsTruthFollowsIt) {
   SimRobot robot(wall_scene(ResetPolicy::leave), SimOptions{});
   const core::Observation obs = robot.observe();
   const std::vector<std::uint8_t> truth = robot.ground_truth("push", obs.cloud);
@@ -84,10 +127,11 @@ TEST(PushTruth, TheSimRobotsTruthFollowsIt) {
   robot.execute(action_at(robot, Primitive::push, object(robot, "pinned").pose.translation() +
                                                       Eigen::Vector3f(-kHalf, 0, kHalf), -Eigen::Vector3f::UnitX()));
   EXPECT_EQ(robot.last_effect().contact, "pinned");
-  EXPECT_TRUE(robot.last_effect().moved.empty());
+  // At most the 2 mm gap to the wall closes: nothing anyone would call a push.
+  for (const Eigen::Vector3f& by : robot.last_effect().moved_by) EXPECT_LT(by.norm(), 0.005f);
 }
 
-TEST(PushTruth, AnObjectPushedAgainstAFixedOneIsPutBackUnlessThePolicyLeavesIt) {
+TEST(RolloutTruth, AnObjectPushedAgainstAFixedOneIsPutBackUnlessThePolicyLeavesIt) {
   for (const ResetPolicy policy : {ResetPolicy::random_free, ResetPolicy::leave}) {
     SimRobot robot(wall_scene(policy, false), SimOptions{});
     // The free cube's top, pushed away from the robot: toward the wall.

@@ -1,0 +1,342 @@
+#include "robot/sim/rollout_truth.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+
+namespace affmap::robot::sim {
+namespace {
+
+constexpr float kBinRadians = 30.0f * 3.14159265f / 180.0f;
+/// A group of fewer points borrows a neighbouring bin's answer when one is known.
+constexpr std::size_t kFewPoints = 12;
+/// A push that moves no point of the object this far did not move it in any
+/// way a sensor (or a person) can tell. Metres.
+constexpr double kVisibleMove = 0.02;
+/// What a push at an object's face can meet: along the stroke direction, its
+/// approach (8 cm back, and the fingertip) and the first centimetres of its
+/// stroke; sideways, the fingertip and a margin. Metres.
+constexpr float kApproachReach = 0.10f;
+constexpr float kStrokeReach = 0.05f;
+constexpr float kSideMargin = 0.02f;
+/// Points of an object within one cell of this size are decided by one lift. Metres.
+constexpr float kLiftCell = 0.04f;
+/// A rollout about an object simulates it and the movable objects within this
+/// of it (and what touches those): what its push's approach and first
+/// centimetres, or its lift's fingers, can meet. Metres.
+constexpr float kLocalReach = 0.10f;
+/// What a lift at an object can meet: its fingers' reach around it. Metres.
+constexpr float kLiftNeighbourhood = 0.06f;
+
+/// Outward normal of the part at a world point on (or near) its surface.
+Eigen::Vector3f world_normal(const SceneObject& object, std::size_t part, const Eigen::Vector3f& world) {
+  const Eigen::Isometry3f pose = object.part_pose(part);
+  return pose.linear() * object.parts[part].shape.normal_at(pose.inverse(Eigen::Isometry) * world);
+}
+
+struct Group {
+  std::vector<std::size_t> members;
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  Eigen::Vector3f normal_sum = Eigen::Vector3f::Zero();
+};
+
+/// Moved enough to change what a primitive does near it: a box corner went
+/// 3 mm or more (a neighbour jostled by a millimetre changes nothing).
+/// The member of a group nearest to the group's mean (where its rollout aims).
+std::size_t nearest_to_mean(const Group& g, const std::vector<SurfacePoint>& points) {
+  const Eigen::Vector3f mean = g.sum / static_cast<float>(g.members.size());
+  std::size_t nearest = g.members.front();
+  float best = std::numeric_limits<float>::infinity();
+  for (const std::size_t i : g.members) {
+    const float d = (points[i].world - mean).squaredNorm();
+    if (d < best) best = d, nearest = i;
+  }
+  return nearest;
+}
+
+bool moved(const SceneObject& a, const SceneObject& b) {
+  const Eigen::AlignedBox3f box = a.local_box();
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3f c = box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(corner));
+    if ((a.pose * c - b.pose * c).norm() >= 0.003f) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+RolloutTruth::RolloutTruth(const PhysicsOptions& options) : physics_(options) {}
+
+std::vector<bool> RolloutTruth::neighbourhood(const Scene& scene, std::size_t object) {
+  const std::size_t n = scene.objects.size();
+  std::vector<Eigen::AlignedBox3f> boxes(n);
+  for (std::size_t i = 0; i < n; ++i) boxes[i] = scene.objects[i].world_box();
+  const auto within = [&](std::size_t a, std::size_t b, float gap) {
+    Eigen::AlignedBox3f grown = boxes[a];
+    grown.min().array() -= gap;
+    grown.max().array() += gap;
+    return grown.intersects(boxes[b]);
+  };
+  std::vector<bool> include(n, false);
+  for (std::size_t i = 0; i < n; ++i) include[i] = !scene.objects[i].fixed && within(object, i, kLocalReach);
+  include[object] = true;
+  // What touches what is included comes along (piles, neighbours leaning).
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (include[i] || scene.objects[i].fixed) continue;
+      for (std::size_t j = 0; j < n && !include[i]; ++j) {
+        if (include[j] && !scene.objects[j].fixed && within(j, i, 0.01f)) include[i] = changed = true;
+      }
+    }
+  }
+  return include;
+}
+
+std::vector<bool> RolloutTruth::simulate(const World& world, const Scene& scene, const std::vector<Task>& tasks) {
+  std::vector<bool> results(tasks.size(), false);
+  if (tasks.empty()) return results;
+  std::map<std::size_t, std::vector<bool>> masks;
+  for (const Task& task : tasks) {
+    if (masks.count(task.object) == 0) masks[task.object] = neighbourhood(scene, task.object);
+  }
+  const std::size_t threads =
+      std::min<std::size_t>(tasks.size(), std::max(1u, std::min(std::thread::hardware_concurrency(), 4u)));
+  if (locals_.size() < threads) locals_.resize(threads);
+  std::atomic<std::size_t> next{0}, used{0};
+  std::exception_ptr failure;
+  std::mutex failure_lock;
+  const auto work = [&](Locals& cache) {
+    try {
+      for (std::size_t t = next++; t < tasks.size(); t = next++) {
+        const std::vector<bool>& mask = masks.at(tasks[t].object);
+        auto found = cache.find(mask);
+        if (found == cache.end()) {
+          if (cache.size() >= 64) cache.clear();  // neighbourhoods come and go as things move
+          found = cache.emplace(mask, World::local(world, scene, mask)).first;
+        }
+        World& here = *found->second;
+        const Fresh fresh = [&]() -> World& {
+          here.copy_state_from(world);
+          ++used;
+          return here;
+        };
+        results[t] = tasks[t].run(fresh);
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(failure_lock);
+      if (!failure) failure = std::current_exception();
+      next = tasks.size();
+    }
+  };
+  // Each rollout is a pure function of the world's state and of which
+  // objects its local world holds: the answers do not depend on how the
+  // tasks were shared among the threads, or on what a local world simulated
+  // before (copy_state_from resets all that mj_step reads).
+  std::vector<std::thread> pool;
+  for (std::size_t k = 1; k < threads; ++k) pool.emplace_back(work, std::ref(locals_[k]));
+  work(locals_[0]);
+  for (std::thread& t : pool) t.join();
+  rollouts_ += used;
+  if (failure) std::rethrow_exception(failure);
+  return results;
+}
+
+std::vector<std::uint8_t> RolloutTruth::push(const World& world, const Scene& scene,
+                                             const std::vector<SurfacePoint>& points) {
+  std::vector<std::uint8_t> truth(points.size(), 0);
+  std::map<Key, Group> groups;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const SurfacePoint& p = points[i];
+    if (p.object < 0 || scene.objects[static_cast<std::size_t>(p.object)].fixed) continue;
+    const SceneObject& object = scene.objects[static_cast<std::size_t>(p.object)];
+    const Eigen::Vector3f n = world_normal(object, p.part, p.world);
+    const Eigen::Vector2f d = push_stroke_direction(p.world, n);
+    const int bin = static_cast<int>(std::floor(std::atan2(d.y(), d.x()) / kBinRadians));
+    Group& g = groups[{p.object, push_is_on_top(n) ? 1 : 0, bin, 0}];
+    g.members.push_back(i);
+    g.sum += p.world;
+    g.normal_sum += n;
+  }
+  // A handful of points at the edge of a face, whose normals the sensor's
+  // noise tips into the next direction bin, take the answer of the nearest
+  // bin of the same face kind already known, rather than a rollout each.
+  std::map<Key, bool> borrowed;
+  for (const auto& [key, g] : groups) {
+    if (push_.count(key) > 0 || g.members.size() >= kFewPoints) continue;
+    const auto [object, top, bin, zero] = key;
+    for (const int step : {1, -1, 2, -2}) {
+      const auto near = push_.find(Key{object, top, bin + step, zero});
+      if (near != push_.end()) {
+        borrowed[key] = near->second;
+        break;
+      }
+    }
+  }
+  std::vector<Key> asked;
+  std::vector<Task> tasks;
+  for (const auto& [key, g] : groups) {
+    if (push_.count(key) > 0 || borrowed.count(key) > 0) continue;
+    // Where the group is pushed: the member nearest its mean, and when that
+    // push moves nothing, the two members farthest from it and from each
+    // other (a stroke at one end of a face can meet an obstacle that one at
+    // the other end misses).
+    const Group* group = &g;
+    const std::size_t nearest = nearest_to_mean(g, points);
+    const auto object = static_cast<std::size_t>(std::get<0>(key));
+    asked.push_back(key);
+    tasks.push_back({object, [this, group, nearest, object, &points, &scene](const Fresh& fresh) {
+      const auto moves = [&](std::size_t at) {
+        return physics_.push_displacement(fresh(), scene, points[at].world, group->normal_sum.normalized(), object,
+                                          kVisibleMove) >= kVisibleMove;
+      };
+      const auto farthest_from = [&](const std::vector<std::size_t>& chosen) {
+        std::size_t far = chosen.front();
+        float most = -1.0f;
+        for (const std::size_t i : group->members) {
+          float d = std::numeric_limits<float>::infinity();
+          for (const std::size_t c : chosen) d = std::min(d, (points[i].world - points[c].world).squaredNorm());
+          if (d > most) most = d, far = i;
+        }
+        return far;
+      };
+      std::vector<std::size_t> tried{nearest};
+      bool pushable = moves(nearest);
+      for (int more = 0; more < 2 && !pushable && group->members.size() > tried.size(); ++more) {
+        const std::size_t next = farthest_from(tried);
+        if (std::find(tried.begin(), tried.end(), next) != tried.end()) break;
+        tried.push_back(next);
+        pushable = moves(next);
+      }
+      return pushable;
+    }});
+  }
+  const std::vector<bool> answers = simulate(world, scene, tasks);
+  for (std::size_t k = 0; k < asked.size(); ++k) push_[asked[k]] = answers[k];
+  for (const auto& [key, g] : groups) {
+    const auto lent = borrowed.find(key);
+    if (!(lent != borrowed.end() ? lent->second : push_.at(key))) continue;
+    for (const std::size_t i : g.members) truth[i] = 1;
+  }
+  return truth;
+}
+
+std::vector<std::uint8_t> RolloutTruth::lift(const World& world, const Scene& scene,
+                                             const std::vector<SurfacePoint>& points) {
+  std::vector<std::uint8_t> truth(points.size(), 0);
+  std::map<Key, Group> groups;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const SurfacePoint& p = points[i];
+    if (p.object < 0 || scene.objects[static_cast<std::size_t>(p.object)].fixed) continue;
+    // A lift grasps where it is aimed: points of one object in one 3 cm cell
+    // are decided together.
+    const Eigen::Vector3i cell = (p.world / kLiftCell).array().floor().cast<int>();
+    Group& g = groups[{p.object, cell.x(), cell.y(), cell.z()}];
+    g.members.push_back(i);
+    g.sum += p.world;
+  }
+  std::vector<Key> asked;
+  std::vector<Task> tasks;
+  for (const auto& [key, g] : groups) {
+    if (lift_.count(key) > 0) continue;
+    const Eigen::Vector3f at = points[nearest_to_mean(g, points)].world;
+    asked.push_back(key);
+    tasks.push_back({static_cast<std::size_t>(std::get<0>(key)),
+                     [this, at, &scene](const Fresh& fresh) { return physics_.lift_holds(fresh(), scene, at); }});
+  }
+  const std::vector<bool> answers = simulate(world, scene, tasks);
+  for (std::size_t k = 0; k < asked.size(); ++k) lift_[asked[k]] = answers[k];
+  for (const auto& [key, g] : groups) {
+    if (!lift_.at(key)) continue;
+    for (const std::size_t i : g.members) truth[i] = 1;
+  }
+  return truth;
+}
+
+void RolloutTruth::forget(const Scene& before, const Scene& after) {
+  std::vector<Eigen::AlignedBox3f> changed;
+  std::vector<bool> moved_objects(after.objects.size(), false);
+  for (std::size_t i = 0; i < after.objects.size(); ++i) {
+    if (!moved(before.objects[i], after.objects[i])) continue;
+    moved_objects[i] = true;
+    changed.push_back(before.objects[i].world_box());
+    changed.push_back(after.objects[i].world_box());
+  }
+  if (changed.empty()) return;
+  const auto meets = [&](const Eigen::AlignedBox3f& region) {
+    return std::any_of(changed.begin(), changed.end(), [&](const Eigen::AlignedBox3f& c) { return c.intersects(region); });
+  };
+  for (auto it = push_.begin(); it != push_.end();) {
+    const auto [object, top, bin, unused] = it->first;
+    (void)top, (void)unused;
+    // What a push of this face can meet: the object's box swept back along
+    // the approach and forward along the first centimetres of the stroke.
+    const float angle = (static_cast<float>(bin) + 0.5f) * kBinRadians;
+    const Eigen::Vector3f d(std::cos(angle), std::sin(angle), 0.0f);
+    const Eigen::AlignedBox3f box = after.objects[static_cast<std::size_t>(object)].world_box();
+    Eigen::AlignedBox3f region = box;
+    region.extend(box.min() + d * kStrokeReach).extend(box.max() + d * kStrokeReach);
+    region.extend(box.min() - d * kApproachReach).extend(box.max() - d * kApproachReach);
+    region.min().array() -= kSideMargin;
+    region.max().array() += kSideMargin;
+    it = moved_objects[static_cast<std::size_t>(object)] || meets(region) ? push_.erase(it) : std::next(it);
+  }
+  for (auto it = lift_.begin(); it != lift_.end();) {
+    const int object = std::get<0>(it->first);
+    Eigen::AlignedBox3f region = after.objects[static_cast<std::size_t>(object)].world_box();
+    region.min().array() -= kLiftNeighbourhood;
+    region.max().array() += kLiftNeighbourhood;
+    it = moved_objects[static_cast<std::size_t>(object)] || meets(region) ? lift_.erase(it) : std::next(it);
+  }
+}
+
+namespace {
+
+nlohmann::json entries(const std::map<std::tuple<int, int, int, int>, bool>& answers) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [key, value] : answers) {
+    out.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), std::get<3>(key), value});
+  }
+  return out;
+}
+
+std::map<std::tuple<int, int, int, int>, bool> read_entries(const nlohmann::json& list) {
+  std::map<std::tuple<int, int, int, int>, bool> out;
+  for (const nlohmann::json& e : list) {
+    if (!e.is_array() || e.size() != 5 || !e[4].is_boolean()) {
+      throw Error("sim state: \"truth\" entries must be [object, a, b, c, value]");
+    }
+    for (int k = 0; k < 4; ++k) {
+      if (!e[static_cast<std::size_t>(k)].is_number_integer()) throw Error("sim state: \"truth\" entries must be [object, a, b, c, value]");
+    }
+    out[{e[0].get<int>(), e[1].get<int>(), e[2].get<int>(), e[3].get<int>()}] = e[4].get<bool>();
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json RolloutTruth::state() const { return {{"push", entries(push_)}, {"lift", entries(lift_)}}; }
+
+void RolloutTruth::restore(const nlohmann::json& state) {
+  if (!state.is_object() || !state.contains("push") || !state.contains("lift") || !state.at("push").is_array() ||
+      !state.at("lift").is_array()) {
+    throw Error("sim state: \"truth\" must hold {\"push\": [...], \"lift\": [...]}");
+  }
+  std::map<Key, bool> push = read_entries(state.at("push"));
+  std::map<Key, bool> lift = read_entries(state.at("lift"));
+  push_ = std::move(push);
+  lift_ = std::move(lift);
+}
+
+}  // namespace affmap::robot::sim

@@ -1,0 +1,110 @@
+#pragma once
+/// @file
+/// The simulator's ground truth of push and lift: what the robot's
+/// primitive does there, found by simulating it (a MuJoCo rollout on a copy
+/// of the world), never what an object is declared to be. For the metrics
+/// only: nothing of it reaches the learner.
+///
+/// - push: a point affords push when the push primitive applied at it, into
+///   the surface there (Physics::push_displacement), moves the object it
+///   lies on by at least 2 cm somewhere (a stroke stopped after a few
+///   millimetres by a chain of objects, or stalled by a heavy one, moves
+///   nothing anyone can see). Points that share an object, a kind of face
+///   (top or side, as the push tells them apart) and a stroke direction
+///   within the same 30° are decided together by one rollout at the member
+///   nearest to their mean — and when it moves nothing, at the two farthest
+///   from it and each other: they afford push when one of these does. A
+///   group of fewer than 12 points (a face's edge, its normals tipped into
+///   the next bin by the sensor's noise) takes the answer of the nearest bin
+///   of its face kind already known.
+/// - lift: a point affords lift when the lift primitive aimed there holds
+///   the object it lies on when it rises (Physics::lift_holds); the points
+///   of one object in one 3 cm cell are decided together, by a lift at the
+///   member nearest to their mean.
+///
+/// Each answer is remembered while nothing near it moves: after an action or
+/// a reset, forget() drops the answers about the objects that moved (3 mm or
+/// more) and those whose primitive could meet where a moved object was or is
+/// now — for a push, the face's box swept 10 cm back along its approach and
+/// 5 cm along its stroke; for a lift, 6 cm around the object (its fingers) —
+/// so an iteration costs the rollouts of what changed, not of the whole
+/// scene. A rollout simulates only the objects it can meet (those within
+/// 10 cm of the one it is about, and what touches them: World::local), and
+/// the rollouts of one question run on as many threads as there are cores
+/// (at most 4), each on its own copies. Reach is not part of it: a point the arms cannot
+/// reach says nothing about the object (the explorer never acts there).
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <tuple>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
+
+#include "robot/sim/physics.h"
+#include "robot/sim/scene.h"
+#include "robot/sim/world.h"
+
+namespace affmap::robot::sim {
+
+/// A world point (metres) on part `part` of object `object` (-1: on nothing).
+struct SurfacePoint {
+  int object = -1;
+  std::size_t part = 0;
+  Eigen::Vector3f world = Eigen::Vector3f::Zero();
+};
+
+class RolloutTruth {
+ public:
+  /// @throw affmap::Error when the options do not validate
+  explicit RolloutTruth(const PhysicsOptions& options);
+
+  /// One value per point: 1 where a push moves its object. `world` and
+  /// `scene` are not changed.
+  std::vector<std::uint8_t> push(const World& world, const Scene& scene, const std::vector<SurfacePoint>& points);
+  /// One value per point: 1 on objects a lift holds.
+  std::vector<std::uint8_t> lift(const World& world, const Scene& scene, const std::vector<SurfacePoint>& points);
+
+  /// Drops what may have changed between the poses of `before` and those of
+  /// `after` (the same scene's objects).
+  void forget(const Scene& before, const Scene& after);
+
+  /// How many rollouts were simulated so far (for benchmarks and tests).
+  std::size_t rollouts() const { return rollouts_; }
+
+  /// The remembered answers, to resume a run exactly.
+  nlohmann::json state() const;
+  /// @throw affmap::Error naming the field when the state is malformed
+  void restore(const nlohmann::json& state);
+
+ private:
+  /// push: object, top face or not, stroke direction bin, 0; lift: object
+  /// and the cell's indices.
+  using Key = std::tuple<int, int, int, int>;
+
+  /// A rollout's world, fresh from the state asked about, as often as it is called.
+  using Fresh = std::function<World&()>;
+  struct Task {
+    std::size_t object;                   // what the rollout is about
+    std::function<bool(const Fresh&)> run;
+  };
+  /// Local worlds (World::local) by the objects they hold, one set per thread.
+  using Locals = std::map<std::vector<bool>, std::unique_ptr<World>>;
+  /// The movable objects a rollout about `object` simulates.
+  static std::vector<bool> neighbourhood(const Scene& scene, std::size_t object);
+  /// Runs the tasks on local copies of `world`, on up to 4 threads.
+  /// @throw what a rollout throws
+  std::vector<bool> simulate(const World& world, const Scene& scene, const std::vector<Task>& tasks);
+
+  Physics physics_;
+  std::map<Key, bool> push_;
+  std::map<Key, bool> lift_;
+  std::vector<Locals> locals_;
+  std::size_t rollouts_ = 0;
+};
+
+}  // namespace affmap::robot::sim
