@@ -54,9 +54,16 @@ BootstrapRule parse_bootstrap(const nlohmann::json& json) {
       } else {
         throw Error("affordance.bootstrap.choice must be \"uniform\" or \"required\"");
       }
+    } else if (key == "max_interactions") {
+      if (!value.is_number_integer()) throw Error("affordance.bootstrap.max_interactions must be an integer");
+      const auto n = value.get<long long>();
+      if (n < 0 || n > 100000) {
+        throw Error("affordance.bootstrap.max_interactions must be in [0, 100000], got " + std::to_string(n));
+      }
+      rule.max_interactions = static_cast<int>(n);
     } else {
       throw Error("unknown key affordance.bootstrap." + key +
-                  " (expected min_per_class, choice)");
+                  " (expected min_per_class, choice, max_interactions)");
     }
   }
   return rule;
@@ -104,7 +111,8 @@ nlohmann::json to_json(const AffordanceSpec& spec) {
           {"colour", perception::to_string(spec.colour)},
           {"bootstrap",
            {{"min_per_class", spec.bootstrap.min_per_class},
-            {"choice", to_string(spec.bootstrap.choice)}}}};
+            {"choice", to_string(spec.bootstrap.choice)},
+            {"max_interactions", spec.bootstrap.max_interactions}}}};
 }
 
 AffordanceSpec affordance_from_json(const nlohmann::json& json) {

@@ -34,6 +34,13 @@ struct BootstrapRule {
   /// 0 disables it (push starts directly). Range [0, 1000].
   int min_per_class = 0;
   BootstrapChoice choice = BootstrapChoice::uniform;
+  /// ...or until this many interactions were made, whichever comes first
+  /// (0: no limit, the seed paper's rule). Where the effect is rare — button
+  /// caps are 1–2 % of a table's supervoxels — uniform draws would take
+  /// hundreds of interactions to find ten; the classifier's own choice
+  /// (uncertainty × (1 − confidence)) then looks for what it does not know.
+  /// Range [0, 100000].
+  int max_interactions = 0;
 };
 
 struct AffordanceSpec {

@@ -18,6 +18,21 @@ std::optional<std::size_t> uniform_choice(const std::vector<bool>& allowed, core
   return std::nullopt;
 }
 
+Eigen::VectorXd covered(const Eigen::VectorXd& weights, const std::vector<Eigen::Vector3f>& centres,
+                        const std::vector<Eigen::Vector3f>& visited, const Coverage& coverage) {
+  AFFMAP_CHECK(static_cast<std::size_t>(weights.size()) == centres.size());
+  Eigen::VectorXd out = weights;
+  if (!coverage.on() || weights.size() == 0) return out;
+  const double floor = coverage.floor * weights.mean();
+  const double r2 = coverage.radius * coverage.radius;
+  for (Eigen::Index i = 0; i < out.size(); ++i) {
+    int near = 0;
+    for (const Eigen::Vector3f& v : visited) near += (v - centres[static_cast<std::size_t>(i)]).squaredNorm() <= r2 ? 1 : 0;
+    out[i] = (weights[i] + floor) * std::exp(-near / coverage.visits);
+  }
+  return out;
+}
+
 std::optional<std::size_t> roulette(const Eigen::VectorXd& weights, const std::vector<bool>& allowed,
                                     core::Rng& rng) {
   AFFMAP_CHECK(static_cast<std::size_t>(weights.size()) == allowed.size());

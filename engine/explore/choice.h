@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "engine/core/rng.h"
+#include "engine/explore/exploration_options.h"
 
 namespace affmap::engine::explore {
 
@@ -20,6 +21,14 @@ namespace affmap::engine::explore {
 /// @return nullopt when nothing is allowed
 std::optional<std::size_t> roulette(const Eigen::VectorXd& weights, const std::vector<bool>& allowed,
                                     core::Rng& rng);
+
+/// The choice weights with coverage (ExplorationOptions: Coverage):
+///   w'_i = (w_i + floor · mean(w)) · exp(−n_i / visits),
+/// n_i the places in `visited` within `radius` of `centres[i]`.
+/// @param weights one per supervoxel, non-negative
+/// @param centres the supervoxels' centroids, same frame as `visited`
+Eigen::VectorXd covered(const Eigen::VectorXd& weights, const std::vector<Eigen::Vector3f>& centres,
+                        const std::vector<Eigen::Vector3f>& visited, const Coverage& coverage);
 
 /// Uniform choice among the allowed entries (one draw).
 /// @return nullopt when nothing is allowed

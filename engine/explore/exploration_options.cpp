@@ -1,21 +1,56 @@
 #include "engine/explore/exploration_options.h"
 
+#include <sstream>
+
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
 
 namespace affmap::engine::explore {
 
+namespace {
+
+std::string show(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+Coverage coverage_from_json(const nlohmann::json& json) {
+  if (!json.is_object()) throw Error("exploration.coverage must be an object");
+  Coverage c;
+  for (const auto& [key, value] : json.items()) {
+    double* field = key == "radius" ? &c.radius : key == "visits" ? &c.visits : key == "floor" ? &c.floor : nullptr;
+    if (field == nullptr) throw Error("unknown key exploration.coverage." + key + " (expected radius, visits, floor)");
+    if (!value.is_number()) throw Error("exploration.coverage." + key + " must be a number");
+    *field = value.get<double>();
+  }
+  return c;
+}
+
+}  // namespace
+
 void ExplorationOptions::validate() const {
   if (max_unreachable_per_scene < 1 || max_unreachable_per_scene > 10000) {
     throw Error("exploration.max_unreachable_per_scene must be in [1, 10000], got " +
                 std::to_string(max_unreachable_per_scene));
   }
+  if (!(coverage.radius == 0.0 || (coverage.radius >= 0.005 && coverage.radius <= 1.0))) {
+    throw Error("exploration.coverage.radius must be 0 or in [0.005, 1] m, got " + show(coverage.radius));
+  }
+  if (!(coverage.visits > 0.0 && coverage.visits <= 1000.0)) {
+    throw Error("exploration.coverage.visits must be in (0, 1000], got " + show(coverage.visits));
+  }
+  if (!(coverage.floor >= 0.0 && coverage.floor <= 10.0)) {
+    throw Error("exploration.coverage.floor must be in [0, 10], got " + show(coverage.floor));
+  }
 }
 
 nlohmann::json to_json(const ExplorationOptions& options) {
   return {{"strategy", options.strategy == Strategy::cmm ? "cmm" : "random"},
-          {"max_unreachable_per_scene", options.max_unreachable_per_scene}};
+          {"max_unreachable_per_scene", options.max_unreachable_per_scene},
+          {"coverage",
+           {{"radius", options.coverage.radius}, {"visits", options.coverage.visits}, {"floor", options.coverage.floor}}}};
 }
 
 ExplorationOptions exploration_from_json(const nlohmann::json& json) {
@@ -41,8 +76,10 @@ ExplorationOptions exploration_from_json(const nlohmann::json& json) {
                     std::to_string(n));
       }
       options.max_unreachable_per_scene = static_cast<int>(n);
+    } else if (key == "coverage") {
+      options.coverage = coverage_from_json(value);
     } else {
-      throw Error("unknown key exploration." + key + " (expected strategy, max_unreachable_per_scene)");
+      throw Error("unknown key exploration." + key + " (expected strategy, max_unreachable_per_scene, coverage)");
     }
   }
   options.validate();

@@ -11,8 +11,29 @@ enum class Strategy {
   random  ///< baseline: uniform over the supervoxels
 };
 
+/// Exploration that covers the scene (off by default: the seed paper's
+/// choice alone). The CMM's choice weight w(x) = u(x)(1 − c(x)) can be near 0
+/// on whole objects the model is wrongly sure about (their features resemble
+/// a fixed surface's) and near 1 on one ambiguous object, which then takes a
+/// quarter of the interactions. With coverage the weight becomes
+///   w'(x) = (w(x) + floor · mean_s w(s)) · exp(−n(x) / visits),
+/// n(x): the past interactions whose target lies within `radius` of x's
+/// centroid (camera frame; the camera does not move during a run). Every
+/// supervoxel keeps a share of the choice, and a place already acted on is
+/// chosen less the more it was.
+struct Coverage {
+  /// Metres; 0 turns coverage off. Range 0 or [0.005, 1].
+  double radius = 0.0;
+  /// Interactions that divide a place's weight by e. Range (0, 1000].
+  double visits = 2.0;
+  /// Share of the scene's mean weight every supervoxel gets. Range [0, 10].
+  double floor = 0.0;
+  bool on() const { return radius > 0.0; }
+};
+
 struct ExplorationOptions {
   Strategy strategy = Strategy::cmm;
+  Coverage coverage;
   /// Targets that may be found unreachable in one scene before the scene is
   /// given up (observed anew). Range [1, 10000].
   int max_unreachable_per_scene = 50;

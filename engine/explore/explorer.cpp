@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -73,6 +74,7 @@ Explorer::Explorer(AffordanceSpec spec, ExplorationOptions exploration, cmm::Opt
 
 bool Explorer::bootstrapping() const {
   const auto n = static_cast<std::size_t>(spec_.bootstrap.min_per_class);
+  if (spec_.bootstrap.max_interactions > 0 && iteration_ >= spec_.bootstrap.max_interactions) return false;
   return n > 0 && (model_.sample_count(core::Label::effect) < n ||
                    model_.sample_count(core::Label::no_effect) < n);
 }
@@ -123,8 +125,16 @@ void Explorer::score() {
                           : required;
   } else {
     choice_weights_ = scores.choice_weight.cwiseProduct(required);
+    if (exploration_.coverage.on()) cover(choice_weights_);
   }
   times_.score_ms = ms_since(start);
+}
+
+void Explorer::cover(Eigen::VectorXd& weights) const {
+  std::vector<Eigen::Vector3f> centres;
+  centres.reserve(scene_.size());
+  for (const core::Segment& s : scene_.segmentation.segments) centres.push_back(s.centroid);
+  weights = covered(weights, centres, visited_, exploration_.coverage);
 }
 
 Eigen::VectorXd Explorer::score(const Eigen::MatrixXf& features) const {
@@ -182,6 +192,7 @@ std::optional<Interaction> Explorer::outcome(const core::Outcome& outcome, core:
     throw Error("outcome(): an unreachable target goes to unreachable(), not outcome()");
   }
   pending_outcome_ = outcome;
+  visited_.push_back(action_.target);  // the robot acted there, whatever came of it
   if (outcome.status == core::OutcomeStatus::failed) {
     Interaction interaction{++iteration_, action_, outcome, std::nullopt, scene_bootstrap_,
                             action_probability_};
@@ -250,7 +261,9 @@ Quality Explorer::quality(const std::vector<std::uint8_t>& point_truth) const {
 }
 
 nlohmann::json Explorer::state() const {
-  return {{"iteration", iteration_}, {"rng", rng_.state()}, {"model", model_.to_json()}};
+  nlohmann::json visited = nlohmann::json::array();
+  for (const Eigen::Vector3f& v : visited_) visited.push_back({v.x(), v.y(), v.z()});
+  return {{"iteration", iteration_}, {"rng", rng_.state()}, {"model", model_.to_json()}, {"visited", visited}};
 }
 
 void Explorer::restore(const nlohmann::json& state) {
@@ -269,7 +282,20 @@ void Explorer::restore(const nlohmann::json& state) {
   }
   core::Rng rng = rng_;
   rng.set_state(state["rng"].get<std::string>());
+  // States written before coverage existed have no places acted on.
+  std::vector<Eigen::Vector3f> visited;
+  if (state.contains("visited")) {
+    const nlohmann::json& list = state["visited"];
+    if (!list.is_array()) throw Error("explorer state: visited must be a list of [x, y, z]");
+    for (const nlohmann::json& v : list) {
+      if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number()) {
+        throw Error("explorer state: visited must be a list of [x, y, z]");
+      }
+      visited.emplace_back(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
+    }
+  }
   model_ = std::move(model);
+  visited_ = std::move(visited);
   rng_ = rng;
   iteration_ = state["iteration"].get<std::int64_t>();
   pending_after_.reset();

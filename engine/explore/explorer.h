@@ -145,8 +145,8 @@ class Explorer {
   /// scene's cloud (seed paper's soft metrics).
   Quality quality(const std::vector<std::uint8_t>& point_truth) const;
 
-  /// What resuming needs: the model, the generator, the counters. The scene
-  /// is not kept: a resumed run observes anew.
+  /// What resuming needs: the model, the generator, the counters, the
+  /// places acted on. The scene is not kept: a resumed run observes anew.
   nlohmann::json state() const;
   /// Restores state() output; the explorer then needs an observation.
   /// @throw affmap::Error on a malformed state, leaving the explorer unchanged
@@ -155,6 +155,8 @@ class Explorer {
  private:
   void require_phase(Phase expected, const char* call) const;
   void score();
+  /// Applies ExplorationOptions::coverage to the choice weights.
+  void cover(Eigen::VectorXd& weights) const;
   Interaction learn(core::Label label, core::LabelSource source);
 
   AffordanceSpec spec_;
@@ -173,6 +175,8 @@ class Explorer {
   std::vector<bool> allowed_;
   int unreachable_in_scene_ = 0;
   bool scene_bootstrap_ = false;
+  /// Targets of every action executed so far (camera frame): coverage.
+  std::vector<Eigen::Vector3f> visited_;
 
   // The action under way, and what is kept while awaiting a label.
   core::Action action_;

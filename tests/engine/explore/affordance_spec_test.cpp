@@ -50,6 +50,10 @@ TEST(AffordanceSpec, ErrorsNameTheKey) {
             "affordance.colour \"red\" must be \"#rrggbb\" (6 hex digits)");
   EXPECT_EQ(error_of({{"name", "push"}, {"bootstrap", {{"min_per_class", -1}}}}),
             "affordance.bootstrap.min_per_class must be in [0, 1000], got -1");
+  EXPECT_EQ(error_of({{"name", "push"}, {"bootstrap", {{"max_interactions", -5}}}}),
+            "affordance.bootstrap.max_interactions must be in [0, 100000], got -5");
+  EXPECT_EQ(affordance_from_json({{"name", "press"}, {"bootstrap", {{"max_interactions", 60}}}}).bootstrap.max_interactions,
+            60);
   EXPECT_EQ(error_of({{"name", "push"}, {"requires", {"push"}}}),
             "affordance push cannot require itself");
   EXPECT_EQ(error_of({{"name", "push"}, {"bootstrap", {{"choice", "required"}}}}),

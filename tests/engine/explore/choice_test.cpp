@@ -1,9 +1,51 @@
 #include "engine/explore/choice.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/error_message.h"
 
 namespace affmap::engine::explore {
 namespace {
+
+TEST(Coverage, APlaceActedOnIsChosenLessAndEveryPlaceKeepsAShare) {
+  Eigen::VectorXd w(3);
+  w << 0.0, 0.5, 1.0;  // the model is sure of the first: the paper's choice never picks it
+  const std::vector<Eigen::Vector3f> centres = {{0, 0, 1}, {0.2f, 0, 1}, {0.4f, 0, 1}};
+  Coverage c;
+  EXPECT_EQ(covered(w, centres, {}, c), w);  // off by default: the paper's choice
+  c.radius = 0.05;
+  c.visits = 2.0;
+  c.floor = 0.2;
+  // The third was acted on twice (within 5 cm), the second once 6 cm away (not counted).
+  const std::vector<Eigen::Vector3f> visited = {{0.41f, 0, 1}, {0.39f, 0.01f, 1}, {0.2f, 0.06f, 1}};
+  const Eigen::VectorXd v = covered(w, centres, visited, c);
+  const double floor = 0.2 * 0.5;
+  EXPECT_DOUBLE_EQ(v[0], floor);
+  EXPECT_DOUBLE_EQ(v[1], 0.5 + floor);
+  EXPECT_DOUBLE_EQ(v[2], (1.0 + floor) * std::exp(-1.0));
+}
+
+TEST(Coverage, OptionsAreReadAndCheckedByName) {
+  const ExplorationOptions o = exploration_from_json(
+      nlohmann::json::parse(R"({"coverage": {"radius": 0.06, "visits": 3, "floor": 0.1}})"));
+  EXPECT_DOUBLE_EQ(o.coverage.radius, 0.06);
+  EXPECT_DOUBLE_EQ(o.coverage.visits, 3.0);
+  EXPECT_DOUBLE_EQ(o.coverage.floor, 0.1);
+  EXPECT_EQ(to_json(o)["coverage"]["radius"], 0.06);
+  EXPECT_FALSE(ExplorationOptions{}.coverage.on());
+  EXPECT_EQ(affmap::testing::message_of(
+                [] { exploration_from_json(nlohmann::json::parse(R"({"coverage": {"radius": 0.001}})")); }),
+            "exploration.coverage.radius must be 0 or in [0.005, 1] m, got 0.001");
+  EXPECT_EQ(affmap::testing::message_of(
+                [] { exploration_from_json(nlohmann::json::parse(R"({"coverage": {"reach": 1}})")); }),
+            "unknown key exploration.coverage.reach (expected radius, visits, floor)");
+  EXPECT_EQ(affmap::testing::message_of(
+                [] { exploration_from_json(nlohmann::json::parse(R"({"coverage": {"visits": 0}})")); }),
+            "exploration.coverage.visits must be in (0, 1000], got 0");
+}
 
 TEST(Roulette, FrequenciesFollowTheWeights) {
   core::Rng rng(11);

@@ -4,6 +4,7 @@
 
 #include "engine/explore/explorer.h"
 
+#include <map>
 #include <random>
 #include <set>
 
@@ -272,6 +273,52 @@ TEST(Explorer, RestoredExplorerContinuesIdentically) {
   }
   EXPECT_EQ(resumed.model().to_json(), uninterrupted.model().to_json());
   EXPECT_THROW(resumed.restore(nlohmann::json{{"iteration", 3}}), Error);
+}
+
+TEST(Explorer, TheBootstrapEndsAfterItsMostInteractionsEvenWithoutEnoughOfAClass) {
+  AffordanceSpec s = spec(1000);  // never enough of either class in 30 interactions
+  s.bootstrap.max_interactions = 12;
+  Explorer explorer = make(s);
+  const auto interactions = run(explorer, 30);
+  for (const Interaction& i : interactions) EXPECT_EQ(i.bootstrap, i.iteration <= 12) << "iteration " << i.iteration;
+  EXPECT_FALSE(explorer.bootstrapping());
+}
+
+TEST(Explorer, CoverageSpreadsTheInteractionsOverThePlaces) {
+  // Where the paper's choice keeps going back to the few places it is most
+  // unsure of, coverage visits more of them and none as often.
+  const auto spread = [](bool with_coverage) {
+    ExplorationOptions e;
+    if (with_coverage) e.coverage = Coverage{0.5, 1.0, 0.1};  // supervoxels lie 1 m apart
+    Explorer explorer = make(spec(), 3, e);
+    std::map<std::uint32_t, int> counts;
+    for (const Interaction& i : run(explorer, 36)) ++counts[i.action.segment_id];
+    int most = 0;
+    for (const auto& [id, n] : counts) most = std::max(most, n);
+    return std::pair<std::size_t, int>(counts.size(), most);
+  };
+  const auto [paper_places, paper_most] = spread(false);
+  const auto [covered_places, covered_most] = spread(true);
+  EXPECT_GE(covered_places, paper_places);
+  EXPECT_LT(covered_most, paper_most);
+  EXPECT_EQ(covered_places, kSegments);
+}
+
+TEST(Explorer, APlaceActedOnIsRememberedAcrossARestore) {
+  ExplorationOptions e;
+  e.coverage = Coverage{0.5, 1.0, 0.1};
+  Explorer uninterrupted = make(spec(), 21, e);
+  run(uninterrupted, 10);
+  const nlohmann::json saved = nlohmann::json::parse(uninterrupted.state().dump());
+  EXPECT_EQ(saved["visited"].size(), 10u);
+  const auto tail = run(uninterrupted, 10, 1000);
+  Explorer resumed = make(spec(), 999, e);
+  resumed.restore(saved);
+  const auto resumed_tail = run(resumed, 10, 1000);
+  for (std::size_t i = 0; i < tail.size(); ++i) EXPECT_EQ(resumed_tail[i].action.segment_id, tail[i].action.segment_id);
+  nlohmann::json bad = saved;
+  bad["visited"][0] = "here";
+  EXPECT_THROW(resumed.restore(bad), Error);
 }
 
 TEST(Explorer, RandomStrategyChoosesUniformly) {
