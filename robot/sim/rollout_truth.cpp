@@ -52,6 +52,16 @@ struct Group {
 
 /// Moved enough to change what a primitive does near it: a box corner went
 /// 3 mm or more (a neighbour jostled by a millimetre changes nothing).
+/// Whether the gripper can close across the object: its narrowest (nearly)
+/// horizontal side is narrower than the opening.
+bool fits_the_gripper(const SceneObject& object, const PhysicsOptions& options) {
+  const Eigen::AlignedBox3f local = object.local_box();
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(object.pose.linear().col(k).z()) < 0.7f && local.sizes()[k] < options.gripper_max_opening) return true;
+  }
+  return false;
+}
+
 /// The member of a group nearest to the group's mean (where its rollout aims).
 std::size_t nearest_to_mean(const Group& g, const std::vector<SurfacePoint>& points) {
   const Eigen::Vector3f mean = g.sum / static_cast<float>(g.members.size());
@@ -235,13 +245,25 @@ std::vector<std::uint8_t> RolloutTruth::lift(const World& world, const Scene& sc
                                              const std::vector<SurfacePoint>& points) {
   std::vector<std::uint8_t> truth(points.size(), 0);
   std::map<Key, Group> groups;
+  // An object the gripper can close across is grasped centred across it
+  // wherever the lift aims (the grasp planner's choice): one question for
+  // its top and one for its sides. On a wider object where the lift aims
+  // matters (a bowl's rim can be held, its middle not): a question per 4 cm
+  // cell of it.
+  std::vector<int> narrow(scene.objects.size(), -1);
   for (std::size_t i = 0; i < points.size(); ++i) {
     const SurfacePoint& p = points[i];
     if (p.object < 0 || scene.objects[static_cast<std::size_t>(p.object)].fixed) continue;
-    // A lift grasps where it is aimed: points of one object in one 3 cm cell
-    // are decided together.
-    const Eigen::Vector3i cell = (p.world / kLiftCell).array().floor().cast<int>();
-    Group& g = groups[{p.object, cell.x(), cell.y(), cell.z()}];
+    const auto o = static_cast<std::size_t>(p.object);
+    if (narrow[o] < 0) narrow[o] = fits_the_gripper(scene.objects[o], physics_.options()) ? 1 : 0;
+    Key key;
+    if (narrow[o] == 1) {
+      key = {p.object, -1, push_is_on_top(world_normal(scene.objects[o], p.part, p.world)) ? 1 : 0, 0};
+    } else {
+      const Eigen::Vector3i cell = (p.world / kLiftCell).array().floor().cast<int>();
+      key = {p.object, cell.x(), cell.y(), cell.z()};
+    }
+    Group& g = groups[key];
     g.members.push_back(i);
     g.sum += p.world;
   }

@@ -18,9 +18,12 @@
 ///   the next bin by the sensor's noise) takes the answer of the nearest bin
 ///   of its face kind already known.
 /// - lift: a point affords lift when the lift primitive aimed there holds
-///   the object it lies on when it rises (Physics::lift_holds); the points
-///   of one object in one 3 cm cell are decided together, by a lift at the
-///   member nearest to their mean.
+///   the object it lies on when it rises (Physics::lift_holds). An object
+///   the gripper can close across is grasped centred across it wherever the
+///   lift aims: its top points are decided by one lift and its side points
+///   by another; on a wider object (a bowl, whose rim may be held but not
+///   its middle) the points in one 4 cm cell are decided together. Each
+///   group by a lift at its member nearest to the group's mean.
 ///
 /// Each answer is remembered while nothing near it moves: after an action or
 /// a reset, forget() drops the answers about the objects that moved (3 mm or
@@ -83,7 +86,7 @@ class RolloutTruth {
 
  private:
   /// push: object, top face or not, stroke direction bin, 0; lift: object
-  /// and the cell's indices.
+  /// and the cell's indices, or object, −1, top face or not, 0.
   using Key = std::tuple<int, int, int, int>;
 
   /// A rollout's world, fresh from the state asked about, as often as it is called.
