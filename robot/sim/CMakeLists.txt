@@ -20,6 +20,17 @@ affmap_library(affmap_robot_sim
     sim_options.cpp
     sim_robot.cpp
     sim_state.cpp
+    scene_check.cpp
+    scene_generator.cpp
+    internal/catalogue.cpp
+    internal/fixtures.cpp
+    internal/groups.cpp
+    internal/held_out_kinds.cpp
+    internal/layout.cpp
+    internal/palette.cpp
+    internal/scene_text.cpp
+    internal/thing.cpp
+    internal/visibility.cpp
   LINKS affmap_robot affmap_engine_core Eigen3::Eigen nlohmann_json::nlohmann_json mujoco::mujoco)
 target_compile_definitions(affmap_robot_sim PRIVATE
   AFFMAP_SCENES_DIR="${PROJECT_SOURCE_DIR}/configs/scenes")

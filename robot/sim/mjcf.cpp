@@ -74,10 +74,10 @@ double object_volume(const SceneObject& object) {
 }
 
 void fixed_object(std::ostringstream& out, const SceneObject& object, std::size_t i,
-                  const PhysicsOptions& options) {
+                  const PhysicsOptions& options, bool caps_move) {
   for (std::size_t p = 0; p < object.parts.size(); ++p) {
     const Part& part = object.parts[p];
-    if (part.role == PartRole::cap) continue;
+    if (part.role == PartRole::cap && caps_move) continue;
     const Eigen::Vector3f h = part.shape.half_extents();
     if (is_floor(object, p)) {
       // A floor: the plane of its top face (convex collision against a box
@@ -93,7 +93,7 @@ void fixed_object(std::ostringstream& out, const SceneObject& object, std::size_
         << pose_attributes(object.part_pose(p)) << " " << contact_attributes(object.material, part.collides)
         << "/>\n";
   }
-  for (std::size_t p = 0; p < object.parts.size(); ++p) {
+  for (std::size_t p = 0; p < object.parts.size() && caps_move; ++p) {
     const Part& part = object.parts[p];
     if (part.role != PartRole::cap) continue;
     const std::string name = cap_name(i, p);
@@ -134,14 +134,17 @@ void slides(std::ostringstream& out, const char* const names[3], double mass, do
   }
 }
 
-void effectors(std::ostringstream& out, const PhysicsOptions& o) {
+void effectors(std::ostringstream& out, const PhysicsOptions& o, const ModelSubset& subset) {
   const std::string pad = "friction=\"" + num(o.finger_friction) + " 0.005 0.0001\"";
-  out << "    <body name=\"" << kPusher << "\" pos=\"" << vec(pusher_park()) << "\">\n";
-  slides(out, kPusherJoints, kPusherMass, o.servo_stiffness);
-  // The fingertip: a sphere at the body's origin, the finger rising from it.
-  out << "      <geom name=\"pusher_tip\" type=\"capsule\" fromto=\"0 0 0 0 0 0.08\" size=\""
-      << num(o.tip_radius) << "\" mass=\"" << num(kPusherMass) << "\" friction=\"0.3 0.005 0.0001\"/>\n"
-      << "    </body>\n";
+  if (subset.pusher) {
+    out << "    <body name=\"" << kPusher << "\" pos=\"" << vec(pusher_park()) << "\">\n";
+    slides(out, kPusherJoints, kPusherMass, o.servo_stiffness);
+    // The fingertip: a sphere at the body's origin, the finger rising from it.
+    out << "      <geom name=\"pusher_tip\" type=\"capsule\" fromto=\"0 0 0 0 0 0.08\" size=\""
+        << num(o.tip_radius) << "\" mass=\"" << num(kPusherMass) << "\" friction=\"0.3 0.005 0.0001\"/>\n"
+        << "    </body>\n";
+  }
+  if (!subset.gripper) return;
   // The gripper's origin is between its fingertips; the fingers rise from it
   // to the palm. Finger joint q: distance of the finger's inner face from
   // the gripper's centre plane, so the opening is q_left + q_right.
@@ -168,14 +171,17 @@ void effectors(std::ostringstream& out, const PhysicsOptions& o) {
   out << "    </body>\n";
 }
 
-void actuators(std::ostringstream& out, const PhysicsOptions& o) {
+void actuators(std::ostringstream& out, const PhysicsOptions& o, const ModelSubset& subset) {
   const auto servo = [&](const char* joint, double kp, double force) {
     out << "    <position name=\"" << joint << "\" joint=\"" << joint << "\" kp=\"" << num(kp)
         << "\" forcelimited=\"true\" forcerange=\"" << num(-force) << " " << num(force) << "\"/>\n";
   };
-  servo(kPusherJoints[0], o.servo_stiffness, o.push_force);
-  servo(kPusherJoints[1], o.servo_stiffness, o.push_force);
-  servo(kPusherJoints[2], o.servo_stiffness, o.lift_force);
+  if (subset.pusher) {
+    servo(kPusherJoints[0], o.servo_stiffness, o.push_force);
+    servo(kPusherJoints[1], o.servo_stiffness, o.push_force);
+    servo(kPusherJoints[2], o.servo_stiffness, o.lift_force);
+  }
+  if (!subset.gripper) return;
   servo(kGripperJoints[0], o.servo_stiffness, o.push_force);
   servo(kGripperJoints[1], o.servo_stiffness, o.push_force);
   servo(kGripperJoints[2], o.servo_stiffness, o.lift_force);
@@ -230,9 +236,9 @@ Eigen::Vector3f cap_axis(const SceneObject& object, std::size_t part) {
   return axis.dot(centre_in_cap) < 0.0f ? Eigen::Vector3f(-axis) : axis;
 }
 
-std::string scene_to_mjcf(const Scene& scene, const PhysicsOptions& options, const std::vector<bool>* include) {
+std::string scene_to_mjcf(const Scene& scene, const PhysicsOptions& options, const ModelSubset& subset) {
   options.validate();
-  const auto included = [&](std::size_t i) { return include == nullptr || (*include)[i]; };
+  const auto included = [&](std::size_t i) { return subset.holds(i); };
   std::size_t colliding = 0, movable = 0, caps = 0;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& object = scene.objects[i];
@@ -240,7 +246,7 @@ std::string scene_to_mjcf(const Scene& scene, const PhysicsOptions& options, con
     movable += object.fixed ? 0 : 1;
     for (const Part& part : object.parts) {
       colliding += part.collides ? 1 : 0;
-      caps += part.role == PartRole::cap ? 1 : 0;
+      caps += part.role == PartRole::cap && subset.caps_move(i) ? 1 : 0;
     }
   }
   // Contacts: a resting object has a few per part it stands on; 8 per
@@ -260,24 +266,26 @@ std::string scene_to_mjcf(const Scene& scene, const PhysicsOptions& options, con
       << "  <size nconmax=\"" << contacts << "\" njmax=\"" << 4 * contacts + 40 << "\"/>\n"
       << "  <worldbody>\n";
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    if (scene.objects[i].fixed) fixed_object(out, scene.objects[i], i, options);
+    if (scene.objects[i].fixed) fixed_object(out, scene.objects[i], i, options, subset.caps_move(i));
   }
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     if (!scene.objects[i].fixed && included(i)) movable_object(out, scene.objects[i], i);
   }
-  effectors(out, options);
-  out << "  </worldbody>\n"
-      << "  <equality>\n"
-      << "    <joint joint1=\"" << kFingerJoints[1] << "\" joint2=\"" << kFingerJoints[0]
-      << "\" polycoef=\"0 1 0 0 0\"/>\n"
-      << "  </equality>\n";
+  effectors(out, options, subset);
+  out << "  </worldbody>\n";
+  if (subset.gripper) {
+    out << "  <equality>\n"
+        << "    <joint joint1=\"" << kFingerJoints[1] << "\" joint2=\"" << kFingerJoints[0]
+        << "\" polycoef=\"0 1 0 0 0\"/>\n"
+        << "  </equality>\n";
+  }
   if (caps > 0) {
     // A cap slides into its housing: it touches the fingertip and the
     // objects, never the fixed geometry it is mounted in.
     out << "  <contact>\n";
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
       for (std::size_t p = 0; p < scene.objects[i].parts.size(); ++p) {
-        if (scene.objects[i].parts[p].role == PartRole::cap) {
+        if (scene.objects[i].parts[p].role == PartRole::cap && subset.caps_move(i)) {
           out << "    <exclude body1=\"" << cap_name(i, p) << "\" body2=\"world\"/>\n";
         }
       }
@@ -285,7 +293,7 @@ std::string scene_to_mjcf(const Scene& scene, const PhysicsOptions& options, con
     out << "  </contact>\n";
   }
   out << "  <actuator>\n";
-  actuators(out, options);
+  actuators(out, options, subset);
   out << "  </actuator>\n"
       << "</mujoco>\n";
   return out.str();

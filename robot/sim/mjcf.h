@@ -18,6 +18,7 @@
 /// effectors' bodies, joints and actuators are in kPusher…, kGripper….
 
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "robot/sim/physics_options.h"
@@ -57,10 +58,27 @@ bool is_floor(const SceneObject& object, std::size_t part);
 /// Volume of a primitive, m³.
 double volume(const Shape& shape);
 
-/// The MJCF text of the scene and the arm; with `include`, only the movable
-/// objects it marks (one flag per scene object), and every fixed one.
+/// What of the scene and the arm a model holds (default: everything). A
+/// rollout about one object needs its neighbours, one end effector and no
+/// cap that it cannot reach: every degree of freedom left out is one the
+/// solver does not carry.
+struct ModelSubset {
+  /// One flag per scene object: the movable objects to hold (empty: all).
+  std::vector<bool> objects;
+  /// One flag per scene object: whether a fixed object's caps are bodies on
+  /// their springs, or static parts of their housing (empty: all move).
+  std::vector<bool> moving_caps;
+  bool pusher = true;
+  bool gripper = true;
+  bool holds(std::size_t object) const { return objects.empty() || objects[object]; }
+  bool caps_move(std::size_t object) const { return moving_caps.empty() || moving_caps[object]; }
+  bool operator<(const ModelSubset& o) const {
+    return std::tie(objects, moving_caps, pusher, gripper) < std::tie(o.objects, o.moving_caps, o.pusher, o.gripper);
+  }
+};
+
+/// The MJCF text of the scene and the arm, or of the subset of them.
 /// @throw affmap::Error when the options do not validate
-std::string scene_to_mjcf(const Scene& scene, const PhysicsOptions& options,
-                          const std::vector<bool>* include = nullptr);
+std::string scene_to_mjcf(const Scene& scene, const PhysicsOptions& options, const ModelSubset& subset = {});
 
 }  // namespace affmap::robot::sim

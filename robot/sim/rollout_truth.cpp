@@ -85,9 +85,26 @@ bool moved(const SceneObject& a, const SceneObject& b) {
 
 }  // namespace
 
-RolloutTruth::RolloutTruth(const PhysicsOptions& options) : physics_(options) {}
+RolloutTruth::RolloutTruth(const PhysicsOptions& options, int budget) : physics_(options), budget_(budget) {}
 
-std::vector<bool> RolloutTruth::neighbourhood(const Scene& scene, std::size_t object) {
+std::vector<bool> RolloutTruth::now(const std::vector<Key>& asked, const std::map<Key, bool>& stale) const {
+  std::vector<bool> run(asked.size(), true);
+  if (budget_ <= 0) return run;
+  std::size_t fresh = 0;
+  for (const Key& key : asked) fresh += stale.count(key) == 0 ? 1 : 0;
+  std::size_t left = fresh >= static_cast<std::size_t>(budget_) ? 0 : static_cast<std::size_t>(budget_) - fresh;
+  for (std::size_t k = 0; k < asked.size(); ++k) {
+    if (stale.count(asked[k]) == 0) continue;
+    if (left > 0) {
+      --left;
+    } else {
+      run[k] = false;
+    }
+  }
+  return run;
+}
+
+ModelSubset RolloutTruth::neighbourhood(const Scene& scene, std::size_t object, bool lift) {
   const std::size_t n = scene.objects.size();
   std::vector<Eigen::AlignedBox3f> boxes(n);
   for (std::size_t i = 0; i < n; ++i) boxes[i] = scene.objects[i].world_box();
@@ -110,15 +127,45 @@ std::vector<bool> RolloutTruth::neighbourhood(const Scene& scene, std::size_t ob
       }
     }
   }
-  return include;
+  ModelSubset subset;
+  subset.objects = include;
+  // Caps move only on a panel the rollout can reach; elsewhere they are
+  // static parts of their housings, and one effector is enough.
+  subset.moving_caps.assign(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (scene.objects[i].fixed && scene.objects[i].has_cap()) subset.moving_caps[i] = within(object, i, kLocalReach);
+  }
+  subset.pusher = !lift;
+  subset.gripper = lift;
+  return subset;
+}
+
+std::map<RolloutTruth::Key, bool> RolloutTruth::settle_questions(std::vector<Key>& asked, std::vector<Task>& tasks,
+                                                                 const std::map<Key, bool>& stale) const {
+  const std::vector<bool> run = now(asked, stale);
+  std::map<Key, bool> waiting;
+  std::vector<Key> kept_keys;
+  std::vector<Task> kept_tasks;
+  for (std::size_t k = 0; k < asked.size(); ++k) {
+    if (run[k]) {
+      kept_keys.push_back(asked[k]);
+      kept_tasks.push_back(std::move(tasks[k]));
+    } else {
+      waiting[asked[k]] = stale.at(asked[k]);
+    }
+  }
+  asked = std::move(kept_keys);
+  tasks = std::move(kept_tasks);
+  return waiting;
 }
 
 std::vector<bool> RolloutTruth::simulate(const World& world, const Scene& scene, const std::vector<Task>& tasks) {
   std::vector<bool> results(tasks.size(), false);
   if (tasks.empty()) return results;
-  std::map<std::size_t, std::vector<bool>> masks;
+  std::map<std::pair<std::size_t, bool>, ModelSubset> masks;
   for (const Task& task : tasks) {
-    if (masks.count(task.object) == 0) masks[task.object] = neighbourhood(scene, task.object);
+    const auto key = std::make_pair(task.object, task.lift);
+    if (masks.count(key) == 0) masks[key] = neighbourhood(scene, task.object, task.lift);
   }
   const std::size_t threads =
       std::min<std::size_t>(tasks.size(), std::max(1u, std::min(std::thread::hardware_concurrency(), 4u)));
@@ -129,7 +176,7 @@ std::vector<bool> RolloutTruth::simulate(const World& world, const Scene& scene,
   const auto work = [&](Locals& cache) {
     try {
       for (std::size_t t = next++; t < tasks.size(); t = next++) {
-        const std::vector<bool>& mask = masks.at(tasks[t].object);
+        const ModelSubset& mask = masks.at(std::make_pair(tasks[t].object, tasks[t].lift));
         auto found = cache.find(mask);
         if (found == cache.end()) {
           if (cache.size() >= 64) cache.clear();  // neighbourhoods come and go as things move
@@ -205,7 +252,7 @@ std::vector<std::uint8_t> RolloutTruth::push(const World& world, const Scene& sc
     const std::size_t nearest = nearest_to_mean(g, points);
     const auto object = static_cast<std::size_t>(std::get<0>(key));
     asked.push_back(key);
-    tasks.push_back({object, [this, group, nearest, object, &points, &scene](const Fresh& fresh) {
+    tasks.push_back({object, false, [this, group, nearest, object, &points, &scene](const Fresh& fresh) {
       const auto moves = [&](std::size_t at) {
         return physics_.push_displacement(fresh(), scene, points[at].world, group->normal_sum.normalized(), object,
                                           kVisibleMove) >= kVisibleMove;
@@ -231,11 +278,16 @@ std::vector<std::uint8_t> RolloutTruth::push(const World& world, const Scene& sc
       return pushable;
     }});
   }
+  const std::map<Key, bool> waiting = settle_questions(asked, tasks, stale_push_);
   const std::vector<bool> answers = simulate(world, scene, tasks);
-  for (std::size_t k = 0; k < asked.size(); ++k) push_[asked[k]] = answers[k];
+  for (std::size_t k = 0; k < asked.size(); ++k) {
+    push_[asked[k]] = answers[k];
+    stale_push_.erase(asked[k]);
+  }
   for (const auto& [key, g] : groups) {
     const auto lent = borrowed.find(key);
-    if (!(lent != borrowed.end() ? lent->second : push_.at(key))) continue;
+    const auto old = waiting.find(key);
+    if (!(lent != borrowed.end() ? lent->second : old != waiting.end() ? old->second : push_.at(key))) continue;
     for (const std::size_t i : g.members) truth[i] = 1;
   }
   return truth;
@@ -273,13 +325,18 @@ std::vector<std::uint8_t> RolloutTruth::lift(const World& world, const Scene& sc
     if (lift_.count(key) > 0) continue;
     const Eigen::Vector3f at = points[nearest_to_mean(g, points)].world;
     asked.push_back(key);
-    tasks.push_back({static_cast<std::size_t>(std::get<0>(key)),
+    tasks.push_back({static_cast<std::size_t>(std::get<0>(key)), true,
                      [this, at, &scene](const Fresh& fresh) { return physics_.lift_holds(fresh(), scene, at); }});
   }
+  const std::map<Key, bool> waiting = settle_questions(asked, tasks, stale_lift_);
   const std::vector<bool> answers = simulate(world, scene, tasks);
-  for (std::size_t k = 0; k < asked.size(); ++k) lift_[asked[k]] = answers[k];
+  for (std::size_t k = 0; k < asked.size(); ++k) {
+    lift_[asked[k]] = answers[k];
+    stale_lift_.erase(asked[k]);
+  }
   for (const auto& [key, g] : groups) {
-    if (!lift_.at(key)) continue;
+    const auto old = waiting.find(key);
+    if (!(old != waiting.end() ? old->second : lift_.at(key))) continue;
     for (const std::size_t i : g.members) truth[i] = 1;
   }
   return truth;
@@ -311,14 +368,34 @@ void RolloutTruth::forget(const Scene& before, const Scene& after) {
     region.extend(box.min() - d * kApproachReach).extend(box.max() - d * kApproachReach);
     region.min().array() -= kSideMargin;
     region.max().array() += kSideMargin;
-    it = moved_objects[static_cast<std::size_t>(object)] || meets(region) ? push_.erase(it) : std::next(it);
+    if (moved_objects[static_cast<std::size_t>(object)]) {
+      it = push_.erase(it);
+    } else if (meets(region)) {
+      stale_push_[it->first] = it->second;
+      it = push_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  for (auto it = stale_push_.begin(); it != stale_push_.end();) {
+    it = moved_objects[static_cast<std::size_t>(std::get<0>(it->first))] ? stale_push_.erase(it) : std::next(it);
   }
   for (auto it = lift_.begin(); it != lift_.end();) {
     const int object = std::get<0>(it->first);
     Eigen::AlignedBox3f region = after.objects[static_cast<std::size_t>(object)].world_box();
     region.min().array() -= kLiftNeighbourhood;
     region.max().array() += kLiftNeighbourhood;
-    it = moved_objects[static_cast<std::size_t>(object)] || meets(region) ? lift_.erase(it) : std::next(it);
+    if (moved_objects[static_cast<std::size_t>(object)]) {
+      it = lift_.erase(it);
+    } else if (meets(region)) {
+      stale_lift_[it->first] = it->second;
+      it = lift_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  for (auto it = stale_lift_.begin(); it != stale_lift_.end();) {
+    it = moved_objects[static_cast<std::size_t>(std::get<0>(it->first))] ? stale_lift_.erase(it) : std::next(it);
   }
 }
 
@@ -348,7 +425,12 @@ std::map<std::tuple<int, int, int, int>, bool> read_entries(const nlohmann::json
 
 }  // namespace
 
-nlohmann::json RolloutTruth::state() const { return {{"push", entries(push_)}, {"lift", entries(lift_)}}; }
+nlohmann::json RolloutTruth::state() const {
+  return {{"push", entries(push_)},
+          {"lift", entries(lift_)},
+          {"stale_push", entries(stale_push_)},
+          {"stale_lift", entries(stale_lift_)}};
+}
 
 void RolloutTruth::restore(const nlohmann::json& state) {
   if (!state.is_object() || !state.contains("push") || !state.contains("lift") || !state.at("push").is_array() ||
@@ -357,8 +439,16 @@ void RolloutTruth::restore(const nlohmann::json& state) {
   }
   std::map<Key, bool> push = read_entries(state.at("push"));
   std::map<Key, bool> lift = read_entries(state.at("lift"));
+  const auto optional = [&](const char* key) {
+    if (!state.contains(key)) return std::map<Key, bool>{};
+    if (!state.at(key).is_array()) throw Error(std::string("sim state: \"truth\" field ") + key + " must be a list");
+    return read_entries(state.at(key));
+  };
+  std::map<Key, bool> stale_push = optional("stale_push"), stale_lift = optional("stale_lift");
   push_ = std::move(push);
   lift_ = std::move(lift);
+  stale_push_ = std::move(stale_push);
+  stale_lift_ = std::move(stale_lift);
 }
 
 }  // namespace affmap::robot::sim

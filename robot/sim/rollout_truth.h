@@ -31,7 +31,9 @@
 /// now — for a push, the face's box swept 10 cm back along its approach and
 /// 5 cm along its stroke; for a lift, 6 cm around the object (its fingers) —
 /// so an iteration costs the rollouts of what changed, not of the whole
-/// scene. A rollout simulates only the objects it can meet (those within
+/// scene; after the first frame at most a budget of rollouts is simulated per
+/// question (SimOptions::truth_budget), the other dropped answers serving
+/// as they were until their turn. A rollout simulates only the objects it can meet (those within
 /// 10 cm of the one it is about, and what touches them: World::local), and
 /// the rollouts of one question run on as many threads as there are cores
 /// (at most 4), each on its own copies. Reach is not part of it: a point the arms cannot
@@ -63,8 +65,10 @@ struct SurfacePoint {
 
 class RolloutTruth {
  public:
+  /// @param budget rollouts per question after the first (0: no limit; see
+  ///        SimOptions::truth_budget)
   /// @throw affmap::Error when the options do not validate
-  explicit RolloutTruth(const PhysicsOptions& options);
+  explicit RolloutTruth(const PhysicsOptions& options, int budget = 0);
 
   /// One value per point: 1 where a push moves its object. `world` and
   /// `scene` are not changed.
@@ -92,20 +96,32 @@ class RolloutTruth {
   /// A rollout's world, fresh from the state asked about, as often as it is called.
   using Fresh = std::function<World&()>;
   struct Task {
-    std::size_t object;                   // what the rollout is about
+    std::size_t object;  // what the rollout is about
+    bool lift;           // a lift (the gripper), else a push (the fingertip)
     std::function<bool(const Fresh&)> run;
   };
-  /// Local worlds (World::local) by the objects they hold, one set per thread.
-  using Locals = std::map<std::vector<bool>, std::unique_ptr<World>>;
-  /// The movable objects a rollout about `object` simulates.
-  static std::vector<bool> neighbourhood(const Scene& scene, std::size_t object);
+  /// Local worlds (World::local) by what they hold, one set per thread.
+  using Locals = std::map<ModelSubset, std::unique_ptr<World>>;
+  /// What a rollout about `object` simulates.
+  static ModelSubset neighbourhood(const Scene& scene, std::size_t object, bool lift);
   /// Runs the tasks on local copies of `world`, on up to 4 threads.
   /// @throw what a rollout throws
   std::vector<bool> simulate(const World& world, const Scene& scene, const std::vector<Task>& tasks);
 
+  /// Which of `asked` to simulate now: all those without a stale answer,
+  /// and of the others as many as the budget leaves, in key order (the rest
+  /// keep their stale answers and are asked again next time).
+  std::vector<bool> now(const std::vector<Key>& asked, const std::map<Key, bool>& stale) const;
+  /// Keeps in `asked` and `tasks` what runs now; returns the stale answers
+  /// of the others, to use this time.
+  std::map<Key, bool> settle_questions(std::vector<Key>& asked, std::vector<Task>& tasks,
+                                       const std::map<Key, bool>& stale) const;
+
   Physics physics_;
-  std::map<Key, bool> push_;
-  std::map<Key, bool> lift_;
+  int budget_ = 0;
+  std::map<Key, bool> push_, lift_;
+  /// Answers dropped because a neighbour moved: used until asked again.
+  std::map<Key, bool> stale_push_, stale_lift_;
   std::vector<Locals> locals_;
   std::size_t rollouts_ = 0;
 };

@@ -26,6 +26,9 @@ void SimOptions::validate() const {
   if (!(frame_period > 0.0 && frame_period <= 10.0)) {
     throw Error("sim option frame_period must be in (0, 10], got " + show(frame_period));
   }
+  if (truth_budget < 0 || truth_budget > 100000) {
+    throw Error("sim option truth_budget must be in [0, 100000], got " + std::to_string(truth_budget));
+  }
   kinect.validate();
   physics.validate();
 }
@@ -40,12 +43,17 @@ SimOptions sim_options_from_json(const nlohmann::json& json) {
     } else if (key == "pacing" || key == "frame_period") {
       if (!value.is_number()) throw Error("sim option " + key + " must be a number");
       (key == "pacing" ? o.pacing : o.frame_period) = value.get<double>();
+    } else if (key == "truth_budget") {
+      if (!value.is_number_integer()) throw Error("sim option truth_budget must be an integer");
+      const auto n = value.get<long long>();
+      if (n < 0 || n > 100000) throw Error("sim option truth_budget must be in [0, 100000], got " + std::to_string(n));
+      o.truth_budget = static_cast<int>(n);
     } else if (key == "kinect") {
       o.kinect = kinect_options_from_json(value);
     } else if (key == "physics") {
       o.physics = physics_options_from_json(value);
     } else {
-      throw Error("unknown sim option \"" + key + "\" (seed, pacing, frame_period, kinect, physics)");
+      throw Error("unknown sim option \"" + key + "\" (seed, pacing, frame_period, truth_budget, kinect, physics)");
     }
   }
   o.validate();

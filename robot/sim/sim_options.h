@@ -19,6 +19,12 @@ struct SimOptions {
   double pacing = 0.0;
   /// Simulated time between two observe() calls, seconds (Kinect v2: 30 Hz).
   double frame_period = 1.0 / 30.0;
+  /// Rollouts the ground truth may simulate per question once it has
+  /// answered the first frame (which takes what it takes): answers about
+  /// objects that did not move themselves, dropped because a neighbour
+  /// moved, serve as they were until their turn comes. 0: no limit.
+  /// Range [0, 100000].
+  int truth_budget = 64;
   KinectOptions kinect;
   PhysicsOptions physics;
 
@@ -26,7 +32,7 @@ struct SimOptions {
   void validate() const;
 };
 
-/// Keys: seed, pacing, frame_period, kinect {…}, physics {…}.
+/// Keys: seed, pacing, frame_period, truth_budget, kinect {…}, physics {…}.
 /// @throw affmap::Error on an unknown key, a wrong type or an out-of-range value
 SimOptions sim_options_from_json(const nlohmann::json& json);
 

@@ -22,7 +22,7 @@ SimRobot::SimRobot(Scene scene, const SimOptions& options)
       kinect_((options.validate(), options.kinect)),
       world_(scene_, options.physics),
       physics_(options.physics),
-      truth_(options.physics),
+      truth_(options.physics, options.truth_budget),
       rng_(internal::mix64(options.seed ^ 0x5eed5eed5eedULL)) {
   world_.write_poses(scene_);  // as it settled
 }

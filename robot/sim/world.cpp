@@ -99,7 +99,7 @@ void World::DataDeleter::operator()(mjData_* d) const { mj_deleteData(d); }
 World::World(const Scene& scene, const PhysicsOptions& options)
     : options_(options), mjcf_(scene_to_mjcf(scene, options)), model_(compile(mjcf_)) {
   data_.reset(mj_makeData(model_.get()));
-  index(scene, nullptr);
+  index(scene, ModelSubset{});
   mj_forward(model_.get(), data_.get());
   check_overlaps(scene);
   std::vector<Eigen::Isometry3d> start;
@@ -111,7 +111,7 @@ World::World(const Scene& scene, const PhysicsOptions& options)
 World::World(const Scene& scene, const PhysicsOptions& options, UncheckedTag)
     : options_(options), mjcf_(scene_to_mjcf(scene, options)), model_(compile(mjcf_)) {
   data_.reset(mj_makeData(model_.get()));
-  index(scene, nullptr);
+  index(scene, ModelSubset{});
   settle(2.0);
 }
 
@@ -171,14 +171,14 @@ World& World::operator=(const World& other) {
 
 World::~World() = default;
 
-World::World(const Scene& scene, const PhysicsOptions& options, const std::vector<bool>& include, LocalTag)
-    : options_(options), mjcf_(scene_to_mjcf(scene, options, &include)), model_(compile(mjcf_)) {
+World::World(const Scene& scene, const PhysicsOptions& options, const ModelSubset& subset, LocalTag)
+    : options_(options), mjcf_(scene_to_mjcf(scene, options, subset)), model_(compile(mjcf_)) {
   data_.reset(mj_makeData(model_.get()));
-  index(scene, &include);
+  index(scene, subset);
 }
 
-std::unique_ptr<World> World::local(const World& full, const Scene& scene, const std::vector<bool>& include) {
-  std::unique_ptr<World> world(new World(scene, full.options_, include, LocalTag{}));
+std::unique_ptr<World> World::local(const World& full, const Scene& scene, const ModelSubset& subset) {
+  std::unique_ptr<World> world(new World(scene, full.options_, subset, LocalTag{}));
   world->copy_state_from(full);
   return world;
 }
@@ -210,14 +210,18 @@ void World::copy_state_from(const World& other) {
       std::copy_n(&other.sleep_qvel_[6 * i], 6, &sleep_qvel_[6 * i]);
     }
   }
-  for (std::size_t k = 0; k < caps_.size(); ++k) {
-    const int dof = model_->jnt_dofadr[caps_[k].joint], theirs = other.model_->jnt_dofadr[other.caps_[k].joint];
-    d->qpos[caps_[k].qpos] = o->qpos[other.caps_[k].qpos];
-    d->qvel[dof] = o->qvel[theirs];
-    d->qacc_warmstart[dof] = o->qacc_warmstart[theirs];
+  for (const Cap& cap : caps_) {
+    for (const Cap& theirs : other.caps_) {
+      if (theirs.object != cap.object || theirs.part != cap.part) continue;
+      const int dof = model_->jnt_dofadr[cap.joint], their_dof = other.model_->jnt_dofadr[theirs.joint];
+      d->qpos[cap.qpos] = o->qpos[theirs.qpos];
+      d->qvel[dof] = o->qvel[their_dof];
+      d->qacc_warmstart[dof] = o->qacc_warmstart[their_dof];
+    }
   }
   for (const auto& [mine, theirs] : {std::pair<const Servo*, const Servo*>{&pusher_, &other.pusher_},
                                      std::pair<const Servo*, const Servo*>{&gripper_, &other.gripper_}}) {
+    if (mine->body < 0 || theirs->body < 0) continue;
     for (int k = 0; k < 4 && mine->joints[k] >= 0; ++k) {
       d->qpos[mine->joints[k]] = o->qpos[theirs->joints[k]];
       d->qvel[mine->dofs[k]] = o->qvel[theirs->dofs[k]];
@@ -225,16 +229,18 @@ void World::copy_state_from(const World& other) {
       d->ctrl[mine->actuators[k]] = o->ctrl[theirs->actuators[k]];
     }
   }
-  for (int side = 0; side < 2; ++side) {
-    d->qpos[finger_qpos_[side]] = o->qpos[other.finger_qpos_[side]];
-    d->qvel[finger_dof_[side]] = o->qvel[other.finger_dof_[side]];
-    d->qacc_warmstart[finger_dof_[side]] = o->qacc_warmstart[other.finger_dof_[side]];
+  if (finger_actuator_ >= 0 && other.finger_actuator_ >= 0) {
+    for (int side = 0; side < 2; ++side) {
+      d->qpos[finger_qpos_[side]] = o->qpos[other.finger_qpos_[side]];
+      d->qvel[finger_dof_[side]] = o->qvel[other.finger_dof_[side]];
+      d->qacc_warmstart[finger_dof_[side]] = o->qacc_warmstart[other.finger_dof_[side]];
+    }
+    d->ctrl[finger_actuator_] = o->ctrl[other.finger_actuator_];
   }
-  d->ctrl[finger_actuator_] = o->ctrl[other.finger_actuator_];
   std::fill_n(d->warning, static_cast<int>(mjNWARNING), mjWarningStat{});
 }
 
-void World::index(const Scene& scene, const std::vector<bool>* include) {
+void World::index(const Scene& scene, const ModelSubset& subset) {
   const mjModel* m = model_.get();
   bodies_.assign(scene.objects.size(), Body{});
   fixed_poses_.clear();
@@ -243,7 +249,7 @@ void World::index(const Scene& scene, const std::vector<bool>* include) {
     const SceneObject& object = scene.objects[i];
     fixed_poses_.push_back(object.pose.cast<double>());
     for (std::size_t p = 0; p < object.parts.size(); ++p) {
-      if (object.fixed && object.parts[p].role == PartRole::cap) {
+      if (object.fixed && object.parts[p].role == PartRole::cap && subset.caps_move(i)) {
         Cap cap;
         cap.object = i, cap.part = p;
         cap.body = id_of(m, mjOBJ_BODY, cap_name(i, p));
@@ -260,7 +266,7 @@ void World::index(const Scene& scene, const std::vector<bool>* include) {
     }
     if (object.fixed) continue;
     Body& b = bodies_[i];
-    if (include != nullptr && !(*include)[i]) {
+    if (!subset.holds(i)) {
       b.present = false;
       continue;
     }
@@ -288,19 +294,21 @@ void World::index(const Scene& scene, const std::vector<bool>* include) {
     s.mass = m->body_subtreemass[s.body];
     return s;
   };
-  pusher_ = servo_of(kPusher, kPusherJoints, 3);
-  gripper_ = servo_of(kGripper, kGripperJoints, 4);
-  finger_actuator_ = id_of(m, mjOBJ_ACTUATOR, kFingerActuator);
-  for (int side = 0; side < 2; ++side) {
-    const int joint = id_of(m, mjOBJ_JOINT, kFingerJoints[side]);
-    finger_qpos_[side] = m->jnt_qposadr[joint];
-    finger_dof_[side] = m->jnt_dofadr[joint];
+  pusher_ = subset.pusher ? servo_of(kPusher, kPusherJoints, 3) : Servo{};
+  gripper_ = subset.gripper ? servo_of(kGripper, kGripperJoints, 4) : Servo{};
+  if (subset.gripper) {
+    finger_actuator_ = id_of(m, mjOBJ_ACTUATOR, kFingerActuator);
+    for (int side = 0; side < 2; ++side) {
+      const int joint = id_of(m, mjOBJ_JOINT, kFingerJoints[side]);
+      finger_qpos_[side] = m->jnt_qposadr[joint];
+      finger_dof_[side] = m->jnt_dofadr[joint];
+    }
   }
   for (int g = 0; g < m->ngeom; ++g) {
     int b = m->geom_bodyid[g];
     while (b > 0 && b != pusher_.body && b != gripper_.body) b = m->body_parentid[b];
-    if (b == pusher_.body) geom_object_[static_cast<std::size_t>(g)] = kEffectorPusher;
-    if (b == gripper_.body) geom_object_[static_cast<std::size_t>(g)] = kEffectorGripper;
+    if (b > 0 && b == pusher_.body) geom_object_[static_cast<std::size_t>(g)] = kEffectorPusher;
+    if (b > 0 && b == gripper_.body) geom_object_[static_cast<std::size_t>(g)] = kEffectorGripper;
   }
   contype_.assign(m->geom_contype, m->geom_contype + m->ngeom);
   conaffinity_.assign(m->geom_conaffinity, m->geom_conaffinity + m->ngeom);
@@ -308,8 +316,9 @@ void World::index(const Scene& scene, const std::vector<bool>* include) {
   sleep_qpos_.assign(7 * scene.objects.size(), 0.0);
   sleep_qvel_.assign(6 * scene.objects.size(), 0.0);
   // The servos carry the effectors' own weight (the arm's controller does).
-  data_->qfrc_applied[pusher_.dofs[2]] = pusher_.mass * kGravity;
-  data_->qfrc_applied[gripper_.dofs[2]] = gripper_.mass * kGravity;
+  for (const Servo* s : {&pusher_, &gripper_}) {
+    if (s->body >= 0) data_->qfrc_applied[s->dofs[2]] = s->mass * kGravity;
+  }
 }
 
 void World::check_overlaps(const Scene& scene) const {
@@ -552,6 +561,7 @@ void World::wake_near_motion() {
     moving.push_back(b);
   }
   for (const Effector e : {Effector::pusher, Effector::gripper}) {
+    if (servo(e).body < 0) continue;
     Eigen::AlignedBox3d b = effector_box(e);
     b.min().array() -= kWakeMargin;
     b.max().array() += kWakeMargin;

@@ -23,6 +23,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json_fwd.hpp>
 
+#include "robot/sim/mjcf.h"
 #include "robot/sim/physics_options.h"
 #include "robot/sim/scene.h"
 
@@ -50,13 +51,13 @@ class World {
   World(const World& other);
   World& operator=(const World& other);
 
-  /// A world of the same scene in which only the movable objects marked in
-  /// `include` (one flag per scene object) exist, with every fixed one and
-  /// the arm, in `full`'s state: what a rollout about a few objects steps,
+  /// A world of the same scene that holds only `subset` of it (some movable
+  /// objects, every fixed one, the caps that may move, one or both end
+  /// effectors), in `full`'s state: what a rollout about a few objects steps,
   /// at the cost of those objects instead of the whole table's. Not
   /// validated or settled (its state is `full`'s).
   /// @throw affmap::Error when the model does not compile
-  static std::unique_ptr<World> local(const World& full, const Scene& scene, const std::vector<bool>& include);
+  static std::unique_ptr<World> local(const World& full, const Scene& scene, const ModelSubset& subset);
 
   /// Becomes `other`'s state (a world of the same scene, full or local):
   /// the objects both have, the caps, the arm, the time, all awake unless
@@ -160,8 +161,8 @@ class World {
   struct LocalTag {};
   struct UncheckedTag {};
   World(const Scene& scene, const PhysicsOptions& options, UncheckedTag);
-  World(const Scene& scene, const PhysicsOptions& options, const std::vector<bool>& include, LocalTag);
-  void index(const Scene& scene, const std::vector<bool>* include);
+  World(const Scene& scene, const PhysicsOptions& options, const ModelSubset& subset, LocalTag);
+  void index(const Scene& scene, const ModelSubset& subset);
   void check_overlaps(const Scene& scene) const;
   void check_rest(const Scene& scene, const std::vector<Eigen::Isometry3d>& start) const;
   void wake_near_motion();

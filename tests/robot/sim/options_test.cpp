@@ -46,8 +46,12 @@ TEST(SimOptions, JsonOverridesDefaultsAndRejectsUnknownKeys) {
   EXPECT_EQ(o.kinect.width, 256);
   EXPECT_DOUBLE_EQ(o.kinect.noise.colour_sigma, 0.0);
   EXPECT_DOUBLE_EQ(o.physics.push_travel, 0.1);
+  EXPECT_EQ(o.truth_budget, 64);
+  EXPECT_EQ(sim_options_from_json(nlohmann::json::parse(R"({"truth_budget": 0})")).truth_budget, 0);
+  EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"truth_budget": -2})")); }),
+            "sim option truth_budget must be in [0, 100000], got -2");
   EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"sed": 1})")); }),
-            "unknown sim option \"sed\" (seed, pacing, frame_period, kinect, physics)");
+            "unknown sim option \"sed\" (seed, pacing, frame_period, truth_budget, kinect, physics)");
   EXPECT_EQ(message_of([] { kinect_options_from_json(nlohmann::json::parse(R"({"noise": {"sigma": 1}})")); }),
             "unknown kinect option \"noise.sigma\"");
   EXPECT_EQ(message_of([] { physics_options_from_json(nlohmann::json::parse(R"({"reach": 1})")); }),

@@ -108,6 +108,46 @@ TEST(RolloutTruth, ForgetsOnlyWhatIsNearAChangeAndResumesFromItsState) {
   EXPECT_EQ(testing::message_of([&] { resumed.restore(nlohmann::json::object()); }).rfind("sim state: \"truth\" must hold", 0), 0u);
 }
 
+TEST(RolloutTruth, AfterTheFirstFrameABudgetOfRolloutsServesEachQuestion) {
+  // Three cubes in a row along y, 5 cm apart: moving the middle one drops
+  // what a push of the others' facing sides could meet.
+  auto j = nlohmann::json::parse(R"({"name": "row", "objects": [
+      {"name": "table", "fixed": true, "position": [0.6, 0, 0], "parts": [
+        {"shape": "box", "size": [0.5, 1.0, 0.72], "position": [0, 0, 0.36], "colour": [180, 150, 110]}]},
+      {"name": "a", "position": [0.5, -0.09, 0.72], "parts": [
+        {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [200, 60, 60]}]},
+      {"name": "b", "position": [0.5, 0.0, 0.72], "parts": [
+        {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [60, 200, 60]}]},
+      {"name": "c", "position": [0.5, 0.09, 0.72], "parts": [
+        {"shape": "box", "size": [0.04, 0.04, 0.04], "position": [0, 0, 0.02], "colour": [60, 60, 200]}]}]})");
+  Scene scene = scene_from_json(j);
+  const World world(scene, PhysicsOptions{});
+  RolloutTruth truth(PhysicsOptions{}, 1);
+  const std::vector<SurfacePoint> points = {on(scene, "a", {0, kHalf, kHalf}), on(scene, "b", {-kHalf, 0, kHalf}),
+                                            on(scene, "c", {0, -kHalf, kHalf})};
+  const std::vector<std::uint8_t> first = truth.push(world, scene, points);  // the first frame: all of it
+  EXPECT_EQ(truth.rollouts(), 3u);
+  Scene after = scene;
+  after.objects[static_cast<std::size_t>(after.find("b"))].pose.translation().x() += 0.01f;
+  truth.forget(scene, after);
+  // b moved itself: asked again whatever the budget (which it uses up); a
+  // and c only lost their answers to b's move: they answer as they did, and
+  // are asked again one per question.
+  EXPECT_EQ(truth.push(world, scene, points), first);
+  EXPECT_EQ(truth.rollouts(), 3u + 1u);
+  EXPECT_EQ(truth.push(world, scene, points), first);
+  EXPECT_EQ(truth.rollouts(), 3u + 2u);
+  EXPECT_EQ(truth.push(world, scene, points), first);
+  EXPECT_EQ(truth.rollouts(), 3u + 3u);
+  EXPECT_EQ(truth.push(world, scene, points), first);
+  EXPECT_EQ(truth.rollouts(), 3u + 3u);  // all answered now
+  // The waiting answers are part of the state.
+  RolloutTruth waiting(PhysicsOptions{}, 1);
+  truth.forget(scene, after);
+  waiting.restore(nlohmann::json::parse(truth.state().dump()));
+  EXPECT_EQ(waiting.state(), truth.state());
+}
+
 TEST(RolloutTruth, TheSimRobotsTruthFollowsIt) {
   SimRobot robot(wall_scene(ResetPolicy::leave), SimOptions{});
   const core::Observation obs = robot.observe();
