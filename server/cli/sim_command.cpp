@@ -1,6 +1,8 @@
 #include "server/cli/sim_command.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -10,6 +12,9 @@
 #include "engine/core/error.h"
 #include "engine/perception/cloud_io.h"
 #include "engine/perception/display.h"
+#include "robot/sim/scene_check.h"
+#include "robot/sim/scene_generator.h"
+#include "robot/sim/scene_json.h"
 #include "robot/sim/sim_robot.h"
 
 namespace affmap::server::cli {
@@ -22,6 +27,15 @@ struct SimArgs {
 
 struct SnapshotArgs {
   std::string out, png, truth;
+};
+
+struct GenerateArgs {
+  std::uint64_t seed = 0;
+  std::string family = "tuning", out;
+};
+
+struct CheckArgs {
+  std::string scene;
 };
 
 struct ActArgs {
@@ -92,6 +106,57 @@ void act(const SimArgs& sim, const ActArgs& args) {
   if (!args.out.empty()) engine::perception::save_cloud(args.out, after.cloud);
 }
 
+void generate(const GenerateArgs& args) {
+  const robot::sim::GeneratedScene g = robot::sim::generate_scene(args.family, args.seed);
+  std::ofstream out(args.out, std::ios::binary);
+  if (!(out << g.text) || !out.flush()) throw Error(args.out + ": cannot write the scene file");
+  int held_out = 0;
+  for (const auto& o : g.objects) held_out += o.held_out ? 1 : 0;
+  std::printf("%s: scene %s, %zu movable objects", args.out.c_str(), g.name.c_str(), g.objects.size());
+  if (held_out > 0) std::printf(" (%d of held-out kinds)", held_out);
+  if (g.caps > 0) {
+    std::printf(", a panel of %d caps at the %s, the screen at the %s", g.caps, g.panel_place.c_str(),
+                g.screen_place.c_str());
+  } else {
+    std::printf(", no panel or screen");
+  }
+  std::printf("; %d redraw%s\n", g.redraws, g.redraws == 1 ? "" : "s");
+  for (const std::string& why : g.refusals) std::printf("  redrawn: %s\n", why.c_str());
+}
+
+void check(const CheckArgs& args) {
+  const robot::sim::Scene scene = robot::sim::load_scene(args.scene);
+  robot::sim::SceneCheck c;
+  try {
+    c = robot::sim::check_scene(scene);
+  } catch (const Error& e) {
+    throw Error(args.scene + ": not a valid scene: " + e.what());
+  }
+  std::printf("%s: valid: %zu objects (%zu movable), %zu parts (%zu colliding)", args.scene.c_str(), c.objects,
+              c.movable, c.parts, c.colliding_parts);
+  if (!c.most_moved.empty()) {
+    std::printf("; while settling, %s moved most: %.1f mm and %.1f°", c.most_moved.c_str(), 1000.0 * c.moved,
+                c.turned);
+  }
+  std::printf("\n");
+}
+
+std::string families_help() {
+  std::string text =
+      "Write a procedural table scene, a pure function of (family, seed), checked by the physics. "
+      "Families (a fixed split):";
+  for (const auto& f : robot::sim::scene_families()) text += "\n  " + f.name + ": " + f.purpose;
+  const std::vector<std::string> held = robot::sim::held_out_kinds();
+  std::string regular, held_out;
+  for (const std::string& k : robot::sim::object_kinds()) {
+    std::string& list = std::find(held.begin(), held.end(), k) == held.end() ? regular : held_out;
+    list += (list.empty() ? "" : ", ") + k;
+  }
+  text += "\nKinds of every family: " + regular + ".\nHeld out (novel families only): " + held_out +
+          ".\nEvery scene of tuning, eval and novel has the button panel and the screen.";
+  return text;
+}
+
 }  // namespace
 
 void add_sim_command(CLI::App& app) {
@@ -110,6 +175,21 @@ void add_sim_command(CLI::App& app) {
   snap->add_option("--truth", shot->truth, "label points that afford it")
       ->check(CLI::IsMember({"push", "press", "lift"}));
   snap->callback([sim, shot] { snapshot(*sim, *shot); });
+
+  auto gen = std::make_shared<GenerateArgs>();
+  CLI::App* g = cmd->add_subcommand("generate", families_help());
+  g->add_option("--seed", gen->seed, "the scene's seed (in its family's range)")->required();
+  g->add_option("--family", gen->family, "tuning, eval, novel, or one of them with -pushlift")
+      ->capture_default_str();
+  g->add_option("--out", gen->out, "the scene file to write (.json)")->required();
+  g->callback([gen] { generate(*gen); });
+
+  auto chk = std::make_shared<CheckArgs>();
+  CLI::App* c = cmd->add_subcommand(
+      "check", "Build a scene's physics and report whether it is valid: objects, parts, colliding parts, and "
+               "how far the most-moved object went while settling");
+  c->add_option("--scene", chk->scene, "scene file (.json)")->required()->check(CLI::ExistingFile);
+  c->callback([chk] { check(*chk); });
 
   auto act_args = std::make_shared<ActArgs>();
   CLI::App* a = cmd->add_subcommand("act", "Apply one primitive and print what moved");

@@ -5,6 +5,7 @@
 
 #include "robot/sim/internal/draws.h"
 #include "robot/sim/internal/palette.h"
+#include "robot/sim/internal/visibility.h"
 
 namespace affmap::robot::sim::internal {
 namespace {
@@ -39,7 +40,8 @@ Placed table(Rng& rng, Table* out) {
   t.fix();
   t.box(V(s.depth, s.width, thickness), V(0, 0, kTableTop - 0.5f * thickness), {top.colour, top.texture});
   const int style = integer(rng, 0, 2);
-  const core::Rgb metal = jitter(rng, {70, 72, 76}, 30);
+  const auto grey = static_cast<std::uint8_t>(integer(rng, 40, 150));
+  const core::Rgb metal{grey, grey, static_cast<std::uint8_t>(grey + 4)};
   const core::Rgb leg = chance(rng, 0.5) ? core::Rgb{static_cast<std::uint8_t>(top.colour.r * 0.6),
                                                      static_cast<std::uint8_t>(top.colour.g * 0.6),
                                                      static_cast<std::uint8_t>(top.colour.b * 0.6)}
@@ -127,16 +129,19 @@ struct Slot {
   std::string place;
 };
 
-/// A place along the back or a side of the table, facing the robot.
-Slot draw_slot(Rng& rng, const Table& table) {
+/// A place along the back or a side of the table for `thing`, facing the
+/// robot; along the back, as far back as the table lets it stand.
+Slot draw_slot(Rng& rng, const Table& table, const Thing& thing) {
   Slot s;
   if (chance(rng, 0.6)) {
-    s.xy = {std::min(0.80f + uniform(rng, 0.0, 0.02), table.front + table.depth - 0.04f), uniform(rng, -0.40, 0.40)};
-    s.place = s.xy.y() > 0.12f ? "back left" : (s.xy.y() < -0.12f ? "back right" : "back centre");
-    s.yaw = std::atan2(s.xy.y(), s.xy.x()) * 180.0f / kPi * uniform(rng, 0.5, 1.0) + uniform(rng, -5, 5);
+    const float y = uniform(rng, -0.45, 0.45);
+    s.yaw = std::atan2(y, 0.8f) * 180.0f / kPi * uniform(rng, 0.5, 1.0) + uniform(rng, -5, 5);
+    const float reach = footprint(thing.box(), Eigen::Vector2f::Zero(), s.yaw).max().x();
+    s.xy = {std::min(0.80f + uniform(rng, 0.0, 0.02), table.front + table.depth - 0.015f - reach), y};
+    s.place = y > 0.12f ? "back left" : (y < -0.12f ? "back right" : "back centre");
   } else {
     const float side = chance(rng, 0.5) ? 1.0f : -1.0f;
-    s.xy = {uniform(rng, 0.56, 0.72), side * uniform(rng, 0.44, 0.50)};
+    s.xy = {uniform(rng, 0.64, 0.78), side * uniform(rng, 0.30, 0.48)};
     s.place = side > 0 ? "left side" : "right side";
     s.yaw = std::atan2(s.xy.y(), s.xy.x()) * 180.0f / kPi + uniform(rng, -8, 8);
   }
@@ -156,9 +161,12 @@ Slot place_on_table(Rng& rng, const Table& table, const Thing& thing, const std:
   const Eigen::AlignedBox2f top(Eigen::Vector2f(table.front + 0.01f, -0.5f * table.width + 0.01f),
                                 Eigen::Vector2f(table.front + table.depth - 0.01f, 0.5f * table.width - 0.01f));
   for (int attempt = 0; attempt < 50; ++attempt) {
-    const Slot s = draw_slot(rng, table);
+    const Slot s = draw_slot(rng, table, thing);
     const Eigen::AlignedBox2f box = footprint(thing.box(), s.xy, s.yaw);
-    bool free = top.contains(box);
+    const Eigen::AlignedBox3f seen(Eigen::Vector3f(box.min().x(), box.min().y(), kTableTop),
+                                   Eigen::Vector3f(box.max().x(), box.max().y(), kTableTop + thing.box().max().z()));
+    // Not before the arms' region's back half (x 0.57 m) and wholly in view.
+    bool free = top.contains(box) && box.min().x() > 0.57f && in_view(seen, 12);
     for (const auto& other : taken) free = free && !grown(box, 0.04f).intersects(other);
     if (free) return s;
   }
@@ -198,8 +206,9 @@ Fixtures draw_fixtures(Rng& rng, bool with_panel) {
   const Slot panel_slot =
       place_on_table(rng, table_shape, board, {}, Slot{{0.80f, -0.27f}, 0.0f, "back right"});
   const Eigen::AlignedBox2f panel_box = footprint(board.box(), panel_slot.xy, panel_slot.yaw);
-  const Slot screen_slot =
-      place_on_table(rng, table_shape, display, {panel_box}, Slot{{0.81f, 0.28f}, 0.0f, "back left"});
+  const float away = panel_slot.xy.y() > 0.0f ? -1.0f : 1.0f;
+  const Slot screen_slot = place_on_table(rng, table_shape, display, {panel_box},
+                                          Slot{{0.81f, away * 0.3f}, 0.0f, away > 0 ? "back left" : "back right"});
   out.panel_place = panel_slot.place;
   out.screen_place = screen_slot.place;
   out.objects.emplace_back("button_panel", std::move(board), V(panel_slot.xy.x(), panel_slot.xy.y(), kTableTop),

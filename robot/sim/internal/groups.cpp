@@ -98,7 +98,11 @@ Group brick_stack(Rng& rng, const Palette& palette) {
   for (int k = 0; k < n; ++k) {
     Thing t = build_brick(spec);
     const float height = t.felt_box().max().z();
-    g.members.push_back({std::move(t), V(x, 0, z), chance(rng, 0.5) ? 0.0f : 180.0f, k - 1});
+    // Edges of equal bricks never coincide: MuJoCo's box-box contact is
+    // degenerate there (a brick aligned on one of its size flips over).
+    const float dx = k == 0 ? 0.0f : (chance(rng, 0.5) ? 1.0f : -1.0f) * uniform(rng, 0.001, 0.0025);
+    const float dy = k == 0 ? 0.0f : (chance(rng, 0.5) ? 1.0f : -1.0f) * uniform(rng, 0.001, 0.0025);
+    g.members.push_back({std::move(t), V(x + dx, dy, z), chance(rng, 0.5) ? 0.0f : 180.0f, k - 1});
     z += height;
     // The next one: no longer than this one, shifted by whole studs within it.
     const int studs = integer(rng, 2, below);

@@ -3,9 +3,12 @@
 #include <cmath>
 
 #include "robot/sim/internal/draws.h"
+#include "robot/sim/internal/visibility.h"
 
 namespace affmap::robot::sim::internal {
 namespace {
+
+constexpr int kViewMargin = 4;  // pixels
 
 Eigen::Vector2f turned(const Eigen::Vector2f& v, float yaw_deg) {
   const float a = yaw_deg * 3.14159265358979f / 180.0f;
@@ -17,7 +20,11 @@ Eigen::Vector2f turned(const Eigen::Vector2f& v, float yaw_deg) {
 Eigen::Vector3f PlacedGroup::position(std::size_t i) const {
   const Member& m = group.members[i];
   const Eigen::Vector2f xy_world = xy + turned(m.offset.head<2>(), yaw);
-  return {xy_world.x(), xy_world.y(), kTableTop + m.offset.z()};
+  // What stands on another movable object starts 0.3 mm above it: two free
+  // boxes in exact face contact can give MuJoCo a deep false contact (a
+  // brick exactly on a tray's floor "interpenetrated" it by 118 mm).
+  const float drop = m.on >= 0 ? 0.0003f * static_cast<float>(m.on + 1) : 0.0f;
+  return {xy_world.x(), xy_world.y(), kTableTop + m.offset.z() + drop};
 }
 
 float PlacedGroup::member_yaw(std::size_t i) const {
@@ -42,6 +49,12 @@ bool Layout::free_at(const Group& group, const Eigen::Vector2f& xy, float yaw,
     const Eigen::Vector3f at = probe.position(i);
     const Eigen::AlignedBox2f box = footprint(m.thing.box(), at.head<2>(), probe.member_yaw(i));
     if (!fixtures_.region.contains(box)) return false;
+    const float bottom = at.z() + m.thing.box().min().z(), top = at.z() + m.thing.box().max().z();
+    if (!in_view(Eigen::AlignedBox3f(Eigen::Vector3f(box.min().x(), box.min().y(), bottom),
+                                     Eigen::Vector3f(box.max().x(), box.max().y(), top)),
+                 kViewMargin)) {
+      return false;
+    }
     Eigen::AlignedBox2f apart = box;
     apart.min().array() -= gap_;
     apart.max().array() += gap_;

@@ -27,8 +27,10 @@ struct PlacedGroup {
   float member_yaw(std::size_t i) const;
 };
 
-/// Objects at least this tall keep out of the caps' and the screen's line of sight, metres.
-constexpr float kTall = 0.09f;
+/// Objects at least this tall keep out of the caps' and the screen's line of
+/// sight, metres (smaller ones before the panel do not reach it: the camera
+/// looks down on the caps at 40°).
+constexpr float kTall = 0.14f;
 
 class Layout {
  public:

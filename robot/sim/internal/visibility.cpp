@@ -36,6 +36,21 @@ std::vector<Candidate> candidates(const Scene& scene) {
 
 }  // namespace
 
+bool in_view(const Eigen::AlignedBox3f& world_box, int margin) {
+  static const VirtualKinect kinect{KinectOptions{}};
+  static const Eigen::Isometry3f camera_from_world = kinect.world_from_camera().inverse(Eigen::Isometry);
+  const KinectOptions& o = kinect.options();
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3f corner = world_box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(k));
+    const std::optional<Eigen::Vector2i> pixel = kinect.project(camera_from_world * corner);
+    if (!pixel || pixel->x() < margin || pixel->y() < margin || pixel->x() >= o.width - margin ||
+        pixel->y() >= o.height - margin) {
+      return false;
+    }
+  }
+  return true;
+}
+
 std::vector<std::vector<int>> pixels_per_part(const Scene& scene, std::uint64_t seed) {
   const VirtualKinect kinect{KinectOptions{}};
   const Frame frame = kinect.render(scene, 0.0, seed, 0);

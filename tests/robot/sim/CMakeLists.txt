@@ -8,6 +8,7 @@ affmap_test(affmap_robot_sim_test
     sim_robot_test.cpp
     sim_state_test.cpp
     rollout_truth_test.cpp
+    scene_generator_test.cpp
   LINKS affmap_robot_sim nlohmann_json::nlohmann_json LABELS robot)
 
 # The engine's effect detectors on simulator observations.

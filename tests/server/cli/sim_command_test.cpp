@@ -2,8 +2,10 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "engine/perception/cloud_io.h"
 #include "tests/support/run_affmap.h"
@@ -44,6 +46,36 @@ TEST(SimCli, ActPrintsWhatMoved) {
   const Result bad = run(dir, "sim act --at 1,2");
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("--at must be X,Y,Z (three numbers), got \"1,2\""), std::string::npos) << bad.err;
+}
+
+TEST(SimCli, GenerateWritesOneScenePerSeedAndCheckValidatesIt) {
+  testing::TempDir dir;
+  const Result a = run(dir, "sim generate --family eval --seed 1003 --out " + dir.file("a.json"));
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_NE(a.out.find("scene eval-1003, "), std::string::npos) << a.out;
+  EXPECT_NE(a.out.find(" movable objects"), std::string::npos) << a.out;
+  const Result b = run(dir, "sim generate --family eval --seed 1003 --out " + dir.file("b.json"));
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(testing::read_text(dir.file("a.json")), testing::read_text(dir.file("b.json")));
+  const Result check = run(dir, "sim check --scene " + dir.file("a.json"));
+  ASSERT_EQ(check.code, 0) << check.err;
+  EXPECT_NE(check.out.find(": valid: "), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("moved most"), std::string::npos) << check.out;
+  const Result range = run(dir, "sim generate --family eval --seed 5 --out " + dir.file("c.json"));
+  EXPECT_EQ(range.code, 1);
+  EXPECT_NE(range.err.find("scene family eval takes seeds 1000 to 999999999, got 5"), std::string::npos) << range.err;
+  // An object put 5 cm above the table does not rest there.
+  nlohmann::json scene = nlohmann::json::parse(testing::read_text(dir.file("a.json")));
+  for (nlohmann::json& object : scene["objects"]) {
+    if (object.value("on", "") != "table") continue;
+    object["position"][2] = object["position"][2].get<double>() + 0.05;
+    break;
+  }
+  const std::string text = scene.dump();
+  std::ofstream(dir.file("floating.json")) << text;
+  const Result floating = run(dir, "sim check --scene " + dir.file("floating.json"));
+  EXPECT_EQ(floating.code, 1);
+  EXPECT_NE(floating.err.find("not a valid scene"), std::string::npos) << floating.err;
 }
 
 }  // namespace
