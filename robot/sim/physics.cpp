@@ -325,7 +325,18 @@ Effect Physics::push(World& world, const Scene& scene, const Eigen::Vector3f& ta
 
 double Physics::push_displacement(World& world, const Scene& scene, const Eigen::Vector3f& target,
                                   const Eigen::Vector3f& normal, std::size_t watch, double enough) const {
-  const PushPath path = push_path(scene, options_, target, normal, options_.push_travel);
+  // The stroke push() makes there: shortened to what the arm reaches; a
+  // target no arm reaches at all is pushed with the whole stroke (what the
+  // object would do says nothing about the arm).
+  double travel = options_.push_travel;
+  for (int quarter = 4; quarter >= 0; --quarter) {
+    const double t = options_.push_travel * quarter / 4.0;
+    if (arms_.choose(core::Arm::automatic, target, push_path(scene, options_, target, normal, t).points).reachable()) {
+      travel = t;
+      break;
+    }
+  }
+  const PushPath path = push_path(scene, options_, target, normal, travel);
   const Eigen::Vector3d d = d3(lift3(path.direction));
   const Eigen::Vector3d a = d3(path.points[1]), through = d3(path.points[2]);
   const SceneObject& object = scene.objects[watch];
@@ -354,7 +365,7 @@ double Physics::push_displacement(World& world, const Scene& scene, const Eigen:
   // when the fingertip is 4 cm past the target is held by something (or the
   // fingertip slid off it).
   arm_motion.set_speed(options_.arm_speed);
-  if (arm_motion.go({arm_motion.last_target(), through + d * 0.04}, far_enough) && moved < enough) {
+  if (arm_motion.go({arm_motion.last_target(), through + d * std::min(0.04, travel)}, far_enough) && moved < enough) {
     arm_motion.hold(0.1, far_enough);
   }
   return moved;

@@ -85,7 +85,8 @@ class Physics {
   std::vector<std::string> reset(World& world, Scene& scene, internal::Rng& rng) const;
 
   /// The push stroke of apply() at `target` for the ground truth: from the
-  /// approach pose, without reach limits or execution error, stopping as
+  /// approach pose, shortened to what the arm reaches as apply() does (the
+  /// whole stroke where no arm reaches), without execution error, stopping as
   /// soon as object `watch` has moved `enough` somewhere (the largest
   /// displacement of its box corners), or at the end of the stroke. Returns
   /// that displacement. `world` is changed (pass a copy).

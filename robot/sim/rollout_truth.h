@@ -36,8 +36,10 @@
 /// as they were until their turn. A rollout simulates only the objects it can meet (those within
 /// 10 cm of the one it is about, and what touches them: World::local), and
 /// the rollouts of one question run on as many threads as there are cores
-/// (at most 4), each on its own copies. Reach is not part of it: a point the arms cannot
-/// reach says nothing about the object (the explorer never acts there).
+/// (at most 4), each on its own copies. A push's stroke is shortened to what
+/// the arm reaches, as the robot's is; where no arm reaches the target at
+/// all, the whole stroke is simulated (the explorer never acts there, and
+/// what the object would do says nothing about the arm).
 
 #include <cstddef>
 #include <cstdint>

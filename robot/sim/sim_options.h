@@ -24,7 +24,7 @@ struct SimOptions {
   /// objects that did not move themselves, dropped because a neighbour
   /// moved, serve as they were until their turn comes. 0: no limit.
   /// Range [0, 100000].
-  int truth_budget = 64;
+  int truth_budget = 24;
   KinectOptions kinect;
   PhysicsOptions physics;
 

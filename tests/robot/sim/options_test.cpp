@@ -46,7 +46,7 @@ TEST(SimOptions, JsonOverridesDefaultsAndRejectsUnknownKeys) {
   EXPECT_EQ(o.kinect.width, 256);
   EXPECT_DOUBLE_EQ(o.kinect.noise.colour_sigma, 0.0);
   EXPECT_DOUBLE_EQ(o.physics.push_travel, 0.1);
-  EXPECT_EQ(o.truth_budget, 64);
+  EXPECT_EQ(o.truth_budget, 24);
   EXPECT_EQ(sim_options_from_json(nlohmann::json::parse(R"({"truth_budget": 0})")).truth_budget, 0);
   EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"truth_budget": -2})")); }),
             "sim option truth_budget must be in [0, 100000], got -2");
