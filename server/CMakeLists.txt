@@ -21,6 +21,10 @@ affmap_library(affmap_server
     run/holdout_evaluation.cpp
     run/store_listener.cpp
     run/affordances_figure.cpp
+    run/replication_figures.cpp
+    run/pooled_results.cpp
+    run/scene_set.cpp
+    run/scene_experiment.cpp
     cli/serve_command.cpp
     cli/bag_command.cpp
     api/json_input.cpp

@@ -16,7 +16,10 @@
 #include "engine/core/error.h"
 #include "server/run/affordances_figure.h"
 #include "server/run/headless.h"
+#include "server/run/replication_figures.h"
 #include "server/run/run_files.h"
+#include "server/run/scene_experiment.h"
+#include "server/run/scene_set.h"
 
 namespace affmap::server::cli {
 namespace {
@@ -34,6 +37,7 @@ struct ExperimentArgs {
   int jobs = 0;
   std::string out;
   std::string strategy;
+  std::string scenes;
 };
 
 std::vector<std::string> split(const std::string& text) {
@@ -43,27 +47,6 @@ std::vector<std::string> split(const std::string& text) {
     if (!item.empty()) out.push_back(item);
   }
   return out;
-}
-
-// Mean of the defined balanced accuracies over the last tenth of a run.
-double late_accuracy(const ReplicationResult& r) {
-  const std::size_t n = r.balanced_accuracy.size();
-  double sum = 0;
-  int count = 0;
-  for (std::size_t i = n - std::max<std::size_t>(1, n / 10); i < n; ++i) {
-    if (r.balanced_accuracy[i]) {
-      sum += *r.balanced_accuracy[i];
-      ++count;
-    }
-  }
-  return count ? sum / count : -1.0;
-}
-
-std::string fmt(std::optional<double> v) {
-  if (!v) return "";
-  char text[16];
-  std::snprintf(text, sizeof text, "%.4f", *v);
-  return text;
 }
 
 // Runs the replications of one affordance on `jobs` threads.
@@ -98,15 +81,30 @@ std::vector<ReplicationResult> run_replications(const ExperimentConfig& base, co
   return results;
 }
 
+// The protocol on every scene of --scenes (server/run/scene_experiment.h).
+void run_on_scenes(const ExperimentArgs& args) {
+  if (args.robot != "sim") throw Error("--scenes runs on the simulator: leave --robot out (or give sim)");
+  SceneExperimentOptions options;
+  options.affordances = split(args.affordances);
+  options.replications = args.replications;
+  options.iterations = args.iterations;
+  options.seed = args.seed;
+  options.configs = args.configs;
+  options.strategy = args.strategy;
+  options.jobs = args.jobs;
+  options.out = args.out;
+  run_scene_experiment(parse_scene_set(args.scenes), options);
+}
+
 void run_experiment(ExperimentArgs args) {
   if (args.jobs <= 0) args.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!args.scenes.empty()) return run_on_scenes(args);
   const std::vector<std::string> affordances = split(args.affordances);
   if (affordances.empty()) throw Error("--affordances lists no affordance");
   fs::create_directories(args.out);
   std::ofstream summary(args.out + "/summary.csv");
   if (!summary) throw Error(args.out + "/summary.csv: cannot create");
-  summary << "affordance,replication,seed,status,iterations,balanced_accuracy_final,"
-             "balanced_accuracy_at_half,min_balanced_accuracy_after_half,late_mean\n";
+  summary << summary_header();
   nlohmann::json best_models = nlohmann::json::object();
   std::vector<FigureLayer> layers;
   for (const std::string& name : affordances) {
@@ -129,29 +127,18 @@ void run_experiment(ExperimentArgs args) {
                  args.iterations, std::min(args.jobs, args.replications));
     const std::vector<ReplicationResult> results = run_replications(config, args, dir);
     std::vector<std::string> dirs;
-    std::size_t best = 0;
     for (std::size_t r = 0; r < results.size(); ++r) {
-      const ReplicationResult& res = results[r];
-      dirs.push_back(res.dir);
-      const auto& ba = res.balanced_accuracy;
-      const std::size_t half = ba.size() / 2;
-      std::optional<double> min_after;
-      for (std::size_t i = half; i < ba.size(); ++i) {
-        if (ba[i] && (!min_after || *ba[i] < *min_after)) min_after = ba[i];
-      }
-      summary << name << ',' << r + 1 << ',' << args.seed + static_cast<std::int64_t>(r) << ','
-              << res.status << ',' << res.iterations << ',' << fmt(ba.empty() ? std::nullopt : ba.back())
-              << ',' << fmt(half < ba.size() ? ba[half] : std::nullopt) << ',' << fmt(min_after) << ','
-              << fmt(late_accuracy(res)) << '\n';
+      dirs.push_back(results[r].dir);
+      summary << summary_row(name, r + 1, args.seed + static_cast<std::int64_t>(r), results[r]);
       summary.flush();
-      if (late_accuracy(res) > late_accuracy(results[best])) best = r;
     }
+    const std::size_t best = best_replication(results);
     plot_curves(dir + "/curves.png", dirs);
     fs::copy_file(results[best].dir + "/run.json", dir + "/best.json", fs::copy_options::overwrite_existing);
     best_models[name] = fs::absolute(dir + "/best.json").string();
     layers.push_back({name, dir + "/best.json"});
     spdlog::info("{}: best replication {} (late balanced accuracy {:.3f})", name, best + 1,
-                 late_accuracy(results[best]));
+                 late_accuracy(results[best].balanced_accuracy));
   }
   write_affordances_figure(args.out, args.configs + "/" + affordances.front() + ".json", layers,
                            static_cast<std::uint64_t>(args.seed));
@@ -165,7 +152,9 @@ void add_experiment_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "experiment",
       "The seed paper's protocol: replications of each affordance (in parallel), lift after "
-      "push with push's best model; curves, summary.csv and the affordances map in --out");
+      "push with push's best model; curves, summary.csv and the affordances map in --out. With --scenes, "
+      "the same on every scene (scenes x affordances x replications in parallel, each scene's lift after "
+      "its push), pooled over the scenes");
   cmd->add_option("--affordances", args->affordances, "comma-separated, in order")->capture_default_str();
   cmd->add_option("--replications", args->replications, "per affordance")
       ->check(CLI::Range(1, 64))
@@ -182,7 +171,11 @@ void add_experiment_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--strategy", args->strategy, "cmm (default: the presets') or random (the baseline)")
       ->check(CLI::IsMember({"cmm", "random"}));
-  cmd->add_option("--jobs", args->jobs, "replications at once (default: the cores)");
+  cmd->add_option("--jobs", args->jobs, "runs at once (default: the cores)");
+  cmd->add_option("--scenes", args->scenes,
+                  "run on many scenes: FAMILY:FROM-TO (generated, e.g. eval:1000-1019; see affmap sim generate "
+                  "--help for the families) or a folder of scene files; per-scene outputs in OUT/scenes/<scene>, "
+                  "pooled.csv and pooled_summary.csv at the top");
   cmd->add_option("--out", args->out, "output folder")->required();
   cmd->callback([args] { run_experiment(*args); });
 }

@@ -54,7 +54,12 @@ void write_with_legend(const std::string& path, const core::Image& image,
 void write_affordances_figure(const std::string& dir, const std::string& scene_config,
                               const std::vector<FigureLayer>& layers, std::uint64_t seed) {
   if (layers.empty()) return;
-  engine::explore::ExperimentConfig config = engine::explore::load_experiment(scene_config);
+  write_affordances_figure(dir, engine::explore::load_experiment(scene_config), layers, seed);
+}
+
+void write_affordances_figure(const std::string& dir, const engine::explore::ExperimentConfig& config,
+                              const std::vector<FigureLayer>& layers, std::uint64_t seed) {
+  if (layers.empty()) return;
   BuiltRobot robot = build_robot(RobotChoice{}, config.robot, config.affordance.name, seed);
   core::Observation observation = robot.robot->observe();
   observation.cloud.labels.clear();

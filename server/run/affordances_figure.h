@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/explore/experiment_config.h"
+
 namespace affmap::server {
 
 struct FigureLayer {
@@ -22,6 +24,9 @@ struct FigureLayer {
 /// and DIR/affordances.png (top view with a colour legend).
 /// @throw affmap::Error when a file cannot be read or written
 void write_affordances_figure(const std::string& dir, const std::string& scene_config,
+                              const std::vector<FigureLayer>& layers, std::uint64_t seed);
+/// The same with the preset given (its robot section says which scene).
+void write_affordances_figure(const std::string& dir, const engine::explore::ExperimentConfig& scene_config,
                               const std::vector<FigureLayer>& layers, std::uint64_t seed);
 
 }  // namespace affmap::server

@@ -13,6 +13,10 @@ affmap_test(affmap_server_headless_test
   SOURCES run/headless_test.cpp
   LINKS affmap_server LABELS server)
 
+affmap_test(affmap_server_scene_experiment_test
+  SOURCES run/scene_experiment_test.cpp
+  LINKS affmap_server LABELS server)
+
 affmap_test(affmap_server_crash_test
   SOURCES run/run_crash_test.cpp
   LINKS affmap_server LABELS server)

@@ -1,0 +1,346 @@
+#include "server/run/scene_experiment.h"
+
+#include <algorithm>
+#include <condition_variable>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "engine/core/error.h"
+#include "engine/explore/experiment_config.h"
+#include "server/run/affordances_figure.h"
+#include "server/run/headless.h"
+#include "server/run/pooled_results.h"
+#include "server/run/replication_figures.h"
+#include "server/run/run_files.h"
+
+namespace affmap::server {
+namespace {
+
+namespace fs = std::filesystem;
+using engine::explore::ExperimentConfig;
+
+/// One affordance on one scene: its replications and, once they are all
+/// done, its best model.
+struct Group {
+  std::size_t scene = 0, affordance = 0;
+  std::vector<ReplicationResult> results;
+  std::vector<std::string> errors;  // per replication: why it could not be built
+  int started = 0, finished = 0;
+  bool done = false;    // best.json written, or given up
+  std::string failure;  // why there is no best model
+};
+
+class Experiment {
+ public:
+  Experiment(const std::vector<SceneSource>& scenes, const SceneExperimentOptions& options);
+  /// Runs everything on options.jobs threads, then writes the pooled results.
+  void run();
+
+ private:
+  std::string scene_dir(std::size_t s) const { return options_.out + "/scenes/" + scenes_[s].name; }
+  std::string group_dir(const Group& g) const { return scene_dir(g.scene) + "/" + options_.affordances[g.affordance]; }
+  Group& group(std::size_t scene, std::size_t affordance) { return groups_[scene * presets_.size() + affordance]; }
+  ExperimentConfig config(std::size_t scene, std::size_t affordance);
+
+  void work();
+  /// Under the lock: the next replication to run, or false when all is done.
+  bool next(std::unique_lock<std::mutex>& lock, std::size_t* g, int* r, std::vector<std::size_t>* scenes_done);
+  void run_one(std::size_t g, int r);
+  /// curves.png and best.json of a group whose replications all ran.
+  void close_group(Group& g);
+  /// Marks `g` done; the scene's index goes to `scenes_done` when it was its last group.
+  void mark_done(Group& g, std::vector<std::size_t>* scenes_done);
+  /// summary.csv and the affordances figure of a scene, then pooled.csv again.
+  void close_scene(std::size_t s);
+  std::vector<PooledRun> pooled_runs(bool all);
+  void write_pooled();
+
+  std::vector<SceneSource> scenes_;
+  SceneExperimentOptions options_;
+  std::vector<ExperimentConfig> presets_;
+  std::vector<std::vector<std::size_t>> requires_;  // per affordance
+  std::vector<std::string> scene_files_;
+
+  std::mutex mutex_;  // guards groups_, scene_done_; workers wait on changed_
+  std::condition_variable changed_;
+  std::vector<Group> groups_;  // scene-major
+  std::vector<bool> scene_done_;
+  std::mutex pooled_mutex_;  // one writer of pooled.csv at a time
+};
+
+Experiment::Experiment(const std::vector<SceneSource>& scenes, const SceneExperimentOptions& options)
+    : scenes_(scenes), options_(options) {
+  if (options_.affordances.empty()) throw Error("--affordances lists no affordance");
+  for (std::size_t a = 0; a < options_.affordances.size(); ++a) {
+    const std::string& name = options_.affordances[a];
+    ExperimentConfig c = engine::explore::load_experiment(options_.configs + "/" + name + ".json");
+    c.iterations = options_.iterations;
+    if (!options_.strategy.empty()) {
+      c.exploration.strategy =
+          options_.strategy == "random" ? engine::explore::Strategy::random : engine::explore::Strategy::cmm;
+    }
+    std::vector<std::size_t> required;
+    for (const std::string& r : c.affordance.requires_) {
+      const auto at = std::find(options_.affordances.begin(), options_.affordances.begin() + static_cast<long>(a), r);
+      if (at == options_.affordances.begin() + static_cast<long>(a)) {
+        throw Error(name + " requires " + r + ": list " + r + " before " + name + " in --affordances");
+      }
+      required.push_back(static_cast<std::size_t>(at - options_.affordances.begin()));
+    }
+    if (!c.robot.contains("sim") && !c.robot.empty()) {
+      throw Error(name + ": --scenes runs on the simulator, and the preset's robot section has no \"sim\"");
+    }
+    presets_.push_back(std::move(c));
+    requires_.push_back(std::move(required));
+  }
+  for (std::size_t s = 0; s < scenes_.size(); ++s) {
+    fs::create_directories(scene_dir(s));
+    const std::string file = fs::absolute(scene_dir(s) + "/scene.json").string();
+    write_scene_file(scenes_[s], file);
+    scene_files_.push_back(file);
+    for (std::size_t a = 0; a < presets_.size(); ++a) {
+      Group g;
+      g.scene = s;
+      g.affordance = a;
+      g.results.resize(static_cast<std::size_t>(options_.replications));
+      g.errors.resize(g.results.size());
+      groups_.push_back(std::move(g));
+    }
+  }
+  scene_done_.assign(scenes_.size(), false);
+  spdlog::info("{} scenes ready in {}/scenes", scenes_.size(), options_.out);
+}
+
+ExperimentConfig Experiment::config(std::size_t scene, std::size_t affordance) {
+  ExperimentConfig c = presets_[affordance];
+  c.robot["sim"]["scene"] = scene_files_[scene];
+  for (std::size_t r : requires_[affordance]) {
+    const std::string best = fs::absolute(group_dir(group(scene, r)) + "/best.json").string();
+    c.requirements[options_.affordances[r]] = {{"model", best}};
+  }
+  c.validate();
+  return c;
+}
+
+bool Experiment::next(std::unique_lock<std::mutex>& lock, std::size_t* g, int* r,
+                      std::vector<std::size_t>* scenes_done) {
+  for (;;) {
+    bool pending = false;
+    for (std::size_t k = 0; k < groups_.size(); ++k) {
+      Group& candidate = groups_[k];
+      if (candidate.done) continue;
+      pending = true;
+      if (candidate.started == options_.replications) continue;
+      bool ready = true;
+      for (std::size_t req : requires_[candidate.affordance]) {
+        const Group& needed = group(candidate.scene, req);
+        if (!needed.done) {
+          ready = false;
+        } else if (!needed.failure.empty() && candidate.failure.empty()) {
+          candidate.failure = "it requires " + options_.affordances[req] + ", which did not run";
+        }
+      }
+      if (!candidate.failure.empty() && candidate.started == 0) {
+        candidate.started = candidate.finished = options_.replications;
+        mark_done(candidate, scenes_done);
+        continue;
+      }
+      if (!ready) continue;
+      *g = k;
+      *r = candidate.started++;
+      return true;
+    }
+    if (!pending) return false;
+    if (!scenes_done->empty()) return false;  // let the caller close them first, then come back
+    changed_.wait(lock);
+  }
+}
+
+void Experiment::mark_done(Group& g, std::vector<std::size_t>* scenes_done) {
+  g.done = true;
+  bool all = true;
+  for (std::size_t a = 0; a < presets_.size(); ++a) all = all && group(g.scene, a).done;
+  if (all && !scene_done_[g.scene]) {
+    scene_done_[g.scene] = true;
+    scenes_done->push_back(g.scene);
+  }
+  changed_.notify_all();
+}
+
+void Experiment::run_one(std::size_t k, int r) {
+  std::size_t scene = 0, affordance = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    scene = groups_[k].scene;
+    affordance = groups_[k].affordance;
+  }
+  const std::string dir = group_dir(groups_[k]) + "/rep" + std::to_string(r + 1);
+  HeadlessOptions headless;
+  headless.plain_progress = true;
+  ReplicationResult result;
+  std::string error;
+  try {
+    ExperimentConfig c = config(scene, affordance);
+    c.seed = static_cast<std::uint64_t>(options_.seed + r);
+    c.classifier.seed = c.seed_for("classifier");
+    result = run_to_folder(c, RobotChoice{}, options_.configs, dir, headless);
+  } catch (const Error& e) {
+    error = e.what();
+    spdlog::error("{}: {}", dir, error);
+  }
+  std::vector<std::size_t> scenes_done;
+  Group* finished = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Group& g = groups_[k];
+    g.results[static_cast<std::size_t>(r)] = std::move(result);
+    g.errors[static_cast<std::size_t>(r)] = std::move(error);
+    if (++g.finished == options_.replications) finished = &g;
+  }
+  if (!finished) return;
+  close_group(*finished);  // its replications are all done: nobody else touches it
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    mark_done(*finished, &scenes_done);
+  }
+  for (std::size_t s : scenes_done) close_scene(s);
+}
+
+void Experiment::close_group(Group& g) {
+  const std::string dir = group_dir(g);
+  const std::string& name = options_.affordances[g.affordance];
+  for (std::size_t r = 0; r < g.errors.size(); ++r) {
+    if (!g.errors[r].empty() && g.failure.empty()) g.failure = "replication " + std::to_string(r + 1) + ": " + g.errors[r];
+  }
+  std::vector<std::string> dirs;
+  for (std::size_t r = 0; r < g.results.size(); ++r) {
+    if (g.errors[r].empty()) dirs.push_back(g.results[r].dir);
+  }
+  if (!dirs.empty()) plot_curves(dir + "/curves.png", dirs);
+  if (!g.failure.empty()) return;
+  const std::size_t best = best_replication(g.results);
+  fs::copy_file(g.results[best].dir + "/run.json", dir + "/best.json", fs::copy_options::overwrite_existing);
+  spdlog::info("{} {}: best replication {} (late balanced accuracy {:.3f})", scenes_[g.scene].name, name, best + 1,
+               late_accuracy(g.results[best].balanced_accuracy));
+}
+
+void Experiment::close_scene(std::size_t s) {
+  std::string summary = summary_header();
+  std::vector<FigureLayer> layers;
+  for (std::size_t a = 0; a < presets_.size(); ++a) {
+    const Group& g = group(s, a);
+    for (std::size_t r = 0; r < g.results.size(); ++r) {
+      if (g.errors[r].empty() && !g.results[r].status.empty()) {
+        summary += summary_row(options_.affordances[a], r + 1, options_.seed + static_cast<std::int64_t>(r), g.results[r]);
+      }
+    }
+    if (g.failure.empty()) layers.push_back({options_.affordances[a], group_dir(g) + "/best.json"});
+  }
+  std::ofstream(scene_dir(s) + "/summary.csv") << summary;
+  try {
+    ExperimentConfig c = presets_.front();
+    c.robot["sim"]["scene"] = scene_files_[s];
+    write_affordances_figure(scene_dir(s), c, layers, static_cast<std::uint64_t>(options_.seed));
+  } catch (const Error& e) {
+    spdlog::warn("{}: no affordances figure: {}", scenes_[s].name, e.what());
+  }
+  write_pooled();
+}
+
+std::vector<PooledRun> Experiment::pooled_runs(bool all) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<PooledRun> out;
+  for (std::size_t s = 0; s < scenes_.size(); ++s) {
+    if (!all && !scene_done_[s]) continue;
+    for (std::size_t a = 0; a < presets_.size(); ++a) {
+      const Group& g = group(s, a);
+      for (std::size_t r = 0; r < g.results.size(); ++r) {
+        PooledRun run;
+        run.scene = scenes_[s].name;
+        run.affordance = options_.affordances[a];
+        run.replication = r + 1;
+        run.seed = options_.seed + static_cast<std::int64_t>(r);
+        const ReplicationResult& res = g.results[r];
+        run.status = !g.errors[r].empty() ? "error" : (res.status.empty() ? "skipped" : res.status);
+        run.iterations = res.iterations;
+        run.curve = res.balanced_accuracy;
+        out.push_back(std::move(run));
+      }
+    }
+  }
+  return out;
+}
+
+void Experiment::write_pooled() {
+  std::lock_guard<std::mutex> lock(pooled_mutex_);
+  write_pooled_runs(options_.out + "/pooled.csv", pooled_runs(false));
+}
+
+void Experiment::work() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    std::size_t g = 0;
+    int r = 0;
+    std::vector<std::size_t> scenes_done;
+    const bool more = next(lock, &g, &r, &scenes_done);
+    if (!scenes_done.empty()) {
+      lock.unlock();
+      for (std::size_t s : scenes_done) close_scene(s);
+      lock.lock();
+    }
+    if (!more) {
+      if (scenes_done.empty()) return;  // nothing left to run
+      continue;
+    }
+    lock.unlock();
+    run_one(g, r);
+    lock.lock();
+  }
+}
+
+void Experiment::run() {
+  const std::size_t tasks = groups_.size() * static_cast<std::size_t>(options_.replications);
+  const int jobs = static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(options_.jobs, tasks)));
+  spdlog::info("{} scenes x {} affordances x {} replications of {} iterations on {} threads", scenes_.size(),
+               presets_.size(), options_.replications, options_.iterations, jobs);
+  std::vector<std::thread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back([this] { work(); });
+  for (std::thread& t : threads) t.join();
+
+  write_pooled();
+  const std::vector<PooledRun> runs = pooled_runs(true);
+  const std::vector<PooledSummary> summaries = pool(runs);
+  write_pooled_summary(options_.out + "/pooled_summary.csv", summaries);
+  for (const PooledSummary& s : summaries) {
+    const std::string dir = options_.out + "/" + s.affordance;
+    fs::create_directories(dir);
+    write_pooled_curves(dir + "/pooled_curves.csv", pool_curves(runs, s.affordance, s.worst_scene));
+    plot_pooled(dir + "/pooled.png", dir + "/pooled_curves.csv",
+                s.affordance + ": " + std::to_string(s.scenes) + " scenes x " + std::to_string(options_.replications) +
+                    " replications",
+                s.worst_scene);
+    spdlog::info("{}: mean over {} runs on {} scenes: {} over 1-150, {} over 1-300; worst scene {} ({})",
+                 s.affordance, s.runs, s.scenes, format_figure(s.mean.mean_1_150), format_figure(s.mean.mean_1_300),
+                 s.worst_scene.empty() ? "none" : s.worst_scene, format_figure(s.worst.mean_1_300));
+  }
+  std::string failed;
+  for (const Group& g : groups_) {
+    if (!g.failure.empty()) {
+      failed += "\n  " + scenes_[g.scene].name + " " + options_.affordances[g.affordance] + ": " + g.failure;
+    }
+  }
+  if (!failed.empty()) throw Error("some runs could not be built (the pooled results leave them out):" + failed);
+  spdlog::info("experiment finished: {}/pooled.csv, {}/pooled_summary.csv", options_.out, options_.out);
+}
+
+}  // namespace
+
+void run_scene_experiment(const std::vector<SceneSource>& scenes, const SceneExperimentOptions& options) {
+  Experiment(scenes, options).run();
+}
+
+}  // namespace affmap::server
