@@ -188,7 +188,11 @@ std::vector<bool> RolloutTruth::simulate(const World& world, const Scene& scene,
           ++used;
           return here;
         };
-        results[t] = tasks[t].run(fresh);
+        try {
+          results[t] = tasks[t].run(fresh);
+        } catch (const PhysicsDiverged&) {
+          results[t] = false;  // a rollout MuJoCo could not integrate shows no effect
+        }
       }
     } catch (...) {
       const std::lock_guard<std::mutex> lock(failure_lock);

@@ -56,7 +56,18 @@ core::Outcome SimRobot::execute(const core::Action& action) {
   const Eigen::Vector3f target = world_from_camera() * action.target;
   const Eigen::Vector3f normal = world_from_camera().linear() * action.normal;
   const Scene before = scene_;
-  last_effect_ = physics_.apply(world_, scene_, action.primitive, target, normal, action.arm, time_, rng_);
+  const World world_before = world_;
+  try {
+    last_effect_ = physics_.apply(world_, scene_, action.primitive, target, normal, action.arm, time_, rng_);
+  } catch (const PhysicsDiverged& e) {
+    // A contact MuJoCo could not resolve: the action failed, as a robot's
+    // can, and the scene is as it was before it (nothing to learn from).
+    world_ = world_before;
+    scene_ = before;
+    last_effect_ = Effect{};
+    last_effect_.outcome.status = core::OutcomeStatus::failed;
+    last_effect_.outcome.reason = std::string(e.what()) + "; the scene is put back as it was before the action";
+  }
   truth_.forget(before, scene_);
   last_opening_ = last_effect_.outcome.gripper_opening.value_or(0.0);
   reset_pending_ = true;

@@ -364,6 +364,8 @@ void World::step(int steps) {
     saved_.qvel.assign(d->qvel, d->qvel + m->nv);
     saved_.act.assign(d->act, d->act + m->na);
     saved_.warm.assign(d->qacc_warmstart, d->qacc_warmstart + m->nv);
+    saved_.ctrl.assign(d->ctrl, d->ctrl + m->nu);
+    saved_.applied.assign(d->qfrc_applied, d->qfrc_applied + m->nv);
     mj_step(m, d);
     while (d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0) {
       grow();
@@ -377,10 +379,29 @@ void World::step(int steps) {
       std::copy_n(&sleep_qvel_[6 * i], 6, d->qvel + bodies_[i].dof);
     }
     if (d->warning[mjWARN_BADQACC].number > 0) {
-      throw Error("sim: the physics diverged at t = " + std::to_string(d->time) + " s (bad accelerations)");
+      // MuJoCo has reset the data to the model's initial state; what the
+      // step started from is put back, so the world stays where it was.
+      const int dof = d->warning[mjWARN_BADQACC].lastinfo;
+      const char* body = dof >= 0 && dof < m->nv ? mj_id2name(m, mjOBJ_BODY, m->dof_bodyid[dof]) : nullptr;
+      const double at = saved_.time;
+      restore_saved();
+      throw PhysicsDiverged("sim: the physics diverged at t = " + std::to_string(at) + " s (bad accelerations of " +
+                            (body ? std::string(body) : std::string("an unnamed body")) + ")");
     }
     if (k % kWakeEvery == kWakeEvery - 1) wake_near_motion();
   }
+}
+
+void World::restore_saved() {
+  mjData* d = data_.get();
+  d->time = saved_.time;
+  std::copy(saved_.qpos.begin(), saved_.qpos.end(), d->qpos);
+  std::copy(saved_.qvel.begin(), saved_.qvel.end(), d->qvel);
+  std::copy(saved_.act.begin(), saved_.act.end(), d->act);
+  std::copy(saved_.warm.begin(), saved_.warm.end(), d->qacc_warmstart);
+  std::copy(saved_.ctrl.begin(), saved_.ctrl.end(), d->ctrl);
+  std::copy(saved_.applied.begin(), saved_.applied.end(), d->qfrc_applied);
+  d->warning[mjWARN_BADQACC].number = 0;
 }
 
 void World::grow() {

@@ -23,6 +23,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json_fwd.hpp>
 
+#include "engine/core/error.h"
 #include "robot/sim/mjcf.h"
 #include "robot/sim/physics_options.h"
 #include "robot/sim/scene.h"
@@ -34,6 +35,13 @@ namespace affmap::robot::sim {
 
 /// Which end effector.
 enum class Effector { pusher, gripper };
+
+/// MuJoCo found accelerations it could not integrate (a contact the solver
+/// could not resolve); the world is back where the failed step started.
+class PhysicsDiverged : public Error {
+ public:
+  using Error::Error;
+};
 
 class World {
  public:
@@ -72,7 +80,8 @@ class World {
   double time() const;
 
   /// Steps the physics `steps` times (sleeping objects stay as they are).
-  /// @throw affmap::Error when the simulation diverges (a bug, not an input)
+  /// @throw PhysicsDiverged naming the body whose accelerations were bad,
+  ///        with the world as it was before the step that failed
   void step(int steps = 1);
   /// Steps until every awake object is at rest — no point of it moved
   /// faster than options().rest_speed on average over the last 20 ms (soft
@@ -169,6 +178,8 @@ class World {
   /// Rebuilds the model with twice the contact buffer and steps again from
   /// the state the step started from.
   void grow();
+  /// Puts back what the last step started from (MuJoCo resets a diverged step's data).
+  void restore_saved();
   void set_asleep(std::size_t object, bool asleep);
   double speed(std::size_t object) const;
   /// The box around object i's geoms' bounding spheres, world frame (as of
@@ -196,7 +207,7 @@ class World {
   std::vector<double> sleep_qpos_, sleep_qvel_;  // 7 and 6 per object
   struct Saved {
     double time = 0;
-    std::vector<double> qpos, qvel, act, warm;
+    std::vector<double> qpos, qvel, act, warm, ctrl, applied;
   } saved_;
 };
 
