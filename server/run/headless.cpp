@@ -24,8 +24,10 @@ using engine::explore::ExperimentConfig;
 class AccuracyLog final : public RunListener {
  public:
   std::vector<std::optional<double>> values;
+  std::vector<std::string> objects;
   void on_iteration(const IterationReport& r, const engine::explore::Explorer&) override {
     values.push_back(r.quality ? r.quality->balanced_accuracy : std::nullopt);
+    objects.push_back(r.interaction.outcome.status == core::OutcomeStatus::executed ? r.target_object : "");
   }
 };
 
@@ -97,6 +99,7 @@ ReplicationResult drive(const ExperimentConfig& config, BuiltRun& built, const s
   }
   result.iterations = run.explorer().iteration();
   result.balanced_accuracy = std::move(accuracy.values);
+  result.target_objects = std::move(accuracy.objects);
   if (holdout) result.holdout_balanced_accuracy = holdout->last().balanced_accuracy;
   nlohmann::json record = run_record(config, built.description, result.status, result.error, run);
   if (store) record["run_id"] = store->id;

@@ -21,6 +21,9 @@ struct ReplicationResult {
   std::int64_t iterations = 0;
   /// Balanced accuracy per iteration run in this call (nullopt where undefined).
   std::vector<std::optional<double>> balanced_accuracy;
+  /// Per iteration run in this call: the object acted on (simulator; empty
+  /// when the action was not executed, or without objects).
+  std::vector<std::string> target_objects;
   /// On the held-out scenes after the last iteration (replay holdout).
   std::optional<double> holdout_balanced_accuracy;
   /// The run's id in the store, when one was used.

@@ -40,6 +40,28 @@ std::string figures(const RunFigures& f) {
   return out;
 }
 
+std::string spread_cells(const ObjectSpread& s) { return ',' + format_figure(s.untried) + ',' + format_figure(s.top_share); }
+
+/// Means of the defined spreads.
+struct SpreadMeans {
+  double untried = 0, top = 0;
+  int n_untried = 0, n_top = 0;
+  std::optional<double> max_top;
+  void add(const ObjectSpread& s) {
+    if (s.untried) untried += *s.untried, ++n_untried;
+    if (s.top_share) {
+      top += *s.top_share, ++n_top;
+      if (!max_top || *s.top_share > *max_top) max_top = s.top_share;
+    }
+  }
+  ObjectSpread means() const {
+    ObjectSpread m;
+    if (n_untried > 0) m.untried = untried / n_untried;
+    if (n_top > 0) m.top_share = top / n_top;
+    return m;
+  }
+};
+
 /// Writes `text` to path via a temporary file renamed over it.
 void write_whole(const std::string& path, const std::string& text) {
   const std::string temporary = path + ".tmp";
@@ -100,6 +122,7 @@ std::vector<PooledSummary> pool(const std::vector<PooledRun>& runs) {
     PooledSummary s;
     s.affordance = a;
     FigureMeans all;
+    SpreadMeans all_spread;
     std::optional<double> worst;
     for (const std::string& scene : scenes_of(runs, a)) {
       FigureMeans mine;
@@ -108,6 +131,7 @@ std::vector<PooledSummary> pool(const std::vector<PooledRun>& runs) {
         if (r.affordance != a || r.scene != scene || !finished(r)) continue;
         const RunFigures f = run_figures(r.curve);
         all.add(f);
+        all_spread.add(r.spread);
         mine.add(f);
         ++n;
       }
@@ -123,6 +147,8 @@ std::vector<PooledSummary> pool(const std::vector<PooledRun>& runs) {
       }
     }
     s.mean = all.means();
+    s.spread = all_spread.means();
+    s.max_top_share = all_spread.max_top;
     out.push_back(std::move(s));
   }
   return out;
@@ -150,10 +176,11 @@ PooledCurves pool_curves(const std::vector<PooledRun>& runs, const std::string& 
 void write_pooled_runs(const std::string& path, const std::vector<PooledRun>& runs) {
   std::string text = "scene,affordance,replication,seed,status,iterations";
   for (const std::string& c : figure_columns()) text += ',' + c;
-  text += '\n';
+  text += ",objects_untried_150,top_object_share_150\n";
   for (const PooledRun& r : runs) {
     text += r.scene + ',' + r.affordance + ',' + std::to_string(r.replication) + ',' + std::to_string(r.seed) + ',' +
-            r.status + ',' + std::to_string(r.iterations) + figures(run_figures(r.curve)) + '\n';
+            r.status + ',' + std::to_string(r.iterations) + figures(run_figures(r.curve)) + spread_cells(r.spread) +
+            '\n';
   }
   write_whole(path, text);
 }
@@ -161,13 +188,13 @@ void write_pooled_runs(const std::string& path, const std::vector<PooledRun>& ru
 void write_pooled_summary(const std::string& path, const std::vector<PooledSummary>& summaries) {
   std::string text = "affordance,statistic,scene,scenes,runs";
   for (const std::string& c : figure_columns()) text += ',' + c;
-  text += '\n';
+  text += ",objects_untried_150,top_object_share_150,max_top_object_share_150\n";
   for (const PooledSummary& s : summaries) {
     text += s.affordance + ",mean,," + std::to_string(s.scenes) + ',' + std::to_string(s.runs) + figures(s.mean) +
-            '\n';
+            spread_cells(s.spread) + ',' + format_figure(s.max_top_share) + '\n';
     if (!s.worst_scene.empty()) {
       text += s.affordance + ",worst_scene," + s.worst_scene + ",1," + std::to_string(s.worst_runs) +
-              figures(s.worst) + '\n';
+              figures(s.worst) + ",,,\n";
     }
   }
   write_whole(path, text);

@@ -19,6 +19,8 @@ struct PooledRun {
   std::string status;           ///< "finished", "failed", or why it never ran
   std::int64_t iterations = 0;
   AccuracyCurve curve;
+  /// Over its first 150 interactions (replication_figures.h).
+  ObjectSpread spread;
 };
 
 struct PooledSummary {
@@ -32,6 +34,9 @@ struct PooledSummary {
   std::string worst_scene;
   std::size_t worst_runs = 0;
   RunFigures worst;
+  /// Means of the runs' object spread, and the largest top share of any run.
+  ObjectSpread spread;
+  std::optional<double> max_top_share;
 };
 
 /// One summary per affordance, in the order the runs first name them.
@@ -48,9 +53,11 @@ PooledCurves pool_curves(const std::vector<PooledRun>& runs, const std::string& 
 
 /// The files, each written whole to a temporary file and renamed over the
 /// last: pooled.csv (scene, affordance, replication, seed, status,
-/// iterations, then figure_columns()), pooled_summary.csv (affordance,
-/// statistic "mean" or "worst_scene", scene, scenes, runs, then the
-/// figures) and a curves CSV (iteration, mean, low, high, worst).
+/// iterations, then figure_columns(), objects_untried_150,
+/// top_object_share_150), pooled_summary.csv (affordance, statistic "mean"
+/// or "worst_scene", scene, scenes, runs, then the figures and the spread;
+/// the mean row's max_top_object_share_150 is the largest of any run) and
+/// a curves CSV (iteration, mean, low, high, worst).
 /// @throw affmap::Error when a file cannot be written
 void write_pooled_runs(const std::string& path, const std::vector<PooledRun>& runs);
 void write_pooled_summary(const std::string& path, const std::vector<PooledSummary>& summaries);

@@ -79,6 +79,23 @@ RunFigures run_figures(const AccuracyCurve& curve) {
   return f;
 }
 
+ObjectSpread object_spread(const std::vector<std::string>& target_objects, const std::vector<std::string>& movable,
+                           std::size_t first) {
+  ObjectSpread out;
+  std::vector<std::size_t> count(movable.size(), 0);
+  std::size_t executed = 0;
+  for (std::size_t i = 0; i < std::min(first, target_objects.size()); ++i) {
+    if (target_objects[i].empty()) continue;
+    ++executed;
+    const auto at = std::find(movable.begin(), movable.end(), target_objects[i]);
+    if (at != movable.end()) ++count[static_cast<std::size_t>(at - movable.begin())];
+  }
+  if (movable.empty() || executed == 0) return out;
+  out.untried = static_cast<double>(std::count(count.begin(), count.end(), std::size_t{0}));
+  out.top_share = static_cast<double>(*std::max_element(count.begin(), count.end())) / static_cast<double>(executed);
+  return out;
+}
+
 std::vector<std::optional<double>> as_row(const RunFigures& f) {
   return {f.at_50, f.at_100, f.at_150, f.at_300, f.lowest_after_150, f.mean_1_150, f.mean_1_300};
 }

@@ -39,6 +39,16 @@ struct RunFigures {
 };
 RunFigures run_figures(const AccuracyCurve& curve);
 
+/// How the first `first` interactions spread over a scene's movable
+/// objects: how many of them were never acted on, and the share of the
+/// executed actions that went to the one acted on most. nullopt without
+/// movable objects or without an executed action among the first.
+struct ObjectSpread {
+  std::optional<double> untried, top_share;
+};
+ObjectSpread object_spread(const std::vector<std::string>& target_objects, const std::vector<std::string>& movable,
+                           std::size_t first = 150);
+
 /// The figures in the pooled CSV's column order, and the column names.
 std::vector<std::optional<double>> as_row(const RunFigures& f);
 std::vector<std::string> figure_columns();

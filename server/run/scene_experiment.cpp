@@ -11,6 +11,7 @@
 
 #include "engine/core/error.h"
 #include "engine/explore/experiment_config.h"
+#include "robot/sim/scene_json.h"
 #include "server/run/affordances_figure.h"
 #include "server/run/headless.h"
 #include "server/run/pooled_results.h"
@@ -64,6 +65,7 @@ class Experiment {
   std::vector<ExperimentConfig> presets_;
   std::vector<std::vector<std::size_t>> requires_;  // per affordance
   std::vector<std::string> scene_files_;
+  std::vector<std::vector<std::string>> movable_;  // per scene: its objects that are not fixed
 
   std::mutex mutex_;  // guards groups_, scene_done_; workers wait on changed_
   std::condition_variable changed_;
@@ -102,6 +104,11 @@ Experiment::Experiment(const std::vector<SceneSource>& scenes, const SceneExperi
     const std::string file = fs::absolute(scene_dir(s) + "/scene.json").string();
     write_scene_file(scenes_[s], file);
     scene_files_.push_back(file);
+    std::vector<std::string> movable;
+    for (const robot::sim::SceneObject& o : robot::sim::load_scene(file).objects) {
+      if (!o.fixed) movable.push_back(o.name);
+    }
+    movable_.push_back(std::move(movable));
     for (std::size_t a = 0; a < presets_.size(); ++a) {
       Group g;
       g.scene = s;
@@ -268,6 +275,7 @@ std::vector<PooledRun> Experiment::pooled_runs(bool all) {
         run.status = !g.errors[r].empty() ? "error" : (res.status.empty() ? "skipped" : res.status);
         run.iterations = res.iterations;
         run.curve = res.balanced_accuracy;
+        run.spread = object_spread(res.target_objects, movable_[s]);
         out.push_back(std::move(run));
       }
     }

@@ -5,6 +5,7 @@
 
 #include "server/run/scene_experiment.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -124,6 +125,17 @@ TEST(ReplicationFigures, AtFixedIterationsLowestAfterHalfAndMeans) {
   EXPECT_NEAR(*shorter.at_300, 0.9, 1e-12);  // the last iteration of a shorter run
 }
 
+TEST(ReplicationFigures, ObjectSpreadCountsUntriedObjectsAndTheTopShare) {
+  const std::vector<std::string> movable = {"box", "can", "mug"};
+  // "table" is acted on but not movable; "" is an action not executed.
+  const std::vector<std::string> targets = {"box", "box", "table", "", "can", "box", "mug"};
+  const ObjectSpread s = object_spread(targets, movable, 6);  // the last one ("mug") is past the first 6
+  EXPECT_DOUBLE_EQ(*s.untried, 1.0);                           // mug
+  EXPECT_DOUBLE_EQ(*s.top_share, 3.0 / 5.0);                   // box: 3 of the 5 executed
+  EXPECT_FALSE(object_spread({"", ""}, movable).top_share);
+  EXPECT_FALSE(object_spread(targets, {}).untried);
+}
+
 PooledRun run(const std::string& scene, std::size_t replication, double from, double to, const std::string& status = "finished") {
   PooledRun r;
   r.scene = scene;
@@ -132,6 +144,8 @@ PooledRun run(const std::string& scene, std::size_t replication, double from, do
   r.status = status;
   r.curve = ramp(300, from, to);
   r.iterations = 300;
+  r.spread.untried = from > 0.55 ? 0.0 : 2.0;
+  r.spread.top_share = to / 4;
   return r;
 }
 
@@ -147,6 +161,8 @@ TEST(PooledResults, MeanOverFinishedRunsAndTheWorstScene) {
   EXPECT_EQ(s[0].worst_scene, "a");  // its curves average 0.5 → 0.8, b's 0.6 → 0.9
   EXPECT_EQ(s[0].worst_runs, 2u);
   EXPECT_NEAR(*s[0].worst.at_300, 0.8, 1e-12);
+  EXPECT_NEAR(*s[0].spread.untried, 1.0, 1e-12);  // 2, 2, 0, 0
+  EXPECT_NEAR(*s[0].max_top_share, 0.25, 1e-12);  // the failed run's is not counted
   const PooledCurves curves = pool_curves(runs, "push", "a");
   ASSERT_EQ(curves.mean.size(), 300u);
   EXPECT_NEAR(*curves.low.back(), 0.8, 1e-12);
@@ -179,6 +195,9 @@ TEST(SceneExperiment, TwoGeneratedScenesPooledTheSameWhateverTheJobs) {
   }
   const std::vector<std::string> pooled = lines_of(dir.file("two/pooled.csv"));
   ASSERT_EQ(pooled.size(), 3u);
+  EXPECT_NE(pooled[0].find(",objects_untried_150,top_object_share_150"), std::string::npos) << pooled[0];
+  EXPECT_EQ(std::count(pooled[1].begin(), pooled[1].end(), ','), std::count(pooled[0].begin(), pooled[0].end(), ','));
+  EXPECT_NE(pooled[1].back(), ',') << "4 pushes land on some object: " << pooled[1];
   EXPECT_EQ(pooled[1].rfind("tuning-1,push,1,1,finished,4,", 0), 0u) << pooled[1];
   EXPECT_EQ(pooled[2].rfind("tuning-2,push,1,1,finished,4,", 0), 0u) << pooled[2];
   EXPECT_EQ(read(dir.file("two/pooled.csv")), read(dir.file("one/pooled.csv")));
