@@ -499,7 +499,8 @@ bool Physics::lift_holds(World& world, const Scene& scene, const Eigen::Vector3f
   return raise.opening > 0.005 && raise.short_by <= 0.015;
 }
 
-std::vector<std::string> Physics::reset(World& world, Scene& scene, internal::Rng& rng) const {
+std::vector<std::string> Physics::reset(World& world, Scene& scene, internal::Rng& rng,
+                                        const std::vector<std::size_t>& put_back) const {
   std::vector<std::string> names;
   if (scene.reset_policy == ResetPolicy::leave) return names;
   const Eigen::Vector2f middle = 0.5f * (scene.workspace.min + scene.workspace.max);
@@ -513,7 +514,8 @@ std::vector<std::string> Physics::reset(World& world, Scene& scene, internal::Rn
     // Pressed against a fixed object standing on the table (the panel,
     // the screen): the push that left it there could not move it again.
     const bool pinned = internal::near_fixed(scene, ii, kPinnedMargin);
-    if (!fell && !pinned && scene.workspace.contains(box.center().head<2>())) continue;
+    const bool unstable = std::find(put_back.begin(), put_back.end(), i) != put_back.end();
+    if (!fell && !pinned && !unstable && scene.workspace.contains(box.center().head<2>())) continue;
     const Eigen::Isometry3f was = object.pose;
     if (!internal::free_place(scene, ii, surface, kPinnedMargin, rng)) {
       object.pose = was;

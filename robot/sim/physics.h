@@ -82,7 +82,9 @@ class Physics {
   /// the table (within 6 mm of it), by the scene's reset policy, lets the
   /// world settle and writes its poses into `scene`. Returns the names of
   /// the objects put back.
-  std::vector<std::string> reset(World& world, Scene& scene, internal::Rng& rng) const;
+  /// Objects listed in `put_back` are put back too (the physics diverged on them).
+  std::vector<std::string> reset(World& world, Scene& scene, internal::Rng& rng,
+                                 const std::vector<std::size_t>& put_back = {}) const;
 
   /// The push stroke of apply() at `target` for the ground truth: from the
   /// approach pose, shortened to what the arm reaches as apply() does (the

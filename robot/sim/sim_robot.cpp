@@ -39,7 +39,20 @@ core::Observation SimRobot::observe() {
     // The robot has seen what its action did; now the experimenter puts
     // back what fell or strayed, before the next interaction.
     const Scene before = scene_;
-    last_effect_.reset = physics_.reset(world_, scene_, rng_);
+    const World world_before = world_;
+    try {
+      last_effect_.reset = physics_.reset(world_, scene_, rng_, put_back_);
+    } catch (const PhysicsDiverged& e) {
+      // Settling what was put back diverged: leave the scene as the robot
+      // left it; the next reset puts that object back too.
+      world_ = world_before;
+      scene_ = before;
+      last_effect_.reset.clear();
+      if (e.object() >= 0) put_back_.push_back(static_cast<std::size_t>(e.object()));
+      reset_pending_ = false;
+      return observation;
+    }
+    put_back_.clear();
     reset_pending_ = false;
     if (!last_effect_.reset.empty()) {
       truth_.forget(before, scene_);
@@ -67,6 +80,8 @@ core::Outcome SimRobot::execute(const core::Action& action) {
     last_effect_ = Effect{};
     last_effect_.outcome.status = core::OutcomeStatus::failed;
     last_effect_.outcome.reason = std::string(e.what()) + "; the scene is put back as it was before the action";
+    // The experimenter puts that object back in its place, as one that fell.
+    if (e.object() >= 0) put_back_.push_back(static_cast<std::size_t>(e.object()));
   }
   truth_.forget(before, scene_);
   last_opening_ = last_effect_.outcome.gripper_opening.value_or(0.0);

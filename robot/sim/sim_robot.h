@@ -112,6 +112,8 @@ class SimRobot final : public Robot, public GroundTruth {
   /// An action ran and nobody has looked since: the experimenter's reset
   /// waits for the next observe().
   bool reset_pending_ = false;
+  /// Objects the physics diverged on, put back at the next reset.
+  std::vector<std::size_t> put_back_;
   Effect last_effect_;
 };
 

@@ -30,6 +30,7 @@ json SimRobot::state() const {
           {"rng", rng_.state()},
           {"gripper_opening", last_opening_},
           {"reset_pending", reset_pending_},
+          {"put_back", put_back_},
           {"screen_active_until", active ? json(scene_.screen_active_until) : json()},
           {"objects", objects},
           {"physics", world_.state()},
@@ -57,6 +58,17 @@ void SimRobot::restore_state(const json& state) {
     throw Error("sim state: time and gripper_opening must be numbers, frame and rng non-negative integers");
   }
   if (!pending.is_boolean()) throw Error("sim state: reset_pending must be true or false");
+  std::vector<std::size_t> put_back;  // absent in states saved before it existed
+  if (state.contains("put_back")) {
+    const json& list = state.at("put_back");
+    if (!list.is_array()) throw Error("sim state: put_back must be a list of object indices");
+    for (const json& i : list) {
+      if (!i.is_number_unsigned() || i.get<std::size_t>() >= scene_.objects.size()) {
+        throw Error("sim state: put_back must list indices of the scene's objects, got " + i.dump());
+      }
+      put_back.push_back(i.get<std::size_t>());
+    }
+  }
   if (!until.is_null() && !until.is_number()) throw Error("sim state: screen_active_until must be a number or null");
   // Both checked before either changes anything.
   World world = world_;
@@ -70,6 +82,7 @@ void SimRobot::restore_state(const json& state) {
   rng_ = internal::Rng(rng.get<std::uint64_t>());
   last_opening_ = opening.get<double>();
   reset_pending_ = pending.get<bool>();
+  put_back_ = std::move(put_back);
   ++world_version_;
 }
 

@@ -382,11 +382,17 @@ void World::step(int steps) {
       // MuJoCo has reset the data to the model's initial state; what the
       // step started from is put back, so the world stays where it was.
       const int dof = d->warning[mjWARN_BADQACC].lastinfo;
-      const char* body = dof >= 0 && dof < m->nv ? mj_id2name(m, mjOBJ_BODY, m->dof_bodyid[dof]) : nullptr;
+      const int body = dof >= 0 && dof < m->nv ? m->dof_bodyid[dof] : -1;
+      int object = -1;
+      for (std::size_t i = 0; i < bodies_.size(); ++i) {
+        if (body >= 0 && bodies_[i].body == body) object = static_cast<int>(i);
+      }
+      const char* name = body >= 0 ? mj_id2name(m, mjOBJ_BODY, body) : nullptr;
       const double at = saved_.time;
       restore_saved();
       throw PhysicsDiverged("sim: the physics diverged at t = " + std::to_string(at) + " s (bad accelerations of " +
-                            (body ? std::string(body) : std::string("an unnamed body")) + ")");
+                                (name ? std::string(name) : std::string("an unnamed body")) + ")",
+                            object);
     }
     if (k % kWakeEvery == kWakeEvery - 1) wake_near_motion();
   }

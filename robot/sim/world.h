@@ -40,7 +40,12 @@ enum class Effector { pusher, gripper };
 /// could not resolve); the world is back where the failed step started.
 class PhysicsDiverged : public Error {
  public:
-  using Error::Error;
+  PhysicsDiverged(const std::string& message, int object) : Error(message), object_(object) {}
+  /// The scene object whose accelerations were bad; -1 when not an object.
+  int object() const { return object_; }
+
+ private:
+  int object_;
 };
 
 class World {
