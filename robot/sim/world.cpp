@@ -25,12 +25,39 @@ constexpr int kWakeEvery = 5;
 constexpr int kEffectorPusher = -2;
 constexpr int kEffectorGripper = -3;
 
+/// MuJoCo's own box-box collider (2.2), kept to be called by ours.
+mjfCollision mujoco_box_box = nullptr;
+
+/// MuJoCo's box-box collider, without the contacts it invents: for two boxes
+/// resting face to face it can return, beside the right contact, one as deep
+/// as a whole box (a known defect of that collider), which the solver
+/// resolves by throwing both boxes apart or by diverging. That contact is
+/// at least a box's whole thickness deep; one deeper than the thinnest
+/// thickness of the two boxes cannot be real between boxes that never pass
+/// through each other (a gripper's squeeze is a few millimetres), so it is
+/// dropped.
+int box_box(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin) {
+  const int n = mujoco_box_box(m, d, con, g1, g2, margin);
+  mjtNum thinnest = m->geom_size[3 * g1];
+  for (int k = 0; k < 3; ++k) thinnest = std::min({thinnest, m->geom_size[3 * g1 + k], m->geom_size[3 * g2 + k]});
+  int kept = 0;
+  for (int i = 0; i < n; ++i) {
+    if (con[i].dist < -2.0 * thinnest) continue;
+    if (kept != i) con[kept] = con[i];
+    ++kept;
+  }
+  return kept;
+}
+
 /// MuJoCo's errors are internal failures (out of memory, a corrupt model):
 /// say so and stop, with the message, rather than exit silently. Warnings
-/// are counted in mjData and checked after every step.
+/// are counted in mjData and checked after every step. Box-box contacts go
+/// through box_box().
 void install_handlers() {
   static std::once_flag once;
   std::call_once(once, [] {
+    mujoco_box_box = mjCOLLISIONFUNC[mjGEOM_BOX][mjGEOM_BOX];
+    if (mujoco_box_box != nullptr) mjCOLLISIONFUNC[mjGEOM_BOX][mjGEOM_BOX] = box_box;
     mju_user_error = [](const char* message) {
       std::fprintf(stderr, "affmap: MuJoCo failed: %s\n", message);
       std::abort();
