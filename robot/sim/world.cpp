@@ -274,6 +274,7 @@ void World::index(const Scene& scene, const ModelSubset& subset) {
   geom_object_.assign(static_cast<std::size_t>(m->ngeom), -1);
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& object = scene.objects[i];
+    bodies_[i].name = object.name;
     fixed_poses_.push_back(object.pose.cast<double>());
     for (std::size_t p = 0; p < object.parts.size(); ++p) {
       if (object.fixed && object.parts[p].role == PartRole::cap && subset.caps_move(i)) {
@@ -415,11 +416,13 @@ void World::step(int steps) {
         if (body >= 0 && bodies_[i].body == body) object = static_cast<int>(i);
       }
       const char* name = body >= 0 ? mj_id2name(m, mjOBJ_BODY, body) : nullptr;
+      const std::string what = object >= 0 ? "\"" + bodies_[static_cast<std::size_t>(object)].name + "\""
+                               : name      ? std::string(name)
+                                           : std::string("an unnamed body");
       const double at = saved_.time;
       restore_saved();
-      throw PhysicsDiverged("sim: the physics diverged at t = " + std::to_string(at) + " s (bad accelerations of " +
-                                (name ? std::string(name) : std::string("an unnamed body")) + ")",
-                            object);
+      throw PhysicsDiverged(
+          "sim: the physics diverged at t = " + std::to_string(at) + " s (bad accelerations of " + what + ")", object);
     }
     if (k % kWakeEvery == kWakeEvery - 1) wake_near_motion();
   }

@@ -157,6 +157,7 @@ class World {
     int dof = -1;
     double radius = 0;  // bounding radius of the body's geoms around its origin
     std::vector<int> geoms;
+    std::string name;   // the scene object's
   };
   struct Cap {
     std::size_t object = 0, part = 0;
