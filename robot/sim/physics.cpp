@@ -148,6 +148,22 @@ double largest_move(const SceneObject& object, const Eigen::Isometry3d& from, co
   return largest;
 }
 
+/// How far the object moved as the camera would see it: for one that is
+/// round about its vertical axis, the largest displacement of the ends of
+/// that axis (a bowl or a can spun in place has not visibly moved); for
+/// others, of the corners of its box.
+double visible_move(const SceneObject& object, bool round, const Eigen::Isometry3d& from,
+                    const Eigen::Isometry3d& to) {
+  if (!round) return largest_move(object, from, to);
+  const Eigen::AlignedBox3f box = object.local_box();
+  double largest = 0.0;
+  for (const float z : {box.min().z(), box.max().z()}) {
+    const Eigen::Vector3d end(0.0, 0.0, z);
+    largest = std::max(largest, (to * end - from * end).norm());
+  }
+  return largest;
+}
+
 struct PushPath {
   Eigen::Vector2f direction;
   std::vector<Eigen::Vector3f> points;  // above the approach, approach, through the target, stroke end
@@ -340,12 +356,13 @@ double Physics::push_displacement(World& world, const Scene& scene, const Eigen:
   const Eigen::Vector3d d = d3(lift3(path.direction));
   const Eigen::Vector3d a = d3(path.points[1]), through = d3(path.points[2]);
   const SceneObject& object = scene.objects[watch];
+  const bool round = object.round_about_vertical();
   const Eigen::Isometry3d start = world.pose(watch);
   double moved = 0.0;
   world.sleep_outside(around({a, d3(path.points[3])}, options_.tip_radius));
   Follower arm_motion(world, Effector::pusher, options_.arm_speed, 0.0);
   const auto far_enough = [&] {
-    moved = largest_move(object, start, world.pose(watch));
+    moved = visible_move(object, round, start, world.pose(watch));
     return moved >= enough;
   };
   // The same stroke as push(), from the approach pose (the descent to it

@@ -1,5 +1,9 @@
 #include "robot/sim/scene_object.h"
 
+#include <cmath>
+#include <map>
+#include <vector>
+
 namespace affmap::robot::sim {
 
 std::string_view to_string(Texture texture) {
@@ -61,6 +65,35 @@ bool SceneObject::has_cap() const {
     if (part.role == PartRole::cap) return true;
   }
   return false;
+}
+
+bool SceneObject::round_about_vertical() const {
+  const auto mm = [](float v) { return static_cast<long>(std::lround(1000.0f * v)); };
+  std::map<std::vector<long>, int> rings;
+  std::vector<std::vector<long>> off_axis;
+  bool any = false, square_floor = false;
+  for (const Part& part : parts) {
+    if (!part.visible) continue;
+    any = true;
+    const Eigen::Vector3f at = part.pose.translation();
+    const float radius = at.head<2>().norm();
+    const ShapeKind kind = part.shape.kind();
+    const bool upright = kind == ShapeKind::sphere || std::abs(part.pose.linear()(2, 2)) > 0.999f;
+    if (kind != ShapeKind::box && upright && radius < 0.003f) continue;
+    const Eigen::Vector3f& h = part.shape.half_extents();
+    if (kind == ShapeKind::box && upright && radius < 0.003f && std::abs(h.x() - h.y()) < 0.001f) {
+      square_floor = true;
+      continue;
+    }
+    std::vector<long> key = {static_cast<long>(kind), mm(h.x()), mm(h.y()), mm(h.z()), mm(at.z()), mm(radius)};
+    ++rings[key];
+    off_axis.push_back(std::move(key));
+  }
+  for (const std::vector<long>& key : off_axis) {
+    if (rings[key] < 6) return false;
+  }
+  if (square_floor && off_axis.empty()) return false;  // a square box alone is not round
+  return any;
 }
 
 }  // namespace affmap::robot::sim

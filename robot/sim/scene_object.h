@@ -87,6 +87,12 @@ struct SceneObject {
   float signed_distance(const Eigen::Vector3f& world, std::size_t* part_index = nullptr) const;
   /// Whether any part is a button cap.
   bool has_cap() const;
+  /// Whether what the camera sees of it is the same after a turn about its
+  /// vertical axis: every visible part a cylinder, sphere or capsule on that
+  /// axis, or one of six or more alike at one height and distance from it
+  /// (a bowl's walls), or a square plate on the axis inside such walls. A
+  /// can, a ball, a bowl; not a mug (its handle) or a box.
+  bool round_about_vertical() const;
 };
 
 /// Bounding box of a shape posed by `pose` (the 8 transformed corners).

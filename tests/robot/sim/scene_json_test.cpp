@@ -64,6 +64,30 @@ TEST(SceneJson, TheKitchenHasThePapersObjects) {
   EXPECT_DOUBLE_EQ(scene.screen.active_seconds, 5.0);
 }
 
+TEST(SceneObject, RoundAboutTheVerticalIsWhatATurnInPlaceLeavesLookingTheSame) {
+  const Scene scene = testing::kitchen();
+  const auto round = [&](const char* name) { return scene.objects[scene.find(name)].round_about_vertical(); };
+  EXPECT_TRUE(round("bowl_1"));  // twelve walls alike around a round floor
+  EXPECT_TRUE(round("bowl_3"));
+  EXPECT_FALSE(round("mug_1"));  // its handle
+  EXPECT_FALSE(round("wooden_cube_1"));
+  EXPECT_FALSE(round("duplo_red"));
+  SceneObject can;
+  can.parts.push_back(Part{});
+  can.parts[0].shape = Shape::cylinder(0.03f, 0.1f);
+  can.parts[0].pose = Eigen::Translation3f(0.0f, 0.0f, 0.05f) * Eigen::Isometry3f::Identity();
+  EXPECT_TRUE(can.round_about_vertical());
+  can.parts[0].pose = Eigen::Translation3f(0.02f, 0.0f, 0.05f) * Eigen::Isometry3f::Identity();  // off the axis
+  EXPECT_FALSE(can.round_about_vertical());
+  SceneObject lying = can;  // a cylinder on its side
+  lying.parts[0].pose = Eigen::AngleAxisf(1.5708f, Eigen::Vector3f::UnitX()) * Eigen::Isometry3f::Identity();
+  EXPECT_FALSE(lying.round_about_vertical());
+  SceneObject ball;
+  ball.parts.push_back(Part{});
+  ball.parts[0].shape = Shape::sphere(0.04f);
+  EXPECT_TRUE(ball.round_about_vertical());
+}
+
 TEST(SceneJson, TheSmallTabletopSceneHasOneButton) {
   const Scene scene = load_scene(scene_path("tabletop"));
   EXPECT_EQ(scene.objects.size(), 8u);
