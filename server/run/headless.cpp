@@ -25,9 +25,14 @@ class AccuracyLog final : public RunListener {
  public:
   std::vector<std::optional<double>> values;
   std::vector<std::string> objects;
+  std::int64_t with_truth = 0, agreeing = 0;
   void on_iteration(const IterationReport& r, const engine::explore::Explorer&) override {
     values.push_back(r.quality ? r.quality->balanced_accuracy : std::nullopt);
     objects.push_back(r.interaction.outcome.status == core::OutcomeStatus::executed ? r.target_object : "");
+    if (r.interaction.sample && r.target_truth) {
+      ++with_truth;
+      agreeing += (r.interaction.sample->label == core::Label::effect) == *r.target_truth;
+    }
   }
 };
 
@@ -100,6 +105,8 @@ ReplicationResult drive(const ExperimentConfig& config, BuiltRun& built, const s
   result.iterations = run.explorer().iteration();
   result.balanced_accuracy = std::move(accuracy.values);
   result.target_objects = std::move(accuracy.objects);
+  result.labels_with_truth = accuracy.with_truth;
+  result.labels_agreeing = accuracy.agreeing;
   if (holdout) result.holdout_balanced_accuracy = holdout->last().balanced_accuracy;
   nlohmann::json record = run_record(config, built.description, result.status, result.error, run);
   if (store) record["run_id"] = store->id;

@@ -24,6 +24,10 @@ struct ReplicationResult {
   /// Per iteration run in this call: the object acted on (simulator; empty
   /// when the action was not executed, or without objects).
   std::vector<std::string> target_objects;
+  /// Interactions whose sample's label and target's ground truth were both
+  /// known, and those where they agreed: how far the detector's labels are
+  /// from the truth the metrics use.
+  std::int64_t labels_with_truth = 0, labels_agreeing = 0;
   /// On the held-out scenes after the last iteration (replay holdout).
   std::optional<double> holdout_balanced_accuracy;
   /// The run's id in the store, when one was used.

@@ -123,6 +123,8 @@ std::vector<PooledSummary> pool(const std::vector<PooledRun>& runs) {
     s.affordance = a;
     FigureMeans all;
     SpreadMeans all_spread;
+    double agreement = 0;
+    int agreements = 0;
     std::optional<double> worst;
     for (const std::string& scene : scenes_of(runs, a)) {
       FigureMeans mine;
@@ -132,6 +134,7 @@ std::vector<PooledSummary> pool(const std::vector<PooledRun>& runs) {
         const RunFigures f = run_figures(r.curve);
         all.add(f);
         all_spread.add(r.spread);
+        if (r.label_agreement) agreement += *r.label_agreement, ++agreements;
         mine.add(f);
         ++n;
       }
@@ -149,6 +152,7 @@ std::vector<PooledSummary> pool(const std::vector<PooledRun>& runs) {
     s.mean = all.means();
     s.spread = all_spread.means();
     s.max_top_share = all_spread.max_top;
+    if (agreements > 0) s.label_agreement = agreement / agreements;
     out.push_back(std::move(s));
   }
   return out;
@@ -176,11 +180,11 @@ PooledCurves pool_curves(const std::vector<PooledRun>& runs, const std::string& 
 void write_pooled_runs(const std::string& path, const std::vector<PooledRun>& runs) {
   std::string text = "scene,affordance,replication,seed,status,iterations";
   for (const std::string& c : figure_columns()) text += ',' + c;
-  text += ",objects_untried_150,top_object_share_150\n";
+  text += ",objects_untried_150,top_object_share_150,label_truth_agreement\n";
   for (const PooledRun& r : runs) {
     text += r.scene + ',' + r.affordance + ',' + std::to_string(r.replication) + ',' + std::to_string(r.seed) + ',' +
             r.status + ',' + std::to_string(r.iterations) + figures(run_figures(r.curve)) + spread_cells(r.spread) +
-            '\n';
+            ',' + format_figure(r.label_agreement) + '\n';
   }
   write_whole(path, text);
 }
@@ -188,13 +192,14 @@ void write_pooled_runs(const std::string& path, const std::vector<PooledRun>& ru
 void write_pooled_summary(const std::string& path, const std::vector<PooledSummary>& summaries) {
   std::string text = "affordance,statistic,scene,scenes,runs";
   for (const std::string& c : figure_columns()) text += ',' + c;
-  text += ",objects_untried_150,top_object_share_150,max_top_object_share_150\n";
+  text += ",objects_untried_150,top_object_share_150,max_top_object_share_150,label_truth_agreement\n";
   for (const PooledSummary& s : summaries) {
     text += s.affordance + ",mean,," + std::to_string(s.scenes) + ',' + std::to_string(s.runs) + figures(s.mean) +
-            spread_cells(s.spread) + ',' + format_figure(s.max_top_share) + '\n';
+            spread_cells(s.spread) + ',' + format_figure(s.max_top_share) + ',' + format_figure(s.label_agreement) +
+            '\n';
     if (!s.worst_scene.empty()) {
       text += s.affordance + ",worst_scene," + s.worst_scene + ",1," + std::to_string(s.worst_runs) +
-              figures(s.worst) + ",,,\n";
+              figures(s.worst) + ",,,,\n";
     }
   }
   write_whole(path, text);

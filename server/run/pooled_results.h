@@ -21,6 +21,9 @@ struct PooledRun {
   AccuracyCurve curve;
   /// Over its first 150 interactions (replication_figures.h).
   ObjectSpread spread;
+  /// The fraction of its labels that agree with the target's ground truth
+  /// (nullopt without both).
+  std::optional<double> label_agreement;
 };
 
 struct PooledSummary {
@@ -37,6 +40,8 @@ struct PooledSummary {
   /// Means of the runs' object spread, and the largest top share of any run.
   ObjectSpread spread;
   std::optional<double> max_top_share;
+  /// Mean of the runs' label agreement.
+  std::optional<double> label_agreement;
 };
 
 /// One summary per affordance, in the order the runs first name them.
@@ -54,7 +59,7 @@ PooledCurves pool_curves(const std::vector<PooledRun>& runs, const std::string& 
 /// The files, each written whole to a temporary file and renamed over the
 /// last: pooled.csv (scene, affordance, replication, seed, status,
 /// iterations, then figure_columns(), objects_untried_150,
-/// top_object_share_150), pooled_summary.csv (affordance, statistic "mean"
+/// top_object_share_150, label_truth_agreement), pooled_summary.csv (affordance, statistic "mean"
 /// or "worst_scene", scene, scenes, runs, then the figures and the spread;
 /// the mean row's max_top_object_share_150 is the largest of any run) and
 /// a curves CSV (iteration, mean, low, high, worst).

@@ -276,6 +276,9 @@ std::vector<PooledRun> Experiment::pooled_runs(bool all) {
         run.iterations = res.iterations;
         run.curve = res.balanced_accuracy;
         run.spread = object_spread(res.target_objects, movable_[s]);
+        if (res.labels_with_truth > 0) {
+          run.label_agreement = static_cast<double>(res.labels_agreeing) / static_cast<double>(res.labels_with_truth);
+        }
         out.push_back(std::move(run));
       }
     }

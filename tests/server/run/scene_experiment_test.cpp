@@ -146,6 +146,7 @@ PooledRun run(const std::string& scene, std::size_t replication, double from, do
   r.iterations = 300;
   r.spread.untried = from > 0.55 ? 0.0 : 2.0;
   r.spread.top_share = to / 4;
+  r.label_agreement = from + 0.3;
   return r;
 }
 
@@ -163,6 +164,7 @@ TEST(PooledResults, MeanOverFinishedRunsAndTheWorstScene) {
   EXPECT_NEAR(*s[0].worst.at_300, 0.8, 1e-12);
   EXPECT_NEAR(*s[0].spread.untried, 1.0, 1e-12);  // 2, 2, 0, 0
   EXPECT_NEAR(*s[0].max_top_share, 0.25, 1e-12);  // the failed run's is not counted
+  EXPECT_NEAR(*s[0].label_agreement, 0.85, 1e-12);  // 0.8, 0.8, 0.9, 0.9
   const PooledCurves curves = pool_curves(runs, "push", "a");
   ASSERT_EQ(curves.mean.size(), 300u);
   EXPECT_NEAR(*curves.low.back(), 0.8, 1e-12);
@@ -195,9 +197,10 @@ TEST(SceneExperiment, TwoGeneratedScenesPooledTheSameWhateverTheJobs) {
   }
   const std::vector<std::string> pooled = lines_of(dir.file("two/pooled.csv"));
   ASSERT_EQ(pooled.size(), 3u);
-  EXPECT_NE(pooled[0].find(",objects_untried_150,top_object_share_150"), std::string::npos) << pooled[0];
+  EXPECT_NE(pooled[0].find(",objects_untried_150,top_object_share_150,label_truth_agreement"), std::string::npos)
+      << pooled[0];
   EXPECT_EQ(std::count(pooled[1].begin(), pooled[1].end(), ','), std::count(pooled[0].begin(), pooled[0].end(), ','));
-  EXPECT_NE(pooled[1].back(), ',') << "4 pushes land on some object: " << pooled[1];
+  EXPECT_NE(pooled[1].back(), ',') << "the simulator's truth labels 4 pushes: " << pooled[1];
   EXPECT_EQ(pooled[1].rfind("tuning-1,push,1,1,finished,4,", 0), 0u) << pooled[1];
   EXPECT_EQ(pooled[2].rfind("tuning-2,push,1,1,finished,4,", 0), 0u) << pooled[2];
   EXPECT_EQ(read(dir.file("two/pooled.csv")), read(dir.file("one/pooled.csv")));
