@@ -763,7 +763,11 @@ std::pair<std::shared_ptr<RunManager::Live>, std::string> RunManager::live_run(s
   const Entry& e = entry_locked(id);
   std::string status(db::to_string(e.info.status));
   auto it = live_.find(id);
-  if (it == live_.end()) throw conflict("run " + std::to_string(id) + " is " + status + not_live);
+  // A run whose record says it ended is over even while its worker still
+  // winds down (the status is stored before the worker leaves).
+  const bool ended = e.info.status == db::RunStatus::finished || e.info.status == db::RunStatus::stopped ||
+                     e.info.status == db::RunStatus::failed;
+  if (it == live_.end() || ended) throw conflict("run " + std::to_string(id) + " is " + status + not_live);
   return {it->second, std::move(status)};
 }
 
