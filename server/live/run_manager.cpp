@@ -31,6 +31,9 @@ using Clock = std::chrono::steady_clock;
 /// Nice value of run workers (I/O threads stay at the process's).
 constexpr int kWorkerNice = 5;
 
+/// How long a relabel waits for a run's worker to wind down once the run ended.
+constexpr std::chrono::seconds kEndingWait{10};
+
 struct RequirementModel {
   engine::explore::Requirement requirement;
   std::string colour;
@@ -896,15 +899,28 @@ void RunManager::relabel(std::int64_t id, std::int64_t iteration, core::Label la
     return nlohmann::json{{"sample", sample}, {"run", summary(id)}};
   };
   std::shared_ptr<Live> live;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Entry& e = entry_locked(id);
-    auto it = live_.find(id);
-    if (it != live_.end()) {
-      live = it->second;
-    } else {
-      if (e.busy) throw conflict("run " + std::to_string(id) + " is being relabelled");
-      e.busy = true;
+  // A worker that is winding down (its record already says how the run
+  // ended) takes no command: wait for it, then correct the idle run.
+  for (int attempt = 0;; ++attempt) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      reap_locked();
+      Entry& e = entry_locked(id);
+      auto it = live_.find(id);
+      if (it != live_.end()) {
+        live = it->second;
+      } else {
+        live = nullptr;
+        if (e.busy) throw conflict("run " + std::to_string(id) + " is being relabelled");
+        e.busy = true;
+      }
+    }
+    if (!live) break;
+    std::unique_lock<std::mutex> llock(live->m);
+    const bool ending = live->state == Live::State::ending || live->state == Live::State::done;
+    if (!ending) break;
+    if (attempt > 0 || !live->cv.wait_for(llock, kEndingWait, [&] { return live->state == Live::State::done; })) {
+      throw conflict("run " + std::to_string(id) + " is ending; try again");
     }
   }
   if (!live) {
@@ -1201,6 +1217,7 @@ void RunManager::work(std::shared_ptr<Live> live) {
   // joins it while holding mutex_).
   std::lock_guard<std::mutex> lock(live->m);
   live->state = Live::State::done;
+  live->cv.notify_all();
 }
 
 }  // namespace affmap::server::live
