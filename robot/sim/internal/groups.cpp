@@ -26,7 +26,9 @@ Thing rider(Rng& rng, const Palette& palette) {
 
 /// Puts up to `count` riders wholly on `top` of member `on` (each a few
 /// tries at a random place and yaw; those that do not fit are left out).
-void arrange_on(Group& g, int on, const Top& top, int count, Rng& rng, const Palette& palette) {
+/// `top` is taken by value: it usually lies in g.members, which adding a
+/// rider may reallocate.
+void arrange_on(Group& g, int on, const Top top, int count, Rng& rng, const Palette& palette) {
   const V base = g.members[static_cast<std::size_t>(on)].offset;
   std::vector<Eigen::AlignedBox2f> taken;
   for (int k = 0; k < count; ++k) {
