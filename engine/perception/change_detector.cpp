@@ -1,7 +1,9 @@
 #include "engine/perception/change_detector.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -149,6 +151,61 @@ pcl::Indices without_outliers(const Cloud& b, const pcl::Indices& points, float 
   return out;
 }
 
+/// After points near some before points, and a tree over them.
+struct AfterNear {
+  Cloud::Ptr points;
+  std::vector<int> index;  // into the after cloud
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+};
+
+/// The colour distance (CIE L*a*b*, lightness at half weight) between the
+/// mean colour of the target's valid points and the mean colour of their
+/// nearest after points within `distance` (from `near`), and how many
+/// points had one.
+std::pair<float, std::size_t> mean_colour_shift(const core::Cloud& before, const core::Cloud& after,
+                                                const std::vector<std::uint32_t>& target, const AfterNear& near,
+                                                float distance) {
+  if (near.points->empty()) return {0.0f, 0};
+  pcl::Indices nn(1);
+  std::vector<float> d2(1);
+  double dl = 0, da = 0, db = 0;
+  std::size_t n = 0;
+  for (const std::uint32_t i : target) {
+    const core::Point& p = before.points[i];
+    if (!p.valid()) continue;
+    if (near.tree.nearestKSearch(pcl::PointXYZ(p.x, p.y, p.z), 1, nn, d2) == 0 || d2[0] > distance * distance) {
+      continue;
+    }
+    const core::Point& q = after.points[static_cast<std::size_t>(near.index[static_cast<std::size_t>(nn[0])])];
+    const Lab x = srgb_to_lab(p.r, p.g, p.b), y = srgb_to_lab(q.r, q.g, q.b);
+    dl += y.l - x.l, da += y.a - x.a, db += y.b - x.b;
+    ++n;
+  }
+  if (n == 0) return {0.0f, 0};
+  dl /= static_cast<double>(n), da /= static_cast<double>(n), db /= static_cast<double>(n);
+  // Lightness counts half: on a real table the shadow of an object that
+  // moved changes it (real mOSD pairs: 10 table supervoxels of 1,957 flagged
+  // with it counted fully, 3 at half, 0 without; the simulator casts no
+  // shadow, and a grey bowl slid off a beige table differs in lightness).
+  dl *= 0.5;
+  return {static_cast<float>(std::sqrt(dl * dl + da * da + db * db)), n};
+}
+
+/// The after points near the target's valid points (all of them: `all`).
+std::unique_ptr<AfterNear> after_near(const core::Cloud& before, const core::Cloud& after,
+                                      const std::vector<std::uint32_t>* target, float distance) {
+  auto out = std::make_unique<AfterNear>();
+  if (target) {
+    std::vector<int> b_index;
+    const Cloud::Ptr b = subset(before, *target, &b_index);
+    out->points = b->empty() ? Cloud::Ptr(new Cloud) : near(after, *b, distance, &out->index);
+  } else {
+    out->points = internal::to_pcl_xyz_valid(after, &out->index);
+  }
+  if (!out->points->empty()) out->tree.setInputCloud(out->points);
+  return out;
+}
+
 std::string show(double v) {
   std::ostringstream out;
   out << v;
@@ -173,6 +230,8 @@ void ChangeOptions::validate() const {
   check_range("new_surface_distance", new_surface_distance, distance, 0.5);
   if (colour_distance != 0.0f) check_range("colour_distance", colour_distance, 5.0, 200.0);
   if (surface_colour_distance != 0.0f) check_range("surface_colour_distance", surface_colour_distance, 1.0, 100.0);
+  check_range("surface_radius", surface_radius, 0.0, 1.0);
+  if (segment_colour_distance != 0.0f) check_range("segment_colour_distance", segment_colour_distance, 2.0, 100.0);
 }
 
 ChangeDetector::ChangeDetector(ChangeOptions options) : options_(options) { options_.validate(); }
@@ -279,7 +338,25 @@ ChangeResult ChangeDetector::detect(const core::Cloud& before, const core::Cloud
                   " points)");
     }
   }
-  return decide(before, states(before, after, &target.point_indices), target);
+  ChangeResult r = decide(before, states(before, after, &target.point_indices), target);
+  recolour(before, after, target, r);
+  return r;
+}
+
+void ChangeDetector::recolour(const core::Cloud& before, const core::Cloud& after, const core::Segment& target,
+                              ChangeResult& r, const void* near_all) const {
+  if (options_.segment_colour_distance == 0.0f || r.changed || !r.decided) return;
+  std::unique_ptr<AfterNear> own;
+  const AfterNear* near = static_cast<const AfterNear*>(near_all);
+  if (!near) {
+    own = after_near(before, after, &target.point_indices, options_.distance);
+    near = own.get();
+  }
+  const auto [shift, matched] = mean_colour_shift(before, after, target.point_indices, *near, options_.distance);
+  r.colour_shift = shift;
+  if (2 * matched >= r.evidence() && shift >= options_.segment_colour_distance) {
+    r.changed = r.recoloured = true;
+  }
 }
 
 std::vector<std::uint32_t> ChangeDetector::same_surface(const core::Cloud& before,
@@ -306,18 +383,40 @@ std::vector<std::uint32_t> ChangeDetector::same_surface(const core::Cloud& befor
   const std::optional<Lab> colour = mean_lab(target);
   if (!colour) return out;
   const float cos_30 = 0.8660254f;
-  for (const std::uint32_t j : segmentation.adjacency[target_id]) {
-    if (j >= segmentation.segments.size()) continue;
-    const core::Segment& s = segmentation.segments[j];
-    if (s.normal.dot(target.normal) < cos_30) continue;
-    if (std::abs((s.centroid - target.centroid).dot(target.normal)) > options_.distance) continue;
+  const auto on_surface = [&](const core::Segment& s) {
+    if (s.normal.dot(target.normal) < cos_30) return false;
+    if (std::abs((s.centroid - target.centroid).dot(target.normal)) > options_.distance) return false;
+    if (options_.surface_radius > 0.0f && (s.centroid - target.centroid).norm() > options_.surface_radius) {
+      return false;
+    }
     const std::optional<Lab> other = mean_lab(s);
-    if (!other) continue;
+    if (!other) return false;
     const float de = std::sqrt((other->l - colour->l) * (other->l - colour->l) +
                                (other->a - colour->a) * (other->a - colour->a) +
                                (other->b - colour->b) * (other->b - colour->b));
-    if (de <= options_.surface_colour_distance) out.push_back(j);
+    return de <= options_.surface_colour_distance;
+  };
+  // Breadth first from the target: its neighbours, and with surface_radius
+  // theirs, every one judged against the target itself (so that the
+  // surface cannot drift, colour by colour, onto another).
+  std::vector<std::uint8_t> seen(segmentation.segments.size(), 0);
+  seen[target_id] = 1;
+  std::vector<std::uint32_t> frontier{target_id};
+  while (!frontier.empty()) {
+    std::vector<std::uint32_t> next;
+    for (const std::uint32_t i : frontier) {
+      if (i >= segmentation.adjacency.size()) continue;
+      for (const std::uint32_t j : segmentation.adjacency[i]) {
+        if (j >= segmentation.segments.size() || seen[j]) continue;
+        seen[j] = 1;
+        if (!on_surface(segmentation.segments[j])) continue;
+        out.push_back(j);
+        if (options_.surface_radius > 0.0f) next.push_back(j);
+      }
+    }
+    frontier.swap(next);
   }
+  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -338,7 +437,9 @@ ChangeResult ChangeDetector::detect_on_surface(const core::Cloud& before, const 
                   std::to_string(before.size()) + " points)");
     }
   }
-  return decide_with_surface(before, states(before, after, &points), segmentation, target_id, surface);
+  ChangeResult r = decide_with_surface(before, states(before, after, &points), segmentation, target_id, surface);
+  recolour(before, after, target, r);
+  return r;
 }
 
 ChangeResult ChangeDetector::decide_on_surface(const core::Cloud& before, const std::vector<std::uint8_t>& gone,
@@ -371,7 +472,24 @@ std::vector<ChangeResult> ChangeDetector::detect_all(const core::Cloud& before, 
   const std::vector<std::uint8_t> gone = gone_points(before, after);
   std::vector<ChangeResult> out;
   out.reserve(segmentation.segments.size());
-  for (const core::Segment& s : segmentation.segments) out.push_back(decide(before, gone, s));
+  const auto near = options_.segment_colour_distance != 0.0f ? after_near(before, after, nullptr, 0.0f) : nullptr;
+  for (const core::Segment& s : segmentation.segments) {
+    out.push_back(decide(before, gone, s));
+    if (near) recolour(before, after, s, out.back(), near.get());
+  }
+  return out;
+}
+
+std::vector<ChangeResult> ChangeDetector::detect_all_on_surface(const core::Cloud& before, const core::Cloud& after,
+                                                                const core::Segmentation& segmentation) const {
+  const std::vector<std::uint8_t> gone = gone_points(before, after);
+  const auto near = options_.segment_colour_distance != 0.0f ? after_near(before, after, nullptr, 0.0f) : nullptr;
+  std::vector<ChangeResult> out;
+  out.reserve(segmentation.segments.size());
+  for (const core::Segment& s : segmentation.segments) {
+    out.push_back(decide_on_surface(before, gone, segmentation, s.id));
+    if (near) recolour(before, after, s, out.back(), near.get());
+  }
   return out;
 }
 

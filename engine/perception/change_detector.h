@@ -27,6 +27,16 @@
 ///   up toward the camera, or another object came in front — which is a
 ///   change of the scene at that pixel, and counts as one (the simulator's
 ///   ground truth calls a target covered by others changed too).
+/// A target can also change as a whole without a point changing: a thin
+/// thing (a coaster, a plate, the floor of a bowl) slid off leaves the table
+/// a few millimetres below, of a colour a point's noise and texture keep
+/// within `colour_distance`. With `segment_colour_distance` set, the target
+/// is *recoloured* when the mean colour, after, of the nearest after point
+/// (within `distance`) of each of its points differs from its own mean
+/// colour by that much (CIE L*a*b* distance with the lightness difference
+/// halved: a shadow that moves with an object changes lightness on a real
+/// table): averaged over a few hundred points, noise and texture cancel, a
+/// surface that left does not.
 /// Gone and covered points must survive an outlier filter: at least
 /// `min_neighbours` other changed points within `outlier_radius` (isolated
 /// flicker at depth edges is not a change). The *evidence* is the valid
@@ -80,6 +90,17 @@ struct ChangeOptions {
   /// (a bowl's top moved 5 cm) changes at its edges, not where it was
   /// pushed. 0 (the default): the target alone. Range 0 or [1, 100].
   float surface_colour_distance = 0.0f;
+  /// With the surface on: 0 (the default) counts the target's adjacent
+  /// supervoxels only; a radius (metres) counts every supervoxel of the
+  /// surface reached from the target through adjacent ones of the same
+  /// surface, each judged against the target, whose centroid lies within it
+  /// of the target's: a book's top slid 3 cm changes along its far edges.
+  /// Range [0, 1].
+  float surface_radius = 0.0f;
+  /// When not 0, the target changed when its mean colour moved this far
+  /// (L*a*b*, lightness halved: see the file comment) over at least half of its evidence
+  /// points. 0 (the default): off. Range 0 or [2, 100].
+  float segment_colour_distance = 0.0f;
 
   /// @throw affmap::Error naming the field and value when out of range
   void validate() const;
@@ -87,7 +108,7 @@ struct ChangeOptions {
 
 /// {"resolution", "distance", "outlier_radius", "min_neighbours",
 ///  "colour_distance", "min_fraction", "new_surface_distance",
-///  "surface_colour_distance"}
+///  "surface_colour_distance", "surface_radius", "segment_colour_distance"}
 nlohmann::json to_json(const ChangeOptions& options);
 /// @throw affmap::Error on an unknown key, a wrong type or a bad value, naming the key
 ChangeOptions change_options_from_json(const nlohmann::json& json);
@@ -105,6 +126,11 @@ struct ChangeResult {
   std::size_t valid_points = 0;
   std::size_t occluded_points = 0;
   std::size_t unseen_points = 0;
+  /// The distance (lightness halved) between the target's mean colour and that of its points' nearest
+  /// after points (ChangeOptions::segment_colour_distance; 0 when off or not
+  /// needed), and whether it decided the change.
+  float colour_shift = 0;
+  bool recoloured = false;
   /// Valid points less the occluded and unseen ones.
   std::size_t evidence() const { return valid_points - occluded_points - unseen_points; }
   /// The adjacent supervoxel of the target's surface whose change decided
@@ -152,15 +178,23 @@ class ChangeDetector {
   ChangeResult decide_on_surface(const core::Cloud& before, const std::vector<std::uint8_t>& gone,
                                  const core::Segmentation& segmentation, std::uint32_t target_id) const;
 
-  /// The adjacent supervoxels of `target_id` that lie on its surface (see
-  /// ChangeOptions::surface_colour_distance), ascending; empty when that is 0.
+  /// The supervoxels around `target_id` that lie on its surface (see
+  /// ChangeOptions::surface_colour_distance and surface_radius), ascending;
+  /// empty when surface_colour_distance is 0.
   std::vector<std::uint32_t> same_surface(const core::Cloud& before, const core::Segmentation& segmentation,
                                           std::uint32_t target_id) const;
 
-  /// The decision for every segment of `before`, from one gone_points() pass.
+  /// The decision for every segment of `before`, from one gone_points() pass
+  /// (and the whole-target colour test, when it is on).
   /// @throw affmap::Error as detect()
   std::vector<ChangeResult> detect_all(const core::Cloud& before, const core::Cloud& after,
                                        const core::Segmentation& segmentation) const;
+
+  /// detect_on_surface() for every segment of `before`, from one
+  /// gone_points() pass (the outlier filter sees the whole frame).
+  /// @throw affmap::Error as detect()
+  std::vector<ChangeResult> detect_all_on_surface(const core::Cloud& before, const core::Cloud& after,
+                                                  const core::Segmentation& segmentation) const;
 
   /// The decision from precomputed point states.
   /// @throw affmap::Error when a target index is outside `gone`
@@ -174,6 +208,10 @@ class ChangeDetector {
   /// are examined, against the after points near them.
   std::vector<std::uint8_t> states(const core::Cloud& before, const core::Cloud& after,
                                    const std::vector<std::uint32_t>* only) const;
+  /// Applies the whole-target colour test to an unchanged, decided `r`;
+  /// `near_all`: the after points' search structure when it is shared.
+  void recolour(const core::Cloud& before, const core::Cloud& after, const core::Segment& target,
+                ChangeResult& r, const void* near_all = nullptr) const;
   /// The target's decision, then its surface's (`surface`: same_surface()).
   ChangeResult decide_with_surface(const core::Cloud& before, const std::vector<std::uint8_t>& gone,
                                    const core::Segmentation& segmentation, std::uint32_t target_id,

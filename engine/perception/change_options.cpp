@@ -10,7 +10,9 @@ nlohmann::json to_json(const ChangeOptions& o) {
           {"outlier_radius", o.outlier_radius}, {"min_neighbours", o.min_neighbours},
           {"colour_distance", o.colour_distance}, {"min_fraction", o.min_fraction},
           {"new_surface_distance", o.new_surface_distance},
-          {"surface_colour_distance", o.surface_colour_distance}};
+          {"surface_colour_distance", o.surface_colour_distance},
+          {"surface_radius", o.surface_radius},
+          {"segment_colour_distance", o.segment_colour_distance}};
 }
 
 ChangeOptions change_options_from_json(const nlohmann::json& json) {
@@ -24,6 +26,8 @@ ChangeOptions change_options_from_json(const nlohmann::json& json) {
                     : key == "new_surface_distance" ? &o.new_surface_distance
                     : key == "colour_distance" ? &o.colour_distance
                     : key == "surface_colour_distance" ? &o.surface_colour_distance
+                    : key == "segment_colour_distance" ? &o.segment_colour_distance
+                    : key == "surface_radius" ? &o.surface_radius
                                               : nullptr;
     if (target) {
       if (!value.is_number()) throw Error("change detector option " + key + " must be a number");
@@ -34,7 +38,7 @@ ChangeOptions change_options_from_json(const nlohmann::json& json) {
     } else {
       throw Error("unknown change detector option \"" + key +
                   "\" (expected resolution, distance, outlier_radius, min_neighbours, colour_distance, min_fraction, "
-                  "new_surface_distance, surface_colour_distance)");
+                  "new_surface_distance, surface_colour_distance, surface_radius, segment_colour_distance)");
     }
   }
   o.validate();

@@ -1,5 +1,6 @@
 #include "engine/perception/change_detector.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 
@@ -67,7 +68,7 @@ TEST(ChangeOptions, DefaultsValidateAndBadValuesAreNamed) {
   EXPECT_EQ(message_of([&] { o.validate(); }), "change detector option colour_distance must be in [5, 200], got 2");
   EXPECT_EQ(message_of([] { change_options_from_json({{"res", 1}}); }),
             "unknown change detector option \"res\" (expected resolution, distance, outlier_radius, "
-            "min_neighbours, colour_distance, min_fraction, new_surface_distance, surface_colour_distance)");
+            "min_neighbours, colour_distance, min_fraction, new_surface_distance, surface_colour_distance, surface_radius, segment_colour_distance)");
   o = ChangeOptions{};
   o.new_surface_distance = 0.01f;
   EXPECT_EQ(message_of([&] { o.validate(); }),
@@ -276,10 +277,88 @@ TEST(ChangeDetector, AFlatTopMovedInItsOwnPlaneChangesAtItsEdgeWhenTheSurfaceCou
   EXPECT_FALSE(with_surface.detect_on_surface(before, after, segmentation, plane).changed);
 }
 
+TEST(ChangeDetector, WithARadiusTheSurfaceReachesTheTopsFarEdge) {
+  // The same top slid 3 cm, pushed at its cell x in [0, 2] cm: the cells
+  // around that one all still see the top; the one that changed (x in
+  // [-6, -4] cm) is three cells away.
+  const core::Cloud before = flat_top(-0.02f, 0.05f, {110, 170, 210});
+  const core::Cloud after = flat_top(0.01f, 0.05f, {110, 170, 210});
+  const core::Segmentation segmentation = cells(before);
+  const std::uint32_t target = 5 * 10 + 5;
+  ChangeOptions options;
+  options.surface_colour_distance = 10;
+  const ChangeDetector adjacent(options);
+  // Three of its four neighbours: the cell x in [2, 4] cm is half plane.
+  EXPECT_EQ(adjacent.same_surface(before, segmentation, target).size(), 3u);
+  EXPECT_FALSE(adjacent.detect_on_surface(before, after, segmentation, target).changed);
+  options.surface_radius = 0.08f;
+  const ChangeDetector within(options);
+  const std::vector<std::uint32_t> surface = within.same_surface(before, segmentation, target);
+  // The top's cells within 8 cm, and none of the plane's.
+  for (const std::uint32_t j : surface) {
+    EXPECT_LT(segmentation.segments[j].centroid.z(), 0.96f) << j;
+    EXPECT_LE((segmentation.segments[j].centroid - segmentation.segments[target].centroid).norm(), 0.08f) << j;
+  }
+  EXPECT_NE(std::find(surface.begin(), surface.end(), 5 * 10 + 2), surface.end());
+  const ChangeResult r = within.detect_on_surface(before, after, segmentation, target);
+  EXPECT_TRUE(r.changed);
+  EXPECT_GE(r.surface_neighbour, 0);
+  EXPECT_LT(segmentation.segments[static_cast<std::size_t>(r.surface_neighbour)].centroid.x(), -0.04f);
+}
+
+/// The plane with a 6 × 6 cm disc-like patch 5 mm thick at x = cx, of a
+/// colour ~17 ΔE from the plane's, with a ±4 level speckle on both.
+core::Cloud thin_patch(float cx) {
+  core::Cloud c;
+  c.width = c.height = 100;
+  for (int v = 0; v < 100; ++v) {
+    for (int u = 0; u < 100; ++u) {
+      core::Point p;
+      p.x = -0.1f + 0.002f * u + 0.001f;
+      p.y = -0.1f + 0.002f * v + 0.001f;
+      const bool on = std::abs(p.x - cx) < 0.03f && std::abs(p.y) < 0.03f;
+      p.z = on ? 0.995f : 1.0f;
+      const int speckle = ((u * 7 + v * 13) % 9) - 4;
+      const core::Rgb col = on ? core::Rgb{168, 152, 122} : core::Rgb{150, 150, 150};
+      p.r = static_cast<std::uint8_t>(col.r + speckle);
+      p.g = static_cast<std::uint8_t>(col.g + speckle);
+      p.b = static_cast<std::uint8_t>(col.b + speckle);
+      c.points.push_back(p);
+    }
+  }
+  return c;
+}
+
+TEST(ChangeDetector, AThinThingOfTheTablesHueSlidOffIsSeenByItsMeanColour) {
+  const core::Cloud before = thin_patch(-0.04f), after = thin_patch(0.05f);
+  const core::Segment target = region(before, -0.04f, 0.0f, 0.025f);
+  // Point by point, the plane 5 mm below is near and within ΔE 30.
+  const ChangeResult point_wise = ChangeDetector().detect(before, after, target);
+  EXPECT_TRUE(point_wise.decided);
+  EXPECT_FALSE(point_wise.changed);
+  ChangeOptions options;
+  options.segment_colour_distance = 10;
+  const ChangeDetector mean_colour(options);
+  const ChangeResult r = mean_colour.detect(before, after, target);
+  EXPECT_TRUE(r.changed);
+  EXPECT_TRUE(r.recoloured);
+  EXPECT_GT(r.colour_shift, 10.0f);
+  // Nothing moved: the speckle averages out.
+  const ChangeResult still = mean_colour.detect(before, thin_patch(-0.04f), target);
+  EXPECT_FALSE(still.changed);
+  EXPECT_LT(still.colour_shift, 1.0f);
+}
+
 TEST(ChangeOptions, TheSurfaceOptionIsReadAndChecked) {
   EXPECT_FLOAT_EQ(change_options_from_json({{"surface_colour_distance", 12}}).surface_colour_distance, 12.0f);
   EXPECT_EQ(message_of([] { change_options_from_json({{"surface_colour_distance", 0.5}}); }),
             "change detector option surface_colour_distance must be in [1, 100], got 0.5");
+  EXPECT_FLOAT_EQ(change_options_from_json({{"surface_radius", 0.15}}).surface_radius, 0.15f);
+  EXPECT_EQ(message_of([] { change_options_from_json({{"surface_radius", -0.1}}); }),
+            "change detector option surface_radius must be in [0, 1], got -0.1");
+  EXPECT_FLOAT_EQ(change_options_from_json({{"segment_colour_distance", 10}}).segment_colour_distance, 10.0f);
+  EXPECT_EQ(message_of([] { change_options_from_json({{"segment_colour_distance", 1}}); }),
+            "change detector option segment_colour_distance must be in [2, 100], got 1");
 }
 
 TEST(ChangeDetector, TargetOutsideTheCloudIsRejected) {
@@ -362,7 +441,10 @@ Tally tally(const Pair& p, const core::Cloud& before, const core::Cloud& after, 
 //                                      moved object after; none changed elsewhere
 // With the target's surface counted (ΔE 10): the same 43/45 and 50/1957, none
 // elsewhere. Before covered points counted, the table's figure was 2/1957
-// (both covered by the red box) and 7/1957 with the surface.
+// (both covered by the red box) and 7/1957 with the surface. With the surface
+// within 15 cm and the target's mean colour (ΔE 10) too: see the printout;
+// the mean colour with lightness counted fully flagged 10 table supervoxels
+// that nothing covered (the moved boxes' shadows), 3 with it halved.
 // Without the colour test (colour_distance 0) the moved rate drops.
 TEST(ChangeDetector, MosdPairsMovedObjectChangedTableNot) {
   AFFMAP_REQUIRE_REAL_DATA();
@@ -375,16 +457,15 @@ TEST(ChangeDetector, MosdPairsMovedObjectChangedTableNot) {
     const core::Cloud after = load_cloud(real_data(std::string("mosd/") + p.after + ".pcd"));
     const core::Segmentation s = segment(before, SupervoxelOptions{});
     const Tally t = tally(p, before, after, s, ChangeDetector().detect_all(before, after, s));
-    // With the target's surface counted too (the push preset's choice on the
-    // simulator): the table must not change more for it.
+    // With the push preset's additions for the simulator's scenes (the
+    // target's surface counted, within 15 cm, and its mean colour): the
+    // table must not change more for them.
     ChangeOptions surface_options;
     surface_options.surface_colour_distance = 10;
+    surface_options.surface_radius = 0.15f;
+    surface_options.segment_colour_distance = 10;
     const ChangeDetector with_surface(surface_options);
-    const std::vector<std::uint8_t> states = with_surface.gone_points(before, after);
-    std::vector<ChangeResult> surface_results;
-    for (const core::Segment& seg : s.segments) {
-      surface_results.push_back(with_surface.decide_on_surface(before, states, s, seg.id));
-    }
+    const std::vector<ChangeResult> surface_results = with_surface.detect_all_on_surface(before, after, s);
     const Tally ts = tally(p, before, after, s, surface_results);
     std::printf("[ measured ] %s->%s moved %zu/%zu changed, table %zu/%zu changed (%zu covered by an object "
                 "after, %zu not; %zu covered in all; %zu undecided); with the surface: moved %zu, table %zu "

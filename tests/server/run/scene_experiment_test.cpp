@@ -188,8 +188,8 @@ TEST(SceneExperiment, TwoGeneratedScenesPooledTheSameWhateverTheJobs) {
   const std::vector<SceneSource> scenes = parse_scene_set("tuning:1-2");
   run_scene_experiment(scenes, small(dir.file("two"), 2));
   run_scene_experiment(scenes, small(dir.file("one"), 1));
-  for (const std::string& scene : {"tuning-1", "tuning-2"}) {
-    const std::string d = dir.file("two/scenes/" + scene);
+  for (const char* scene : {"tuning-1", "tuning-2"}) {
+    const std::string d = dir.file(std::string("two/scenes/") + scene);
     EXPECT_TRUE(fs::exists(d + "/scene.json")) << d;
     EXPECT_TRUE(fs::exists(d + "/push/rep1/metrics.csv")) << d;
     EXPECT_TRUE(fs::exists(d + "/push/best.json")) << d;
