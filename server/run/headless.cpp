@@ -59,7 +59,6 @@ ReplicationResult drive(const ExperimentConfig& config, BuiltRun& built, const s
                         const HeadlessOptions& options, Store* store, bool append,
                         std::unique_ptr<RunListener> rviz) {
   Run& run = *built.run;
-  if (rviz) run.add_listener(rviz.get());
   CsvOutputs csv(dir, append);
   cli::Progress progress(config.name + " seed " + std::to_string(config.seed), config.iterations,
                          10, options.plain_progress);
@@ -70,6 +69,7 @@ ReplicationResult drive(const ExperimentConfig& config, BuiltRun& built, const s
     durable = std::make_unique<StoreListener>(*store->store, store->id, run.robot());
     run.add_listener(durable.get());  // first: nothing is shown before it is durable
   }
+  if (rviz) run.add_listener(rviz.get());
   if (!built.held_out.empty()) {
     holdout = std::make_unique<HoldoutEvaluation>(std::move(built.held_out), dir);
     run.add_listener(holdout.get());
