@@ -10,7 +10,14 @@ affmap_library(affmap_engine_perception
     lab.cpp
     supervoxel_options.cpp
     supervoxels.cpp
+    internal/organised_voxels.cpp
+    internal/voxel_normals.cpp
+    internal/vccs_seeds.cpp
+    internal/vccs_flow.cpp
+    internal/organised_supervoxels.cpp
+    segmentation_quality.cpp
     features.cpp
+    internal/lab_bins.cpp
     internal/local_fpfh.cpp
     internal/pair_bins.cpp
     relevance_map.cpp

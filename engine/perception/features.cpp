@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/perception/internal/lab_bins.h"
 #include "engine/perception/internal/local_fpfh.h"
 #include "engine/perception/internal/parallel.h"
-#include "engine/perception/lab.h"
 
 namespace affmap::engine::perception {
 namespace {
@@ -21,10 +21,6 @@ std::string show(double v) {
   return out.str();
 }
 
-int bin_of(float value, float lo, float hi) {
-  const int bin = static_cast<int>(std::floor((value - lo) / (hi - lo) * kLabBins));
-  return std::clamp(bin, 0, static_cast<int>(kLabBins) - 1);
-}
 
 void check_fits(const core::Cloud& cloud, const core::Segmentation& segmentation) {
   if (segmentation.voxel_normals.size() != segmentation.voxels.size()) {
@@ -53,33 +49,28 @@ void check_fits(const core::Cloud& cloud, const core::Segmentation& segmentation
   }
 }
 
-/// The three Lab bins of recently seen colours, per thread: neighbouring
-/// points of a supervoxel mostly share a few colours, and srgb_to_lab's three
-/// cube roots are the cost of the histograms. A direct-mapped cache of the
-/// function's own results, so the bins are exactly the uncached ones.
+/// The Lab bins of recently seen colours, per thread: neighbouring points of
+/// a supervoxel often repeat a colour. A direct-mapped cache of
+/// internal::lab_bins()'s results (so the bins are exactly the uncached
+/// ones), 4096 slots of 8 bytes: 32 KiB, in L1.
 class LabBinCache {
  public:
-  /// L, a, b bins of an 8-bit colour.
-  std::array<std::uint8_t, 3> bins(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+  /// lab_bins(r, g, b).
+  std::uint32_t bins(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
     const std::uint32_t key = static_cast<std::uint32_t>(r) << 16 | static_cast<std::uint32_t>(g) << 8 | b;
-    Entry& e = entries_[(key * 2654435761u) >> (32 - kBits)];
-    if (e.key != key) {
-      const Lab lab = srgb_to_lab(r, g, b);
-      e.key = key;
-      e.bins = {static_cast<std::uint8_t>(bin_of(lab.l, 0.0f, 100.0f)),
-                static_cast<std::uint8_t>(bin_of(lab.a, -128.0f, 127.0f)),
-                static_cast<std::uint8_t>(bin_of(lab.b, -128.0f, 127.0f))};
-    }
-    return e.bins;
+    std::uint64_t& e = entries_[(key * 2654435761u) >> (32 - kBits)];
+    if (static_cast<std::uint32_t>(e) != key) e = static_cast<std::uint64_t>(internal::lab_bins(r, g, b)) << 32 | key;
+    return static_cast<std::uint32_t>(e >> 32);
   }
 
  private:
   static constexpr int kBits = 12;
-  struct Entry {
-    std::uint32_t key = 0xFFFFFFFFu;  // no colour
-    std::array<std::uint8_t, 3> bins{};
-  };
-  std::array<Entry, 1u << kBits> entries_{};
+  // Keys are below 2^24: an all-ones slot is empty.
+  std::array<std::uint64_t, 1u << kBits> entries_ = [] {
+    std::array<std::uint64_t, 1u << kBits> a{};
+    a.fill(~std::uint64_t{0});
+    return a;
+  }();
 };
 
 }  // namespace
@@ -122,10 +113,10 @@ Eigen::VectorXf lab_histogram(const core::Cloud& cloud, const std::vector<std::u
   if (n == 0) return h;
   for (std::size_t k = 0; k < n; ++k) {
     const core::Point& p = cloud.points[indices.empty() ? k : indices[k]];
-    const auto bins = cache.bins(p.r, p.g, p.b);
-    h[bins[0]] += 1.0f;
-    h[kLabBins + bins[1]] += 1.0f;
-    h[2 * kLabBins + bins[2]] += 1.0f;
+    const std::uint32_t bins = cache.bins(p.r, p.g, p.b);
+    h[bins & 0xFFu] += 1.0f;
+    h[kLabBins + (bins >> 8 & 0xFFu)] += 1.0f;
+    h[2 * kLabBins + (bins >> 16)] += 1.0f;
   }
   return h / static_cast<float>(n);
 }

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -22,9 +23,23 @@ void check_range(const char* name, double value, double lo, double hi) {
   }
 }
 
+const char* method_name(SupervoxelMethod m) { return m == SupervoxelMethod::organised ? "organised" : "pcl"; }
+
+SupervoxelMethod method_from_json(const nlohmann::json& value) {
+  if (!value.is_string()) throw Error("supervoxel option method must be a string (\"pcl\" or \"organised\")");
+  const std::string name = value.get<std::string>();
+  if (name == "pcl") return SupervoxelMethod::pcl;
+  if (name == "organised") return SupervoxelMethod::organised;
+  throw Error("supervoxel option method must be \"pcl\" or \"organised\", got \"" + name + "\"");
+}
+
 }  // namespace
 
 void SupervoxelOptions::validate() const {
+  if (method != SupervoxelMethod::pcl && method != SupervoxelMethod::organised) {
+    throw Error("supervoxel option method must be pcl or organised, got " +
+                std::to_string(static_cast<int>(method)));
+  }
   check_range("voxel_resolution", voxel_resolution, 0.001, 0.1);
   check_range("seed_resolution", seed_resolution, 2.0 * voxel_resolution, 1.0);
   check_range("colour_importance", colour_importance, 0.0, 10.0);
@@ -35,13 +50,15 @@ void SupervoxelOptions::validate() const {
                 "cannot all be 0");
   }
   check_range("min_voxels", min_voxels, 1, 100000);
+  check_range("threads", threads, 1, 64);
 }
 
 nlohmann::json to_json(const SupervoxelOptions& o) {
-  return {{"voxel_resolution", o.voxel_resolution},     {"seed_resolution", o.seed_resolution},
+  return {{"method", method_name(o.method)},
+          {"voxel_resolution", o.voxel_resolution},     {"seed_resolution", o.seed_resolution},
           {"colour_importance", o.colour_importance},   {"spatial_importance", o.spatial_importance},
           {"normal_importance", o.normal_importance},   {"min_voxels", o.min_voxels},
-          {"single_camera_transform", o.single_camera_transform}};
+          {"single_camera_transform", o.single_camera_transform}, {"threads", o.threads}};
 }
 
 SupervoxelOptions supervoxel_options_from_json(const nlohmann::json& json) {
@@ -62,13 +79,18 @@ SupervoxelOptions supervoxel_options_from_json(const nlohmann::json& json) {
         throw Error("supervoxel option min_voxels must be a non-negative integer");
       }
       o.min_voxels = value.get<std::uint32_t>();
+    } else if (key == "threads") {
+      if (!value.is_number_integer()) throw Error("supervoxel option threads must be an integer");
+      o.threads = static_cast<int>(std::clamp<long long>(value.get<long long>(), -1, 1000));
+    } else if (key == "method") {
+      o.method = method_from_json(value);
     } else if (key == "single_camera_transform") {
       if (!value.is_boolean()) throw Error("supervoxel option single_camera_transform must be a boolean");
       o.single_camera_transform = value.get<bool>();
     } else {
       throw Error("unknown supervoxel option \"" + key +
-                  "\" (expected voxel_resolution, seed_resolution, colour_importance, "
-                  "spatial_importance, normal_importance, min_voxels, single_camera_transform)");
+                  "\" (expected method, voxel_resolution, seed_resolution, colour_importance, "
+                  "spatial_importance, normal_importance, min_voxels, single_camera_transform, threads)");
     }
   }
   o.validate();

@@ -5,6 +5,8 @@
 #include <pcl/segmentation/supervoxel_clustering.h>
 
 #include "engine/core/error.h"
+#include "engine/perception/internal/facing_camera.h"
+#include "engine/perception/internal/organised_supervoxels.h"
 #include "engine/perception/internal/pcl_convert.h"
 
 namespace affmap::engine::perception {
@@ -12,12 +14,7 @@ namespace {
 
 using PointT = pcl::PointXYZRGBA;
 using Clusters = std::map<std::uint32_t, pcl::Supervoxel<PointT>::Ptr>;
-
-Eigen::Vector3f facing_camera(Eigen::Vector3f n, const Eigen::Vector3f& at) {
-  if (!n.allFinite() || n.norm() < 1e-6f) return -at.normalized();
-  n.normalize();
-  return n.dot(at) > 0.0f ? Eigen::Vector3f(-n) : n;
-}
+using internal::facing_camera;
 
 /// PCL label → dense id (or absent when dropped), ascending PCL labels.
 std::map<std::uint32_t, std::uint32_t> dense_ids(const Clusters& clusters, std::uint32_t min_voxels) {
@@ -55,11 +52,7 @@ void add_segment(const pcl::Supervoxel<PointT>& sv, std::uint32_t id, core::Segm
   out.segments.push_back(std::move(s));
 }
 
-}  // namespace
-
-core::Segmentation segment(const core::Cloud& cloud, const SupervoxelOptions& options) {
-  options.validate();
-  cloud.validate();
+core::Segmentation pcl_supervoxels(const core::Cloud& cloud, const SupervoxelOptions& options) {
   core::Segmentation out;
   out.voxels.frame_id = cloud.frame_id;
   if (cloud.valid_count() == 0) return out;
@@ -111,6 +104,17 @@ core::Segmentation segment(const core::Cloud& cloud, const SupervoxelOptions& op
     out.segments[id_of[label] - 1].point_indices.push_back(source[i]);
   }
   return out;
+}
+
+}  // namespace
+
+core::Segmentation segment(const core::Cloud& cloud, const SupervoxelOptions& options) {
+  options.validate();
+  cloud.validate();
+  if (options.method == SupervoxelMethod::organised && cloud.organised()) {
+    if (auto out = internal::organised_supervoxels(cloud, options)) return std::move(*out);
+  }
+  return pcl_supervoxels(cloud, options);
 }
 
 std::vector<std::int32_t> point_segment_ids(const core::Segmentation& segmentation,

@@ -37,13 +37,21 @@ struct PairCandidates {
   void clear() { n_ = 0; }
   /// Makes room for `count` more candidates without allocating in push().
   void reserve_more(std::size_t count);
-  void push(float px, float py, float pz, const Eigen::Vector3f& n) {
+  void push(float px, float py, float pz, const Eigen::Vector3f& n) { push(px, py, pz, n.x(), n.y(), n.z()); }
+  void push(float px, float py, float pz, float nx_, float ny_, float nz_) {
     if (n_ == x.size()) reserve_more(1);
     x[n_] = px, y[n_] = py, z[n_] = pz;
-    nx[n_] = n.x(), ny[n_] = n.y(), nz[n_] = n.z();
+    nx[n_] = nx_, ny[n_] = ny_, nz[n_] = nz_;
     ++n_;
   }
   std::size_t size() const { return n_; }
+  /// Sets the size to `count` (storage kept); the first `count` entries of
+  /// each array are then the caller's to fill.
+  void resize(std::size_t count) {
+    n_ = 0;
+    reserve_more(count);
+    n_ = count;
+  }
 
  private:
   std::size_t n_ = 0;

@@ -1,6 +1,8 @@
 #include "engine/perception/supervoxels.h"
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -8,8 +10,9 @@
 
 #include "engine/core/error.h"
 #include "engine/perception/cloud_io.h"
+#include "engine/perception/segmentation_quality.h"
 #include "tests/engine/perception/real_data.h"
-#include "tests/engine/perception/segmentation_quality.h"
+#include "tests/engine/perception/segmentation_invariants.h"
 #include "tests/support/error_message.h"
 
 namespace affmap::engine::perception {
@@ -81,9 +84,21 @@ TEST(SupervoxelOptions, JsonRoundTripAndUnknownKey) {
   EXPECT_EQ(back.min_voxels, 12u);
   EXPECT_TRUE(back.single_camera_transform);
   EXPECT_EQ(message_of([] { supervoxel_options_from_json({{"seed", 0.1}}); }),
-            "unknown supervoxel option \"seed\" (expected voxel_resolution, seed_resolution, "
+            "unknown supervoxel option \"seed\" (expected method, voxel_resolution, seed_resolution, "
             "colour_importance, spatial_importance, normal_importance, min_voxels, "
-            "single_camera_transform)");
+            "single_camera_transform, threads)");
+  o.method = SupervoxelMethod::organised;
+  o.threads = 3;
+  const SupervoxelOptions organised = supervoxel_options_from_json(to_json(o));
+  EXPECT_EQ(organised.method, SupervoxelMethod::organised);
+  EXPECT_EQ(organised.threads, 3);
+  EXPECT_EQ(to_json(o)["method"], "organised");
+  EXPECT_EQ(message_of([] { supervoxel_options_from_json({{"method", "octree"}}); }),
+            "supervoxel option method must be \"pcl\" or \"organised\", got \"octree\"");
+  EXPECT_EQ(message_of([] { supervoxel_options_from_json({{"method", 1}}); }),
+            "supervoxel option method must be a string (\"pcl\" or \"organised\")");
+  EXPECT_EQ(message_of([] { supervoxel_options_from_json({{"threads", 0}}); }),
+            "supervoxel option threads must be in [1, 64], got 0");
   EXPECT_EQ(message_of([] { supervoxel_options_from_json({{"voxel_resolution", 2.0}}); }),
             "supervoxel option voxel_resolution must be in [0.001, 0.1], got 2");
 }
@@ -173,12 +188,105 @@ TEST(Supervoxels, MosdSupervoxelsRespectObjectBoundaries) {
     std::vector<std::uint32_t> truth(c.size());
     for (std::size_t i = 0; i < c.size(); ++i) truth[i] = mosd_object(c.labels[i]);
     const core::Segmentation s = segment(c, SupervoxelOptions{});
-    const testing::Quality q = testing::quality(s, truth);
+    const SegmentationQuality q = segmentation_quality(s, truth, c.width, c.height);
     std::printf("[ measured ] %-8s segments %4zu  UE %.4f  pure %.3f\n", name, q.segments,
                 q.undersegmentation_error, q.pure_fraction);
     EXPECT_GT(q.segments, 300u);
     EXPECT_LT(q.undersegmentation_error, 0.025);
     EXPECT_GE(q.pure_fraction, 0.97);
+  }
+}
+
+SupervoxelOptions organised(int threads = 2) {
+  SupervoxelOptions o;
+  o.method = SupervoxelMethod::organised;
+  o.threads = threads;
+  return o;
+}
+
+/// An organised 160 × 120 view at 1 m of a grey plane with a red box 6 cm
+/// proud of it and a blue one further back, 2 mm pixels.
+core::Cloud organised_scene() {
+  core::Cloud c;
+  c.width = 160;
+  c.height = 120;
+  for (std::uint32_t v = 0; v < c.height; ++v) {
+    for (std::uint32_t u = 0; u < c.width; ++u) {
+      core::Point p;
+      p.x = -0.16f + 0.002f * static_cast<float>(u);
+      p.y = -0.12f + 0.002f * static_cast<float>(v);
+      const bool red = std::abs(p.x + 0.06f) < 0.04f && std::abs(p.y) < 0.05f;
+      const bool blue = std::abs(p.x - 0.08f) < 0.03f && std::abs(p.y + 0.02f) < 0.04f;
+      p.z = red ? 0.94f : blue ? 0.97f : 1.0f;
+      p.r = red ? 210 : blue ? 30 : 140;
+      p.g = red ? 40 : blue ? 60 : 140;
+      p.b = red ? 30 : blue ? 200 : 140;
+      if ((u * 31 + v * 17) % 53 == 0) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();  // missing returns
+      c.points.push_back(p);
+    }
+  }
+  return c;
+}
+
+TEST(OrganisedSupervoxels, KeepTheLayoutSegmentPromises) {
+  const core::Cloud c = organised_scene();
+  const core::Segmentation s = segment(c, organised());
+  ASSERT_GE(s.segments.size(), 6u);
+  testing::expect_segmentation_invariants(c, s, 6);
+  // Each supervoxel keeps to one surface.
+  for (const core::Segment& seg : s.segments) {
+    std::size_t red = 0;
+    for (std::uint32_t i : seg.point_indices) red += c.points[i].r > 200;
+    EXPECT_TRUE(red <= seg.point_indices.size() / 10 || red >= seg.point_indices.size() * 9 / 10)
+        << "segment " << seg.id << ": " << red << " red of " << seg.point_indices.size();
+  }
+}
+
+TEST(OrganisedSupervoxels, AreTheSameWhateverTheThreadsAndFromCallToCall) {
+  const core::Cloud c = organised_scene();
+  const core::Segmentation one = segment(c, organised(1));
+  testing::expect_identical(one, segment(c, organised(2)));
+  testing::expect_identical(one, segment(c, organised(4)));
+  testing::expect_identical(one, segment(c, organised(1)));
+}
+
+TEST(OrganisedSupervoxels, AnUnorganisedCloudGoesToPcls) {
+  const core::Cloud c = two_patches();  // height 1
+  testing::expect_identical(segment(c, SupervoxelOptions{}), segment(c, organised()));
+}
+
+TEST(OrganisedSupervoxels, EmptyAndAllMissingCloudsGiveNoSegment) {
+  core::Cloud c;
+  c.width = 4;
+  c.height = 2;
+  c.points.resize(8);  // NaN points
+  EXPECT_TRUE(segment(c, organised()).segments.empty());
+}
+
+// The reference is PCL's VCCS on the same mOSD frames: under-segmentation
+// error, boundary recall and purity within 10 % of its, a similar count of
+// supervoxels (within 10 %), and the same result from 1 and 2 threads.
+TEST(OrganisedSupervoxels, MatchPclsQualityOnTheMosdFrames) {
+  AFFMAP_REQUIRE_REAL_DATA();
+  for (const char* name : {"learn6", "learn9", "learn12", "learn15", "learn33"}) {
+    SCOPED_TRACE(name);
+    const core::Cloud c = load_cloud(real_data(std::string("mosd/") + name + ".pcd"));
+    std::vector<std::uint32_t> truth(c.size());
+    for (std::size_t i = 0; i < c.size(); ++i) truth[i] = mosd_object(c.labels[i]);
+    const core::Segmentation ref = segment(c, SupervoxelOptions{});
+    const core::Segmentation ours = segment(c, organised(2));
+    testing::expect_segmentation_invariants(c, ours, SupervoxelOptions{}.min_voxels);
+    testing::expect_identical(ours, segment(c, organised(1)));
+    const SegmentationQuality a = segmentation_quality(ref, truth, c.width, c.height);
+    const SegmentationQuality b = segmentation_quality(ours, truth, c.width, c.height);
+    std::printf("[ measured ] %-8s pcl: %zu segments UE %.4f BR %.3f purity %.4f | organised: %zu segments UE %.4f "
+                "BR %.3f purity %.4f\n",
+                name, a.segments, a.undersegmentation_error, a.boundary_recall, a.purity, b.segments,
+                b.undersegmentation_error, b.boundary_recall, b.purity);
+    EXPECT_NEAR(static_cast<double>(b.segments), static_cast<double>(a.segments), 0.1 * a.segments);
+    EXPECT_LE(b.undersegmentation_error, 1.1 * a.undersegmentation_error + 1e-4);
+    EXPECT_GE(b.boundary_recall, 0.9 * a.boundary_recall);
+    EXPECT_GE(b.purity, 0.9 * a.purity);
   }
 }
 
