@@ -69,17 +69,6 @@ core::Segment segment_around(const core::Cloud& cloud, int u, int v) {
   return segment;
 }
 
-/// The most common object label among the segment's points (-1 for none).
-int majority(const std::vector<int>& labels, const core::Segment& segment) {
-  std::map<int, int> votes;
-  for (const auto i : segment.point_indices) ++votes[labels[i]];
-  int best = -1, count = 0;
-  for (const auto& [label, n] : votes) {
-    if (n > count) best = label, count = n;
-  }
-  return best;
-}
-
 /// Fraction of the segment's points whose object changed between two frames.
 double covered_fraction(const std::vector<int>& before, const std::vector<int>& after, const core::Segment& segment) {
   std::size_t changed = 0;
@@ -138,7 +127,7 @@ TEST(DetectorAgreement, ChangeDetectorAgreesWithWhatMovedOnAPushSweep) {
     const core::Segment target = segment_around(before.cloud, u, v);
     if (target.point_indices.size() < 20) continue;
     const std::vector<int> labels = robot.object_labels(before.cloud);
-    const int object = majority(labels, target);
+    const int object = testing::majority(labels, target);
     if (object < 0) continue;
     const std::string name = robot.scene().objects[object].name;
     const core::Outcome outcome =

@@ -38,17 +38,6 @@ nlohmann::json push_preset() {
   return nlohmann::json::parse(in);
 }
 
-/// The most common value of `labels` over the segment's points (-1: none).
-int majority(const std::vector<int>& labels, const core::Segment& segment) {
-  std::map<int, int> votes;
-  for (const auto i : segment.point_indices) ++votes[labels[i]];
-  int best = -1, count = 0;
-  for (const auto& [label, n] : votes) {
-    if (n > count) best = label, count = n;
-  }
-  return best;
-}
-
 /// The simulator's push truth of a segment as a run records it: most of its points afford push.
 bool truth_of(const SimRobot& robot, const core::Cloud& cloud, const core::Segment& segment) {
   core::Cloud points;
@@ -95,7 +84,7 @@ TEST(DetectorOnTuningScenes, PushPresetLabelsAgreeWithTheTruth) {
         float best = -1e9f;
         std::vector<const core::Segment*> of_table;
         for (const core::Segment& s : before.segmentation.segments) {
-          if (s.point_indices.size() < 20 || majority(labels, s) != index) continue;
+          if (s.point_indices.size() < 20 || testing::majority(labels, s) != index) continue;
           of_table.push_back(&s);
           const float score = face == 0 ? static_cast<float>(s.point_indices.size()) : -s.normal.z();
           if (score > best) best = score, target = &s;

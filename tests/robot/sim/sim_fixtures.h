@@ -1,12 +1,15 @@
 #pragma once
 // Helpers shared by the simulator's tests.
 
+#include <map>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
 #include "engine/core/action.h"
 #include "engine/core/error.h"
+#include "engine/core/segmentation.h"
 #include "robot/sim/scene_json.h"
 #include "robot/sim/sim_robot.h"
 #include "tests/support/error_message.h"
@@ -35,5 +38,16 @@ inline const SceneObject& object(const Scene& scene, const std::string& name) {
 }
 
 inline const SceneObject& object(const SimRobot& robot, const std::string& name) { return object(robot.scene(), name); }
+
+/// The most common of `labels` (object_labels()) over a segment's points; -1 for none.
+inline int majority(const std::vector<int>& labels, const core::Segment& segment) {
+  std::map<int, int> votes;
+  for (const auto i : segment.point_indices) ++votes[labels[i]];
+  int best = -1, count = 0;
+  for (const auto& [label, n] : votes) {
+    if (n > count) best = label, count = n;
+  }
+  return best;
+}
 
 }  // namespace affmap::robot::sim::testing
