@@ -900,12 +900,17 @@ void RunManager::relabel(std::int64_t id, std::int64_t iteration, core::Label la
   };
   std::shared_ptr<Live> live;
   // A worker that is winding down (its record already says how the run
-  // ended) takes no command: wait for it, then correct the idle run.
+  // ended: the status is stored before the worker leaves, and a command
+  // queued then would be refused) takes no command: wait for it, then
+  // correct the idle run.
   for (int attempt = 0;; ++attempt) {
+    bool ended = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       reap_locked();
       Entry& e = entry_locked(id);
+      ended = e.info.status == db::RunStatus::finished || e.info.status == db::RunStatus::stopped ||
+              e.info.status == db::RunStatus::failed;
       auto it = live_.find(id);
       if (it != live_.end()) {
         live = it->second;
@@ -917,7 +922,7 @@ void RunManager::relabel(std::int64_t id, std::int64_t iteration, core::Label la
     }
     if (!live) break;
     std::unique_lock<std::mutex> llock(live->m);
-    const bool ending = live->state == Live::State::ending || live->state == Live::State::done;
+    const bool ending = ended || live->state == Live::State::ending || live->state == Live::State::done;
     if (!ending) break;
     if (attempt > 0 || !live->cv.wait_for(llock, kEndingWait, [&] { return live->state == Live::State::done; })) {
       throw conflict("run " + std::to_string(id) + " is ending; try again");
