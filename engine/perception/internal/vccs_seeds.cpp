@@ -59,6 +59,25 @@ struct Cells {
   VoxelHash index;
 
   std::int64_t find(const Eigen::Vector3i& k) const { return k.minCoeff() < 0 ? -1 : index.find(pack(k)); }
+
+  /// Calls visit(voxel) for the members of the 27 cells around `k`, cell by
+  /// cell (dx, then dy, then dz) in voxel order; stops and returns true as
+  /// soon as visit does.
+  template <class Visit>
+  bool around(const Eigen::Vector3i& k, Visit&& visit) const {
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const std::int64_t c = find(k + Eigen::Vector3i(dx, dy, dz));
+          if (c < 0) continue;
+          for (std::uint32_t m = begin[c]; m < begin[c + 1]; ++m) {
+            if (visit(members[m])) return true;
+          }
+        }
+      }
+    }
+    return false;
+  }
 };
 
 /// Cells of the lattice, members listed in voxel order.
@@ -96,19 +115,11 @@ std::uint32_t nearest(const OrganisedVoxels& voxels, const Cells& cells, const E
                       const Eigen::Vector3f& centre) {
   float best = std::numeric_limits<float>::infinity();
   std::uint32_t found = 0;
-  for (int dx = -1; dx <= 1; ++dx) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dz = -1; dz <= 1; ++dz) {
-        const std::int64_t c = cells.find(key + Eigen::Vector3i(dx, dy, dz));
-        if (c < 0) continue;
-        for (std::uint32_t m = cells.begin[c]; m < cells.begin[c + 1]; ++m) {
-          const std::uint32_t v = cells.members[m];
-          const float d = distance2(voxels.xyz[v], centre);
-          if (d < best || (d == best && v < found)) best = d, found = v;
-        }
-      }
-    }
-  }
+  cells.around(key, [&](std::uint32_t v) {
+    const float d = distance2(voxels.xyz[v], centre);
+    if (d < best || (d == best && v < found)) best = d, found = v;
+    return false;
+  });
   return found;
 }
 
@@ -120,19 +131,10 @@ bool dense_enough(const OrganisedVoxels& voxels, const Cells& cells, const Eigen
   for (int a = 0; a < 3; ++a) key[a] = static_cast<int>((voxels.xyz[s][a] - lo[a]) / res);
   const float r2 = radius * radius;
   int count = 0;
-  for (int dx = -1; dx <= 1; ++dx) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dz = -1; dz <= 1; ++dz) {
-        const std::int64_t c = cells.find(key + Eigen::Vector3i(dx, dy, dz));
-        if (c < 0) continue;
-        for (std::uint32_t m = cells.begin[c]; m < cells.begin[c + 1]; ++m) {
-          count += distance2(voxels.xyz[cells.members[m]], voxels.xyz[s]) < r2;
-          if (static_cast<float>(count) > min_count) return true;
-        }
-      }
-    }
-  }
-  return false;
+  return cells.around(key, [&](std::uint32_t v) {
+    count += distance2(voxels.xyz[v], voxels.xyz[s]) < r2;
+    return static_cast<float>(count) > min_count;
+  });
 }
 
 }  // namespace
