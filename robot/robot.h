@@ -31,6 +31,15 @@ class Robot {
   /// @throw affmap::Error when the robot cannot be commanded at all
   virtual core::Outcome execute(const core::Action& action) = 0;
 
+  /// Lets `seconds` pass with the arms at rest (the world may change: a
+  /// status screen turns back), so that the next observe() sees it.
+  /// @return false when this robot cannot wait (a recording's next frame is
+  ///         not later in time); the caller then acts on what it has
+  virtual bool wait(double seconds) {
+    (void)seconds;
+    return false;
+  }
+
   /// A short human-readable name ("sim", "ros", "replay").
   virtual std::string name() const = 0;
 

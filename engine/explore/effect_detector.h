@@ -44,6 +44,14 @@ struct Detection {
   }
 };
 
+/// What a detector awaits in the scene before the action can be read (the
+/// status screen back to red after the last press).
+struct Wait {
+  std::string reason;         ///< what is awaited, and what is seen instead
+  double step_seconds = 1.0;  ///< how long the robot waits before looking again
+  double max_seconds = 0.0;   ///< after this long in all the action goes ahead
+};
+
 class EffectDetector {
  public:
   EffectDetector() = default;
@@ -54,6 +62,14 @@ class EffectDetector {
   /// @throw affmap::Error when the evidence is unusable for this detector
   ///        (e.g. the robot sends no RGB image to a screen detector)
   virtual Detection detect(const EffectEvidence& evidence) = 0;
+
+  /// Whether the robot should wait and look again before acting on this
+  /// observation; nothing by default. Never learns or labels anything.
+  /// @throw affmap::Error as detect() on unusable evidence
+  virtual std::optional<Wait> wait_before(const core::Observation& before) {
+    (void)before;
+    return std::nullopt;
+  }
 };
 
 /// The detector of a run whose labels come from a person.

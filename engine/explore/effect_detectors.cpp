@@ -90,31 +90,53 @@ ScreenEffectDetector::ScreenEffectDetector(perception::ScreenOptions options, pe
   workspace_.validate();
 }
 
+std::optional<perception::ScreenOptions> ScreenEffectDetector::located(const core::Observation& observation,
+                                                                      std::string& why_not) const {
+  perception::ScreenOptions options = options_;
+  if (options.region.is_set()) return options;
+  const bool within = options.locate.within_workspace;
+  const perception::ScreenLocation where = perception::locate_screen(
+      *observation.rgb, options, within ? &observation.cloud : nullptr, within ? &workspace_ : nullptr);
+  if (!where.region) {
+    why_not = where.why_not;
+    return std::nullopt;
+  }
+  options.region = *where.region;
+  return options;
+}
+
 Detection ScreenEffectDetector::detect(const EffectEvidence& e) {
   if (!e.before.observation.rgb || !e.after.rgb) {
     throw Error("the screen detector needs the camera's RGB image, and the robot sent none");
   }
   using perception::ScreenState;
-  perception::ScreenOptions options = options_;
-  if (!options.region.is_set()) {
-    const bool within = options.locate.within_workspace;
-    const perception::ScreenLocation where =
-        perception::locate_screen(*e.before.observation.rgb, options, within ? &e.before.observation.cloud : nullptr,
-                                  within ? &workspace_ : nullptr);
-    if (!where.region) return Detection::undecided("no status display found in the image: " + where.why_not);
-    options.region = *where.region;
-  }
-  const perception::ScreenReading before = perception::read_screen(*e.before.observation.rgb, options);
+  std::string why_not;
+  const std::optional<perception::ScreenOptions> options = located(e.before.observation, why_not);
+  if (!options) return Detection::undecided("no status display found in the image: " + why_not);
+  const perception::ScreenReading before = perception::read_screen(*e.before.observation.rgb, *options);
   if (before.state != ScreenState::red) {
     return Detection::undecided("the screen read " + std::string(perception::to_string(before.state)) +
                                 " before the press, not red");
   }
-  const perception::ScreenReading after = perception::read_screen(*e.after.rgb, options);
+  const perception::ScreenReading after = perception::read_screen(*e.after.rgb, *options);
   if (after.state == ScreenState::unknown) {
     return Detection::undecided("the screen read unknown after the press (red " + percent(after.red) +
                                 ", green " + percent(after.green) + ")");
   }
   return Detection::of(after.state == ScreenState::green);
+}
+
+std::optional<Wait> ScreenEffectDetector::wait_before(const core::Observation& before) {
+  if (options_.wait_seconds <= 0.0f) return std::nullopt;
+  if (!before.rgb) throw Error("the screen detector needs the camera's RGB image, and the robot sent none");
+  std::string why_not;
+  const std::optional<perception::ScreenOptions> options = located(before, why_not);
+  // Not found, or unreadable: waiting would not help; detect() says why.
+  if (!options) return std::nullopt;
+  const perception::ScreenReading reading = perception::read_screen(*before.rgb, *options);
+  if (reading.state != perception::ScreenState::green) return std::nullopt;
+  return Wait{"the screen to read red before the press (it reads green, " + percent(reading.green) + ")",
+              options_.wait_step_seconds, options_.wait_seconds};
 }
 
 GripperEffectDetector::GripperEffectDetector(perception::GripperOptions options)

@@ -4,6 +4,8 @@
 /// over the perception engine's pure detectors.
 
 #include <memory>
+#include <optional>
+#include <string>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -57,8 +59,15 @@ class ScreenEffectDetector final : public EffectDetector {
   ///        within_workspace is set and the before cloud is not registered
   ///        with the image
   Detection detect(const EffectEvidence& evidence) override;
+  /// While the display reads green (a recent press), wait for it to turn red.
+  std::optional<Wait> wait_before(const core::Observation& before) override;
 
  private:
+  /// The options with the display's region: the configured one, or where
+  /// it is found in `observation`; nullopt with `why_not` when not found.
+  std::optional<perception::ScreenOptions> located(const core::Observation& observation,
+                                                   std::string& why_not) const;
+
   perception::ScreenOptions options_;
   perception::WorkspaceBox workspace_;
 };

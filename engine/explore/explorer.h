@@ -97,6 +97,14 @@ class Explorer {
   /// @throw affmap::Error in another phase, or from the describer
   void observe(core::Observation observation);
 
+  /// What the effect detector awaits before the robot acts on `observation`
+  /// (a status screen still green from the last press), if anything; the
+  /// caller lets the robot wait and observes again. Changes nothing here.
+  /// @throw affmap::Error from the detector on unusable evidence
+  std::optional<Wait> wait_before(const core::Observation& observation) const {
+    return detector_->wait_before(observation);
+  }
+
   /// Chooses the target of the next action by the choice distribution
   /// (roulette through the seeded generator), excluding targets found
   /// unreachable in this scene.

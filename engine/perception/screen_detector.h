@@ -78,6 +78,13 @@ struct ScreenOptions {
   int median_aperture = 5;
   /// The locator's rule, used when `region` is not set.
   ScreenLocatorOptions locate;
+  /// A press is read as red turning green, so a screen still green from the
+  /// last press (it stays so for a while) must turn red first: the robot
+  /// looks again every `wait_step_seconds` for at most `wait_seconds` before
+  /// it presses (then the press is undecided). 0 never waits. Ranges
+  /// [0, 600] and [0.05, 60].
+  float wait_seconds = 10.0f;
+  float wait_step_seconds = 1.0f;
 
   /// @throw affmap::Error naming the field and value when out of range
   void validate() const;

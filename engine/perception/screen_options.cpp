@@ -102,6 +102,8 @@ void ScreenOptions::validate() const {
   check_range("green_hue_tolerance", green_hue_tolerance, 1, 60);
   check_range("min_fraction", min_fraction, 0, 1, true);
   check_range("dominance", dominance, 1, 100);
+  check_range("wait_seconds", wait_seconds, 0, 600);
+  check_range("wait_step_seconds", wait_step_seconds, 0.05, 60);
   if (median_aperture != 1 && median_aperture != 3 && median_aperture != 5 && median_aperture != 7) {
     throw Error("screen detector option median_aperture must be 1, 3, 5 or 7, got " +
                 std::to_string(median_aperture));
@@ -121,6 +123,8 @@ nlohmann::json to_json(const ScreenOptions& o) {
           {"min_fraction", o.min_fraction},
           {"dominance", o.dominance},
           {"median_aperture", o.median_aperture},
+          {"wait_seconds", o.wait_seconds},
+          {"wait_step_seconds", o.wait_step_seconds},
           {"locate",
            {{"min_area", l.min_area},
             {"min_quad_fill", l.min_quad_fill},
@@ -141,6 +145,8 @@ ScreenOptions screen_options_from_json(const nlohmann::json& json) {
                     : key == "green_hue_tolerance" ? &o.green_hue_tolerance
                     : key == "min_fraction"        ? &o.min_fraction
                     : key == "dominance"           ? &o.dominance
+                    : key == "wait_seconds"        ? &o.wait_seconds
+                    : key == "wait_step_seconds"   ? &o.wait_step_seconds
                                                    : nullptr;
     if (target) {
       if (!value.is_number()) throw Error("screen detector option " + key + " must be a number");
@@ -155,7 +161,8 @@ ScreenOptions screen_options_from_json(const nlohmann::json& json) {
     } else {
       throw Error("unknown screen detector option \"" + key +
                   "\" (expected region, min_saturation, min_value, red_hue_tolerance, "
-                  "green_hue_tolerance, min_fraction, dominance, median_aperture, locate)");
+                  "green_hue_tolerance, min_fraction, dominance, median_aperture, wait_seconds, "
+                  "wait_step_seconds, locate)");
     }
   }
   o.validate();

@@ -1,10 +1,12 @@
 #include "robot/ros/ros_robot.h"
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <thread>
 
 #include <Eigen/Geometry>
 #include <actionlib/client/simple_action_client.h>
@@ -306,6 +308,14 @@ std::vector<std::uint8_t> RosRobot::ground_truth(const std::string& affordance) 
   if (options_.truth_topic.empty()) throw Error("ros: no truth_topic, so no ground truth");
   if (!impl_->truth) throw Error("ros: ground truth asked before any observation");
   return truth_from_message(*impl_->truth, affordance);
+}
+
+bool RosRobot::wait(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0.0) {
+    throw Error("ros: a wait must be a finite, non-negative number of seconds, got " + std::to_string(seconds));
+  }
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  return true;
 }
 
 void RosRobot::cancel() {

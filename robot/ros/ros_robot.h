@@ -45,6 +45,9 @@ class RosRobot final : public Robot {
   core::Outcome execute(const core::Action& action) override;
 
   std::string name() const override { return "ros"; }
+  /// Sleeps `seconds` of wall time (the robot holds still; the next
+  /// observe() takes a fresh cloud).
+  bool wait(double seconds) override;
 
   /// Ground truth of `affordance` on the last observed cloud, one value per
   /// point, from truth_topic (metrics only: it never enters an Observation).

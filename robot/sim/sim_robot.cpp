@@ -95,6 +95,15 @@ core::Outcome SimRobot::execute(const core::Action& action) {
   return last_effect_.outcome;
 }
 
+bool SimRobot::wait(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0.0) {
+    throw Error("sim: a wait must be a finite, non-negative number of seconds, got " + std::to_string(seconds));
+  }
+  time_ += seconds;
+  if (options_.pacing > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(options_.pacing * seconds));
+  return true;
+}
+
 namespace {
 
 bool same_point(const core::Point& a, const core::Point& b) {

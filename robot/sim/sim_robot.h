@@ -47,6 +47,10 @@ class SimRobot final : public Robot, public GroundTruth {
   /// @throw affmap::Error when the target or normal is not finite
   core::Outcome execute(const core::Action& action) override;
   std::string name() const override { return "sim"; }
+  /// Advances the simulated clock by `seconds` (the world is at rest: only
+  /// the status screen's timer runs) and sleeps pacing × that.
+  /// @throw affmap::Error when `seconds` is negative or not finite
+  bool wait(double seconds) override;
 
   /// push: points where the robot's push moves the object they lie on, in
   /// the scene as it is; lift: points on objects the robot's lift holds

@@ -50,11 +50,12 @@ std::optional<IterationReport> Run::step() {
   if (awaiting_label()) throw Error("the run awaits an operator's label");
   unreachable_ = 0;
   observe_ms_ = execute_ms_ = 0;
+  waited_seconds_ = 0;
   int empty_scenes = 0;
   for (;;) {
     if (explorer_->phase() == Phase::needs_observation) {
       const auto start = Clock::now();
-      core::Observation observation = robot_->observe();
+      core::Observation observation = awaited(robot_->observe());
       observe_ms_ += ms_since(start);
       // Truth is taken now, while the world is as observed; the labels
       // then leave the observation.
@@ -92,6 +93,17 @@ std::optional<IterationReport> Run::step() {
   }
 }
 
+core::Observation Run::awaited(core::Observation observation) {
+  double waited = 0.0;
+  while (const std::optional<engine::explore::Wait> wait = explorer_->wait_before(observation)) {
+    if (waited + wait->step_seconds > wait->max_seconds + 1e-9 || !robot_->wait(wait->step_seconds)) break;
+    waited += wait->step_seconds;
+    observation = robot_->observe();
+  }
+  waited_seconds_ += waited;
+  return observation;
+}
+
 IterationReport Run::label(core::Label answer) {
   if (!awaiting_label()) throw Error("the run is not awaiting a label");
   return complete(explorer_->label(answer));
@@ -109,6 +121,7 @@ IterationReport Run::complete(const engine::explore::Interaction& interaction) {
   report.times = explorer_->stage_times();
   report.observe_ms = observe_ms_;
   report.execute_ms = execute_ms_;
+  report.waited_seconds = waited_seconds_;
   if (truth_) report.quality = explorer_->quality(scene_truth_);
   const auto& segments = explorer_->scene().segmentation.segments;
   if (interaction.action.segment_id < segments.size()) {

@@ -57,6 +57,9 @@ struct IterationReport {
   engine::explore::StageTimes times;
   /// Robot time: observe and execute, milliseconds.
   double observe_ms = 0, execute_ms = 0;
+  /// How long the robot waited, before acting, for what the detector awaited
+  /// (the status screen back to red), seconds of robot time.
+  double waited_seconds = 0;
 };
 
 /// Receives every completed iteration before the next action starts (so a
@@ -91,8 +94,10 @@ class Run {
 
   /// Runs one iteration: observe the scene, choose, act (choosing again on
   /// unreachable targets), observe the result, detect and learn, then tell
-  /// the listeners. Robot calls per iteration: one observe() before acting,
-  /// one execute() per target tried, one observe() after acting.
+  /// the listeners. Robot calls per iteration: one observe() before acting
+  /// (and, while the detector awaits something, a wait() and an observe()
+  /// per step of the wait, up to its bound), one execute() per target
+  /// tried, one observe() after acting.
   /// @return the report, or nullopt when the run now awaits an operator's
   ///         label (call label())
   /// @throw affmap::Error from the robot, the perception or the detector, or
@@ -118,6 +123,9 @@ class Run {
 
  private:
   IterationReport complete(const engine::explore::Interaction& interaction);
+  /// Waits and observes again while the detector awaits something in the
+  /// scene, within its bound; the newest observation.
+  core::Observation awaited(core::Observation observation);
 
   std::unique_ptr<robot::Robot> robot_;
   std::unique_ptr<engine::explore::Explorer> explorer_;
@@ -128,6 +136,7 @@ class Run {
   std::vector<std::uint8_t> scene_truth_;
   ObjectFunction objects_;
   PointObjects scene_objects_;
+  double waited_seconds_ = 0;
   int unreachable_ = 0;
   double observe_ms_ = 0, execute_ms_ = 0;
 };

@@ -177,6 +177,40 @@ TEST(ScreenEffectDetector, WithoutARegionItFindsTheDisplayOnTheBeforeImage) {
   }
 }
 
+TEST(ScreenEffectDetector, AScreenStillGreenFromTheLastPressIsAwaited) {
+  ScreenEffectDetector detector({});
+  const core::Rgb red{220, 30, 30}, green{30, 200, 40};
+  core::Observation before;
+  before.rgb = wall(20, green);
+  const std::optional<Wait> wait = detector.wait_before(before);
+  ASSERT_TRUE(wait);
+  EXPECT_EQ(wait->reason.rfind("the screen to read red before the press (it reads green, ", 0), 0u) << wait->reason;
+  EXPECT_DOUBLE_EQ(wait->step_seconds, 1.0);
+  EXPECT_DOUBLE_EQ(wait->max_seconds, 10.0);
+  before.rgb = wall(20, red);
+  EXPECT_FALSE(detector.wait_before(before));  // ready
+  before.rgb = wall(-100, green);              // no display: waiting would not find one
+  EXPECT_FALSE(detector.wait_before(before));
+  perception::ScreenOptions never;
+  never.wait_seconds = 0;
+  ScreenEffectDetector impatient(never);
+  before.rgb = wall(20, green);
+  EXPECT_FALSE(impatient.wait_before(before));
+  before.rgb.reset();
+  EXPECT_THROW(detector.wait_before(before), Error);
+  // The options: parsed, written back, and out of range named.
+  const perception::ScreenOptions o =
+      perception::screen_options_from_json({{"wait_seconds", 4}, {"wait_step_seconds", 0.5}});
+  EXPECT_FLOAT_EQ(o.wait_seconds, 4.0f);
+  EXPECT_FLOAT_EQ(perception::screen_options_from_json(perception::to_json(o)).wait_step_seconds, 0.5f);
+  try {
+    perception::screen_options_from_json({{"wait_step_seconds", 0}});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "screen detector option wait_step_seconds must be in [0.05, 60], got 0");
+  }
+}
+
 TEST(GripperEffectDetector, AnOpenGripperHoldsSomething) {
   GripperEffectDetector detector({});
   const Scene before;

@@ -40,6 +40,8 @@ class FakeRobot final : public robot::Robot {
  public:
   std::set<std::uint32_t> unreachable;
   int observations = 0, executions = 0;
+  bool can_wait = true;
+  double waited = 0;
 
   core::Observation observe() override {
     core::Observation o;
@@ -57,6 +59,10 @@ class FakeRobot final : public robot::Robot {
       out.reason = "out of the arm's reach";
     }
     return out;
+  }
+  bool wait(double seconds) override {
+    if (can_wait) waited += seconds;
+    return can_wait;
   }
   std::string name() const override { return "fake"; }
 };
@@ -76,6 +82,25 @@ std::vector<std::uint8_t> truth(const core::Cloud& cloud, const std::vector<std:
   EXPECT_EQ(labels.size(), cloud.size());
   return std::vector<std::uint8_t>(labels.begin(), labels.end());
 }
+
+// Awaits the robot's observation number `ready_at` (its stamp) before acting.
+class AwaitingDetector final : public engine::explore::EffectDetector {
+ public:
+  explicit AwaitingDetector(double ready_at, double max_seconds = 10.0)
+      : ready_at_(ready_at), max_seconds_(max_seconds) {}
+  engine::explore::Detection detect(const engine::explore::EffectEvidence& e) override {
+    acted_on.push_back(e.before.observation.stamp);
+    return engine::explore::Detection::of(e.target.id >= 5);
+  }
+  std::optional<engine::explore::Wait> wait_before(const core::Observation& before) override {
+    if (before.stamp >= ready_at_) return std::nullopt;
+    return engine::explore::Wait{"observation " + std::to_string(ready_at_), 1.0, max_seconds_};
+  }
+  std::vector<double> acted_on;
+
+ private:
+  double ready_at_, max_seconds_;
+};
 
 struct Fixture {
   FakeRobot* robot = nullptr;
@@ -170,6 +195,37 @@ std::vector<std::string> lines_of(const std::string& path) {
   std::vector<std::string> out;
   for (std::string line; std::getline(in, line);) out.push_back(line);
   return out;
+}
+
+TEST(Run, WaitsForWhatTheDetectorAwaitsWithinItsBound) {
+  {  // ready on the fourth look: three waits of a second
+    auto detector = std::make_unique<AwaitingDetector>(4);
+    AwaitingDetector* d = detector.get();
+    Fixture f = make(std::move(detector));
+    const std::optional<IterationReport> report = f.run->step();
+    ASSERT_TRUE(report);
+    EXPECT_DOUBLE_EQ(report->waited_seconds, 3.0);
+    EXPECT_DOUBLE_EQ(f.robot->waited, 3.0);
+    EXPECT_EQ(d->acted_on, (std::vector<double>{4}));
+    EXPECT_EQ(f.robot->observations, 5);  // four before acting, one after
+    // Ready at once the next time: no wait.
+    EXPECT_DOUBLE_EQ(f.run->step()->waited_seconds, 0.0);
+  }
+  {  // never ready within 2.5 s: the robot acts after two waits
+    auto detector = std::make_unique<AwaitingDetector>(100, 2.5);
+    AwaitingDetector* d = detector.get();
+    Fixture f = make(std::move(detector));
+    EXPECT_DOUBLE_EQ(f.run->step()->waited_seconds, 2.0);
+    EXPECT_EQ(d->acted_on, (std::vector<double>{3}));
+  }
+  {  // a robot that cannot wait (a recording) acts on what it has
+    auto detector = std::make_unique<AwaitingDetector>(4);
+    AwaitingDetector* d = detector.get();
+    Fixture f = make(std::move(detector));
+    f.robot->can_wait = false;
+    EXPECT_DOUBLE_EQ(f.run->step()->waited_seconds, 0.0);
+    EXPECT_EQ(d->acted_on, (std::vector<double>{1}));
+  }
 }
 
 TEST(CsvOutputs, OneRowPerIterationWithHeaders) {
