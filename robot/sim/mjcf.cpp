@@ -140,7 +140,7 @@ void effectors(std::ostringstream& out, const PhysicsOptions& o, const ModelSubs
     out << "    <body name=\"" << kPusher << "\" pos=\"" << vec(pusher_park()) << "\">\n";
     slides(out, kPusherJoints, kPusherMass, o.servo_stiffness);
     // The fingertip: a sphere at the body's origin, the finger rising from it.
-    out << "      <geom name=\"pusher_tip\" type=\"capsule\" fromto=\"0 0 0 0 0 0.08\" size=\""
+    out << "      <geom name=\"pusher_tip\" type=\"capsule\" fromto=\"0 0 0 0 0 " << num(kPusherLength) << "\" size=\""
         << num(o.tip_radius) << "\" mass=\"" << num(kPusherMass) << "\" friction=\"0.3 0.005 0.0001\"/>\n"
         << "    </body>\n";
   }

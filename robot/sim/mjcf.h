@@ -43,6 +43,9 @@ Eigen::Vector3d gripper_park();
 
 /// Length of the gripper's fingers below the palm, metres.
 inline constexpr double kFingerLength = 0.05;
+/// The pusher's finger: a capsule of tip_radius rising this far from the
+/// fingertip's centre (World::point_finger turns it). Metres.
+inline constexpr double kPusherLength = 0.08;
 /// Thickness of a finger (along the closing axis), metres.
 inline constexpr double kFingerThickness = 0.01;
 

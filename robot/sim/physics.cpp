@@ -388,38 +388,85 @@ double Physics::push_displacement(World& world, const Scene& scene, const Eigen:
   return moved;
 }
 
+namespace {
+
+/// A press's line: straight down onto a top, or horizontal into a face
+/// (only these two orientations), from the approach point `a` through the
+/// target to `b`, press_depth beyond it.
+struct PressLine {
+  bool vertical = true;
+  Eigen::Vector3f d, a, b;
+};
+
+PressLine press_line(const Eigen::Vector3f& target, const Eigen::Vector3f& normal, const PhysicsOptions& o) {
+  PressLine line;
+  line.vertical = std::abs(normal.z()) >= 0.7071f;
+  line.d = line.vertical ? Eigen::Vector3f(0.0f, 0.0f, -1.0f) : lift3(push_stroke_direction(target, normal));
+  line.a = target - line.d * static_cast<float>(o.approach_distance);
+  line.b = target + line.d * static_cast<float>(o.press_depth);
+  return line;
+}
+
+}  // namespace
+
+double Physics::press_stroke(World& world, const Scene& scene, const Eigen::Vector3f& target,
+                             const Eigen::Vector3f& normal, std::string& contact, bool until_switched) const {
+  const PressLine line = press_line(target, normal, options_);
+  // The finger points back along the press: down onto a top, and into a
+  // panel's face as a gripper held level (not a finger hanging down, whose
+  // shaft would press whatever is above the target); up again afterwards.
+  const Eigen::Vector3d back = -line.d.cast<double>().normalized();
+  const Eigen::Vector3d along = line.vertical ? Eigen::Vector3d::UnitZ() : back;
+  world.point_finger(along);
+  struct Upright {
+    World& world;
+    ~Upright() { world.point_finger(Eigen::Vector3d::UnitZ()); }
+  } upright{world};
+  const Eigen::Vector3d a = d3(line.a), b = d3(line.b);
+  world.sleep_outside(around({a, b, a + kPusherLength * along}, options_.tip_radius));
+  Follower arm_motion(world, Effector::pusher, options_.arm_speed, 0.0);
+  const auto touched = first_contact(world, Effector::pusher, scene, contact);
+  double switched = -1.0;
+  const auto watch = [&] {
+    touched();
+    if (switched < 0.0 && world.deepest_cap_travel() >= options_.press_activation) switched = arm_motion.elapsed();
+    return until_switched && switched >= 0.0;
+  };
+  // Lowered to the approach point clear of what lies under the level finger.
+  const double reach = options_.tip_radius + (line.vertical ? 0.0 : kPusherLength);
+  arrive(world, scene, arm_motion, Effector::pusher, a, reach, 0.0, 0.0, watch);
+  if (until_switched && switched >= 0.0) return switched;
+  arm_motion.go({a, b}, watch);
+  if (until_switched && switched >= 0.0) return switched;
+  arm_motion.hold(0.2, watch);
+  if (until_switched) return switched;
+  const Eigen::Vector3d stopped = world.position(Effector::pusher);
+  arm_motion.go({stopped, a}, watch);
+  world.park(Effector::pusher);
+  world.settle(options_.settle_seconds);
+  return switched;
+}
+
 Effect Physics::press(World& world, Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,
                       core::Arm arm, double time) const {
   Effect effect;
-  // Only two orientations: straight down, or horizontal into the surface.
-  const bool vertical = std::abs(normal.z()) >= 0.7071f;
-  const Eigen::Vector3f d = vertical ? Eigen::Vector3f(0.0f, 0.0f, -1.0f) : lift3(push_stroke_direction(target, normal));
-  const Eigen::Vector3f a = target - d * static_cast<float>(options_.approach_distance);
-  const Eigen::Vector3f b = target + d * static_cast<float>(options_.press_depth);
-  if (!plan(effect, arm, target, {a, target, b})) return effect;
-  world.sleep_outside(around({d3(a), d3(b)}, options_.tip_radius));
-  Follower arm_motion(world, Effector::pusher, options_.arm_speed, 0.0);
-  const auto contact = first_contact(world, Effector::pusher, scene, effect.contact);
-  double switched = -1.0;
-  const auto watch = [&] {
-    contact();
-    if (switched < 0.0 && world.deepest_cap_travel() >= options_.press_activation) switched = arm_motion.elapsed();
-    return false;
-  };
-  arrive(world, scene, arm_motion, Effector::pusher, d3(a), options_.tip_radius, 0.0, 0.0, watch);
-  arm_motion.go({d3(a), d3(b)}, watch);
-  arm_motion.hold(0.2, watch);
-  const Eigen::Vector3d stopped = world.position(Effector::pusher);
-  arm_motion.go({stopped, d3(a)}, watch);
-  world.park(Effector::pusher);
-  world.settle(options_.settle_seconds);
+  const PressLine line = press_line(target, normal, options_);
+  if (!plan(effect, arm, target, {line.a, target, line.b})) return effect;
+  const double switched = press_stroke(world, scene, target, normal, effect.contact, false);
   if (switched >= 0.0) {
     effect.pressed = true;
     const Eigen::Vector3f home = arms_.shoulder(effect.outcome.arm) + Eigen::Vector3f(0.25f, 0.0f, -0.25f);
-    const double at = time + 0.5 * options_.overhead_seconds + (a - home).norm() / options_.arm_speed + switched;
+    const double at = time + 0.5 * options_.overhead_seconds + (line.a - home).norm() / options_.arm_speed + switched;
     scene.screen_active_until = at + scene.screen.active_seconds;
   }
   return effect;
+}
+
+bool Physics::press_activates(World& world, const Scene& scene, const Eigen::Vector3f& target,
+                              const Eigen::Vector3f& normal) const {
+  std::string contact;
+  const Eigen::Vector3f n = normal.norm() > 1e-6f ? Eigen::Vector3f(normal.normalized()) : Eigen::Vector3f::UnitZ();
+  return press_stroke(world, scene, target, n, contact, true) >= 0.0;
 }
 
 namespace {

@@ -100,6 +100,12 @@ class Physics {
   /// the top (the gripper detector's 5 mm) and the arm rose. `world` is changed.
   bool lift_holds(World& world, const Scene& scene, const Eigen::Vector3f& target) const;
 
+  /// The press of apply() at `target` for the ground truth, without reach
+  /// limits or execution error: whether a cap travels past its switch point
+  /// (the screen would turn green). `world` is changed (pass a copy).
+  bool press_activates(World& world, const Scene& scene, const Eigen::Vector3f& target,
+                       const Eigen::Vector3f& normal) const;
+
   const PhysicsOptions& options() const { return options_; }
 
  private:
@@ -108,6 +114,12 @@ class Physics {
   Effect press(World& world, Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,
                core::Arm arm, double time) const;
   Effect lift(World& world, const Scene& scene, const Eigen::Vector3f& target, core::Arm arm) const;
+  /// The press's motion from above the approach point through the target and
+  /// back (or, `until_switched`, until a cap switched); the first object
+  /// touched into `contact`. Returns when a cap switched (seconds into the
+  /// motion), or -1.
+  double press_stroke(World& world, const Scene& scene, const Eigen::Vector3f& target, const Eigen::Vector3f& normal,
+                      std::string& contact, bool until_switched) const;
   /// Fills duration and arm; returns false (with the outcome set) when no
   /// arm reaches the waypoints.
   bool plan(Effect& effect, core::Arm arm, const Eigen::Vector3f& target,

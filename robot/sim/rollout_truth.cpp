@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "robot/sim/mjcf.h"
 
 namespace affmap::robot::sim {
 namespace {
@@ -37,6 +38,9 @@ constexpr float kLiftCell = 0.04f;
 constexpr float kLocalReach = 0.10f;
 /// What a lift at an object can meet: its fingers' reach around it. Metres.
 constexpr float kLiftNeighbourhood = 0.06f;
+/// What a press at a cap can meet in front of it: the approach, the level
+/// finger behind the fingertip and a margin. Metres.
+constexpr float kPressReach = 0.20f;
 
 /// Outward normal of the part at a world point on (or near) its surface.
 Eigen::Vector3f world_normal(const SceneObject& object, std::size_t part, const Eigen::Vector3f& world) {
@@ -115,7 +119,9 @@ ModelSubset RolloutTruth::neighbourhood(const Scene& scene, std::size_t object, 
     return grown.intersects(boxes[b]);
   };
   std::vector<bool> include(n, false);
-  for (std::size_t i = 0; i < n; ++i) include[i] = !scene.objects[i].fixed && within(object, i, kLocalReach);
+  // A press (the rollout about a fixed panel) reaches farther out in front.
+  const float reach = scene.objects[object].fixed ? kPressReach : kLocalReach;
+  for (std::size_t i = 0; i < n; ++i) include[i] = !scene.objects[i].fixed && within(object, i, reach);
   include[object] = true;
   // What touches what is included comes along (piles, neighbours leaning).
   for (bool changed = true; changed;) {
@@ -346,6 +352,66 @@ std::vector<std::uint8_t> RolloutTruth::lift(const World& world, const Scene& sc
   return truth;
 }
 
+namespace {
+
+/// Where a press at a cap aims: the middle of its outer face, and the
+/// face's outward normal (world frame).
+std::pair<Eigen::Vector3f, Eigen::Vector3f> cap_face(const SceneObject& object, std::size_t part) {
+  const Eigen::Vector3f inward = cap_axis(object, part);
+  const Eigen::Vector3f half = object.parts[part].shape.half_extents();
+  const float depth = object.parts[part].shape.kind() == ShapeKind::sphere ? half.x() : inward.cwiseAbs().dot(half);
+  const Eigen::Isometry3f pose = object.part_pose(part);
+  return {pose * (-depth * inward), -(pose.linear() * inward)};
+}
+
+/// The region a press at a cap sweeps: the cap and kPressReach out in front.
+Eigen::AlignedBox3f press_region(const SceneObject& object, std::size_t part) {
+  const auto [face, outward] = cap_face(object, part);
+  Eigen::AlignedBox3f region = object.part_world_box(part);
+  region.extend(region.min() + kPressReach * outward).extend(region.max() + kPressReach * outward);
+  region.min().array() -= kSideMargin;
+  region.max().array() += kSideMargin;
+  return region;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> RolloutTruth::press(const World& world, const Scene& scene,
+                                              const std::vector<SurfacePoint>& points) {
+  std::vector<std::uint8_t> truth(points.size(), 0);
+  std::map<Key, std::vector<std::size_t>> caps;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const SurfacePoint& p = points[i];
+    if (p.object < 0) continue;
+    const SceneObject& object = scene.objects[static_cast<std::size_t>(p.object)];
+    if (object.parts[p.part].role != PartRole::cap) continue;
+    caps[{p.object, static_cast<int>(p.part), 0, 0}].push_back(i);
+  }
+  std::vector<Key> asked;
+  std::vector<Task> tasks;
+  for (const auto& [key, members] : caps) {
+    if (press_.count(key) > 0) continue;
+    const auto object = static_cast<std::size_t>(std::get<0>(key));
+    const auto [face, outward] = cap_face(scene.objects[object], static_cast<std::size_t>(std::get<1>(key)));
+    asked.push_back(key);
+    tasks.push_back({object, false, [this, face = face, outward = outward, &scene](const Fresh& fresh) {
+                       return physics_.press_activates(fresh(), scene, face, outward);
+                     }});
+  }
+  const std::map<Key, bool> waiting = settle_questions(asked, tasks, stale_press_);
+  const std::vector<bool> answers = simulate(world, scene, tasks);
+  for (std::size_t k = 0; k < asked.size(); ++k) {
+    press_[asked[k]] = answers[k];
+    stale_press_.erase(asked[k]);
+  }
+  for (const auto& [key, members] : caps) {
+    const auto old = waiting.find(key);
+    if (!(old != waiting.end() ? old->second : press_.at(key))) continue;
+    for (const std::size_t i : members) truth[i] = 1;
+  }
+  return truth;
+}
+
 void RolloutTruth::forget(const Scene& before, const Scene& after) {
   std::vector<Eigen::AlignedBox3f> changed;
   std::vector<bool> moved_objects(after.objects.size(), false);
@@ -401,6 +467,17 @@ void RolloutTruth::forget(const Scene& before, const Scene& after) {
   for (auto it = stale_lift_.begin(); it != stale_lift_.end();) {
     it = moved_objects[static_cast<std::size_t>(std::get<0>(it->first))] ? stale_lift_.erase(it) : std::next(it);
   }
+  // A panel is fixed: its caps' answers change only with what stands in front.
+  for (auto it = press_.begin(); it != press_.end();) {
+    const auto [object, part, a, b] = it->first;
+    (void)a, (void)b;
+    if (meets(press_region(after.objects[static_cast<std::size_t>(object)], static_cast<std::size_t>(part)))) {
+      stale_press_[it->first] = it->second;
+      it = press_.erase(it);
+    } else {
+      ++it;
+    }
+  }
 }
 
 namespace {
@@ -433,7 +510,9 @@ nlohmann::json RolloutTruth::state() const {
   return {{"push", entries(push_)},
           {"lift", entries(lift_)},
           {"stale_push", entries(stale_push_)},
-          {"stale_lift", entries(stale_lift_)}};
+          {"stale_lift", entries(stale_lift_)},
+          {"press", entries(press_)},
+          {"stale_press", entries(stale_press_)}};
 }
 
 void RolloutTruth::restore(const nlohmann::json& state) {
@@ -449,10 +528,13 @@ void RolloutTruth::restore(const nlohmann::json& state) {
     return read_entries(state.at(key));
   };
   std::map<Key, bool> stale_push = optional("stale_push"), stale_lift = optional("stale_lift");
+  std::map<Key, bool> press = optional("press"), stale_press = optional("stale_press");
   push_ = std::move(push);
   lift_ = std::move(lift);
   stale_push_ = std::move(stale_push);
   stale_lift_ = std::move(stale_lift);
+  press_ = std::move(press);
+  stale_press_ = std::move(stale_press);
 }
 
 }  // namespace affmap::robot::sim

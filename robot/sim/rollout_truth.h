@@ -17,6 +17,12 @@
 ///   group of fewer than 12 points (a face's edge, its normals tipped into
 ///   the next bin by the sensor's noise) takes the answer of the nearest bin
 ///   of its face kind already known.
+/// - press: a point affords press when it lies on a cap that the press
+///   primitive aimed at the middle of the cap's face (from in front of it,
+///   the finger held level for a face, as the robot's is) switches: one
+///   rollout per cap. Pressing next to a cap can switch it too (the
+///   fingertip is 1 cm wide); those points are not counted, as a person
+///   would not call a panel's housing pressable.
 /// - lift: a point affords lift when the lift primitive aimed there holds
 ///   the object it lies on when it rises (Physics::lift_holds). An object
 ///   the gripper can close across is grasped centred across it wherever the
@@ -29,7 +35,8 @@
 /// a reset, forget() drops the answers about the objects that moved (3 mm or
 /// more) and those whose primitive could meet where a moved object was or is
 /// now — for a push, the face's box swept 10 cm back along its approach and
-/// 5 cm along its stroke; for a lift, 6 cm around the object (its fingers) —
+/// 5 cm along its stroke; for a lift, 6 cm around the object (its fingers);
+/// for a press, what stands within 20 cm in front of the cap —
 /// so an iteration costs the rollouts of what changed, not of the whole
 /// scene; after the first frame at most a budget of rollouts is simulated per
 /// question (SimOptions::truth_budget), the other dropped answers serving
@@ -77,6 +84,9 @@ class RolloutTruth {
   std::vector<std::uint8_t> push(const World& world, const Scene& scene, const std::vector<SurfacePoint>& points);
   /// One value per point: 1 on objects a lift holds.
   std::vector<std::uint8_t> lift(const World& world, const Scene& scene, const std::vector<SurfacePoint>& points);
+  /// One value per point: 1 on a cap that a press at the middle of its face
+  /// switches (the screen would turn green); 0 elsewhere.
+  std::vector<std::uint8_t> press(const World& world, const Scene& scene, const std::vector<SurfacePoint>& points);
 
   /// Drops what may have changed between the poses of `before` and those of
   /// `after` (the same scene's objects).
@@ -121,9 +131,10 @@ class RolloutTruth {
 
   Physics physics_;
   int budget_ = 0;
-  std::map<Key, bool> push_, lift_;
+  /// press: object (the panel), the cap's part, 0, 0.
+  std::map<Key, bool> push_, lift_, press_;
   /// Answers dropped because a neighbour moved: used until asked again.
-  std::map<Key, bool> stale_push_, stale_lift_;
+  std::map<Key, bool> stale_push_, stale_lift_, stale_press_;
   std::vector<Locals> locals_;
   std::size_t rollouts_ = 0;
 };

@@ -198,14 +198,7 @@ std::vector<std::uint8_t> SimRobot::ground_truth(std::string_view affordance,
   const std::vector<SurfacePoint>& nearest = nearest_parts(cloud);
   if (affordance == "push") return truth_.push(world_, scene_, nearest);
   if (affordance == "lift") return truth_.lift(world_, scene_, nearest);
-  std::vector<std::uint8_t> truth(cloud.size(), 0);
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const SurfacePoint& p = nearest[i];
-    if (p.object < 0) continue;
-    const SceneObject& object = scene_.objects[static_cast<std::size_t>(p.object)];
-    truth[i] = object.parts[p.part].role == PartRole::cap ? 1 : 0;
-  }
-  return truth;
+  return truth_.press(world_, scene_, nearest);
 }
 
 std::vector<int> SimRobot::object_labels(const core::Cloud& cloud) const {

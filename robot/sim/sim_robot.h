@@ -53,8 +53,9 @@ class SimRobot final : public Robot, public GroundTruth {
   bool wait(double seconds) override;
 
   /// push: points where the robot's push moves the object they lie on, in
-  /// the scene as it is; lift: points on objects the robot's lift holds
-  /// (both simulated, rollout_truth.h); press: points on button caps. A
+  /// the scene as it is; lift: points on objects the robot's lift holds;
+  /// press: points on button caps that the robot's press switches (all
+  /// simulated, rollout_truth.h). A
   /// point belongs to the part nearest to it within 1.5 cm.
   std::vector<std::uint8_t> ground_truth(std::string_view affordance,
                                          const core::Cloud& cloud) const override;

@@ -160,15 +160,17 @@ World::World(const World& other)
       pusher_(other.pusher_),
       gripper_(other.gripper_),
       finger_actuator_(other.finger_actuator_),
+      finger_qpos_{other.finger_qpos_[0], other.finger_qpos_[1]},
+      finger_dof_{other.finger_dof_[0], other.finger_dof_[1]},
+      finger_geom_(other.finger_geom_),
+      finger_pos_(other.finger_pos_),
+      finger_quat_(other.finger_quat_),
+      finger_length_(other.finger_length_),
+      finger_sameframe_(other.finger_sameframe_),
       asleep_(other.asleep_),
       sleep_qpos_(other.sleep_qpos_),
       sleep_qvel_(other.sleep_qvel_),
-      saved_(other.saved_) {
-  for (int side = 0; side < 2; ++side) {
-    finger_qpos_[side] = other.finger_qpos_[side];
-    finger_dof_[side] = other.finger_dof_[side];
-  }
-}
+      saved_(other.saved_) {}
 
 World& World::operator=(const World& other) {
   if (this != &other) {
@@ -186,6 +188,11 @@ World& World::operator=(const World& other) {
     std::swap(pusher_, copy.pusher_);
     std::swap(gripper_, copy.gripper_);
     std::swap(finger_actuator_, copy.finger_actuator_);
+    std::swap(finger_geom_, copy.finger_geom_);
+    std::swap(finger_pos_, copy.finger_pos_);
+    std::swap(finger_quat_, copy.finger_quat_);
+    std::swap(finger_length_, copy.finger_length_);
+    std::swap(finger_sameframe_, copy.finger_sameframe_);
     std::swap(finger_qpos_, copy.finger_qpos_);
     std::swap(finger_dof_, copy.finger_dof_);
     std::swap(asleep_, copy.asleep_);
@@ -323,6 +330,15 @@ void World::index(const Scene& scene, const ModelSubset& subset) {
     return s;
   };
   pusher_ = subset.pusher ? servo_of(kPusher, kPusherJoints, 3) : Servo{};
+  if (subset.pusher) {
+    finger_geom_ = id_of(m, mjOBJ_GEOM, "pusher_tip");
+    const mjtNum* pos = m->geom_pos + 3 * finger_geom_;
+    finger_pos_ = Eigen::Vector3d(pos[0], pos[1], pos[2]);
+    const mjtNum* quat = m->geom_quat + 4 * finger_geom_;
+    finger_quat_ = Eigen::Vector4d(quat[0], quat[1], quat[2], quat[3]);
+    finger_sameframe_ = m->geom_sameframe[finger_geom_];
+    finger_length_ = 2.0 * finger_pos_.norm();
+  }
   gripper_ = subset.gripper ? servo_of(kGripper, kGripperJoints, 4) : Servo{};
   if (subset.gripper) {
     finger_actuator_ = id_of(m, mjOBJ_ACTUATOR, kFingerActuator);
@@ -464,6 +480,11 @@ void World::grow() {
   std::copy_n(data_->qfrc_applied, model->nv, d->qfrc_applied);
   std::copy_n(old_model->geom_contype, model->ngeom, model->geom_contype);
   std::copy_n(old_model->geom_conaffinity, model->ngeom, model->geom_conaffinity);
+  if (finger_geom_ >= 0) {  // where point_finger() turned it
+    std::copy_n(old_model->geom_pos + 3 * finger_geom_, 3, model->geom_pos + 3 * finger_geom_);
+    std::copy_n(old_model->geom_quat + 4 * finger_geom_, 4, model->geom_quat + 4 * finger_geom_);
+    model->geom_sameframe[finger_geom_] = old_model->geom_sameframe[finger_geom_];
+  }
   model_ = std::move(model);
   data_ = std::move(data);
 }
@@ -730,6 +751,30 @@ void World::put(Effector effector, const Eigen::Vector3d& position, double yaw, 
 
 void World::park(Effector effector) {
   put(effector, effector == Effector::pusher ? pusher_park() : gripper_park());
+}
+
+void World::point_finger(const Eigen::Vector3d& along) {
+  if (finger_geom_ < 0) throw Error("sim: this physics model has no pusher to point");
+  if (!along.allFinite() || std::abs(along.norm() - 1.0) > 1e-6) {
+    throw Error("sim: the finger's direction must be a unit vector");
+  }
+  mjtNum* pos = model_->geom_pos + 3 * finger_geom_;
+  mjtNum* quat = model_->geom_quat + 4 * finger_geom_;
+  if (along == Eigen::Vector3d::UnitZ()) {
+    for (int k = 0; k < 3; ++k) pos[k] = finger_pos_[k];
+    for (int k = 0; k < 4; ++k) quat[k] = finger_quat_[k];
+    model_->geom_sameframe[finger_geom_] = finger_sameframe_;
+    return;
+  }
+  // As built the capsule is the body's inertial frame, and MuJoCo then
+  // places it there without reading geom_pos and geom_quat.
+  model_->geom_sameframe[finger_geom_] = 0;
+  // The capsule runs from the body's origin (the fingertip's centre) to
+  // finger_length along `along`; MuJoCo's capsule axis is its local z.
+  const Eigen::Vector3d centre = 0.5 * finger_length_ * along;
+  const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), along);
+  for (int k = 0; k < 3; ++k) pos[k] = centre[k];
+  quat[0] = turn.w(), quat[1] = turn.x(), quat[2] = turn.y(), quat[3] = turn.z();
 }
 
 void World::command(Effector effector, const Eigen::Vector3d& position, double yaw) {

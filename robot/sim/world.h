@@ -124,6 +124,14 @@ class World {
   void put(Effector effector, const Eigen::Vector3d& position, double yaw = 0.0, double opening = 0.0);
   /// Sends an effector back to where it waits (see mjcf.h).
   void park(Effector effector);
+  /// Turns the pusher's finger so that it rises from the fingertip along
+  /// `along` (unit, world frame): straight up for pushes and downward
+  /// presses (the finger of the model as built), back along the stroke for a
+  /// horizontal press, as a gripper pointed into a panel. Kept between
+  /// steps; the scene's state does not hold it (Physics turns it back up:
+  /// straight up is exactly the finger as built).
+  /// @throw affmap::Error when `along` is not a unit vector, or without a pusher
+  void point_finger(const Eigen::Vector3d& along);
   /// The servo's target position and yaw.
   void command(Effector effector, const Eigen::Vector3d& position, double yaw = 0.0);
   /// The fingers' target opening, metres.
@@ -209,6 +217,11 @@ class World {
   int finger_actuator_ = -1;
   int finger_qpos_[2] = {-1, -1};
   int finger_dof_[2] = {-1, -1};
+  int finger_geom_ = -1;  // the pusher's capsule, -1 without a pusher
+  Eigen::Vector3d finger_pos_ = Eigen::Vector3d::Zero();  // its centre, orientation and length as built
+  Eigen::Vector4d finger_quat_ = Eigen::Vector4d(1, 0, 0, 0);
+  double finger_length_ = 0;
+  unsigned char finger_sameframe_ = 0;
   std::vector<bool> asleep_;
   std::vector<double> sleep_qpos_, sleep_qvel_;  // 7 and 6 per object
   struct Saved {

@@ -202,8 +202,9 @@ TEST(DetectorAgreement, ScreenDetectorAgreesWithTheButtonsOnAPressSweep) {
               tally.total, tally.positives);
   EXPECT_EQ(tally.total, 22);
   // Caps on springs: a press a little off a cap's centre still drives it past
-  // its switch point (15 of the 22 presses).
-  EXPECT_GE(tally.positives, 10);
+  // its switch point; the housing's presses do not (9 of the 22 switch: the
+  // first cap's two are stopped by the stack of mugs in front of it).
+  EXPECT_GE(tally.positives, 8);
   EXPECT_EQ(tally.agree, tally.total);
 }
 

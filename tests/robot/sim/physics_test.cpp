@@ -133,11 +133,40 @@ TEST(Physics, PressOnACapTurnsTheScreenGreenAndOnTheHousingDoesNot) {
   robot.execute(action_at(robot, Primitive::press, cap_front(robot, 4) + Eigen::Vector3f(0.006f, 0, 0.018f),
                           Eigen::Vector3f::UnitZ()));
   EXPECT_FALSE(robot.last_effect().pressed);
-  // Every cap activates when pressed square on.
-  for (int cap = 0; cap < 5; ++cap) {
+  // Every cap activates when pressed square on, but the first: the hand,
+  // held level into the panel, meets the stack of mugs 14 cm in front of it.
+  for (int cap = 1; cap < 5; ++cap) {
     robot.execute(action_at(robot, Primitive::press, cap_front(robot, cap), -Eigen::Vector3f::UnitX()));
     EXPECT_TRUE(robot.last_effect().pressed) << "cap " << cap << ": " << robot.last_effect().outcome.reason;
   }
+  robot.execute(action_at(robot, Primitive::press, cap_front(robot, 0), -Eigen::Vector3f::UnitX()));
+  EXPECT_FALSE(robot.last_effect().pressed);
+  EXPECT_EQ(robot.last_effect().contact.rfind("mug_", 0), 0u) << robot.last_effect().contact;
+}
+
+TEST(Physics, WaitingLetsTheScreenTurnBackToRed) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  robot.execute(action_at(robot, Primitive::press, cap_front(robot, 1), -Eigen::Vector3f::UnitX()));
+  ASSERT_TRUE(robot.last_effect().pressed);
+  EXPECT_TRUE(green(screen_colour(robot)));
+  EXPECT_TRUE(robot.wait(1.0));
+  EXPECT_TRUE(green(screen_colour(robot)));
+  EXPECT_TRUE(robot.wait(robot.scene().screen.active_seconds));
+  EXPECT_TRUE(red(screen_colour(robot)));
+  EXPECT_THROW(robot.wait(-1.0), Error);
+}
+
+TEST(Physics, APressOnTheBoardBelowACapLeavesTheCapAlone) {
+  // The finger is held level into a face: what is above the target (a cap
+  // 6 cm higher) is not pressed by the finger's shaft.
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  const Eigen::Vector3f below = cap_front(robot, 2) + Eigen::Vector3f(0.042f, 0.0f, -0.06f);
+  const core::Outcome outcome =
+      robot.execute(action_at(robot, Primitive::press, below, -Eigen::Vector3f::UnitX()));
+  ASSERT_EQ(outcome.status, core::OutcomeStatus::executed) << outcome.reason;
+  EXPECT_EQ(robot.last_effect().contact, "button_panel");
+  EXPECT_FALSE(robot.last_effect().pressed);
+  EXPECT_TRUE(red(screen_colour(robot)));
 }
 
 TEST(Physics, LiftHoldsACubeAcrossItsWidthAndPutsItBackWhereItWas) {

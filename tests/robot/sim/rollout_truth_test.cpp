@@ -84,6 +84,37 @@ TEST(RolloutTruth, LiftIsWhatTheGripperHolds) {
   EXPECT_EQ(truth.lift(world, scene, points), (std::vector<std::uint8_t>{1, 0, 0, 0}));
 }
 
+TEST(RolloutTruth, PressIsWhereThePressSwitchesACap) {
+  const Scene scene = testing::kitchen();
+  const World world(scene, PhysicsOptions{});
+  RolloutTruth truth{PhysicsOptions{}};
+  const int panel = scene.find("button_panel");
+  const SceneObject& p = scene.objects[static_cast<std::size_t>(panel)];
+  std::vector<SurfacePoint> points;
+  for (std::size_t i = 0; i < p.parts.size(); ++i) {
+    if (p.parts[i].role == PartRole::cap) points.push_back({panel, i, p.part_world_box(i).center()});
+  }
+  ASSERT_EQ(points.size(), 5u);
+  points.push_back({panel, 0, {0.785f, -0.05f, 0.80f}});  // the board
+  // The first cap has a stack of mugs 14 cm in front of it: the level hand
+  // meets them before it reaches the cap.
+  EXPECT_EQ(truth.press(world, scene, points), (std::vector<std::uint8_t>{0, 1, 1, 1, 1, 0}));
+  EXPECT_EQ(truth.rollouts(), 5u);  // one per cap
+  const nlohmann::json saved = nlohmann::json::parse(truth.state().dump());
+  // The mugs nudged: the caps they stand in front of are asked again.
+  Scene after = scene;
+  for (const char* mug : {"mug_1", "mug_2", "mug_3"}) {
+    after.objects[static_cast<std::size_t>(after.find(mug))].pose.translation().y() += 0.01f;
+  }
+  truth.forget(scene, after);
+  truth.press(world, scene, points);
+  EXPECT_EQ(truth.rollouts(), 7u) << "the two caps nearest the mugs, and none farther along the panel";
+  RolloutTruth resumed{PhysicsOptions{}};
+  resumed.restore(saved);
+  EXPECT_EQ(resumed.press(world, scene, points), (std::vector<std::uint8_t>{0, 1, 1, 1, 1, 0}));
+  EXPECT_EQ(resumed.rollouts(), 0u);
+}
+
 TEST(RolloutTruth, ForgetsOnlyWhatIsNearAChangeAndResumesFromItsState) {
   Scene scene = wall_scene(ResetPolicy::leave);
   const World world(scene, PhysicsOptions{});
