@@ -1,5 +1,7 @@
 #include "engine/explore/experiment_config.h"
 
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
@@ -17,14 +19,19 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(ExperimentConfig, ThePresetsParseAndValidate) {
-  for (const char* name : {"push", "press", "lift"}) {
-    const std::string path = std::string(AFFMAP_SOURCE_DIR) + "/configs/experiments/" + name + ".json";
+  for (const char* preset : {"push", "press", "lift", "whole-table/press"}) {
+    const std::string path = std::string(AFFMAP_SOURCE_DIR) + "/configs/experiments/" + preset + ".json";
     const ExperimentConfig c = load_experiment(path);
+    const std::string name = std::string(preset).substr(std::string(preset).rfind('/') + 1);
     EXPECT_EQ(c.affordance.name, name);
     EXPECT_EQ(c.name, name);
     // Every default made explicit survives a round trip.
     EXPECT_EQ(to_json(experiment_from_json(to_json(c))), to_json(c));
   }
+  // Over the whole table the bootstrap must end: caps are 1-2 % of it.
+  EXPECT_GT(load_experiment(std::string(AFFMAP_SOURCE_DIR) + "/configs/experiments/whole-table/press.json")
+                .affordance.bootstrap.max_interactions,
+            0);
 }
 
 TEST(ExperimentConfig, MinimalConfigGetsDefaults) {
