@@ -6,6 +6,7 @@
 #include <functional>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <cmath>
 #include <limits>
 
@@ -165,6 +166,18 @@ std::map<RolloutTruth::Key, bool> RolloutTruth::settle_questions(std::vector<Key
   return waiting;
 }
 
+std::map<RolloutTruth::Key, bool> RolloutTruth::ask(const World& world, const Scene& scene, std::vector<Key> asked,
+                                                    std::vector<Task> tasks, std::map<Key, bool>& known,
+                                                    std::map<Key, bool>& stale) {
+  const std::map<Key, bool> waiting = settle_questions(asked, tasks, stale);
+  const std::vector<bool> answers = simulate(world, scene, tasks);
+  for (std::size_t k = 0; k < asked.size(); ++k) {
+    known[asked[k]] = answers[k];
+    stale.erase(asked[k]);
+  }
+  return waiting;
+}
+
 std::vector<bool> RolloutTruth::simulate(const World& world, const Scene& scene, const std::vector<Task>& tasks) {
   std::vector<bool> results(tasks.size(), false);
   if (tasks.empty()) return results;
@@ -288,12 +301,7 @@ std::vector<std::uint8_t> RolloutTruth::push(const World& world, const Scene& sc
       return pushable;
     }});
   }
-  const std::map<Key, bool> waiting = settle_questions(asked, tasks, stale_push_);
-  const std::vector<bool> answers = simulate(world, scene, tasks);
-  for (std::size_t k = 0; k < asked.size(); ++k) {
-    push_[asked[k]] = answers[k];
-    stale_push_.erase(asked[k]);
-  }
+  const std::map<Key, bool> waiting = ask(world, scene, std::move(asked), std::move(tasks), push_, stale_push_);
   for (const auto& [key, g] : groups) {
     const auto lent = borrowed.find(key);
     const auto old = waiting.find(key);
@@ -338,12 +346,7 @@ std::vector<std::uint8_t> RolloutTruth::lift(const World& world, const Scene& sc
     tasks.push_back({static_cast<std::size_t>(std::get<0>(key)), true,
                      [this, at, &scene](const Fresh& fresh) { return physics_.lift_holds(fresh(), scene, at); }});
   }
-  const std::map<Key, bool> waiting = settle_questions(asked, tasks, stale_lift_);
-  const std::vector<bool> answers = simulate(world, scene, tasks);
-  for (std::size_t k = 0; k < asked.size(); ++k) {
-    lift_[asked[k]] = answers[k];
-    stale_lift_.erase(asked[k]);
-  }
+  const std::map<Key, bool> waiting = ask(world, scene, std::move(asked), std::move(tasks), lift_, stale_lift_);
   for (const auto& [key, g] : groups) {
     const auto old = waiting.find(key);
     if (!(old != waiting.end() ? old->second : lift_.at(key))) continue;
@@ -398,12 +401,7 @@ std::vector<std::uint8_t> RolloutTruth::press(const World& world, const Scene& s
                        return physics_.press_activates(fresh(), scene, face, outward);
                      }});
   }
-  const std::map<Key, bool> waiting = settle_questions(asked, tasks, stale_press_);
-  const std::vector<bool> answers = simulate(world, scene, tasks);
-  for (std::size_t k = 0; k < asked.size(); ++k) {
-    press_[asked[k]] = answers[k];
-    stale_press_.erase(asked[k]);
-  }
+  const std::map<Key, bool> waiting = ask(world, scene, std::move(asked), std::move(tasks), press_, stale_press_);
   for (const auto& [key, members] : caps) {
     const auto old = waiting.find(key);
     if (!(old != waiting.end() ? old->second : press_.at(key))) continue;

@@ -128,6 +128,11 @@ class RolloutTruth {
   /// of the others, to use this time.
   std::map<Key, bool> settle_questions(std::vector<Key>& asked, std::vector<Task>& tasks,
                                        const std::map<Key, bool>& stale) const;
+  /// Simulates what runs now of `asked` (one task each) into `known`,
+  /// dropping those from `stale`; returns the stale answers of the others,
+  /// to use this time.
+  std::map<Key, bool> ask(const World& world, const Scene& scene, std::vector<Key> asked, std::vector<Task> tasks,
+                          std::map<Key, bool>& known, std::map<Key, bool>& stale);
 
   Physics physics_;
   int budget_ = 0;
