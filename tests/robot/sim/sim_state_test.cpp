@@ -28,12 +28,25 @@ TEST(SimState, AResumedRobotContinuesExactlyAsTheUninterruptedOne) {
     straight.observe();
     straight.execute(step(straight, i));
   }
+  // A press, a wait for the screen, and the press truth asked: the clock
+  // and the truth's answers go into the state too.
+  const SceneObject& panel = testing::object(straight, "button_panel");
+  for (std::size_t p = 0; p < panel.parts.size(); ++p) {
+    if (panel.parts[p].role != PartRole::cap) continue;
+    const Eigen::AlignedBox3f cap = panel.part_world_box(p);
+    straight.execute(action_at(straight, Primitive::press, {cap.min().x(), cap.center().y(), cap.center().z()},
+                               -Eigen::Vector3f::UnitX()));
+  }
+  ASSERT_TRUE(straight.wait(2.5));
+  const core::Observation seen = straight.observe();
+  const std::vector<std::uint8_t> pressable = straight.ground_truth("press", seen.cloud);
   // Through the robot port, as the run does, and through text, as the store does.
   const Robot& port = straight;
   const nlohmann::json saved = nlohmann::json::parse(port.state().dump());
   SimRobot resumed(testing::kitchen(), options);
   static_cast<Robot&>(resumed).restore_state(saved);
   EXPECT_DOUBLE_EQ(resumed.time(), straight.time());
+  EXPECT_EQ(resumed.ground_truth("press", seen.cloud), pressable);
   std::size_t moves = 0;
   for (int i = 3; i < 6; ++i) {
     const core::Outcome a = straight.execute(step(straight, i));
