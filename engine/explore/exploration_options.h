@@ -8,7 +8,9 @@ namespace affmap::engine::explore {
 
 enum class Strategy {
   cmm,    ///< the seed paper: roulette on u(x)·(1 − c(x)), filtered by requirements
-  random  ///< baseline: uniform over the supervoxels
+  random  ///< baseline: uniform over the supervoxels; for a composite
+          ///< affordance, proportional to its requirements' relevance (the
+          ///< CMM's filter without its u(x)·(1 − c(x)))
 };
 
 /// Exploration that covers the scene (off by default: the seed paper's

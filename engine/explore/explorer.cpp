@@ -118,7 +118,9 @@ void Explorer::score() {
   const cmm::Scores scores = model_.evaluate(scene_.features);
   relevance_ = scores.probability.cwiseProduct(required);
   if (exploration_.strategy == Strategy::random) {
-    choice_weights_ = Eigen::VectorXd::Ones(n);
+    // A composite affordance's baseline draws among what its requirements
+    // afford, as the CMM's choice is filtered: only the choice differs.
+    choice_weights_ = requirements_.empty() ? Eigen::VectorXd::Ones(n) : required;
   } else if (scene_bootstrap_) {
     choice_weights_ = spec_.bootstrap.choice == BootstrapChoice::uniform
                           ? Eigen::VectorXd::Ones(n)
@@ -159,7 +161,7 @@ Eigen::VectorXd Explorer::choice_distribution() const {
 std::optional<core::Action> Explorer::next_action() {
   require_phase(Phase::ready, "next_action()");
   const auto start = Clock::now();
-  const bool uniform = exploration_.strategy == Strategy::random ||
+  const bool uniform = (exploration_.strategy == Strategy::random && requirements_.empty()) ||
                        (scene_bootstrap_ && spec_.bootstrap.choice == BootstrapChoice::uniform);
   const std::optional<std::size_t> pick =
       uniform ? uniform_choice(allowed_, rng_) : roulette(choice_weights_, allowed_, rng_);

@@ -204,8 +204,8 @@ TEST(Explorer, OperatorLabelsWaitForTheAnswer) {
   EXPECT_EQ(explorer.scene().observation.stamp, 0.0);  // maps stay on the scene acted on
 }
 
-TEST(Explorer, CompositeAffordancesAreFilteredByTheirRequirements) {
-  // "push" is afforded only where the second feature is 0 (segments 0, 3, 6, 9).
+/// "push" afforded only where the second feature is 0 (segments 0, 3, 6, 9).
+cmm::Model push_on_every_third() {
   cmm::Model push(2, classifier());
   for (int k = 0; k < 5; ++k) {
     const Scene s = describe_scripted(observation(100 + k));
@@ -213,6 +213,11 @@ TEST(Explorer, CompositeAffordancesAreFilteredByTheirRequirements) {
       push.add(s.features.col(static_cast<Eigen::Index>(i)), i % 3 == 0 ? Label::effect : Label::no_effect);
     }
   }
+  return push;
+}
+
+TEST(Explorer, CompositeAffordancesAreFilteredByTheirRequirements) {
+  const cmm::Model push = push_on_every_third();
   AffordanceSpec lift = spec();
   lift.name = "lift";
   lift.primitive = core::Primitive::lift;
@@ -328,6 +333,26 @@ TEST(Explorer, RandomStrategyChoosesUniformly) {
   run(explorer, 30);
   const Eigen::VectorXd d = explorer.choice_distribution();
   for (Eigen::Index i = 0; i < d.size(); ++i) EXPECT_NEAR(d[i], 1.0 / kSegments, 1e-12);
+}
+
+TEST(Explorer, TheRandomBaselineOfACompositeAffordanceIsFilteredLikeTheCmm) {
+  // Only the choice differs from the CMM's: random among what push affords.
+  const cmm::Model push = push_on_every_third();
+  AffordanceSpec lift = spec();
+  lift.name = "lift";
+  lift.primitive = core::Primitive::lift;
+  lift.requires_ = {"push"};
+  ExplorationOptions options;
+  options.strategy = Strategy::random;
+  std::vector<Requirement> requirements;
+  requirements.push_back({"push", push});
+  Explorer explorer = make(lift, 5, options, std::make_unique<ScriptedDetector>(), std::move(requirements));
+  const std::vector<Interaction> done = run(explorer, 40);
+  const Eigen::VectorXd p_push = push.evaluate(explorer.scene().features).probability;
+  EXPECT_TRUE(explorer.choice_distribution().isApprox(p_push / p_push.sum(), 1e-12));
+  int on_pushable = 0;
+  for (const Interaction& i : done) on_pushable += i.action.segment_id % 3 == 0 ? 1 : 0;
+  EXPECT_GE(on_pushable, 36) << "of 40";
 }
 
 }  // namespace
