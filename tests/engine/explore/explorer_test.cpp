@@ -216,12 +216,17 @@ cmm::Model push_on_every_third() {
   return push;
 }
 
-TEST(Explorer, CompositeAffordancesAreFilteredByTheirRequirements) {
-  const cmm::Model push = push_on_every_third();
+AffordanceSpec lift_requiring_push() {
   AffordanceSpec lift = spec();
   lift.name = "lift";
   lift.primitive = core::Primitive::lift;
   lift.requires_ = {"push"};
+  return lift;
+}
+
+TEST(Explorer, CompositeAffordancesAreFilteredByTheirRequirements) {
+  const cmm::Model push = push_on_every_third();
+  const AffordanceSpec lift = lift_requiring_push();
   std::vector<Requirement> requirements;
   requirements.push_back({"push", push});
   Explorer explorer = make(lift, 1, {}, std::make_unique<ScriptedDetector>(), std::move(requirements));
@@ -338,10 +343,7 @@ TEST(Explorer, RandomStrategyChoosesUniformly) {
 TEST(Explorer, TheRandomBaselineOfACompositeAffordanceIsFilteredLikeTheCmm) {
   // Only the choice differs from the CMM's: random among what push affords.
   const cmm::Model push = push_on_every_third();
-  AffordanceSpec lift = spec();
-  lift.name = "lift";
-  lift.primitive = core::Primitive::lift;
-  lift.requires_ = {"push"};
+  const AffordanceSpec lift = lift_requiring_push();
   ExplorationOptions options;
   options.strategy = Strategy::random;
   std::vector<Requirement> requirements;
