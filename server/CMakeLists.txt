@@ -7,15 +7,17 @@ affmap_library(affmap_server
     cli/cmm_command.cpp
     cli/csv.cpp
     cli/runs_command.cpp
-    cli/progress.cpp
+    run/progress.cpp
     cli/run_command.cpp
     cli/experiment_command.cpp
     cli/sim_command.cpp
-    robot_factory.cpp
+    run/robot_factory.cpp
     cli/perception_commands.cpp
     run/run.cpp
     run/csv_outputs.cpp
     run/run_builder.cpp
+    run/open_run.cpp
+    run/run_export.cpp
     run/run_files.cpp
     run/headless.cpp
     run/holdout_evaluation.cpp
@@ -30,7 +32,8 @@ affmap_library(affmap_server
     api/json_input.cpp
     api/ws_messages.cpp
     api/api.cpp
-    api/records_json.cpp
+    api/run_requests.cpp
+    live/records_json.cpp
     live/map_frame.cpp
     live/run_manager.cpp
     live/rviz_maps.cpp

@@ -8,13 +8,16 @@
 
 #include "server/api/api_error.h"
 #include "server/api/json_input.h"
-#include "server/api/records_json.h"
-#include "server/cli/runs_command.h"
+#include "server/api/run_requests.h"
+#include "server/live/records_json.h"
+#include "server/run/run_export.h"
 
 namespace affmap::server::api {
 namespace {
 
 using nlohmann::json;
+using live::event_json;
+using live::sample_json;
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -122,6 +125,9 @@ ApiResponse error_response(const std::exception_ptr& error) {
     std::rethrow_exception(error);
   } catch (const ApiError& e) {
     return json_response(e.status(), e.body());
+  } catch (const live::CommandError& e) {
+    const ApiError a = api_error(e);
+    return json_response(a.status(), a.body());
   } catch (const db::StoreError& e) {
     switch (e.kind()) {
       case db::StoreErrorKind::not_found: return json_response(404, {{"error", "not found"}, {"detail", e.what()}});
@@ -211,7 +217,7 @@ void Api::route(const ApiRequest& request, Respond& respond) {
       return done(std::move(r));
     }
     if (m == "POST") {
-      const json summary = manager_.create(parse_json(request.body), request.origin);
+      const json summary = manager_.create(parse_create_request(parse_json(request.body)), request.origin);
       Respond done = std::move(respond);
       respond = nullptr;
       ApiResponse r = json_response(201, summary);
@@ -346,14 +352,14 @@ void Api::route(const ApiRequest& request, Respond& respond) {
     const std::string format = request.query.count("format") ? request.query.at("format") : std::string("json");
     auto store = readers_->take();
     if (format == "json") {
-      json all = cli::export_json(*store, id);
+      json all = export_json(*store, id);
       all["run"]["summary"] = manager_.summary(id);
       return reply(200, all);
     }
     if (format == "csv") {
       ApiResponse r;
       r.content_type = "text/csv; charset=utf-8";
-      r.body = cli::export_samples_csv(*store, id);
+      r.body = export_samples_csv(*store, id);
       r.headers.push_back({"Content-Disposition", "attachment; filename=\"run-" + std::to_string(id) + "-samples.csv\""});
       Respond done = std::move(respond);
       respond = nullptr;

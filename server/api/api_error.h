@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "server/live/command_error.h"
 
 namespace affmap::server::api {
 
@@ -38,5 +39,15 @@ inline ApiError invalid_field(const std::string& field, const std::string& messa
 }
 inline ApiError not_found(const std::string& what) { return ApiError(404, "not found", what); }
 inline ApiError conflict(const std::string& why) { return ApiError(409, "conflict", why); }
+
+/// The answer to a command the run manager refused: 400, 404, 409 or 503.
+inline ApiError api_error(const live::CommandError& e) {
+  using Kind = live::CommandError::Kind;
+  const int status = e.kind() == Kind::invalid_field ? 400
+                     : e.kind() == Kind::not_found   ? 404
+                     : e.kind() == Kind::conflict    ? 409
+                                                     : 503;
+  return ApiError(status, e.error(), e.detail());
+}
 
 }  // namespace affmap::server::api

@@ -10,7 +10,9 @@
 #include <spdlog/spdlog.h>
 
 #include "engine/core/error.h"
+#include "server/live/rviz_maps.h"
 #include "server/run/headless.h"
+#include "server/run/open_run.h"
 
 namespace affmap::server::cli {
 namespace {
@@ -28,8 +30,18 @@ struct RunArgs {
   std::string strategy;
 };
 
-void run_headless(const RunArgs& args) {
+// A headless run's options as the command line gives them: over ROS, its
+// maps go to RViz too.
+HeadlessOptions command_line_options() {
   HeadlessOptions options;
+  options.listeners.push_back([](const OpenedRun& opened) -> std::unique_ptr<RunListener> {
+    return live::rviz_maps_for(opened.robot(), opened.id().value_or(0), opened.requirements());
+  });
+  return options;
+}
+
+void run_headless(const RunArgs& args) {
+  HeadlessOptions options = command_line_options();
   options.db_path = args.db;
   options.tags = args.tags;
   if (args.resume > 0) {
@@ -113,7 +125,7 @@ void add_runs_resume_command(CLI::App& app) {
   resume->callback([runs, id, iterations, out] {
     const std::string db = runs->get_option("--db")->as<std::string>();
     const std::string dir = out->empty() ? "run-" + std::to_string(*id) : *out;
-    const ReplicationResult result = resume_run(db, *id, *iterations, dir, HeadlessOptions{});
+    const ReplicationResult result = resume_run(db, *id, *iterations, dir, command_line_options());
     if (result.status != "finished") throw Error(result.error);
     spdlog::info("run {}: finished at iteration {}; files in {}", *id, result.iterations, dir);
   });

@@ -11,7 +11,7 @@
 #include "server/api/api.h"
 #include "server/live/run_manager.h"
 #include "server/net/http_server.h"
-#include "server/robot_factory.h"
+#include "server/run/robot_factory.h"
 #include "server/version.h"
 
 namespace affmap::server::cli {

@@ -1,4 +1,5 @@
 #include "server/live/run_manager.h"
+#include "server/live/command_error.h"
 #include "server/live/rviz_maps.h"
 
 #include <sys/resource.h>
@@ -14,17 +15,13 @@
 #include "engine/cmm/model.h"
 #include "engine/explore/experiment_config.h"
 #include "engine/perception/affordances_map.h"
-#include "server/api/api_error.h"
-#include "server/api/json_input.h"
-#include "server/api/records_json.h"
+#include "server/live/records_json.h"
+#include "server/run/open_run.h"
 #include "server/run/run_builder.h"
 #include "server/run/store_listener.h"
 
 namespace affmap::server::live {
 
-using api::ApiError;
-using api::conflict;
-using api::invalid_field;
 using db::RunStatus;
 using Clock = std::chrono::steady_clock;
 
@@ -116,15 +113,32 @@ core::Rgb colour_or(const std::string& text, core::Rgb fallback) {
   }
 }
 
+/// The colours the run's record gives its requirements' layers
+/// ("required_colours"), in the requirements' order (orange for those
+/// without one).
+std::vector<core::Rgb> required_colours(const nlohmann::json& stored,
+                                        const std::vector<engine::explore::Requirement>& requirements) {
+  const nlohmann::json colours = stored.is_object() ? stored.value("required_colours", nlohmann::json::object())
+                                                    : nlohmann::json::object();
+  std::vector<core::Rgb> out;
+  for (const auto& r : requirements) {
+    const nlohmann::json c = colours.is_object() ? colours.value(r.name, nlohmann::json("")) : nlohmann::json("");
+    out.push_back(colour_or(c.is_string() ? c.get<std::string>() : "", {245, 130, 48}));
+  }
+  return out;
+}
+
 }  // namespace
 
 /// Records every choice and every iteration of a live run for subscribers:
 /// its maps, metrics, summary and new events.
 class RunManager::Publisher final : public RunListener {
  public:
-  Publisher(RunManager& manager, std::int64_t id, db::Store& store, std::vector<RequirementModel> extra,
+  Publisher(RunManager& manager, std::int64_t id, db::Store& store,
+            std::vector<engine::explore::Requirement> requirements, std::vector<core::Rgb> colours,
             RvizMaps* rviz)
-      : manager_(manager), id_(id), store_(store), extra_(std::move(extra)), rviz_(rviz) {}
+      : manager_(manager), id_(id), store_(store), requirements_(std::move(requirements)),
+        colours_(std::move(colours)), rviz_(rviz) {}
 
   void on_action(const core::Action& action, const engine::explore::Explorer& explorer) override {
     publish_maps(explorer.iteration() + 1, action, explorer);
@@ -152,13 +166,7 @@ class RunManager::Publisher final : public RunListener {
  private:
   void publish_maps(std::int64_t iteration, const core::Action& action,
                     const engine::explore::Explorer& explorer) {
-    std::vector<ExtraLayer> layers;
-    const auto& features = explorer.scene().features;
-    for (const RequirementModel& r : extra_) {
-      if (features.cols() == 0) break;
-      layers.push_back({r.requirement.name, colour_or(r.colour, {245, 130, 48}),
-                        r.requirement.model.evaluate(features).probability.cast<float>()});
-    }
+    const std::vector<ExtraLayer> layers = requirement_layers(requirements_, explorer, colours_);
     auto maps = MapSource::capture(id_, iteration, explorer, action, layers);
     if (!maps) return;
     if (rviz_) {
@@ -185,7 +193,8 @@ class RunManager::Publisher final : public RunListener {
   RunManager& manager_;
   std::int64_t id_;
   db::Store& store_;
-  std::vector<RequirementModel> extra_;
+  std::vector<engine::explore::Requirement> requirements_;
+  std::vector<core::Rgb> colours_;
   RvizMaps* rviz_;
 };
 
@@ -271,7 +280,7 @@ void RunManager::shutdown() {
 
 RunManager::Entry& RunManager::entry_locked(std::int64_t id) const {
   auto it = entries_.find(id);
-  if (it == entries_.end()) throw api::not_found("no run " + std::to_string(id));
+  if (it == entries_.end()) throw not_found("no run " + std::to_string(id));
   return *it->second;
 }
 
@@ -396,26 +405,17 @@ std::shared_ptr<const MapSource> RunManager::reconstruct_maps(std::int64_t id, s
   for (; at >= 1 && at > iterations - 1000 && !cloud; --at) cloud = store->scene(id, at);
   if (!cloud) return nullptr;
   ++at;
-  const db::RunInfo info = store->run(id);
-  StoredRunConfig stored = parse_stored_run_config(info.config, id);
-  const db::ResumeState resume = store->load_resume(id);
-  if (!resume.model) return nullptr;
-  BuiltRun built = build_run(stored.config, stored.robot, stored.requirements);
-  engine::explore::Explorer& explorer = built.run->explorer();
-  nlohmann::json state = resume.state.at("explorer");
-  state["model"] = resume.model->to_json();
-  explorer.restore(state);
+  StoredRunOpening how;
+  how.restore_robot = false;
+  OpenedRun opened = open_stored_run(*store, id, how);
+  if (opened.next_iteration() == 1) return nullptr;
+  engine::explore::Explorer& explorer = opened.run().explorer();
   core::Observation observation;
   observation.cloud = std::move(*cloud);
   observation.cloud.labels.clear();
   explorer.observe(std::move(observation));
-  const nlohmann::json colours = info.config.value("required_colours", nlohmann::json::object());
-  std::vector<ExtraLayer> layers;
-  for (const auto& r : stored.requirements) {
-    if (explorer.scene().features.cols() == 0) break;
-    layers.push_back({r.name, colour_or(colours.is_object() ? colours.value(r.name, "") : "", {245, 130, 48}),
-                      r.model.evaluate(explorer.scene().features).probability.cast<float>()});
-  }
+  const std::vector<ExtraLayer> layers = requirement_layers(
+      opened.requirements(), explorer, required_colours(opened.stored_config(), opened.requirements()));
   return MapSource::capture(id, at, explorer, std::nullopt, layers);
 }
 
@@ -464,7 +464,7 @@ void RunManager::publish_events(std::int64_t id, db::Store& store) {
   const auto events = store.events(id, after);
   if (events.empty()) return;
   nlohmann::json out = nlohmann::json::array();
-  for (const db::StoredEvent& e : events) out.push_back(api::event_json(e));
+  for (const db::StoredEvent& e : events) out.push_back(event_json(e));
   {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = entries_.find(id);
@@ -475,23 +475,18 @@ void RunManager::publish_events(std::int64_t id, db::Store& store) {
 
 // ---- creating runs ----------------------------------------------------------------
 
-std::vector<RequirementModel> RunManager::resolve_requirements(const nlohmann::json& config_json,
+std::vector<RequirementModel> RunManager::resolve_requirements(const std::map<std::string, RequirementRef>& given,
                                                               const std::vector<std::string>& requires_) {
   std::vector<RequirementModel> out;
-  const nlohmann::json requirements = config_json.value("requirements", nlohmann::json::object());
   for (const std::string& name : requires_) {
     const std::string field = "config.requirements." + name;
-    if (!requirements.is_object() || !requirements.contains(name)) {
+    auto ref = given.find(name);
+    if (ref == given.end()) {
       throw invalid_field(field, "affordance requires " + name + ": give {\"run\": ID} (a " + name +
                                      " run of this server) or {\"model\": {model state}}");
     }
-    api::Fields f(requirements[name], field);
-    const std::optional<std::int64_t> run = f.integer("run", 1, INT64_MAX);
-    const nlohmann::json* model = f.object("model");
-    f.finish();
-    if (run.has_value() == (model != nullptr)) {
-      throw invalid_field(field, "give exactly one of run and model");
-    }
+    const std::optional<std::int64_t>& run = ref->second.run;
+    const nlohmann::json* model = run ? nullptr : &ref->second.model;
     std::optional<engine::cmm::Model> loaded;
     std::string colour;
     if (model) {
@@ -530,15 +525,13 @@ std::vector<RequirementModel> RunManager::resolve_requirements(const nlohmann::j
   return out;
 }
 
-nlohmann::json RunManager::create(const nlohmann::json& body, const std::string& origin) {
-  api::Fields f(body);
-  const std::optional<std::string> preset = f.string("preset", 1, 200);
-  const nlohmann::json* overrides = f.object("config");
-  const std::optional<std::string> name = f.string("name", 1, 200);
-  const auto tags = f.strings("tags", 32, 1, 64);
-  const std::optional<std::string> notes = f.string("notes", 0, 64 * 1024);
-  const bool start_now = f.boolean("start").value_or(false);
-  f.finish();
+nlohmann::json RunManager::create(const CreateRequest& request, const std::string& origin) {
+  const std::optional<std::string>& preset = request.preset;
+  const nlohmann::json* overrides = request.config.is_null() ? nullptr : &request.config;
+  const std::optional<std::string>& name = request.name;
+  const auto& tags = request.tags;
+  const std::optional<std::string>& notes = request.notes;
+  const bool start_now = request.start;
   nlohmann::json config_json;
   if (preset) {
     auto it = preset_configs_.find(*preset);
@@ -560,7 +553,7 @@ nlohmann::json RunManager::create(const nlohmann::json& body, const std::string&
   } catch (const Error& e) {
     throw invalid_field("config", e.what());
   }
-  std::vector<RequirementModel> required = resolve_requirements(config_json, config.affordance.requires_);
+  std::vector<RequirementModel> required = resolve_requirements(request.requirements, config.affordance.requires_);
   std::vector<engine::explore::Requirement> requirements;
   nlohmann::json colours = nlohmann::json::object();
   for (const RequirementModel& r : required) {
@@ -680,7 +673,7 @@ void RunManager::begin(std::int64_t id, const std::string& who, const std::strin
 nlohmann::json RunManager::start(std::int64_t id, const std::string& origin, const std::string& reason) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (shut_down_) throw ApiError(503, "shutting down", "the server is stopping");
+    if (shut_down_) throw shutting_down();
     reap_locked();
     Entry& e = entry_locked(id);
     if (live_.count(id)) throw conflict("run " + std::to_string(id) + " is already live");
@@ -701,7 +694,7 @@ void RunManager::resume(std::int64_t id, const std::string& origin, const std::s
   std::shared_ptr<Live> live;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (shut_down_) throw ApiError(503, "shutting down", "the server is stopping");
+    if (shut_down_) throw shutting_down();
     reap_locked();
     Entry& e = entry_locked(id);
     auto it = live_.find(id);
@@ -878,7 +871,7 @@ void RunManager::relabel(std::int64_t id, std::int64_t iteration, core::Label la
       break;
     }
     if (!sample) {
-      throw api::not_found("run " + std::to_string(id) + " has no sample at iteration " +
+      throw not_found("run " + std::to_string(id) + " has no sample at iteration " +
                            std::to_string(iteration));
     }
     if (sample->record.sample.label == label) {
@@ -892,7 +885,7 @@ void RunManager::relabel(std::int64_t id, std::int64_t iteration, core::Label la
     std::set<db::SampleId> corrected;
     for (const db::LabelCorrection& c : store.label_history(id)) corrected.insert(c.sample_id);
     for (const db::StoredSample& s : store.samples(id, iteration)) {
-      if (s.iteration == iteration) sample = api::sample_json(s, corrected);
+      if (s.iteration == iteration) sample = sample_json(s, corrected);
       break;
     }
     refresh(id, store, false);
@@ -1012,34 +1005,12 @@ void RunManager::work(std::shared_ptr<Live> live) {
     store_options.mark_interrupted = false;
     store = db::Store::open(options_.db_path, store_options);
     try {
-      const db::RunInfo info = store->run(id);
-      StoredRunConfig stored = parse_stored_run_config(info.config, id);
-      const nlohmann::json colours = info.config.value("required_colours", nlohmann::json::object());
-      std::vector<RequirementModel> extra;
-      for (const auto& r : stored.requirements) {
-        extra.push_back({r, colours.is_object() ? colours.value(r.name, "") : ""});
-      }
-      BuiltRun built = build_run(stored.config, stored.robot, stored.requirements);
-      Run& run = *built.run;
-      const db::ResumeState resume = store->load_resume(id);
-      if (resume.model) {
-        nlohmann::json explorer = resume.state.at("explorer");
-        explorer["model"] = resume.model->to_json();
-        run.explorer().restore(explorer);
-        run.robot().restore_state(resume.state.at("robot"));
-      }
-      StoreListener durable(*store, id, run.robot());
-      std::unique_ptr<RvizMaps> rviz;
-      if (stored.robot.kind == RobotChoice::Kind::ros) {
-        try {
-          rviz = std::make_unique<RvizMaps>(id, stored.requirements);
-        } catch (const Error& e) {
-          spdlog::warn("run {}: no maps for RViz: {}", id, e.what());
-        }
-      }
-      Publisher publisher(*this, id, *store, std::move(extra), rviz.get());
-      run.add_listener(&durable);  // first: nothing is shown before it is durable
-      run.add_listener(&publisher);
+      OpenedRun opened = open_stored_run(*store, id, StoredRunOpening{});
+      Run& run = opened.run();
+      std::unique_ptr<RvizMaps> rviz = rviz_maps_for(opened.robot(), id, opened.requirements());
+      Publisher publisher(*this, id, *store, opened.requirements(),
+                          required_colours(opened.stored_config(), opened.requirements()), rviz.get());
+      opened.listen(store.get(), {&publisher});
       {
         std::lock_guard<std::mutex> lock(live->m);
         live->state = Live::State::running;
@@ -1053,8 +1024,8 @@ void RunManager::work(std::shared_ptr<Live> live) {
           live.robot = nullptr;
         }
       } forget_robot{*live};
-      spdlog::info("run {} live at iteration {} of {}", id, resume.next_iteration, stored.config.iterations);
-      const std::int64_t iterations = stored.config.iterations;
+      spdlog::info("run {} live at iteration {} of {}", id, opened.next_iteration(), opened.config().iterations);
+      const std::int64_t iterations = opened.config().iterations;
       for (;;) {
         std::unique_lock<std::mutex> lock(live->m);
         if (!live->commands.empty()) {
@@ -1065,7 +1036,7 @@ void RunManager::work(std::shared_ptr<Live> live) {
           std::exception_ptr error;
           try {
             result = command.apply(*store, run);
-          } catch (const ApiError&) {
+          } catch (const CommandError&) {
             error = std::current_exception();
           } catch (const db::StoreError& e) {
             if (e.kind() != db::StoreErrorKind::invalid && e.kind() != db::StoreErrorKind::not_found) {
@@ -1168,7 +1139,7 @@ void RunManager::work(std::shared_ptr<Live> live) {
           // A physical robot's fault (a silent camera, a missing transform)
           // pauses the run for an operator, when the explorer can take a new
           // scene; anything else fails it.
-          if (stored.robot.kind != RobotChoice::Kind::ros) throw;
+          if (opened.robot().kind != RobotChoice::Kind::ros) throw;
           if (run.explorer().phase() == engine::explore::Phase::acting) {
             // The robot could not act (its primitive server is gone): the
             // target is set aside in this scene, nothing is learnt.

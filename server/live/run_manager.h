@@ -30,9 +30,31 @@
 #include "engine/core/label.h"
 #include "server/live/hub.h"
 #include "server/live/map_frame.h"
-#include "server/robot_factory.h"
+#include "server/run/robot_factory.h"
 
 namespace affmap::server::live {
+
+/// A required affordance's model as a request names it: a run of this
+/// server (its model after its last iteration) or a model state.
+struct RequirementRef {
+  std::optional<std::int64_t> run;
+  nlohmann::json model;  ///< null when `run` is given
+};
+
+/// POST /api/runs, checked for its shape (server/api): what the manager
+/// still checks is what the fields mean (a preset that exists, a config
+/// that builds, a required run of the right affordance).
+struct CreateRequest {
+  std::optional<std::string> preset;
+  /// The config, or what overrides the preset's (null when absent).
+  nlohmann::json config;
+  std::optional<std::string> name;
+  std::optional<std::vector<std::string>> tags;
+  std::optional<std::string> notes;
+  bool start = false;
+  /// config.requirements, by affordance name.
+  std::map<std::string, RequirementRef> requirements;
+};
 
 struct ManagerOptions {
   std::string db_path;
@@ -47,7 +69,7 @@ struct ManagerOptions {
 };
 
 /// A command's answer, called once from whichever thread completes it: the
-/// JSON result, or an error (an api::ApiError, or another affmap::Error).
+/// JSON result, or an error (a CommandError, or another affmap::Error).
 using Reply = std::function<void(nlohmann::json result, std::exception_ptr error)>;
 
 class RunManager {
@@ -70,16 +92,16 @@ class RunManager {
   /// {"runs": [summary, ...]} newest first, serialised (shared until a change).
   std::shared_ptr<const std::string> runs_body() const;
   std::vector<nlohmann::json> summaries() const;
-  /// @throw ApiError 404
+  /// @throw CommandError 404
   nlohmann::json summary(std::int64_t id) const;
-  /// The summary plus config and last action. @throw ApiError 404
+  /// The summary plus config and last action. @throw CommandError 404
   nlohmann::json details(std::int64_t id) const;
   /// {"presets": [...]}
   const nlohmann::json& presets() const { return presets_; }
   /// The run's newest maps: the live ones, or for a run that has not
   /// iterated in this server's life its last stored scene scored by its last
   /// classifier (rebuilt once, then kept); nullptr when none.
-  /// @throw ApiError 404 (unknown run)
+  /// @throw CommandError 404 (unknown run)
   std::shared_ptr<const MapSource> latest_maps(std::int64_t id) const;
   /// Runs in the store; runs live in this server.
   std::size_t run_count() const;
@@ -87,27 +109,27 @@ class RunManager {
   const ManagerOptions& options() const { return options_; }
 
   // ---- commands --------------------------------------------------------------
-  /// POST /api/runs. @return the summary. @throw ApiError 400 naming the field
-  nlohmann::json create(const nlohmann::json& body, const std::string& origin);
-  /// @throw ApiError 404, 409 naming the status
+  /// POST /api/runs. @return the summary. @throw CommandError 400 naming the field
+  nlohmann::json create(const CreateRequest& request, const std::string& origin);
+  /// @throw CommandError 404, 409 naming the status
   nlohmann::json start(std::int64_t id, const std::string& origin, const std::string& reason);
   nlohmann::json pause(std::int64_t id, const std::string& origin, const std::string& reason);
   /// `reply` gets the summary once the run is running again.
-  /// @throw ApiError 404, 409 — before anything is queued
+  /// @throw CommandError 404, 409 — before anything is queued
   void resume(std::int64_t id, const std::string& origin, const std::string& reason, Reply reply);
   nlohmann::json stop(std::int64_t id, const std::string& origin, const std::string& reason);
-  /// PATCH /api/runs/{id}. @throw ApiError 400, 404
+  /// PATCH /api/runs/{id}. @throw CommandError 400, 404
   nlohmann::json annotate(std::int64_t id, const std::optional<std::string>& name,
                           const std::optional<std::vector<std::string>>& tags,
                           const std::optional<std::string>& notes, const std::string& origin);
   /// The operator's answer; `reply` gets the summary once the iteration is durable.
-  /// @throw ApiError 404, 409 (not awaiting a label) — before anything is queued
+  /// @throw CommandError 404, 409 (not awaiting a label) — before anything is queued
   void label(std::int64_t id, core::Label label, const std::string& origin, Reply reply);
   /// Corrects the sample of an iteration; `reply` gets {"sample", "run"}.
-  /// @throw ApiError 404, 409 — when known before queuing
+  /// @throw CommandError 404, 409 — when known before queuing
   void relabel(std::int64_t id, std::int64_t iteration, core::Label label, const std::string& who,
                const std::string& reason, Reply reply);
-  /// @throw ApiError 404, 409 (live)
+  /// @throw CommandError 404, 409 (live)
   void remove(std::int64_t id, const std::string& origin);
 
  private:
@@ -122,15 +144,15 @@ class RunManager {
   void publish_events(std::int64_t id, db::Store& store);
   void spawn(std::int64_t id);
   /// The live run and its stored status.
-  /// @throw ApiError 404; 409 "run N is STATUS" + not_live when it is not live
+  /// @throw CommandError 404; 409 "run N is STATUS" + not_live when it is not live
   std::pair<std::shared_ptr<Live>, std::string> live_run(std::int64_t id, const std::string& not_live) const;
   std::shared_ptr<const MapSource> reconstruct_maps(std::int64_t id, std::int64_t iterations) const;
-  /// @throw ApiError 409 when the robot is a physical one another live run drives
+  /// @throw CommandError 409 when the robot is a physical one another live run drives
   void require_robot_free_locked(std::int64_t id) const;
   void begin(std::int64_t id, const std::string& who, const std::string& command, const std::string& reason);
   void work(std::shared_ptr<Live> live);
   void reap_locked();
-  std::vector<struct RequirementModel> resolve_requirements(const nlohmann::json& config_json,
+  std::vector<struct RequirementModel> resolve_requirements(const std::map<std::string, RequirementRef>& given,
                                                             const std::vector<std::string>& requires_);
 
   ManagerOptions options_;

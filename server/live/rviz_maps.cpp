@@ -1,5 +1,8 @@
 #include "server/live/rviz_maps.h"
 
+#include <spdlog/spdlog.h>
+
+#include "engine/core/error.h"
 #include "engine/explore/explorer.h"
 #include "robot/ros/ros_map_publisher.h"
 
@@ -22,6 +25,17 @@ RvizMaps::RvizMaps(std::int64_t run, std::vector<engine::explore::Requirement> r
     : run_(run), requirements_(std::move(requirements)), publisher_(std::make_unique<robot::ros::RosMapPublisher>()) {}
 
 RvizMaps::~RvizMaps() = default;
+
+std::unique_ptr<RvizMaps> rviz_maps_for(const RobotChoice& robot, std::int64_t run,
+                                        const std::vector<engine::explore::Requirement>& requirements) {
+  if (robot.kind != RobotChoice::Kind::ros) return nullptr;
+  try {
+    return std::make_unique<RvizMaps>(run, requirements);
+  } catch (const Error& e) {
+    spdlog::warn("run {}: no maps for RViz: {}", run, e.what());
+    return nullptr;
+  }
+}
 
 void RvizMaps::publish(const MapSource& maps) {
   for (MapStream stream : {MapStream::relevance, MapStream::choice, MapStream::affordances}) {

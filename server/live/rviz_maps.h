@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "server/live/map_frame.h"
+#include "server/run/robot_factory.h"
 #include "server/run/run.h"
 
 namespace affmap::robot::ros {
@@ -34,7 +35,13 @@ class RvizMaps final : public RunListener {
   std::unique_ptr<robot::ros::RosMapPublisher> publisher_;
 };
 
-/// The requirements' layers of an explorer's current scene.
+/// RViz's maps for a run that drives a robot over ROS; null for any other
+/// robot, and (with a warning) when the ROS master does not answer.
+std::unique_ptr<RvizMaps> rviz_maps_for(const RobotChoice& robot, std::int64_t run,
+                                        const std::vector<engine::explore::Requirement>& requirements);
+
+/// The requirements' layers of an explorer's current scene, in the colours
+/// given (orange for those without one).
 std::vector<ExtraLayer> requirement_layers(const std::vector<engine::explore::Requirement>& requirements,
                                            const engine::explore::Explorer& explorer,
                                            const std::vector<core::Rgb>& colours = {});

@@ -321,6 +321,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       }
     } catch (const api::ApiError& e) {
       send_json({{"op", "error"}, {"error", e.error()}, {"detail", e.detail()}});
+    } catch (const live::CommandError& e) {
+      send_json({{"op", "error"}, {"error", e.error()}, {"detail", e.detail()}});
     } catch (const std::exception& e) {
       send_json({{"op", "error"}, {"error", "internal error"}, {"detail", e.what()}});
     }

@@ -15,7 +15,7 @@
 #include "engine/perception/affordances_map.h"
 #include "engine/perception/cloud_io.h"
 #include "engine/perception/display.h"
-#include "server/robot_factory.h"
+#include "server/run/robot_factory.h"
 
 namespace affmap::server {
 namespace {

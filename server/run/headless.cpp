@@ -6,13 +6,11 @@
 
 #include "db/store.h"
 #include "engine/core/error.h"
-#include "server/cli/progress.h"
 #include "server/run/csv_outputs.h"
 #include "server/run/holdout_evaluation.h"
-#include "server/run/run_builder.h"
+#include "server/run/open_run.h"
+#include "server/run/progress.h"
 #include "server/run/run_files.h"
-#include "server/run/store_listener.h"
-#include "server/live/rviz_maps.h"
 #include "server/version.h"
 
 namespace affmap::server {
@@ -36,51 +34,32 @@ class AccuracyLog final : public RunListener {
   }
 };
 
-/// Maps for RViz while a run drives the robot over ROS (none otherwise, or
-/// with a warning when the master cannot take them).
-std::unique_ptr<RunListener> rviz_maps(const RobotChoice& robot, std::int64_t id,
-                                       const std::vector<engine::explore::Requirement>& requirements) {
-  if (robot.kind != RobotChoice::Kind::ros) return nullptr;
-  try {
-    return std::make_unique<live::RvizMaps>(id, requirements);
-  } catch (const Error& e) {
-    spdlog::warn("no maps for RViz: {}", e.what());
-    return nullptr;
-  }
-}
-
-struct Store {
-  std::unique_ptr<db::Store> store;
-  db::RunId id = 0;
-};
-
-// Runs `built` up to config.iterations, recording into files and the store.
-ReplicationResult drive(const ExperimentConfig& config, BuiltRun& built, const std::string& dir,
-                        const HeadlessOptions& options, Store* store, bool append,
-                        std::unique_ptr<RunListener> rviz) {
-  Run& run = *built.run;
+// Runs `opened` up to its config's iterations, recording into files and
+// the store.
+ReplicationResult drive(OpenedRun& opened, const std::string& dir, const HeadlessOptions& options,
+                        db::Store* store, bool append) {
+  const ExperimentConfig& config = opened.config();
+  Run& run = opened.run();
   CsvOutputs csv(dir, append);
-  cli::Progress progress(config.name + " seed " + std::to_string(config.seed), config.iterations,
-                         10, options.plain_progress);
+  Progress progress(config.name + " seed " + std::to_string(config.seed), config.iterations, 10,
+                    options.plain_progress);
   AccuracyLog accuracy;
+  std::vector<std::unique_ptr<RunListener>> callers;
+  for (const ListenerFactory& make : options.listeners) callers.push_back(make(opened));
+  std::vector<RunListener*> listeners;
+  for (const auto& l : callers) listeners.push_back(l.get());
   std::unique_ptr<HoldoutEvaluation> holdout;
-  std::unique_ptr<StoreListener> durable;
-  if (store) {
-    durable = std::make_unique<StoreListener>(*store->store, store->id, run.robot());
-    run.add_listener(durable.get());  // first: nothing is shown before it is durable
+  std::vector<HeldOutScene> held_out = opened.take_held_out();
+  if (!held_out.empty()) {
+    holdout = std::make_unique<HoldoutEvaluation>(std::move(held_out), dir);
+    listeners.push_back(holdout.get());
   }
-  if (rviz) run.add_listener(rviz.get());
-  if (!built.held_out.empty()) {
-    holdout = std::make_unique<HoldoutEvaluation>(std::move(built.held_out), dir);
-    run.add_listener(holdout.get());
-  }
-  run.add_listener(&csv);
-  run.add_listener(&progress);
-  run.add_listener(&accuracy);
+  listeners.insert(listeners.end(), {&csv, &progress, &accuracy});
+  opened.listen(store, listeners);
   ReplicationResult result;
   result.dir = dir;
   result.status = "finished";
-  if (store) result.run_id = store->id;
+  result.run_id = opened.id();
   try {
     while (run.explorer().iteration() < config.iterations) {
       if (!run.step()) {
@@ -95,11 +74,11 @@ ReplicationResult drive(const ExperimentConfig& config, BuiltRun& built, const s
   }
   if (store) {
     try {
-      store->store->set_status(store->id, result.status == "finished" ? db::RunStatus::finished
-                                                                       : db::RunStatus::failed,
-                               "cli", result.error);
+      store->set_status(*opened.id(), result.status == "finished" ? db::RunStatus::finished
+                                                                 : db::RunStatus::failed,
+                        "cli", result.error);
     } catch (const Error& e) {
-      spdlog::error("run {}: could not record its end in the store: {}", store->id, e.what());
+      spdlog::error("run {}: could not record its end in the store: {}", *opened.id(), e.what());
     }
   }
   result.iterations = run.explorer().iteration();
@@ -108,8 +87,8 @@ ReplicationResult drive(const ExperimentConfig& config, BuiltRun& built, const s
   result.labels_with_truth = accuracy.with_truth;
   result.labels_agreeing = accuracy.agreeing;
   if (holdout) result.holdout_balanced_accuracy = holdout->last().balanced_accuracy;
-  nlohmann::json record = run_record(config, built.description, result.status, result.error, run);
-  if (store) record["run_id"] = store->id;
+  nlohmann::json record = run_record(config, opened.description(), result.status, result.error, run);
+  if (opened.id()) record["run_id"] = *opened.id();
   write_run_json(dir, record);
   if (result.status == "finished") write_maps(dir, run);
   if (options.plots) plot_curves(dir + "/metrics.png", {dir});
@@ -122,47 +101,27 @@ ReplicationResult run_to_folder(const ExperimentConfig& config, const RobotChoic
                                 const std::string& config_dir, const std::string& dir,
                                 const HeadlessOptions& options) {
   std::vector<engine::explore::Requirement> requirements = load_requirements(config, config_dir);
-  std::optional<Store> store;
-  if (!options.db_path.empty()) {
-    store.emplace();
-    store->store = db::Store::open(options.db_path);
-    db::NewRun run;
-    run.name = config.name;
-    run.config = stored_run_config(config, robot, requirements);
-    run.tags = options.tags;
-    run.code_version = std::string(kVersion) + " (" + kRevision + ")";
-    store->id = store->store->create_run(run, "cli");
-    store->store->begin_run(store->id, "cli");
-    spdlog::info("{}: run {} in {}", config.name, store->id, options.db_path);
-  }
-  std::unique_ptr<RunListener> rviz = rviz_maps(robot, store ? store->id : 0, requirements);
-  BuiltRun built = build_run(config, robot, std::move(requirements));
-  return drive(config, built, dir, options, store ? &*store : nullptr, false, std::move(rviz));
+  std::unique_ptr<db::Store> store;
+  if (!options.db_path.empty()) store = db::Store::open(options.db_path);
+  NewRunRecord record;
+  record.name = config.name;
+  record.tags = options.tags;
+  record.code_version = std::string(kVersion) + " (" + kRevision + ")";
+  OpenedRun opened = open_new_run(config, robot, std::move(requirements), store.get(), record, "cli");
+  if (store) spdlog::info("{}: run {} in {}", config.name, *opened.id(), options.db_path);
+  return drive(opened, dir, options, store.get(), false);
 }
 
 ReplicationResult resume_run(const std::string& db_path, db::RunId id, std::int64_t iterations,
                              const std::string& dir, const HeadlessOptions& options) {
-  Store store;
-  store.store = db::Store::open(db_path);
-  store.id = id;
-  const db::RunInfo info = store.store->run(id);
-  StoredRunConfig stored = parse_stored_run_config(info.config, id);
-  ExperimentConfig& config = stored.config;
-  if (iterations > 0) config.iterations = iterations;
-  const RobotChoice& robot = stored.robot;
-  std::vector<engine::explore::Requirement>& requirements = stored.requirements;
-  std::unique_ptr<RunListener> rviz = rviz_maps(robot, id, requirements);
-  BuiltRun built = build_run(config, robot, std::move(requirements));
-  const db::ResumeState resume = store.store->begin_run(id, "cli");
-  if (resume.model) {
-    nlohmann::json explorer = resume.state.at("explorer");
-    explorer["model"] = resume.model->to_json();
-    built.run->explorer().restore(explorer);
-    built.run->robot().restore_state(resume.state.at("robot"));
-  }
-  spdlog::info("{}: resuming run {} at iteration {} of {}", config.name, id, resume.next_iteration,
-               config.iterations);
-  return drive(config, built, dir, options, &store, true, std::move(rviz));
+  std::unique_ptr<db::Store> store = db::Store::open(db_path);
+  StoredRunOpening how;
+  how.begin_as = "cli";
+  how.iterations = iterations;
+  OpenedRun opened = open_stored_run(*store, id, how);
+  spdlog::info("{}: resuming run {} at iteration {} of {}", opened.config().name, id,
+               opened.next_iteration(), opened.config().iterations);
+  return drive(opened, dir, options, store.get(), true);
 }
 
 }  // namespace affmap::server

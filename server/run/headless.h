@@ -4,13 +4,15 @@
 /// its database), as `affmap run`, `affmap runs resume` and `affmap
 /// experiment` do it.
 
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "db/records.h"
 #include "engine/explore/experiment_config.h"
-#include "server/robot_factory.h"
+#include "server/run/robot_factory.h"
 
 namespace affmap::server {
 
@@ -34,6 +36,12 @@ struct ReplicationResult {
   std::optional<db::RunId> run_id;
 };
 
+class OpenedRun;
+
+/// Makes a listener for an opened run (null: none), e.g. maps for RViz when
+/// it drives a robot over ROS.
+using ListenerFactory = std::function<std::unique_ptr<RunListener>(const OpenedRun&)>;
+
 struct HeadlessOptions {
   /// Progress on stderr as plain lines even on a terminal (parallel runs).
   bool plain_progress = false;
@@ -43,6 +51,8 @@ struct HeadlessOptions {
   /// committed before the next action starts.
   std::string db_path;
   std::vector<std::string> tags;
+  /// The caller's listeners, heard after the store's and before the files'.
+  std::vector<ListenerFactory> listeners;
 };
 
 /// Builds the run, runs config.iterations interactions, writes metrics.csv,

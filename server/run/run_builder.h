@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/explore/experiment_config.h"
-#include "server/robot_factory.h"
+#include "server/run/robot_factory.h"
 #include "server/run/holdout_evaluation.h"
 #include "server/run/run.h"
 

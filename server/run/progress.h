@@ -9,7 +9,7 @@
 
 #include "server/run/run.h"
 
-namespace affmap::server::cli {
+namespace affmap::server {
 
 class Progress final : public RunListener {
  public:
@@ -29,4 +29,4 @@ class Progress final : public RunListener {
   std::int64_t first_ = -1;
 };
 
-}  // namespace affmap::server::cli
+}  // namespace affmap::server

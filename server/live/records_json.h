@@ -8,7 +8,7 @@
 
 #include "db/records.h"
 
-namespace affmap::server::api {
+namespace affmap::server::live {
 
 /// A sample of GET /api/runs/{id}/samples.
 /// @param corrected the ids of the run's samples an operator relabelled
@@ -17,4 +17,4 @@ nlohmann::json sample_json(const db::StoredSample& sample, const std::set<db::Sa
 /// An event of GET /api/runs/{id}/events.
 nlohmann::json event_json(const db::StoredEvent& event);
 
-}  // namespace affmap::server::api
+}  // namespace affmap::server::live

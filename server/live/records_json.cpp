@@ -1,6 +1,6 @@
-#include "server/api/records_json.h"
+#include "server/live/records_json.h"
 
-namespace affmap::server::api {
+namespace affmap::server::live {
 
 using nlohmann::json;
 
@@ -34,4 +34,4 @@ json event_json(const db::StoredEvent& e) {
           {"detail", e.event.detail}};
 }
 
-}  // namespace affmap::server::api
+}  // namespace affmap::server::live

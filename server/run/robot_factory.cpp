@@ -1,4 +1,4 @@
-#include "server/robot_factory.h"
+#include "server/run/robot_factory.h"
 
 #include <algorithm>
 #include <filesystem>

@@ -1,10 +1,10 @@
-#include "server/cli/progress.h"
+#include "server/run/progress.h"
 
 #include <unistd.h>
 
 #include <cstdio>
 
-namespace affmap::server::cli {
+namespace affmap::server {
 namespace {
 
 std::string duration(double seconds) {
@@ -59,4 +59,4 @@ void Progress::on_iteration(const IterationReport& r, const engine::explore::Exp
   }
 }
 
-}  // namespace affmap::server::cli
+}  // namespace affmap::server

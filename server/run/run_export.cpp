@@ -1,0 +1,226 @@
+#include "server/run/run_export.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "engine/core/error.h"
+
+namespace affmap::server {
+namespace {
+
+using nlohmann::json;
+
+std::string exact(float value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.9g", static_cast<double>(value));  // float32 round trip
+  return text;
+}
+
+std::string exact(double value) {
+  char text[40];
+  std::snprintf(text, sizeof(text), "%.17g", value);  // double round trip
+  return text;
+}
+
+/// A CSV field: quoted when it holds a comma, a quote or a line break.
+std::string field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
+json stored_run_json(const db::RunInfo& r) {
+  auto optional = [](const std::optional<std::string>& v) { return v ? json(*v) : json(); };
+  return {{"id", r.id},
+          {"name", r.name},
+          {"status", db::to_string(r.status)},
+          {"status_reason", r.status_reason},
+          {"created_at", r.created_at},
+          {"updated_at", r.updated_at},
+          {"started_at", optional(r.started_at)},
+          {"finished_at", optional(r.finished_at)},
+          {"heartbeat_at", optional(r.heartbeat_at)},
+          {"owner", optional(r.owner)},
+          {"iterations", r.iteration_count},
+          {"samples", r.sample_count},
+          {"tags", r.tags},
+          {"notes", r.notes},
+          {"code_version", r.code_version},
+          {"config", r.config}};
+}
+
+namespace {
+
+json sample_json(const db::StoredSample& s) {
+  const db::SampleRecord& r = s.record;
+  json feature = json::array();
+  for (Eigen::Index d = 0; d < r.sample.feature.size(); ++d) {
+    feature.push_back(static_cast<double>(r.sample.feature[d]));
+  }
+  return {{"id", s.id},
+          {"iteration", s.iteration},
+          {"label", core::to_int(r.sample.label)},
+          {"label_source", core::to_string(r.sample.source)},
+          {"primitive", core::to_string(r.action.primitive)},
+          {"target", {r.action.target.x(), r.action.target.y(), r.action.target.z()}},
+          {"normal", {r.action.normal.x(), r.action.normal.y(), r.action.normal.z()}},
+          {"arm", core::to_string(r.action.arm)},
+          {"segment_id", r.action.segment_id},
+          {"outcome", {{"status", core::to_string(r.outcome.status)},
+                       {"reason", r.outcome.reason},
+                       {"arm", core::to_string(r.outcome.arm)},
+                       {"gripper_opening", r.outcome.gripper_opening ? json(*r.outcome.gripper_opening) : json()},
+                       {"duration", r.outcome.duration}}},
+          {"details", r.details},
+          {"created_at", s.created_at},
+          {"feature", feature}};
+}
+
+}  // namespace
+
+json stored_event_json(const db::StoredEvent& e) {
+  return {{"id", e.id},
+          {"at", e.at},
+          {"iteration", e.event.iteration ? json(*e.event.iteration) : json()},
+          {"origin", e.event.origin},
+          {"kind", e.event.kind},
+          {"detail", e.event.detail}};
+}
+
+namespace {
+
+json label_json(const db::LabelCorrection& c) {
+  return {{"id", c.id},           {"sample_id", c.sample_id},
+          {"sample_iteration", c.sample_iteration},
+          {"old_label", core::to_int(c.old_label)},
+          {"new_label", core::to_int(c.new_label)},
+          {"old_source", core::to_string(c.old_source)},
+          {"who", c.who},         {"reason", c.reason},
+          {"at", c.at},           {"at_iteration", c.at_iteration}};
+}
+
+void write_file(const std::string& path, const std::string& text, std::vector<std::string>* written) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw Error(path + ": cannot open for writing");
+  out << text;
+  out.close();
+  if (!out) throw Error(path + ": write failed (disk full?)");
+  written->push_back(path);
+}
+
+std::string samples_csv(const std::vector<db::StoredSample>& samples) {
+  std::ostringstream out;
+  out << "iteration,sample_id,label,label_source,primitive,target_x,target_y,target_z,normal_x,"
+         "normal_y,normal_z,arm,segment_id,outcome_status,outcome_reason,outcome_arm,"
+         "gripper_opening,duration,created_at,details";
+  const Eigen::Index dimension = samples.empty() ? 0 : samples.front().record.sample.feature.size();
+  for (Eigen::Index d = 0; d < dimension; ++d) out << ",f" << d;
+  out << "\n";
+  for (const db::StoredSample& s : samples) {
+    const db::SampleRecord& r = s.record;
+    out << s.iteration << ',' << s.id << ',' << core::to_int(r.sample.label) << ','
+        << core::to_string(r.sample.source) << ',' << core::to_string(r.action.primitive);
+    for (int k = 0; k < 3; ++k) out << ',' << exact(r.action.target[k]);
+    for (int k = 0; k < 3; ++k) out << ',' << exact(r.action.normal[k]);
+    out << ',' << core::to_string(r.action.arm) << ',' << r.action.segment_id << ','
+        << core::to_string(r.outcome.status) << ',' << field(r.outcome.reason) << ','
+        << core::to_string(r.outcome.arm) << ','
+        << (r.outcome.gripper_opening ? exact(*r.outcome.gripper_opening) : "") << ','
+        << exact(r.outcome.duration) << ',' << s.created_at << ',' << field(r.details.dump());
+    for (Eigen::Index d = 0; d < r.sample.feature.size(); ++d) out << ',' << exact(r.sample.feature[d]);
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string metrics_csv(const std::vector<db::StoredMetric>& metrics) {
+  std::string out = "iteration,name,value\n";
+  for (const auto& m : metrics) {
+    out += std::to_string(m.iteration) + "," + field(m.metric.name) + "," +
+           (m.metric.value ? exact(*m.metric.value) : "") + "\n";
+  }
+  return out;
+}
+
+std::string events_csv(const std::vector<db::StoredEvent>& events) {
+  std::string out = "id,at,iteration,origin,kind,detail\n";
+  for (const auto& e : events) {
+    out += std::to_string(e.id) + "," + e.at + "," +
+           (e.event.iteration ? std::to_string(*e.event.iteration) : "") + "," +
+           field(e.event.origin) + "," + field(e.event.kind) + "," + field(e.event.detail.dump()) + "\n";
+  }
+  return out;
+}
+
+std::string labels_csv(const std::vector<db::LabelCorrection>& labels) {
+  std::string out = "id,sample_id,sample_iteration,old_label,new_label,old_source,who,reason,at,at_iteration\n";
+  for (const auto& c : labels) {
+    out += std::to_string(c.id) + "," + std::to_string(c.sample_id) + "," +
+           std::to_string(c.sample_iteration) + "," + std::to_string(core::to_int(c.old_label)) + "," +
+           std::to_string(core::to_int(c.new_label)) + "," + std::string(core::to_string(c.old_source)) +
+           "," + field(c.who) + "," + field(c.reason) + "," + c.at + "," +
+           std::to_string(c.at_iteration) + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+ExportFormat parse_export_format(const std::string& text) {
+  if (text == "csv") return ExportFormat::csv;
+  if (text == "json") return ExportFormat::json;
+  throw Error("unknown export format \"" + text + "\" (expected csv or json)");
+}
+
+json export_json(db::Store& store, db::RunId id) {
+  const db::ResumeState state = store.load_resume(id);  // one consistent read of the run
+  const json model = state.model ? state.model->to_json() : json();
+  json all = {{"run", stored_run_json(state.run)}, {"model", model}};
+  for (const char* key : {"samples", "metrics", "events", "labels"}) all[key] = json::array();
+  for (const auto& s : store.samples(id)) all["samples"].push_back(sample_json(s));
+  for (const auto& m : store.metrics(id)) {
+    all["metrics"].push_back({{"iteration", m.iteration}, {"name", m.metric.name},
+                              {"value", m.metric.value ? json(*m.metric.value) : json()}});
+  }
+  for (const auto& e : store.events(id)) all["events"].push_back(stored_event_json(e));
+  for (const auto& c : store.label_history(id)) all["labels"].push_back(label_json(c));
+  return all;
+}
+
+std::string export_samples_csv(db::Store& store, db::RunId id) {
+  store.run(id);  // not_found for an unknown run
+  return samples_csv(store.samples(id));
+}
+
+std::vector<std::string> export_run(db::Store& store, db::RunId id, ExportFormat format,
+                                    const std::string& out_dir) {
+  const db::ResumeState state = store.load_resume(id);  // one consistent read of the run
+  const auto samples = store.samples(id);
+  const auto metrics = store.metrics(id);
+  const auto events = store.events(id);
+  const auto labels = store.label_history(id);
+  const json model = state.model ? state.model->to_json() : json();
+  std::error_code ec;
+  const std::string base = out_dir + "/run-" + std::to_string(id);
+  std::filesystem::create_directories(format == ExportFormat::csv ? base : out_dir, ec);
+  if (ec) throw Error(out_dir + ": cannot create the folder (" + ec.message() + ")");
+  std::vector<std::string> written;
+  if (format == ExportFormat::json) {
+    write_file(base + ".json", export_json(store, id).dump(1) + "\n", &written);
+    return written;
+  }
+  write_file(base + "/run.json", stored_run_json(state.run).dump(1) + "\n", &written);
+  write_file(base + "/samples.csv", samples_csv(samples), &written);
+  write_file(base + "/metrics.csv", metrics_csv(metrics), &written);
+  write_file(base + "/events.csv", events_csv(events), &written);
+  write_file(base + "/labels.csv", labels_csv(labels), &written);
+  if (state.model) write_file(base + "/model.json", model.dump(1) + "\n", &written);
+  return written;
+}
+
+}  // namespace affmap::server
