@@ -38,3 +38,18 @@ set_tests_properties(affmap_server_fuzz_short PROPERTIES LABELS "server;fuzz" TI
 affmap_test(affmap_server_live_test
   SOURCES live/map_frame_test.cpp
   LINKS affmap_server LABELS server)
+
+# The include-arrow check every server folder's build runs: it passes on the
+# real server/ folders and rejects a file of run/ that includes live/.
+add_test(NAME affmap_server_include_arrows_hold
+  COMMAND ${CMAKE_COMMAND} -DFOLDER=live -DMAY_INCLUDE=run -DROOT=${PROJECT_SOURCE_DIR}/server
+          -DSTAMP=${CMAKE_CURRENT_BINARY_DIR}/arrows_hold.stamp
+          -P ${PROJECT_SOURCE_DIR}/cmake/CheckIncludeArrows.cmake)
+add_test(NAME affmap_server_include_arrows_reject_a_wrong_one
+  COMMAND ${CMAKE_COMMAND} -DFOLDER=run -DMAY_INCLUDE= -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/arrows
+          -DSTAMP=${CMAKE_CURRENT_BINARY_DIR}/arrows_reject.stamp
+          -P ${PROJECT_SOURCE_DIR}/cmake/CheckIncludeArrows.cmake)
+set_tests_properties(affmap_server_include_arrows_hold affmap_server_include_arrows_reject_a_wrong_one
+  PROPERTIES LABELS server)
+set_tests_properties(affmap_server_include_arrows_reject_a_wrong_one PROPERTIES
+  PASS_REGULAR_EXPRESSION "arrows/run/wrong_way.h includes server/live/hub.h: server/run may include only server/\\{run\\}")
