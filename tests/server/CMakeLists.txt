@@ -53,3 +53,11 @@ set_tests_properties(affmap_server_include_arrows_hold affmap_server_include_arr
   PROPERTIES LABELS server)
 set_tests_properties(affmap_server_include_arrows_reject_a_wrong_one PROPERTIES
   PASS_REGULAR_EXPRESSION "arrows/run/wrong_way.h includes server/live/hub.h: server/run may include only server/\\{run\\}")
+
+affmap_test(affmap_server_open_run_test
+  SOURCES run/open_run_test.cpp
+  LINKS affmap_server_run LABELS server)
+
+affmap_test(affmap_server_api_requests_test
+  SOURCES api/run_requests_test.cpp
+  LINKS affmap_server_api LABELS server)
