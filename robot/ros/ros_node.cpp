@@ -12,7 +12,7 @@
 namespace affmap::robot::ros {
 
 void start_node(const std::string& name, double master_timeout) {
-  static std::mutex mutex;
+  static std::mutex mutex;  // guards ros::init (one node per process, several runs may start)
   const std::lock_guard<std::mutex> lock(mutex);
   if (!::ros::isInitialized()) {
     ::ros::M_string remappings;

@@ -191,7 +191,7 @@ std::vector<bool> RolloutTruth::simulate(const World& world, const Scene& scene,
   if (locals_.size() < threads) locals_.resize(threads);
   std::atomic<std::size_t> next{0}, used{0};
   std::exception_ptr failure;
-  std::mutex failure_lock;
+  std::mutex failure_lock;  // guards failure (the first exception of a worker)
   const auto work = [&](Locals& cache) {
     try {
       for (std::size_t t = next++; t < tasks.size(); t = next++) {

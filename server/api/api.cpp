@@ -109,7 +109,7 @@ class Api::Readers {
   }
 
   std::string path_;
-  std::mutex mutex_;
+  std::mutex mutex_;  // guards idle_ (requests borrow and return readers concurrently)
   std::vector<std::unique_ptr<db::Store>> idle_;
 };
 

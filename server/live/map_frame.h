@@ -114,7 +114,7 @@ class MapSource {
   std::vector<core::Rgb> affordance_colour_;
   std::vector<float> affordance_weight_;
 
-  mutable std::mutex cache_mutex_;
+  mutable std::mutex cache_mutex_;  // guards cache_ (every subscriber encodes from the same frame)
   mutable std::map<std::pair<MapStream, std::size_t>, std::shared_ptr<const std::string>> cache_;
 };
 

@@ -160,6 +160,8 @@ class RunManager {
   nlohmann::json presets_;
   std::map<std::string, nlohmann::json> preset_configs_;
 
+  /// Guards entries_, live_, runs_body_ and shut_down_. Lock order:
+  /// writer_mutex_, events_mutex_, mutex_, then a Live::m.
   mutable std::mutex mutex_;
   std::map<std::int64_t, std::unique_ptr<Entry>> entries_;
   std::map<std::int64_t, std::shared_ptr<Live>> live_;
@@ -167,8 +169,10 @@ class RunManager {
   bool shut_down_ = false;
 
   /// The manager's own connection (create, annotate, status of idle runs).
-  std::mutex writer_mutex_;
+  std::mutex writer_mutex_;  // guards writer_ (taken before the others)
   std::unique_ptr<db::Store> writer_;
+  /// Serialises publish_events, so that the events of a run go out once
+  /// each and in order, whichever thread publishes them.
   std::mutex events_mutex_;
 };
 

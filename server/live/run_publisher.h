@@ -1,0 +1,93 @@
+#pragma once
+/// @file
+/// What a live run shows while it runs: after every choice and iteration,
+/// its maps (to the hub's subscribers and, over ROS, to RViz), its metrics,
+/// summary and new events. Part of the run manager (server/live only); the
+/// worker attaches it after the store's listener.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "db/store.h"
+#include "engine/explore/explorer.h"
+#include "server/live/run_manager.h"
+#include "server/live/run_manager_parts.h"
+#include "server/live/rviz_maps.h"
+#include "server/run/store_listener.h"
+
+namespace affmap::server::live {
+
+/// Records every choice and every iteration of a live run for subscribers:
+/// its maps, metrics, summary and new events.
+class RunManager::Publisher final : public RunListener {
+ public:
+  Publisher(RunManager& manager, std::int64_t id, db::Store& store,
+            std::vector<engine::explore::Requirement> requirements, std::vector<core::Rgb> colours,
+            RvizMaps* rviz)
+      : manager_(manager), id_(id), store_(store), requirements_(std::move(requirements)),
+        colours_(std::move(colours)), rviz_(rviz) {}
+
+  void on_action(const core::Action& action, const engine::explore::Explorer& explorer) override {
+    publish_maps(explorer.iteration() + 1, action, explorer);
+  }
+
+  void on_iteration(const IterationReport& report, const engine::explore::Explorer& explorer) override {
+    const auto& interaction = report.interaction;
+    publish_maps(interaction.iteration, interaction.action, explorer);
+    nlohmann::json row = {{"iteration", interaction.iteration}};
+    std::map<std::string, std::optional<double>> values;
+    for (const db::Metric& m : iteration_metrics(report, explorer.scene().size())) {
+      row[m.name] = metric_value(m.value);
+      values[m.name] = m.value;
+    }
+    {
+      std::lock_guard<std::mutex> lock(manager_.mutex_);
+      Entry& e = manager_.entry_locked(id_);
+      e.metrics = std::move(values);
+      e.bootstrapping = explorer.bootstrapping();
+    }
+    manager_.hub_.metrics(id_, nlohmann::json::array({row}));
+    manager_.refresh(id_, store_, false);
+  }
+
+ private:
+  void publish_maps(std::int64_t iteration, const core::Action& action,
+                    const engine::explore::Explorer& explorer) {
+    const std::vector<ExtraLayer> layers = requirement_layers(requirements_, explorer, colours_);
+    auto maps = MapSource::capture(id_, iteration, explorer, action, layers);
+    if (!maps) return;
+    if (rviz_) {
+      try {
+        rviz_->publish(*maps);
+      } catch (const Error& e) {
+        spdlog::warn("run {}: maps for RViz not published: {}", id_, e.what());
+      }
+    }
+    {
+      std::lock_guard<std::mutex> lock(manager_.mutex_);
+      Entry& e = manager_.entry_locked(id_);
+      e.maps = maps;
+      e.last_action = {{"iteration", iteration},
+                       {"target", {action.target.x(), action.target.y(), action.target.z()}},
+                       {"normal", {action.normal.x(), action.normal.y(), action.normal.z()}},
+                       {"segment", action.segment_id},
+                       {"primitive", core::to_string(action.primitive)},
+                       {"arm", core::to_string(action.arm)}};
+    }
+    manager_.hub_.maps(id_, maps);
+  }
+
+  RunManager& manager_;
+  std::int64_t id_;
+  db::Store& store_;
+  std::vector<engine::explore::Requirement> requirements_;
+  std::vector<core::Rgb> colours_;
+  RvizMaps* rviz_;
+};
+
+}  // namespace affmap::server::live
