@@ -71,6 +71,7 @@ affmap_server_folder(live
     live/map_frame.cpp
     live/records_json.cpp
     live/run_manager.cpp
+    live/run_worker.cpp
     live/rviz_maps.cpp
   LINKS affmap_server_run)
 
@@ -90,6 +91,9 @@ affmap_server_folder(net
   SOURCES
     net/static_files.cpp
     net/access.cpp
+    net/net_parts.cpp
+    net/ws_session.cpp
+    net/http_session.cpp
     net/http_server.cpp
   LINKS affmap_server_api Boost::headers)
 

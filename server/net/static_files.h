@@ -42,7 +42,7 @@ class StaticFiles {
     StaticFile file;
   };
   std::string root_;  // canonical, empty when absent
-  std::mutex mutex_;
+  std::mutex mutex_;  // guards cache_ (HTTP threads read files concurrently)
   std::map<std::string, Cached> cache_;
 };
 
