@@ -64,10 +64,6 @@ class ReplayRobot final : public Robot {
   /// Per-point truth of "push" from a replayed cloud's labels: objects afford it.
   std::vector<std::uint8_t> push_truth(const std::vector<std::uint32_t>& labels) const;
 
-  std::size_t scene_count() const { return scenes_.size(); }
-  /// Index of the scene last served.
-  std::size_t scene_index() const { return index_; }
-
  private:
   std::vector<core::Cloud> scenes_;
   ReplayOptions options_;

@@ -2,26 +2,6 @@
 
 namespace affmap::engine::perception::internal {
 
-pcl::PointCloud<pcl::PointXYZRGBA>::Ptr to_pcl_rgba(const core::Cloud& cloud) {
-  pcl::PointCloud<pcl::PointXYZRGBA>::Ptr out(new pcl::PointCloud<pcl::PointXYZRGBA>);
-  out->resize(cloud.size());
-  out->width = cloud.width;
-  out->height = cloud.height;
-  out->is_dense = false;
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const core::Point& p = cloud.points[i];
-    pcl::PointXYZRGBA& q = (*out)[i];
-    q.x = p.x;
-    q.y = p.y;
-    q.z = p.z;
-    q.r = p.r;
-    q.g = p.g;
-    q.b = p.b;
-    q.a = 255;
-  }
-  return out;
-}
-
 pcl::PointCloud<pcl::PointXYZRGBA>::Ptr to_pcl_rgba_valid(const core::Cloud& cloud,
                                                           std::vector<std::uint32_t>& source,
                                                           pcl::PointCloud<pcl::PointXYZRGBA>::Ptr& reuse) {

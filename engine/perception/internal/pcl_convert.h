@@ -10,9 +10,6 @@
 
 namespace affmap::engine::perception::internal {
 
-/// Same size and organisation; invalid points stay NaN; alpha = 255.
-pcl::PointCloud<pcl::PointXYZRGBA>::Ptr to_pcl_rgba(const core::Cloud& cloud);
-
 /// Only the valid points, in order (alpha = 255); source receives the index in
 /// `cloud` of each output point (ascending). Written into `reuse` (its storage
 /// kept) when nobody else holds it, else into a new cloud; returns that cloud.
