@@ -88,6 +88,19 @@ std::unique_ptr<Store> Store::open(const std::string& path, const StoreOptions& 
 
 std::unique_ptr<Store> Store::open_reader(const std::string& path, const StoreOptions& options) {
   options.validate();
+  // Reading never creates: say plainly that nothing is there (SQLite's own
+  // "unable to open database file" sends people looking at permissions).
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    const std::string folder = std::filesystem::path(path).parent_path().string();
+    if (!folder.empty() && !std::filesystem::is_directory(folder, ec)) {
+      throw StoreError(StoreErrorKind::cannot_open,
+                       path + ": no store there: the folder " + folder + " does not exist");
+    }
+    throw StoreError(StoreErrorKind::cannot_open,
+                     path + ": no store there (no such file; a run with --db FILE, or affmap serve "
+                            "--db FILE, creates one)");
+  }
   int version = 0;
   auto c = open_checked_reader(path, options, &version);
   const int latest = internal::migrations().back().version;

@@ -188,6 +188,17 @@ TEST(Store, ReaderSeesTheRunsAndRefusesToWrite) {
     FAIL();
   } catch (const StoreError& e) {
     EXPECT_EQ(e.kind(), StoreErrorKind::cannot_open);
+    EXPECT_EQ(std::string(e.what()), dir.file("missing.db") +
+                                         ": no store there (no such file; a run with --db FILE, or "
+                                         "affmap serve --db FILE, creates one)");
+  }
+  try {
+    Store::open_reader(dir.file("nowhere/missing.db"));
+    FAIL();
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.kind(), StoreErrorKind::cannot_open);
+    EXPECT_EQ(std::string(e.what()), dir.file("nowhere/missing.db") + ": no store there: the folder " +
+                                         dir.file("nowhere") + " does not exist");
   }
 }
 
