@@ -158,7 +158,10 @@ class Store {
 
   // ---- reads -----------------------------------------------------------------
 
-  /// All runs, newest first, with their iteration and sample counts.
+  /// All runs, newest first, with their iteration and sample counts. On a
+  /// store opened read-only, which cannot mark anything, a run left
+  /// `running` by a process that is gone reads `interrupted` (as the next
+  /// writer will record it); the same for find_run() and run().
   std::vector<RunInfo> list_runs();
   std::optional<RunInfo> find_run(RunId id);
   /// @throw StoreError not_found naming the id
@@ -195,6 +198,8 @@ class Store {
   void require_writer(const char* what) const;
   void mark_interrupted();
   void require_owner(const RunInfo& run, const char* what) const;
+  /// A run as a read-only store shows it (see list_runs()).
+  RunInfo as_seen(RunInfo run) const;
 
   std::unique_ptr<internal::Connection> connection_;
   StoreOptions options_;

@@ -202,13 +202,26 @@ std::vector<RunInfo> Store::list_runs() {
   }
   std::vector<RunInfo> runs;
   for (RunId id : ids) {
-    if (auto run = internal::read_run(*connection_, id)) runs.push_back(std::move(*run));
+    if (auto run = internal::read_run(*connection_, id)) runs.push_back(as_seen(std::move(*run)));
   }
   return runs;
 }
 
-std::optional<RunInfo> Store::find_run(RunId id) { return internal::read_run(*connection_, id); }
+std::optional<RunInfo> Store::find_run(RunId id) {
+  std::optional<RunInfo> run = internal::read_run(*connection_, id);
+  if (run) run = as_seen(std::move(*run));
+  return run;
+}
 
-RunInfo Store::run(RunId id) { return internal::require_run(*connection_, id); }
+RunInfo Store::run(RunId id) { return as_seen(internal::require_run(*connection_, id)); }
+
+RunInfo Store::as_seen(RunInfo run) const {
+  if (!read_only_ || run.status != RunStatus::running) return run;
+  if (run.owner && internal::process_alive(*run.owner)) return run;
+  run.status = RunStatus::interrupted;
+  run.status_reason = "its process (" + run.owner.value_or("unknown") +
+                      ") stopped without closing it (not yet recorded: the store is open read-only)";
+  return run;
+}
 
 }  // namespace affmap::db

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <mutex>
+#include <optional>
 #include <sstream>
 
 namespace affmap::db::internal {
@@ -17,28 +19,47 @@ std::string host_name() {
   return name;
 }
 
-/// Field 22 of /proc/PID/stat (start time in clock ticks since boot), or ""
-/// when there is no such process.
-std::string start_ticks(long pid) {
+struct ProcessStat {
+  char state = '?';         // field 3: R, S, D, Z (zombie), X (dead)...
+  std::string start_ticks;  // field 22: start time in clock ticks since boot
+};
+
+/// Fields 3 and 22 of /proc/PID/stat, or nullopt when there is no such process.
+std::optional<ProcessStat> process_stat(long pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
   std::string stat;
-  if (!in || !std::getline(in, stat)) return "";
+  if (!in || !std::getline(in, stat)) return std::nullopt;
   // The command name (field 2) may hold spaces: fields restart after ')'.
   const auto close = stat.rfind(')');
-  if (close == std::string::npos) return "";
+  if (close == std::string::npos) return std::nullopt;
   std::istringstream fields(stat.substr(close + 2));
+  ProcessStat out;
   std::string field;
   for (int i = 3; i <= 22 && fields >> field; ++i) {
-    if (i == 22) return field;
+    if (i == 3) out.state = field.empty() ? '?' : field[0];
+    if (i == 22) {
+      out.start_ticks = field;
+      return out;
+    }
   }
-  return "";
+  return std::nullopt;
 }
 
 }  // namespace
 
 const std::string& this_process_token() {
-  static const std::string token = host_name() + ":" + std::to_string(getpid()) + ":" +
-                                   start_ticks(static_cast<long>(getpid()));
+  // Computed again in a forked child, which would otherwise inherit its
+  // parent's token and write as if it were the parent.
+  static std::mutex mutex;
+  static std::string token;
+  static pid_t token_pid = 0;
+  std::lock_guard<std::mutex> lock(mutex);  // guards token and token_pid
+  const pid_t pid = getpid();
+  if (pid != token_pid) {
+    token = host_name() + ":" + std::to_string(pid) + ":" +
+            process_stat(static_cast<long>(pid)).value_or(ProcessStat{}).start_ticks;
+    token_pid = pid;
+  }
   return token;
 }
 
@@ -53,8 +74,11 @@ bool process_alive(const std::string& token) {
   } catch (...) {
     return false;
   }
-  const std::string ticks = start_ticks(pid);
-  return !ticks.empty() && ticks == token.substr(last + 1);
+  // A killed process stays a zombie until its parent reaps it: it writes
+  // nothing any more, so it is as gone as one that was reaped.
+  const std::optional<ProcessStat> stat = process_stat(pid);
+  return stat && stat->state != 'Z' && stat->state != 'X' && !stat->start_ticks.empty() &&
+         stat->start_ticks == token.substr(last + 1);
 }
 
 std::string utc_now() {

@@ -12,6 +12,7 @@ affmap_test(affmap_db_test
     store_resume_test.cpp
     store_faults_test.cpp
     store_concurrency_test.cpp
+    store_owner_test.cpp
   LINKS affmap_db SQLite::SQLite3 Threads::Threads
   LABELS db)
 
