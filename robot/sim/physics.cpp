@@ -515,7 +515,10 @@ Raise grasp_and_raise(World& world, const Scene& scene, const PhysicsOptions& o,
   const Eigen::Vector3d top = raise.closed + Eigen::Vector3d(0.0, 0.0, rise);
   arm_motion.go({raise.closed, top}, watch);
   arm_motion.hold(quick ? 0.05 : 0.3, watch);
-  raise.opening = world.opening();
+  // Pads closed on each other interpenetrate by a few micrometres in the
+  // contact solver: what the gripper's encoder would read is 0, not the
+  // slightly negative sum of the two slides.
+  raise.opening = std::max(0.0, world.opening());
   raise.short_by = top.z() - world.position(Effector::gripper).z();
   return raise;
 }

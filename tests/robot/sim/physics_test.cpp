@@ -194,6 +194,27 @@ TEST(Physics, LiftInTheMiddleOfABowlClosesOnNothing) {
   EXPECT_EQ(inside.status, core::OutcomeStatus::executed) << inside.reason;
   ASSERT_TRUE(inside.gripper_opening.has_value());
   EXPECT_LT(*inside.gripper_opening, kLiftedThreshold);
+  EXPECT_GE(*inside.gripper_opening, 0.0);
+}
+
+TEST(Physics, AGripperClosedOnNothingReadsZeroNotANegativeOpening) {
+  // Pads that meet read about 2 µm here; closing while the arm moves, they
+  // can interpenetrate in the contact solver and the slides sum to a few
+  // micrometres below 0, which failed 4 of 16 lift runs on the evaluation
+  // scenes. The opening reported is what an encoder reads: never below 0,
+  // and below the lifted threshold when nothing is held.
+  int closed_on_nothing = 0;
+  for (float x = 0.40f; x <= 0.62f; x += 0.04f) {
+    for (float y = -0.20f; y <= 0.10f; y += 0.06f) {
+      SimRobot robot(load_scene(scene_path("tabletop")), SimOptions{});
+      const core::Outcome lift = robot.execute(
+          action_at(robot, Primitive::lift, Eigen::Vector3f(x, y, 0.72f), Eigen::Vector3f::UnitZ()));
+      if (!lift.gripper_opening) continue;
+      EXPECT_GE(*lift.gripper_opening, 0.0) << "lift at " << x << ", " << y;
+      closed_on_nothing += *lift.gripper_opening < kLiftedThreshold;
+    }
+  }
+  EXPECT_GT(closed_on_nothing, 10);
 }
 
 /// A table, a light cube and a heavy block (6 kg of iron, 5 cm wide).
