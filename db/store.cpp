@@ -118,6 +118,13 @@ std::unique_ptr<Store> Store::open_reader(const std::string& path, const StoreOp
   return std::unique_ptr<Store>(new Store(std::move(c), options, true));
 }
 
+std::vector<RunId> Store::sweep_interrupted() {
+  require_writer("mark interrupted runs");
+  const std::size_t before = interrupted_.size();
+  mark_interrupted();
+  return std::vector<RunId>(interrupted_.begin() + static_cast<std::ptrdiff_t>(before), interrupted_.end());
+}
+
 void Store::mark_interrupted() {
   std::vector<std::pair<RunId, std::string>> live;
   {

@@ -188,6 +188,11 @@ class Store {
   std::string integrity_check();
   /// Runs this open() marked interrupted.
   const std::vector<RunId>& interrupted_at_open() const { return interrupted_; }
+  /// Marks interrupted, now, the runs left `running` by a process that is
+  /// gone (as open() does), e.g. one killed after this store was opened.
+  /// @return the runs it marked
+  /// @throw StoreError invalid on a read-only store
+  std::vector<RunId> sweep_interrupted();
   const std::string& path() const;
   bool read_only() const { return read_only_; }
   const StoreOptions& options() const { return options_; }

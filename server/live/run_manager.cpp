@@ -536,8 +536,23 @@ nlohmann::json RunManager::start(std::int64_t id, const std::string& origin, con
   return summary(id);
 }
 
+void RunManager::recheck_owner(std::int64_t id) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = entries_.find(id);
+    if (it == entries_.end() || live_.count(id) || it->second->info.status != RunStatus::running) return;
+  }
+  std::lock_guard<std::mutex> wlock(writer_mutex_);
+  for (db::RunId marked : writer_->sweep_interrupted()) {
+    spdlog::warn("run {}: its process is gone; marked interrupted", marked);
+    if (marked != id) refresh(marked, *writer_, true);
+  }
+  refresh(id, *writer_, true);  // another server may have marked it already
+}
+
 void RunManager::resume(std::int64_t id, const std::string& origin, const std::string& reason, Reply reply) {
   const std::string who = command_origin(origin);
+  recheck_owner(id);
   std::shared_ptr<Live> live;
   {
     std::lock_guard<std::mutex> lock(mutex_);

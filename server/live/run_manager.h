@@ -152,6 +152,10 @@ class RunManager {
   void begin(std::int64_t id, const std::string& who, const std::string& command, const std::string& reason);
   void work(std::shared_ptr<Live> live);
   void reap_locked();
+  /// A run the store says is `running` but this server does not drive:
+  /// marks it interrupted when its owner is gone (killed, even unreaped),
+  /// so that no crash leaves a run that cannot be resumed.
+  void recheck_owner(std::int64_t id);
   std::vector<struct RequirementModel> resolve_requirements(const std::map<std::string, RequirementRef>& given,
                                                             const std::vector<std::string>& requires_);
 

@@ -1,7 +1,8 @@
 // A run left `running` by a process that is gone: killed and reaped, or
 // killed and not yet reaped (a zombie, as a server's child is until its
 // parent waits for it). Readers show it interrupted; the next writer marks
-// it and lets it be resumed.
+// it (at open, or on a sweep of a store opened before) and lets it be
+// resumed.
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -59,9 +60,15 @@ TEST(StoreOwner, AKilledOwnerIsGoneEvenBeforeItIsReaped) {
   Store::open(path, testing::test_options());  // create the file
   const Owner owner = start_owner(path);
   ASSERT_TRUE(internal::process_alive(owner.token));
+  // A writer opened while the owner lives (a server already up) marks
+  // nothing at open, and nothing on a sweep yet.
+  auto early = Store::open(path, testing::test_options());
+  EXPECT_TRUE(early->interrupted_at_open().empty());
+  EXPECT_TRUE(early->sweep_interrupted().empty());
   {
     auto reader = Store::open_reader(path);
     EXPECT_EQ(reader->run(owner.run).status, RunStatus::running);  // its owner lives
+    EXPECT_THROW(reader->sweep_interrupted(), StoreError);
   }
   ASSERT_EQ(kill(owner.pid, SIGKILL), 0);
   // Not reaped yet: wait until the kernel has made it a zombie.
@@ -78,12 +85,12 @@ TEST(StoreOwner, AKilledOwnerIsGoneEvenBeforeItIsReaped) {
     ASSERT_EQ(reader->list_runs().size(), 1u);
     EXPECT_EQ(reader->list_runs()[0].status, RunStatus::interrupted);
   }
-  {
-    // The next writer records it and may take the run again.
-    auto writer = Store::open(path, testing::test_options());
-    EXPECT_EQ(writer->run(owner.run).status, RunStatus::interrupted);
-    EXPECT_NO_THROW(writer->begin_run(owner.run, "test"));
-  }
+  // The writer that was already open finds it gone on its next sweep, and
+  // may take the run again.
+  EXPECT_EQ(early->sweep_interrupted(), std::vector<RunId>{owner.run});
+  EXPECT_EQ(early->run(owner.run).status, RunStatus::interrupted);
+  EXPECT_TRUE(early->sweep_interrupted().empty());
+  EXPECT_NO_THROW(early->begin_run(owner.run, "test"));
   waitpid(owner.pid, nullptr, 0);
 }
 

@@ -13,6 +13,7 @@ import http.client
 import json
 import os
 import re
+import signal
 import sqlite3
 import sys
 import time
@@ -594,6 +595,48 @@ class RestartTest(unittest.TestCase):
             self.assertIn("resumed", [e["kind"] for e in events])
         finally:
             again.stop()
+
+    def test_a_killed_unreaped_owner_leaves_its_runs_resumable(self):
+        # Server A drives a run; server B on the same store sees it running
+        # and may not take it. A is killed and left a zombie (never waited
+        # for): B's resume finds the owner gone, and so does a server C
+        # opened meanwhile.
+        first = Server(AFFMAP).start()
+        second = third = None
+        try:
+            r = first.post("/api/runs", {"preset": "push", "config": {"iterations": 200}, "start": True})
+            self.assertEqual(r.status_code, 201, r.text)
+            rid = r.json()["id"]
+            first.wait_for(rid, lambda r: r["iteration"] >= 2, what="2 iterations")
+            second = Server(AFFMAP, db=first.db, token=first.token).start()
+            self.assertEqual(second.run(rid)["status"], "running")
+            r = second.post("/api/runs/%d/resume" % rid)
+            self.assertEqual(r.status_code, 409, r.text)  # its owner lives
+            pid = first.process.pid
+            os.kill(pid, signal.SIGKILL)
+            deadline = time.time() + 10
+            while time.time() < deadline:  # a zombie: killed, not reaped
+                with open("/proc/%d/stat" % pid) as f:
+                    if f.read().rsplit(")", 1)[1].split()[0] == "Z":
+                        break
+                time.sleep(0.05)
+            else:
+                self.fail("server A did not become a zombie")
+            third = Server(AFFMAP, db=first.db, token=first.token).start()
+            self.assertEqual(third.run(rid)["status"], "interrupted")
+            third.stop()
+            third = None
+            r = second.post("/api/runs/%d/resume" % rid)
+            self.assertEqual(r.status_code, 200, r.text)
+            resumed = second.wait_for(rid, lambda r: r["live"] and r["status"] == "running", what="resumed")
+            self.assertGreaterEqual(resumed["iteration"], 2)
+            self.assertEqual(second.post("/api/runs/%d/stop" % rid).status_code, 202)
+            second.wait_for(rid, lambda r: r["status"] == "stopped", what="stopped")
+        finally:
+            first.kill()  # reaps it
+            for s in (second, third):
+                if s:
+                    s.stop()
 
 
 if __name__ == "__main__":
