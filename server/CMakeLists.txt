@@ -68,6 +68,7 @@ affmap_server_folder(run
 affmap_server_folder(live
   MAY_INCLUDE run
   SOURCES
+    live/client_paths.cpp
     live/map_frame.cpp
     live/records_json.cpp
     live/run_manager.cpp

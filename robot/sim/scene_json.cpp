@@ -404,4 +404,13 @@ std::string scene_path(const std::string& name) {
   return std::string(AFFMAP_SCENES_DIR) + "/" + name + ".json";
 }
 
+bool is_scene_file(const std::string& scene) {
+  return scene.find('/') != std::string::npos ||
+         (scene.size() > 5 && scene.compare(scene.size() - 5, 5, ".json") == 0);
+}
+
+std::string scene_file(const std::string& scene) {
+  return is_scene_file(scene) ? scene : scene_path(scene);
+}
+
 }  // namespace affmap::robot::sim

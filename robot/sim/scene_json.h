@@ -55,4 +55,12 @@ Scene load_scene(const std::string& path);
 /// (AFFMAP_SOURCE_DIR at build time) or the AFFMAP_SCENES directory when set.
 std::string scene_path(const std::string& name);
 
+/// Whether a scene as a config or command line names it is a path to a file
+/// (it holds a '/' or ends in ".json") rather than a name from the scenes
+/// folder.
+bool is_scene_file(const std::string& scene);
+/// The file a scene name or path stands for: scene_path(name) for a name,
+/// the path itself otherwise.
+std::string scene_file(const std::string& scene);
+
 }  // namespace affmap::robot::sim

@@ -209,8 +209,7 @@ std::vector<int> SimRobot::object_labels(const core::Cloud& cloud) const {
 }
 
 std::unique_ptr<SimRobot> make_sim_robot(const std::string& scene, const SimOptions& options) {
-  const bool is_path = scene.size() > 5 && scene.compare(scene.size() - 5, 5, ".json") == 0;
-  return std::make_unique<SimRobot>(load_scene(is_path ? scene : scene_path(scene)), options);
+  return std::make_unique<SimRobot>(load_scene(scene_file(scene)), options);
 }
 
 }  // namespace affmap::robot::sim

@@ -123,7 +123,7 @@ class SimRobot final : public Robot, public GroundTruth {
 };
 
 /// A SimRobot at a scene given by name ("kitchen": configs/scenes/kitchen.json,
-/// see scene_path()) or by the path of a .json file.
+/// see scene_file()) or by a path to a scene file.
 /// @throw affmap::Error when the scene cannot be loaded or the options do not validate
 std::unique_ptr<SimRobot> make_sim_robot(const std::string& scene, const SimOptions& options = {});
 

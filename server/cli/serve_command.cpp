@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <memory>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
@@ -25,6 +27,7 @@ struct ServeArgs {
   std::string robot = "sim";
   std::string web = std::string(AFFMAP_SOURCE_DIR) + "/web";
   std::string presets = std::string(AFFMAP_SOURCE_DIR) + "/configs/experiments";
+  std::vector<std::string> data;
   int threads = 2;
   double label_timeout = 0;
   double idle_timeout = 20;
@@ -54,6 +57,7 @@ void serve(const ServeArgs& args) {
   manager_options.db_path = args.db;
   manager_options.presets_dir = args.presets;
   manager_options.robot = parse_robot_choice(args.robot);
+  for (const std::string& dir : args.data) manager_options.data_roots.emplace_back(dir);
   manager_options.label_timeout_s = args.label_timeout;
   manager_options.code_version = std::string(kVersion) + " (" + kRevision + ")";
 
@@ -71,6 +75,9 @@ void serve(const ServeArgs& args) {
     live::RunManager manager(manager_options, server);
     api::Api api(manager, kVersion, kRevision);
     server.listen(manager, api);
+    std::string roots;
+    for (const auto& root : manager.options().data_roots) roots += (roots.empty() ? "" : ", ") + root.string();
+    spdlog::info("clients' configs may name files under {}", roots);
     const std::string host = args.bind == "0.0.0.0" ? "127.0.0.1" : args.bind;
     std::printf("affmap: serving http://%s:%u/?token=%s  (database %s, robot %s)\n", host.c_str(),
                 static_cast<unsigned>(server.port()), token.c_str(), args.db.c_str(), args.robot.c_str());
@@ -95,6 +102,9 @@ void add_serve_command(CLI::App& app) {
   cmd->add_option("--robot", args->robot, "sim, replay[:DIR] (recorded clouds), ros[:CONFIG] (the PR2 over ROS1) or bag:FILE")->capture_default_str();
   cmd->add_option("--web", args->web, "the dashboard's folder")->capture_default_str();
   cmd->add_option("--presets", args->presets, "folder of experiment presets")->capture_default_str();
+  cmd->add_option("--data", args->data,
+                  "a folder whose files (scenes, recorded clouds) clients' run configs may name; repeatable "
+                  "(default: the project's configs/ and the store's folder)");
   cmd->add_option("--threads", args->threads, "I/O threads")->capture_default_str()->check(CLI::Range(1, 64));
   cmd->add_option("--label-timeout", args->label_timeout,
                   "seconds a run waits for an operator's label before pausing (0: forever)")

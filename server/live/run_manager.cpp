@@ -1,4 +1,6 @@
 #include "server/live/run_manager.h"
+
+#include "server/live/client_paths.h"
 #include "server/live/run_manager_parts.h"
 #include "server/live/command_error.h"
 #include "server/live/rviz_maps.h"
@@ -48,6 +50,8 @@ nlohmann::json affordance_layers(const nlohmann::json& stored) {
 // ---- construction ------------------------------------------------------------
 
 RunManager::RunManager(ManagerOptions options, Hub& hub) : options_(std::move(options)), hub_(hub) {
+  options_.data_roots = resolved_data_roots(
+      options_.data_roots.empty() ? default_data_roots(options_.db_path) : options_.data_roots);
   writer_ = db::Store::open(options_.db_path);
   for (db::RunId id : writer_->interrupted_at_open()) {
     spdlog::warn("run {} was interrupted (its process is gone): resume it to continue", id);
@@ -374,7 +378,10 @@ std::vector<RequirementModel> RunManager::resolve_requirements(const std::map<st
 
 nlohmann::json RunManager::create(const CreateRequest& request, const std::string& origin) {
   const std::optional<std::string>& preset = request.preset;
-  const nlohmann::json* overrides = request.config.is_null() ? nullptr : &request.config;
+  // The files the client's part of the config names, checked before any is read.
+  nlohmann::json client_config = request.config;
+  confine_client_paths(client_config, options_.data_roots);
+  const nlohmann::json* overrides = client_config.is_null() ? nullptr : &client_config;
   const std::optional<std::string>& name = request.name;
   const auto& tags = request.tags;
   const std::optional<std::string>& notes = request.notes;

@@ -14,6 +14,7 @@
 
 #include <condition_variable>
 #include <cstdint>
+#include <filesystem>
 #include <deque>
 #include <functional>
 #include <map>
@@ -62,6 +63,9 @@ struct ManagerOptions {
   std::string presets_dir;
   /// The robot runs use ("sim": each run has its own simulated world).
   RobotChoice robot;
+  /// The folders whose files a client's config may name (client_paths.h);
+  /// empty: default_data_roots(db_path).
+  std::vector<std::filesystem::path> data_roots;
   /// Seconds a run waits for an operator's label before it pauses (0: forever).
   double label_timeout_s = 0;
   /// affmap version and revision, kept with each run.

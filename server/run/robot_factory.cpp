@@ -45,9 +45,7 @@ BuiltRobot build_sim(const nlohmann::json& settings, const std::string& affordan
   }
   options.seed = seed;
   // A name from configs/scenes, or a path to a scene file.
-  const bool is_path = scene.find('/') != std::string::npos ||
-                       (scene.size() > 5 && scene.compare(scene.size() - 5, 5, ".json") == 0);
-  const std::string path = is_path ? scene : robot::sim::scene_path(scene);
+  const std::string path = robot::sim::scene_file(scene);
   auto sim = std::make_unique<robot::sim::SimRobot>(robot::sim::load_scene(path), options);
   robot::sim::SimRobot* truth_source = sim.get();
   if (affordance != "push" && affordance != "press" && affordance != "lift") {

@@ -281,6 +281,47 @@ class BadInputTest(ServerTest):
         run_async(go())
         self.assertEqual(self.server.get("/api/health").status_code, 200)
 
+    def test_configs_name_files_only_under_the_data_roots(self):
+        # By default clients may name files under configs/ and the store's
+        # folder; anything else is a 400 naming the field, and is not read.
+        def create(robot):
+            return self.server.post("/api/runs", {"preset": "push", "config": {"iterations": 5, "robot": robot}})
+        for robot, field in (({"sim": {"scene": "/etc/passwd"}}, "config.robot.sim.scene"),
+                             ({"sim": {"scene": os.path.join(self.server.dir, "..", "x.json")}},
+                              "config.robot.sim.scene"),
+                             ({"replay": {"dir": "/"}}, "config.robot.replay.dir")):
+            r = create(robot)
+            self.assertEqual(r.status_code, 400, r.text)
+            self.assertEqual(r.json()["detail"]["field"], field, r.text)
+            self.assertIn("--data DIR", r.json()["detail"]["message"])
+        kitchen = os.path.join(SOURCE, "configs", "scenes", "kitchen.json")
+        mine = os.path.join(self.server.dir, "scenes", "mine.json")
+        os.makedirs(os.path.dirname(mine), exist_ok=True)
+        with open(kitchen) as f, open(mine, "w") as g:
+            g.write(f.read())
+        for scene in ("kitchen", kitchen, mine):
+            r = create({"sim": {"scene": scene}})
+            self.assertEqual(r.status_code, 201, r.text)
+        stored = self.server.get("/api/runs/%d" % r.json()["id"]).json()["config"]
+        self.assertEqual(stored["robot"]["sim"]["scene"], os.path.realpath(mine))
+        # --data replaces the defaults: the store's folder is no longer one.
+        other = temporary_dir("affmap-data-")
+        server = Server(AFFMAP, extra=["--data", other]).start()
+        try:
+            elsewhere = os.path.join(other, "elsewhere.json")
+            with open(kitchen) as f, open(elsewhere, "w") as g:
+                g.write(f.read())
+            r = server.post("/api/runs", {"preset": "push", "config": {"robot": {"sim": {"scene": elsewhere}}}})
+            self.assertEqual(r.status_code, 201, r.text)
+            inside_store_folder = os.path.join(server.dir, "mine.json")
+            with open(kitchen) as f, open(inside_store_folder, "w") as g:
+                g.write(f.read())
+            r = server.post("/api/runs", {"preset": "push",
+                                          "config": {"robot": {"sim": {"scene": inside_store_folder}}}})
+            self.assertEqual(r.status_code, 400, r.text)
+        finally:
+            server.stop()
+
 
 class RunLifecycleTest(ServerTest):
     def test_create_start_watch_pause_relabel_resume_stop(self):
