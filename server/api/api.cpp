@@ -211,6 +211,7 @@ void Api::route(const ApiRequest& request, Respond& respond) {
   if (p.size() == 2) {
     if (m == "GET") {
       ApiResponse r;
+      manager_.recheck_owners();
       r.body = *manager_.runs_body();
       Respond done = std::move(respond);
       respond = nullptr;

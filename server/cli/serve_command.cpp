@@ -31,6 +31,7 @@ struct ServeArgs {
   int threads = 2;
   double label_timeout = 0;
   double idle_timeout = 20;
+  double owner_check = 5;
 };
 
 std::string generated_token() {
@@ -59,6 +60,7 @@ void serve(const ServeArgs& args) {
   manager_options.robot = parse_robot_choice(args.robot);
   for (const std::string& dir : args.data) manager_options.data_roots.emplace_back(dir);
   manager_options.label_timeout_s = args.label_timeout;
+  manager_options.owner_check_s = args.owner_check;
   manager_options.code_version = std::string(kVersion) + " (" + kRevision + ")";
 
   net::ServerOptions options;
@@ -110,6 +112,11 @@ void add_serve_command(CLI::App& app) {
                   "seconds a run waits for an operator's label before pausing (0: forever)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e7));
+  cmd->add_option("--owner-check", args->owner_check,
+                  "seconds between checks that the servers driving other running runs of the store are "
+                  "alive (0: only when runs are listed or resumed)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 86400.0));
   cmd->add_option("--idle-timeout", args->idle_timeout,
                   "seconds of WebSocket silence before a client is dropped (pinged at half)")
       ->capture_default_str()

@@ -102,6 +102,7 @@ RunManager::RunManager(ManagerOptions options, Hub& hub) : options_(std::move(op
     e->info = std::move(info);
     entries_[id] = std::move(e);
   }
+  if (options_.owner_check_s > 0) sweeper_ = std::thread([this] { sweep_owners_until_shutdown(); });
 }
 
 RunManager::~RunManager() { shutdown(); }
@@ -113,6 +114,8 @@ void RunManager::shutdown() {
     shut_down_ = true;
     live = live_;
   }
+  sweep_cv_.notify_all();
+  if (sweeper_.joinable()) sweeper_.join();
   for (auto& [id, l] : live) {
     {
       std::lock_guard<std::mutex> lock(l->m);
@@ -543,18 +546,49 @@ nlohmann::json RunManager::start(std::int64_t id, const std::string& origin, con
   return summary(id);
 }
 
+void RunManager::recheck_owners() {
+  std::vector<std::pair<std::int64_t, RunStatus>> foreign;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, e] : entries_) {
+      if (!live_.count(id) && e->info.status == RunStatus::running) foreign.emplace_back(id, e->info.status);
+    }
+  }
+  if (foreign.empty()) return;
+  std::lock_guard<std::mutex> wlock(writer_mutex_);
+  for (db::RunId marked : writer_->sweep_interrupted()) {
+    spdlog::warn("run {}: its process is gone; marked interrupted", marked);
+  }
+  // Another server may have marked, resumed or finished it meanwhile.
+  for (const auto& [id, status] : foreign) {
+    const std::optional<db::RunInfo> now = writer_->find_run(id);
+    if (now && now->status != status) refresh(id, *writer_, true);
+  }
+}
+
 void RunManager::recheck_owner(std::int64_t id) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = entries_.find(id);
     if (it == entries_.end() || live_.count(id) || it->second->info.status != RunStatus::running) return;
   }
+  recheck_owners();
   std::lock_guard<std::mutex> wlock(writer_mutex_);
-  for (db::RunId marked : writer_->sweep_interrupted()) {
-    spdlog::warn("run {}: its process is gone; marked interrupted", marked);
-    if (marked != id) refresh(marked, *writer_, true);
+  refresh(id, *writer_, true);
+}
+
+void RunManager::sweep_owners_until_shutdown() {
+  const auto period = std::chrono::duration<double>(options_.owner_check_s);
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!sweep_cv_.wait_for(lock, period, [this] { return shut_down_; })) {
+    lock.unlock();
+    try {
+      recheck_owners();
+    } catch (const std::exception& e) {
+      spdlog::warn("checking the owners of running runs failed: {}", e.what());
+    }
+    lock.lock();
   }
-  refresh(id, *writer_, true);  // another server may have marked it already
 }
 
 void RunManager::resume(std::int64_t id, const std::string& origin, const std::string& reason, Reply reply) {

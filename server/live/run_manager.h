@@ -68,6 +68,10 @@ struct ManagerOptions {
   std::vector<std::filesystem::path> data_roots;
   /// Seconds a run waits for an operator's label before it pauses (0: forever).
   double label_timeout_s = 0;
+  /// Seconds between two checks of the owners of runs the store says are
+  /// `running` and no worker of this server drives (0: only when listed or
+  /// resumed).
+  double owner_check_s = 5;
   /// affmap version and revision, kept with each run.
   std::string code_version;
 };
@@ -111,6 +115,12 @@ class RunManager {
   std::size_t run_count() const;
   std::size_t live_count() const;
   const ManagerOptions& options() const { return options_; }
+  /// Runs the store says are `running` and no worker of this server drives
+  /// (another server's, or a dead one's): marks interrupted those whose
+  /// owner is gone (killed, even unreaped) and takes in what the store now
+  /// says of each, so that no crash leaves a run stuck. The listing calls it,
+  /// and so does a sweep every owner_check_s. Cheap when there is none.
+  void recheck_owners();
 
   // ---- commands --------------------------------------------------------------
   /// POST /api/runs. @return the summary. @throw CommandError 400 naming the field
@@ -156,10 +166,10 @@ class RunManager {
   void begin(std::int64_t id, const std::string& who, const std::string& command, const std::string& reason);
   void work(std::shared_ptr<Live> live);
   void reap_locked();
-  /// A run the store says is `running` but this server does not drive:
-  /// marks it interrupted when its owner is gone (killed, even unreaped),
-  /// so that no crash leaves a run that cannot be resumed.
+  /// recheck_owners(), and run `id`'s record read again in any case
+  /// (another server may have marked it).
   void recheck_owner(std::int64_t id);
+  void sweep_owners_until_shutdown();
   std::vector<struct RequirementModel> resolve_requirements(const std::map<std::string, RequirementRef>& given,
                                                             const std::vector<std::string>& requires_);
 
@@ -175,6 +185,9 @@ class RunManager {
   std::map<std::int64_t, std::shared_ptr<Live>> live_;
   mutable std::shared_ptr<const std::string> runs_body_;
   bool shut_down_ = false;
+  /// Wakes the owners' sweep (with mutex_) when the manager shuts down.
+  std::condition_variable sweep_cv_;
+  std::thread sweeper_;
 
   /// The manager's own connection (create, annotate, status of idle runs).
   std::mutex writer_mutex_;  // guards writer_ (taken before the others)

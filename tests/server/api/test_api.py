@@ -643,13 +643,15 @@ class RestartTest(unittest.TestCase):
         # for): B's resume finds the owner gone, and so does a server C
         # opened meanwhile.
         first = Server(AFFMAP).start()
-        second = third = None
+        second = third = sweeper = None
         try:
             r = first.post("/api/runs", {"preset": "push", "config": {"iterations": 200}, "start": True})
             self.assertEqual(r.status_code, 201, r.text)
             rid = r.json()["id"]
             first.wait_for(rid, lambda r: r["iteration"] >= 2, what="2 iterations")
-            second = Server(AFFMAP, db=first.db, token=first.token).start()
+            # B checks owners only when it lists or resumes; D every second.
+            second = Server(AFFMAP, db=first.db, token=first.token, extra=["--owner-check", "0"]).start()
+            sweeper = Server(AFFMAP, db=first.db, token=first.token, extra=["--owner-check", "1"]).start()
             self.assertEqual(second.run(rid)["status"], "running")
             r = second.post("/api/runs/%d/resume" % rid)
             self.assertEqual(r.status_code, 409, r.text)  # its owner lives
@@ -663,10 +665,16 @@ class RestartTest(unittest.TestCase):
                 time.sleep(0.05)
             else:
                 self.fail("server A did not become a zombie")
+            # D's sweep sees the owner gone without being asked.
+            sweeper.wait_for(rid, lambda r: r["status"] == "interrupted", timeout=20, what="interrupted by the sweep")
             third = Server(AFFMAP, db=first.db, token=first.token).start()
             self.assertEqual(third.run(rid)["status"], "interrupted")
             third.stop()
             third = None
+            # B still holds what it read at its start, until it lists.
+            self.assertEqual(second.run(rid)["status"], "running")
+            listed = {r["id"]: r for r in second.get("/api/runs").json()["runs"]}
+            self.assertEqual(listed[rid]["status"], "interrupted")
             r = second.post("/api/runs/%d/resume" % rid)
             self.assertEqual(r.status_code, 200, r.text)
             resumed = second.wait_for(rid, lambda r: r["live"] and r["status"] == "running", what="resumed")
@@ -675,7 +683,7 @@ class RestartTest(unittest.TestCase):
             second.wait_for(rid, lambda r: r["status"] == "stopped", what="stopped")
         finally:
             first.kill()  # reaps it
-            for s in (second, third):
+            for s in (second, third, sweeper):
                 if s:
                     s.stop()
 
