@@ -1,20 +1,16 @@
 #include "engine/cmm/options.h"
 
 #include <cmath>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 
 namespace affmap::engine::cmm {
 namespace {
 
-std::string show(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
+using core::show;
 
 double number(const std::string& key, const nlohmann::json& value) {
   if (!value.is_number()) throw Error("cmm option " + key + " must be a number");
@@ -70,13 +66,13 @@ DensityUnit density_unit_from_string(const std::string& name) {
 }
 
 nlohmann::json to_json(const Options& options) {
-  return {{"alpha", options.alpha},
-          {"k_max", options.k_max},
+  return {{"alpha", core::as_written(options.alpha)},
+          {"k_max", core::as_written(options.k_max)},
           {"covariance", to_string(options.covariance)},
-          {"initial_variance", options.initial_variance},
-          {"prior_strength", options.prior_strength},
+          {"initial_variance", core::as_written(options.initial_variance)},
+          {"prior_strength", core::as_written(options.prior_strength)},
           {"density_unit", to_string(options.density_unit)},
-          {"seed", options.seed}};
+          {"seed", core::as_written(options.seed)}};
 }
 
 Options options_from_json(const nlohmann::json& json) {

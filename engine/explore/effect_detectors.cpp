@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 #include "engine/perception/screen_locator.h"
 
 namespace affmap::engine::explore {
@@ -43,7 +44,7 @@ std::string percent(float v) {
 nlohmann::json to_json(const DetectorOptions& options) {
   return {{"change", perception::to_json(options.change)},
           {"screen", perception::to_json(options.screen)},
-          {"gripper", {{"closed_opening", options.gripper.closed_opening}}}};
+          {"gripper", {{"closed_opening", core::as_written(options.gripper.closed_opening)}}}};
 }
 
 DetectorOptions detectors_from_json(const nlohmann::json& json) {

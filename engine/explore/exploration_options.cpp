@@ -1,20 +1,16 @@
 #include "engine/explore/exploration_options.h"
 
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 
 namespace affmap::engine::explore {
 
 namespace {
 
-std::string show(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+using core::show;
 
 Coverage coverage_from_json(const nlohmann::json& json) {
   if (!json.is_object()) throw Error("exploration.coverage must be an object");
@@ -48,9 +44,9 @@ void ExplorationOptions::validate() const {
 
 nlohmann::json to_json(const ExplorationOptions& options) {
   return {{"strategy", options.strategy == Strategy::cmm ? "cmm" : "random"},
-          {"max_unreachable_per_scene", options.max_unreachable_per_scene},
+          {"max_unreachable_per_scene", core::as_written(options.max_unreachable_per_scene)},
           {"coverage",
-           {{"radius", options.coverage.radius}, {"visits", options.coverage.visits}, {"floor", options.coverage.floor}}}};
+           {{"radius", core::as_written(options.coverage.radius)}, {"visits", core::as_written(options.coverage.visits)}, {"floor", core::as_written(options.coverage.floor)}}}};
 }
 
 ExplorationOptions exploration_from_json(const nlohmann::json& json) {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 
 namespace affmap::engine::perception {
 namespace {
@@ -46,7 +47,7 @@ void AffordancesMapOptions::validate() const {
 }
 
 nlohmann::json to_json(const AffordancesMapOptions& o) {
-  return {{"threshold", o.threshold}, {"none", to_string(o.none)}};
+  return {{"threshold", core::as_written(o.threshold)}, {"none", to_string(o.none)}};
 }
 
 AffordancesMapOptions affordances_map_options_from_json(const nlohmann::json& json) {

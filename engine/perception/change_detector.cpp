@@ -11,6 +11,7 @@
 #include <pcl/octree/octree_pointcloud_changedetector.h>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 #include "engine/perception/internal/pcl_convert.h"
 #include "engine/perception/lab.h"
 #include "engine/perception/workspace.h"
@@ -206,17 +207,9 @@ std::unique_ptr<AfterNear> after_near(const core::Cloud& before, const core::Clo
   return out;
 }
 
-std::string show(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
 void check_range(const char* name, double value, double lo, double hi, bool open_lo = false) {
-  if (!((open_lo ? value > lo : value >= lo) && value <= hi)) {
-    throw Error(std::string("change detector option ") + name + " must be in " + (open_lo ? "(" : "[") +
-                show(lo) + ", " + show(hi) + "], got " + show(value));
-  }
+  core::check_range("change detector", name, value, lo, hi,
+                    open_lo ? core::LowerBound::open : core::LowerBound::closed);
 }
 
 }  // namespace

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 #include "engine/perception/internal/lab_bins.h"
 #include "engine/perception/internal/local_fpfh.h"
 #include "engine/perception/internal/parallel.h"
@@ -15,11 +15,7 @@
 namespace affmap::engine::perception {
 namespace {
 
-std::string show(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+using core::show;
 
 
 void check_fits(const core::Cloud& cloud, const core::Segmentation& segmentation) {
@@ -76,32 +72,18 @@ class LabBinCache {
 }  // namespace
 
 void FeatureOptions::validate() const {
-  if (!(fpfh_radius >= 0.005f && fpfh_radius <= 1.0f)) {
-    throw Error("feature option fpfh_radius must be in [0.005, 1], got " + show(fpfh_radius));
-  }
-  if (threads < 1 || threads > 64) {
-    throw Error("feature option threads must be in [1, 64], got " + std::to_string(threads));
-  }
+  core::check_range("feature", "fpfh_radius", fpfh_radius, 0.005f, 1.0f);
+  core::check_range("feature", "threads", threads, 1, 64);
 }
 
 nlohmann::json to_json(const FeatureOptions& o) {
-  return {{"fpfh_radius", o.fpfh_radius}, {"threads", o.threads}};
+  return {{"fpfh_radius", core::as_written(o.fpfh_radius)}, {"threads", core::as_written(o.threads)}};
 }
 
 FeatureOptions feature_options_from_json(const nlohmann::json& json) {
-  if (!json.is_object()) throw Error("feature options must be a JSON object");
   FeatureOptions o;
-  for (const auto& [key, value] : json.items()) {
-    if (key == "fpfh_radius") {
-      if (!value.is_number()) throw Error("feature option fpfh_radius must be a number");
-      o.fpfh_radius = value.get<float>();
-    } else if (key == "threads") {
-      if (!value.is_number_integer()) throw Error("feature option threads must be an integer");
-      o.threads = static_cast<int>(std::clamp<long long>(value.get<long long>(), -1, 1000));
-    } else {
-      throw Error("unknown feature option \"" + key + "\" (expected fpfh_radius, threads)");
-    }
-  }
+  core::read_options(json, "feature",
+                     {{"fpfh_radius", &o.fpfh_radius}, {"threads", core::OptionField::Integer{&o.threads, 1, 64}}});
   o.validate();
   return o;
 }

@@ -1,25 +1,19 @@
 #include <algorithm>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 #include "engine/perception/screen_detector.h"
 
 namespace affmap::engine::perception {
 namespace {
 
-std::string show(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+using core::show;
 
 void check_range(const std::string& name, double value, double lo, double hi, bool open_lo = false) {
-  if (!((open_lo ? value > lo : value >= lo) && value <= hi)) {
-    throw Error("screen detector option " + name + " must be in " + (open_lo ? "(" : "[") + show(lo) + ", " +
-                show(hi) + "], got " + show(value));
-  }
+  core::check_range("screen detector", name, value, lo, hi,
+                    open_lo ? core::LowerBound::open : core::LowerBound::closed);
 }
 
 std::string describe(const ScreenRegion& r) {
@@ -53,30 +47,16 @@ ScreenRegion region_from_json(const nlohmann::json& json) {
 }
 
 ScreenLocatorOptions locator_from_json(const nlohmann::json& json) {
-  if (!json.is_object()) throw Error("screen detector option locate must be an object");
   ScreenLocatorOptions o;
-  for (const auto& [key, value] : json.items()) {
-    float* target = key == "min_quad_fill"        ? &o.min_quad_fill
-                    : key == "max_aspect"         ? &o.max_aspect
-                    : key == "bezel_width"        ? &o.bezel_width
-                    : key == "bezel_max_value"    ? &o.bezel_max_value
-                    : key == "min_bezel_fraction" ? &o.min_bezel_fraction
-                                                  : nullptr;
-    if (target) {
-      if (!value.is_number()) throw Error("screen detector option locate." + key + " must be a number");
-      *target = value.get<float>();
-    } else if (key == "min_area") {
-      if (!value.is_number_integer()) throw Error("screen detector option locate.min_area must be an integer");
-      o.min_area = clamped_int(value, 1 << 30);
-    } else if (key == "within_workspace") {
-      if (!value.is_boolean()) throw Error("screen detector option locate.within_workspace must be true or false");
-      o.within_workspace = value.get<bool>();
-    } else {
-      throw Error("unknown screen detector option \"locate." + key +
-                  "\" (expected min_area, min_quad_fill, max_aspect, bezel_width, bezel_max_value, "
-                  "min_bezel_fraction, within_workspace)");
-    }
-  }
+  core::read_options(json, "screen detector",
+                     {{"min_area", core::OptionField::Integer{&o.min_area, 16, 100000}},
+                      {"min_quad_fill", &o.min_quad_fill},
+                      {"max_aspect", &o.max_aspect},
+                      {"bezel_width", &o.bezel_width},
+                      {"bezel_max_value", &o.bezel_max_value},
+                      {"min_bezel_fraction", &o.min_bezel_fraction},
+                      {"within_workspace", &o.within_workspace}},
+                     {}, "locate.");
   return o;
 }
 
@@ -114,57 +94,52 @@ void ScreenOptions::validate() const {
 nlohmann::json to_json(const ScreenOptions& o) {
   const ScreenRegion& r = o.region;
   const ScreenLocatorOptions& l = o.locate;
-  return {{"region", r.is_set() ? nlohmann::json{{"x", r.x}, {"y", r.y}, {"width", r.width}, {"height", r.height}}
+  return {{"region", r.is_set() ? nlohmann::json{{"x", core::as_written(r.x)}, {"y", core::as_written(r.y)}, {"width", core::as_written(r.width)}, {"height", core::as_written(r.height)}}
                                 : nlohmann::json("auto")},
-          {"min_saturation", o.min_saturation},
-          {"min_value", o.min_value},
-          {"red_hue_tolerance", o.red_hue_tolerance},
-          {"green_hue_tolerance", o.green_hue_tolerance},
-          {"min_fraction", o.min_fraction},
-          {"dominance", o.dominance},
-          {"median_aperture", o.median_aperture},
-          {"wait_seconds", o.wait_seconds},
-          {"wait_step_seconds", o.wait_step_seconds},
+          {"min_saturation", core::as_written(o.min_saturation)},
+          {"min_value", core::as_written(o.min_value)},
+          {"red_hue_tolerance", core::as_written(o.red_hue_tolerance)},
+          {"green_hue_tolerance", core::as_written(o.green_hue_tolerance)},
+          {"min_fraction", core::as_written(o.min_fraction)},
+          {"dominance", core::as_written(o.dominance)},
+          {"median_aperture", core::as_written(o.median_aperture)},
+          {"wait_seconds", core::as_written(o.wait_seconds)},
+          {"wait_step_seconds", core::as_written(o.wait_step_seconds)},
           {"locate",
-           {{"min_area", l.min_area},
-            {"min_quad_fill", l.min_quad_fill},
-            {"max_aspect", l.max_aspect},
-            {"bezel_width", l.bezel_width},
-            {"bezel_max_value", l.bezel_max_value},
-            {"min_bezel_fraction", l.min_bezel_fraction},
-            {"within_workspace", l.within_workspace}}}};
+           {{"min_area", core::as_written(l.min_area)},
+            {"min_quad_fill", core::as_written(l.min_quad_fill)},
+            {"max_aspect", core::as_written(l.max_aspect)},
+            {"bezel_width", core::as_written(l.bezel_width)},
+            {"bezel_max_value", core::as_written(l.bezel_max_value)},
+            {"min_bezel_fraction", core::as_written(l.min_bezel_fraction)},
+            {"within_workspace", core::as_written(l.within_workspace)}}}};
 }
 
 ScreenOptions screen_options_from_json(const nlohmann::json& json) {
-  if (!json.is_object()) throw Error("screen detector options must be a JSON object");
   ScreenOptions o;
-  for (const auto& [key, value] : json.items()) {
-    float* target = key == "min_saturation"        ? &o.min_saturation
-                    : key == "min_value"           ? &o.min_value
-                    : key == "red_hue_tolerance"   ? &o.red_hue_tolerance
-                    : key == "green_hue_tolerance" ? &o.green_hue_tolerance
-                    : key == "min_fraction"        ? &o.min_fraction
-                    : key == "dominance"           ? &o.dominance
-                    : key == "wait_seconds"        ? &o.wait_seconds
-                    : key == "wait_step_seconds"   ? &o.wait_step_seconds
-                                                   : nullptr;
-    if (target) {
-      if (!value.is_number()) throw Error("screen detector option " + key + " must be a number");
-      *target = value.get<float>();
-    } else if (key == "region") {
+  const auto other = [&o](const std::string& key, const nlohmann::json& value) {
+    if (key == "region") {
       o.region = region_from_json(value);
     } else if (key == "locate") {
       o.locate = locator_from_json(value);
-    } else if (key == "median_aperture") {
-      if (!value.is_number_integer()) throw Error("screen detector option median_aperture must be an integer");
-      o.median_aperture = clamped_int(value, 99);
     } else {
-      throw Error("unknown screen detector option \"" + key +
-                  "\" (expected region, min_saturation, min_value, red_hue_tolerance, "
-                  "green_hue_tolerance, min_fraction, dominance, median_aperture, wait_seconds, "
-                  "wait_step_seconds, locate)");
+      return false;
     }
-  }
+    return true;
+  };
+  core::read_options(json, "screen detector",
+                     {{"min_saturation", &o.min_saturation},
+                      {"min_value", &o.min_value},
+                      {"red_hue_tolerance", &o.red_hue_tolerance},
+                      {"green_hue_tolerance", &o.green_hue_tolerance},
+                      {"min_fraction", &o.min_fraction},
+                      {"dominance", &o.dominance},
+                      {"median_aperture", core::OptionField::Integer{&o.median_aperture, -1, 99}},
+                      {"wait_seconds", &o.wait_seconds},
+                      {"wait_step_seconds", &o.wait_step_seconds}},
+                     other, "",
+                     "region, min_saturation, min_value, red_hue_tolerance, green_hue_tolerance, min_fraction, "
+                     "dominance, median_aperture, wait_seconds, wait_step_seconds, locate");
   o.validate();
   return o;
 }

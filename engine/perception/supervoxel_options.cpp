@@ -1,26 +1,19 @@
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 #include "engine/perception/supervoxels.h"
 
 namespace affmap::engine::perception {
 namespace {
 
-std::string show(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+using core::show;
 
 void check_range(const char* name, double value, double lo, double hi) {
-  if (!(value >= lo && value <= hi)) {
-    throw Error(std::string("supervoxel option ") + name + " must be in [" + show(lo) + ", " +
-                show(hi) + "], got " + show(value));
-  }
+  core::check_range("supervoxel", name, value, lo, hi);
 }
 
 const char* method_name(SupervoxelMethod m) { return m == SupervoxelMethod::organised ? "organised" : "pcl"; }
@@ -55,10 +48,10 @@ void SupervoxelOptions::validate() const {
 
 nlohmann::json to_json(const SupervoxelOptions& o) {
   return {{"method", method_name(o.method)},
-          {"voxel_resolution", o.voxel_resolution},     {"seed_resolution", o.seed_resolution},
-          {"colour_importance", o.colour_importance},   {"spatial_importance", o.spatial_importance},
-          {"normal_importance", o.normal_importance},   {"min_voxels", o.min_voxels},
-          {"single_camera_transform", o.single_camera_transform}, {"threads", o.threads}};
+          {"voxel_resolution", core::as_written(o.voxel_resolution)},     {"seed_resolution", core::as_written(o.seed_resolution)},
+          {"colour_importance", core::as_written(o.colour_importance)},   {"spatial_importance", core::as_written(o.spatial_importance)},
+          {"normal_importance", core::as_written(o.normal_importance)},   {"min_voxels", core::as_written(o.min_voxels)},
+          {"single_camera_transform", core::as_written(o.single_camera_transform)}, {"threads", core::as_written(o.threads)}};
 }
 
 SupervoxelOptions supervoxel_options_from_json(const nlohmann::json& json) {

@@ -1,20 +1,16 @@
 #include "engine/perception/workspace.h"
 
 #include <cmath>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 
 namespace affmap::engine::perception {
 namespace {
 
-std::string show(float v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+using core::show;
 
 Eigen::Vector3f vector_from_json(const nlohmann::json& value, const std::string& key) {
   if (!value.is_array() || value.size() != 3) {
@@ -43,8 +39,8 @@ void WorkspaceBox::validate() const {
 }
 
 nlohmann::json to_json(const WorkspaceBox& box) {
-  return {{"min", {box.min.x(), box.min.y(), box.min.z()}},
-          {"max", {box.max.x(), box.max.y(), box.max.z()}}};
+  return {{"min", {core::as_written(box.min.x()), core::as_written(box.min.y()), core::as_written(box.min.z())}},
+          {"max", {core::as_written(box.max.x()), core::as_written(box.max.y()), core::as_written(box.max.z())}}};
 }
 
 WorkspaceBox workspace_from_json(const nlohmann::json& json) {

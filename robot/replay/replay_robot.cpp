@@ -1,19 +1,15 @@
 #include "robot/replay/replay_robot.h"
 
 #include <limits>
-#include <sstream>
 #include <utility>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 
 namespace affmap::robot::replay {
 namespace {
 
-std::string show(float v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+using core::show;
 
 // Index of the valid point nearest to p, and its squared distance.
 std::pair<std::size_t, float> nearest_point(const core::Cloud& cloud, const Eigen::Vector3f& p) {

@@ -1,7 +1,6 @@
 #include "robot/sim/kinect_options.h"
 
 #include <cmath>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -9,15 +8,12 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 
 namespace affmap::robot::sim {
 namespace {
 
-std::string show(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+using core::show;
 
 void require(bool ok, const std::string& field, const std::string& range, double value) {
   if (!ok || !std::isfinite(value)) {
@@ -36,23 +32,18 @@ Eigen::Vector3d vector3(const nlohmann::json& j, const std::string& key) {
 }
 
 void read_noise(const nlohmann::json& j, KinectNoise& n) {
-  if (!j.is_object()) throw Error("kinect option noise must be a JSON object");
-  const std::vector<std::pair<const char*, double*>> fields = {
-      {"min_range", &n.min_range},          {"max_range", &n.max_range},
-      {"depth_sigma_at_1m", &n.depth_sigma_at_1m}, {"quantisation", &n.quantisation},
-      {"edge_jump", &n.edge_jump},          {"flying_probability", &n.flying_probability},
-      {"grazing_start_deg", &n.grazing_start_deg}, {"grazing_end_deg", &n.grazing_end_deg},
-      {"dark_luminance", &n.dark_luminance}, {"colour_sigma", &n.colour_sigma}};
-  for (const auto& [key, value] : j.items()) {
-    bool known = false;
-    for (const auto& [name, target] : fields) {
-      if (key == name) {
-        *target = number(value, "noise." + key);
-        known = true;
-      }
-    }
-    if (!known) throw Error("unknown kinect option \"noise." + key + "\"");
-  }
+  core::read_options(j, "kinect",
+                     {{"min_range", &n.min_range},
+                      {"max_range", &n.max_range},
+                      {"depth_sigma_at_1m", &n.depth_sigma_at_1m},
+                      {"quantisation", &n.quantisation},
+                      {"edge_jump", &n.edge_jump},
+                      {"flying_probability", &n.flying_probability},
+                      {"grazing_start_deg", &n.grazing_start_deg},
+                      {"grazing_end_deg", &n.grazing_end_deg},
+                      {"dark_luminance", &n.dark_luminance},
+                      {"colour_sigma", &n.colour_sigma}},
+                     {}, "noise.");
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 #include "robot/sim/physics_options.h"
 
 #include <cmath>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -9,15 +8,12 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 
 namespace affmap::robot::sim {
 namespace {
 
-std::string show(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+using core::show;
 
 void in_range(double value, double lo, double hi, const char* field) {
   if (!(value >= lo && value <= hi) || !std::isfinite(value)) {

@@ -1,21 +1,17 @@
 #include "robot/sim/sim_options.h"
 
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 
 namespace affmap::robot::sim {
 namespace {
 
-std::string show(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+using core::show;
 
 }  // namespace
 

@@ -34,6 +34,17 @@ TEST(ExperimentConfig, ThePresetsParseAndValidate) {
             0);
 }
 
+TEST(ExperimentConfig, StoredNumbersAreTheOnesWritten) {
+  // Float options are written with the digits of the preset (0.01), not the
+  // float's binary expansion (0.009999999776482582), and read back the same.
+  const ExperimentConfig c = load_experiment(std::string(AFFMAP_SOURCE_DIR) + "/configs/experiments/push.json");
+  const std::string text = to_json(c).dump();
+  EXPECT_NE(text.find("\"distance\":0.01,"), std::string::npos) << text;
+  EXPECT_EQ(text.find("99999"), std::string::npos) << text;
+  EXPECT_EQ(text.find("00000"), std::string::npos) << text;
+  EXPECT_EQ(to_json(experiment_from_json(nlohmann::json::parse(text))), to_json(c));
+}
+
 TEST(ExperimentConfig, MinimalConfigGetsDefaults) {
   const ExperimentConfig c = experiment_from_json(nlohmann::json::parse(R"({"affordance": {"name": "push"}})"));
   EXPECT_EQ(c.name, "push");

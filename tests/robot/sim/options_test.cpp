@@ -53,7 +53,9 @@ TEST(SimOptions, JsonOverridesDefaultsAndRejectsUnknownKeys) {
   EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"sed": 1})")); }),
             "unknown sim option \"sed\" (seed, pacing, frame_period, truth_budget, kinect, physics)");
   EXPECT_EQ(message_of([] { kinect_options_from_json(nlohmann::json::parse(R"({"noise": {"sigma": 1}})")); }),
-            "unknown kinect option \"noise.sigma\"");
+            "unknown kinect option \"noise.sigma\" (expected min_range, max_range, depth_sigma_at_1m, "
+            "quantisation, edge_jump, flying_probability, grazing_start_deg, grazing_end_deg, dark_luminance, "
+            "colour_sigma)");
   EXPECT_EQ(message_of([] { physics_options_from_json(nlohmann::json::parse(R"({"reach": 1})")); }),
             "unknown physics option \"reach\"");
   EXPECT_EQ(message_of([] { kinect_options_from_json(nlohmann::json::parse(R"({"width": 4})")); }),
