@@ -39,6 +39,7 @@ affmap_server_folder(run
     run/open_run.cpp
     run/run_files.cpp
     run/run_export.cpp
+    run/sample_rows.cpp
     run/progress.cpp
     run/headless.cpp
     run/holdout_evaluation.cpp

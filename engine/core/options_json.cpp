@@ -33,6 +33,8 @@ std::string show(double v) {
   return shortest(v);
 }
 std::string show(float v) { return shortest(v); }
+std::string exact_text(double v) { return shortest(v); }
+std::string exact_text(float v) { return shortest(v); }
 
 double as_written(float v) {
   if (!std::isfinite(v)) return static_cast<double>(v);

@@ -25,6 +25,11 @@ namespace affmap::core {
 std::string show(double v);
 std::string show(float v);
 
+/// The shortest text that reads back as exactly this value of this type
+/// (lossless, for data files: a double is never shown as a float).
+std::string exact_text(double v);
+std::string exact_text(float v);
+
 /// A number for JSON as its user wrote it: a float becomes the double of its
 /// shortest decimal (0.01f → 0.01, not 0.009999999776482582), which reads
 /// back as the same float; other numbers pass unchanged.

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "engine/core/error.h"
+#include "server/run/sample_rows.h"
 
 namespace affmap::server {
 namespace {
@@ -23,12 +24,19 @@ std::ofstream open(const std::filesystem::path& path, bool append) {
   return out;
 }
 
-// A CSV cell: quoted when it holds a comma, a quote or a line break.
-std::string cell(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
+/// The feature dimension an existing samples.csv was written with (its f
+/// columns), or nullopt when it has no header.
+std::optional<std::size_t> written_dimension(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string header;
+  if (!std::getline(in, header) || header.empty()) return std::nullopt;
+  std::size_t count = 0;
+  for (std::size_t at = header.find(",f"); at != std::string::npos; at = header.find(",f", at + 2)) {
+    const std::size_t end = header.find(',', at + 1);
+    const std::string name = header.substr(at + 1, end == std::string::npos ? std::string::npos : end - at - 1);
+    if (name.size() > 1 && name.find_first_not_of("0123456789", 1) == std::string::npos) ++count;
+  }
+  return count;
 }
 
 }  // namespace
@@ -41,14 +49,12 @@ CsvOutputs::CsvOutputs(const std::string& directory, bool append) {
   const std::filesystem::path samples = std::filesystem::path(directory) / "samples.csv";
   const bool headers = !append || !std::filesystem::exists(metrics) || !std::filesystem::exists(samples);
   metrics_ = open(metrics, append && !headers);
+  if (append && !headers) samples_dimension_ = written_dimension(samples);
   samples_ = open(samples, append && !headers);
   if (!headers) return;
   metrics_ << "iteration,precision,recall,balanced_accuracy,samples_effect,samples_no_effect,"
               "components_effect,components_no_effect,segments,describe_ms,score_ms,choose_ms,"
               "detect_ms,learn_ms,observe_ms,execute_ms\n";
-  samples_ << "iteration,segment,primitive,target_x,target_y,target_z,normal_x,normal_y,normal_z,"
-              "outcome,reason,label,source,bootstrap,choice_probability,unreachable_before,truth,"
-              "target_object\n";
   metrics_.flush();
   samples_.flush();
 }
@@ -64,19 +70,15 @@ void CsvOutputs::on_iteration(const IterationReport& r, const engine::explore::E
            << number(t.score_ms) << ',' << number(t.choose_ms) << ',' << number(t.detect_ms) << ','
            << number(t.learn_ms) << ',' << number(r.observe_ms) << ',' << number(r.execute_ms)
            << '\n';
-  const core::Action& a = r.interaction.action;
-  const auto& sample = r.interaction.sample;
-  samples_ << r.interaction.iteration << ',' << a.segment_id << ',' << core::to_string(a.primitive)
-           << ',' << number(a.target.x()) << ',' << number(a.target.y()) << ','
-           << number(a.target.z()) << ',' << number(a.normal.x()) << ',' << number(a.normal.y())
-           << ',' << number(a.normal.z()) << ',' << core::to_string(r.interaction.outcome.status)
-           << ',' << cell(r.interaction.outcome.reason) << ','
-           << (sample ? std::to_string(core::to_int(sample->label)) : "") << ','
-           << (sample ? std::string(core::to_string(sample->source)) : "") << ','
-           << (r.interaction.bootstrap ? 1 : 0) << ',' << number(r.interaction.choice_probability)
-           << ',' << r.unreachable_before << ','
-           << (r.target_truth ? std::to_string(*r.target_truth ? 1 : 0) : "") << ','
-           << cell(r.target_object) << '\n';
+  // The samples' header waits for the first row, which knows the feature's
+  // dimension.
+  if (!samples_dimension_) {
+    const auto& sample = r.interaction.sample;
+    samples_dimension_ = sample ? static_cast<std::size_t>(sample->feature.size())
+                                : static_cast<std::size_t>(explorer.scene().features.rows());
+    samples_ << samples_csv_header(*samples_dimension_);
+  }
+  samples_ << samples_csv_line(sample_row(r), *samples_dimension_);
   metrics_.flush();
   samples_.flush();
   if (!metrics_ || !samples_) throw Error("writing the run's CSV files failed (disk full?)");

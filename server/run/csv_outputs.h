@@ -3,7 +3,9 @@
 /// A run's files: metrics.csv (one row per iteration) and samples.csv (one
 /// row per interaction), written and flushed as iterations complete.
 
+#include <cstddef>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include "server/run/run.h"
@@ -15,12 +17,9 @@ namespace affmap::server {
 ///   samples_effect, samples_no_effect, components_effect, components_no_effect,
 ///   segments, describe_ms, score_ms, choose_ms, detect_ms, learn_ms,
 ///   observe_ms, execute_ms
-/// samples.csv columns:
-///   iteration, segment, primitive, target_x, target_y, target_z,
-///   normal_x, normal_y, normal_z, outcome, reason, label (empty when the
-///   action failed), source, bootstrap, choice_probability, unreachable_before,
-///   truth (the target supervoxel's ground truth, 1/0, empty without one: for
-///   checking the detector against it; the learner never sees it)
+/// samples.csv: the layout of server/run/sample_rows.h, one row per
+/// interaction (the target's truth is for checking the detector against
+/// it; the learner never sees it).
 class CsvOutputs final : public RunListener {
  public:
   /// Creates (truncates) both files in `directory`, writing their headers;
@@ -33,6 +32,8 @@ class CsvOutputs final : public RunListener {
  private:
   std::ofstream metrics_;
   std::ofstream samples_;
+  /// The f columns of samples.csv, once its header is written.
+  std::optional<std::size_t> samples_dimension_;
 };
 
 }  // namespace affmap::server

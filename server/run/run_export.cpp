@@ -1,22 +1,19 @@
 #include "server/run/run_export.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <set>
 
 #include "engine/core/error.h"
+#include "server/run/sample_rows.h"
 
 namespace affmap::server {
 namespace {
 
 using nlohmann::json;
 
-std::string exact(float value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.9g", static_cast<double>(value));  // float32 round trip
-  return text;
-}
 
 std::string exact(double value) {
   char text[40];
@@ -24,13 +21,6 @@ std::string exact(double value) {
   return text;
 }
 
-/// A CSV field: quoted when it holds a comma, a quote or a line break.
-std::string field(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 }  // namespace
 
@@ -56,29 +46,35 @@ json stored_run_json(const db::RunInfo& r) {
 
 namespace {
 
-json sample_json(const db::StoredSample& s) {
-  const db::SampleRecord& r = s.record;
-  json feature = json::array();
-  for (Eigen::Index d = 0; d < r.sample.feature.size(); ++d) {
-    feature.push_back(static_cast<double>(r.sample.feature[d]));
+/// The rows of samples.csv: every stored sample (its label the corrected one)
+/// and every iteration that taught nothing, in iteration order.
+std::vector<SampleRow> stored_rows(const std::vector<db::StoredSample>& samples,
+                                   const std::vector<db::StoredEvent>& events,
+                                   const std::vector<db::LabelCorrection>& labels) {
+  std::set<db::SampleId> corrected;
+  for (const db::LabelCorrection& c : labels) corrected.insert(c.sample_id);
+  std::vector<SampleRow> rows;
+  for (const db::StoredSample& s : samples) rows.push_back(sample_row(s, corrected.count(s.id) > 0));
+  for (const db::StoredEvent& e : events) {
+    if (auto row = sample_row(e)) rows.push_back(std::move(*row));
   }
-  return {{"id", s.id},
-          {"iteration", s.iteration},
-          {"label", core::to_int(r.sample.label)},
-          {"label_source", core::to_string(r.sample.source)},
-          {"primitive", core::to_string(r.action.primitive)},
-          {"target", {r.action.target.x(), r.action.target.y(), r.action.target.z()}},
-          {"normal", {r.action.normal.x(), r.action.normal.y(), r.action.normal.z()}},
-          {"arm", core::to_string(r.action.arm)},
-          {"segment_id", r.action.segment_id},
-          {"outcome", {{"status", core::to_string(r.outcome.status)},
-                       {"reason", r.outcome.reason},
-                       {"arm", core::to_string(r.outcome.arm)},
-                       {"gripper_opening", r.outcome.gripper_opening ? json(*r.outcome.gripper_opening) : json()},
-                       {"duration", r.outcome.duration}}},
-          {"details", r.details},
-          {"created_at", s.created_at},
-          {"feature", feature}};
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const SampleRow& a, const SampleRow& b) { return a.iteration < b.iteration; });
+  return rows;
+}
+
+std::string samples_csv(const std::vector<SampleRow>& rows) {
+  std::size_t dimension = 0;
+  for (const SampleRow& r : rows) {
+    if (r.sample) {
+      dimension = static_cast<std::size_t>(r.sample->feature.size());
+      break;
+    }
+  }
+  if (rows.empty()) return samples_csv_header(0);
+  std::string out = samples_csv_header(dimension);
+  for (const SampleRow& r : rows) out += samples_csv_line(r, dimension);
+  return out;
 }
 
 }  // namespace
@@ -113,35 +109,11 @@ void write_file(const std::string& path, const std::string& text, std::vector<st
   written->push_back(path);
 }
 
-std::string samples_csv(const std::vector<db::StoredSample>& samples) {
-  std::ostringstream out;
-  out << "iteration,sample_id,label,label_source,primitive,target_x,target_y,target_z,normal_x,"
-         "normal_y,normal_z,arm,segment_id,outcome_status,outcome_reason,outcome_arm,"
-         "gripper_opening,duration,created_at,details";
-  const Eigen::Index dimension = samples.empty() ? 0 : samples.front().record.sample.feature.size();
-  for (Eigen::Index d = 0; d < dimension; ++d) out << ",f" << d;
-  out << "\n";
-  for (const db::StoredSample& s : samples) {
-    const db::SampleRecord& r = s.record;
-    out << s.iteration << ',' << s.id << ',' << core::to_int(r.sample.label) << ','
-        << core::to_string(r.sample.source) << ',' << core::to_string(r.action.primitive);
-    for (int k = 0; k < 3; ++k) out << ',' << exact(r.action.target[k]);
-    for (int k = 0; k < 3; ++k) out << ',' << exact(r.action.normal[k]);
-    out << ',' << core::to_string(r.action.arm) << ',' << r.action.segment_id << ','
-        << core::to_string(r.outcome.status) << ',' << field(r.outcome.reason) << ','
-        << core::to_string(r.outcome.arm) << ','
-        << (r.outcome.gripper_opening ? exact(*r.outcome.gripper_opening) : "") << ','
-        << exact(r.outcome.duration) << ',' << s.created_at << ',' << field(r.details.dump());
-    for (Eigen::Index d = 0; d < r.sample.feature.size(); ++d) out << ',' << exact(r.sample.feature[d]);
-    out << "\n";
-  }
-  return out.str();
-}
 
 std::string metrics_csv(const std::vector<db::StoredMetric>& metrics) {
   std::string out = "iteration,name,value\n";
   for (const auto& m : metrics) {
-    out += std::to_string(m.iteration) + "," + field(m.metric.name) + "," +
+    out += std::to_string(m.iteration) + "," + csv_field(m.metric.name) + "," +
            (m.metric.value ? exact(*m.metric.value) : "") + "\n";
   }
   return out;
@@ -152,7 +124,7 @@ std::string events_csv(const std::vector<db::StoredEvent>& events) {
   for (const auto& e : events) {
     out += std::to_string(e.id) + "," + e.at + "," +
            (e.event.iteration ? std::to_string(*e.event.iteration) : "") + "," +
-           field(e.event.origin) + "," + field(e.event.kind) + "," + field(e.event.detail.dump()) + "\n";
+           csv_field(e.event.origin) + "," + csv_field(e.event.kind) + "," + csv_field(e.event.detail.dump()) + "\n";
   }
   return out;
 }
@@ -163,7 +135,7 @@ std::string labels_csv(const std::vector<db::LabelCorrection>& labels) {
     out += std::to_string(c.id) + "," + std::to_string(c.sample_id) + "," +
            std::to_string(c.sample_iteration) + "," + std::to_string(core::to_int(c.old_label)) + "," +
            std::to_string(core::to_int(c.new_label)) + "," + std::string(core::to_string(c.old_source)) +
-           "," + field(c.who) + "," + field(c.reason) + "," + c.at + "," +
+           "," + csv_field(c.who) + "," + csv_field(c.reason) + "," + c.at + "," +
            std::to_string(c.at_iteration) + "\n";
   }
   return out;
@@ -182,19 +154,24 @@ json export_json(db::Store& store, db::RunId id) {
   const json model = state.model ? state.model->to_json() : json();
   json all = {{"run", stored_run_json(state.run)}, {"model", model}};
   for (const char* key : {"samples", "metrics", "events", "labels"}) all[key] = json::array();
-  for (const auto& s : store.samples(id)) all["samples"].push_back(sample_json(s));
+  std::set<db::SampleId> corrected;
+  const auto labels = store.label_history(id);
+  for (const db::LabelCorrection& c : labels) corrected.insert(c.sample_id);
+  for (const auto& s : store.samples(id)) {
+    all["samples"].push_back(sample_json(sample_row(s, corrected.count(s.id) > 0), true));
+  }
   for (const auto& m : store.metrics(id)) {
     all["metrics"].push_back({{"iteration", m.iteration}, {"name", m.metric.name},
                               {"value", m.metric.value ? json(*m.metric.value) : json()}});
   }
   for (const auto& e : store.events(id)) all["events"].push_back(stored_event_json(e));
-  for (const auto& c : store.label_history(id)) all["labels"].push_back(label_json(c));
+  for (const auto& c : labels) all["labels"].push_back(label_json(c));
   return all;
 }
 
 std::string export_samples_csv(db::Store& store, db::RunId id) {
   store.run(id);  // not_found for an unknown run
-  return samples_csv(store.samples(id));
+  return samples_csv(stored_rows(store.samples(id), store.events(id), store.label_history(id)));
 }
 
 std::vector<std::string> export_run(db::Store& store, db::RunId id, ExportFormat format,
@@ -215,7 +192,7 @@ std::vector<std::string> export_run(db::Store& store, db::RunId id, ExportFormat
     return written;
   }
   write_file(base + "/run.json", stored_run_json(state.run).dump(1) + "\n", &written);
-  write_file(base + "/samples.csv", samples_csv(samples), &written);
+  write_file(base + "/samples.csv", samples_csv(stored_rows(samples, events, labels)), &written);
   write_file(base + "/metrics.csv", metrics_csv(metrics), &written);
   write_file(base + "/events.csv", events_csv(events), &written);
   write_file(base + "/labels.csv", labels_csv(labels), &written);

@@ -32,8 +32,9 @@ std::string export_samples_csv(db::Store& store, db::RunId id);
 /// Writes a run to files under out_dir (created if missing; files of an
 /// earlier export of the same run are replaced):
 /// - csv: out_dir/run-ID/ with run.json (metadata and config),
-///   samples.csv (one row per sample: iteration, ids, label and source,
-///   action, outcome, details as JSON, then f0..f{d-1} printed exactly),
+///   samples.csv (the layout of server/run/sample_rows.h, as the headless
+///   run wrote it: one row per iteration, learnt or not, labels as
+///   corrected, the features exactly),
 ///   metrics.csv (iteration,name,value; empty value = undefined),
 ///   events.csv, labels.csv and model.json (the classifier after the last
 ///   iteration, readable by `affmap cmm predict --model`);

@@ -1,5 +1,7 @@
 #include "server/run/store_listener.h"
 
+#include "server/run/sample_rows.h"
+
 namespace affmap::server {
 
 StoreListener::StoreListener(db::Store& store, db::RunId run, const robot::Robot& robot)
@@ -40,18 +42,9 @@ void StoreListener::on_iteration(const IterationReport& report,
   db::IterationRecord record;
   record.iteration = i.iteration;
   if (i.sample) {
-    record.sample = db::SampleRecord{*i.sample, i.action, i.outcome,
-                                     {{"bootstrap", i.bootstrap},
-                                      {"target_truth", report.target_truth ? nlohmann::json(*report.target_truth)
-                                                                           : nlohmann::json()},
-                                      {"choice_probability", i.choice_probability},
-                                      {"unreachable_before", report.unreachable_before}}};
+    record.sample = db::SampleRecord{*i.sample, i.action, i.outcome, stored_details(report)};
   } else {
-    record.events.push_back({"run", "not_learnt",
-                             {{"outcome", std::string(core::to_string(i.outcome.status))},
-                              {"reason", i.outcome.reason},
-                              {"segment", i.action.segment_id}},
-                             i.iteration});
+    record.events.push_back({"run", "not_learnt", stored_details(report), i.iteration});
   }
   record.metrics = iteration_metrics(report, explorer.scene().size());
   record.state = run_state(explorer, robot_);

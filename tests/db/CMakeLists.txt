@@ -40,8 +40,8 @@ endif()
 find_package(CLI11 REQUIRED)
 affmap_test(affmap_db_runs_command_test
   SOURCES runs_command_test.cpp ${PROJECT_SOURCE_DIR}/server/cli/runs_command.cpp
-          ${PROJECT_SOURCE_DIR}/server/run/run_export.cpp
-  LINKS affmap_db CLI11::CLI11 SQLite::SQLite3
+          ${PROJECT_SOURCE_DIR}/server/run/run_export.cpp ${PROJECT_SOURCE_DIR}/server/run/sample_rows.cpp
+  LINKS affmap_db affmap_engine_core CLI11::CLI11 SQLite::SQLite3
   LABELS db)
 
 # The store with the real Explorer, wired as the run wires it.

@@ -89,19 +89,22 @@ TEST_F(RunsCommand, CsvExportIsExact) {
   const auto stored = store_->samples(id_);
   ASSERT_EQ(samples.size(), stored.size() + 1);
   const auto header = split(samples[0]);
-  ASSERT_EQ(header.size(), 20u + 48u);
-  EXPECT_EQ(header[20], "f0");
+  ASSERT_EQ(header.size(), 23u + 48u);
+  EXPECT_EQ(header[1], "label");
+  EXPECT_EQ(header[23], "f0");
   for (std::size_t i = 0; i < stored.size(); ++i) {
     const auto cells = split(samples[i + 1]);
     ASSERT_EQ(cells.size(), header.size());
     EXPECT_EQ(cells[0], std::to_string(stored[i].iteration));
-    EXPECT_EQ(cells[2], std::to_string(core::to_int(stored[i].record.sample.label)));
+    EXPECT_EQ(cells[1], std::to_string(core::to_int(stored[i].record.sample.label)));
     for (int d = 0; d < 48; ++d) {
-      const float back = std::strtof(cells[20 + static_cast<std::size_t>(d)].c_str(), nullptr);
+      const float back = std::strtof(cells[23 + static_cast<std::size_t>(d)].c_str(), nullptr);
       ASSERT_EQ(std::memcmp(&back, &stored[i].record.sample.feature[d], 4), 0) << i << " " << d;
     }
   }
-  EXPECT_EQ(split(samples[3])[3], "operator");  // the corrected one
+  EXPECT_EQ(split(samples[3])[2], "operator");  // the corrected one
+  EXPECT_EQ(split(samples[3])[3], "1");
+  EXPECT_EQ(split(samples[2])[3], "0");
   const auto metrics = lines_of(affmap::testing::read_text(base + "metrics.csv"));
   ASSERT_EQ(metrics.size(), 1u + 12u * 3u);
   EXPECT_EQ(metrics[3], "1,undefined,");

@@ -44,6 +44,9 @@ function describe(e) {
   if (e.kind === 'relabel') {
     return `sample of iteration ${d.sample_iteration}: ${labelName(d.old)} → ${labelName(d.new)}${d.reason ? ` (${d.reason})` : ''}`;
   }
+  if (e.kind === 'not_learnt') {
+    return `${d.outcome || 'not learnt'}${d.reason ? `: ${d.reason}` : ''}${d.segment !== undefined ? ` (supervoxel ${d.segment})` : ''}`;
+  }
   if (d.from !== undefined && d.to !== undefined) return `${d.from} → ${d.to}${d.reason ? ` (${d.reason})` : ''}`;
   return Object.entries(d).map(([k, v]) => `${k}: ${typeof v === 'object' ? JSON.stringify(v) : v}`).join(', ');
 }

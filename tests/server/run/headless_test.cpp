@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "db/store.h"
+#include "server/run/run_export.h"
 #include "tests/support/temp_dir.h"
 
 namespace affmap::server {
@@ -85,19 +87,26 @@ TEST(HeadlessRun, ShortSimPushRunLearns) {
   }
   EXPECT_GT(on_table, 0);
   EXPECT_GT(pushable, 0);
-  // samples.csv names the object each target lay on (its last column).
-  EXPECT_EQ(lines_of(dir.file("push/samples.csv")).front().substr(
-                lines_of(dir.file("push/samples.csv")).front().rfind(',') + 1),
-            "target_object");
+  // samples.csv names the object each target lay on.
+  const auto rows = lines_of(dir.file("push/samples.csv"));
+  EXPECT_EQ(rows.front().rfind("iteration,label,source,corrected,bootstrap,truth,choice_probability,"
+                               "unreachable_before,target_object,segment,", 0),
+            0u)
+      << rows.front();
 }
 
 TEST(HeadlessRun, SameSeedSameRun) {
   testing::TempDir dir;
   run_to_folder(preset("push", 4), RobotChoice{}, kConfigs, dir.file("a"), quiet());
-  run_to_folder(preset("push", 4), RobotChoice{}, kConfigs, dir.file("b"), quiet());
+  HeadlessOptions with_store = quiet();
+  with_store.db_path = dir.file("runs.db");
+  run_to_folder(preset("push", 4), RobotChoice{}, kConfigs, dir.file("b"), with_store);
   const auto a = lines_of(dir.file("a/samples.csv")), b = lines_of(dir.file("b/samples.csv"));
   ASSERT_EQ(a.size(), 5u);
   EXPECT_EQ(a, b);
+  // The store's export of the run is the file the run wrote, byte for byte.
+  auto store = db::Store::open_reader(dir.file("runs.db"));
+  EXPECT_EQ(export_samples_csv(*store, 1), testing::read_text(dir.file("b/samples.csv")));
 }
 
 TEST(HeadlessRun, ReplayOnRealScenes) {

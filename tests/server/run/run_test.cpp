@@ -245,11 +245,10 @@ TEST(CsvOutputs, OneRowPerIterationWithHeaders) {
   std::stringstream row(samples[5]);
   std::vector<std::string> cells;
   for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
-  ASSERT_GE(cells.size(), 13u);
-  EXPECT_EQ(cells[11], std::stoi(cells[1]) >= 5 ? "1" : "0");
-  EXPECT_EQ(cells[12], "detector");
-  ASSERT_EQ(cells.size(), 17u);
-  EXPECT_EQ(cells[16], cells[11]);  // the scripted detector tells the truth
+  ASSERT_GE(cells.size(), 23u);
+  EXPECT_EQ(cells[1], std::stoi(cells[9]) >= 5 ? "1" : "0");  // label, by the segment
+  EXPECT_EQ(cells[2], "detector");
+  EXPECT_EQ(cells[5], cells[1]);  // the scripted detector tells the truth
 }
 
 }  // namespace
