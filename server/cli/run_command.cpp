@@ -121,13 +121,14 @@ void add_runs_resume_command(CLI::App& app) {
   resume->add_option("id", *id, "the run")->required()->check(CLI::PositiveNumber);
   resume->add_option("--iterations", *iterations, "iterations in all (default: the run's)")
       ->check(CLI::Range(1, 100000));
-  resume->add_option("--out", *out, "folder of the run's files (default: run-ID), appended to");
+  resume->add_option("--out", *out,
+                     "folder of the run's files, appended to (default: the folder it was started with, "
+                     "else run-ID here)");
   resume->callback([runs, id, iterations, out] {
     const std::string db = runs->get_option("--db")->as<std::string>();
-    const std::string dir = out->empty() ? "run-" + std::to_string(*id) : *out;
-    const ReplicationResult result = resume_run(db, *id, *iterations, dir, command_line_options());
+    const ReplicationResult result = resume_run(db, *id, *iterations, *out, command_line_options());
     if (result.status != "finished") throw Error(result.error);
-    spdlog::info("run {}: finished at iteration {}; files in {}", *id, result.iterations, dir);
+    spdlog::info("run {}: finished at iteration {}; files in {}", *id, result.iterations, result.dir);
   });
 }
 

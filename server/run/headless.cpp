@@ -107,6 +107,7 @@ ReplicationResult run_to_folder(const ExperimentConfig& config, const RobotChoic
   record.name = config.name;
   record.tags = options.tags;
   record.code_version = std::string(kVersion) + " (" + kRevision + ")";
+  record.files = std::filesystem::absolute(dir).lexically_normal().string();
   OpenedRun opened = open_new_run(config, robot, std::move(requirements), store.get(), record, "cli");
   if (store) spdlog::info("{}: run {} in {}", config.name, *opened.id(), options.db_path);
   return drive(opened, dir, options, store.get(), false);
@@ -119,9 +120,17 @@ ReplicationResult resume_run(const std::string& db_path, db::RunId id, std::int6
   how.begin_as = "cli";
   how.iterations = iterations;
   OpenedRun opened = open_stored_run(*store, id, how);
-  spdlog::info("{}: resuming run {} at iteration {} of {}", opened.config().name, id,
-               opened.next_iteration(), opened.config().iterations);
-  return drive(opened, dir, options, store.get(), true);
+  // Without a folder: the one the run was started with, else run-ID here.
+  std::string files = dir;
+  if (files.empty()) {
+    const nlohmann::json& stored = opened.stored_config();
+    files = stored.is_object() && stored.contains("files") && stored["files"].is_string()
+                ? stored["files"].get<std::string>()
+                : std::filesystem::absolute("run-" + std::to_string(id)).lexically_normal().string();
+  }
+  spdlog::info("{}: resuming run {} at iteration {} of {}; files in {}", opened.config().name, id,
+               opened.next_iteration(), opened.config().iterations, files);
+  return drive(opened, files, options, store.get(), true);
 }
 
 }  // namespace affmap::server

@@ -68,7 +68,10 @@ ReplicationResult run_to_folder(const engine::explore::ExperimentConfig& config,
 /// Continues a stored run from its last durable iteration — classifier,
 /// exploration generator, counters and robot state restored — up to
 /// `iterations` in all (0: the run's own count). Files go to `dir`
-/// (appended to when they exist).
+/// (appended to when they exist); an empty `dir` means the folder the run
+/// was started with (`affmap run --out`), or run-ID in the working folder
+/// for a run that had none (one the server made). The result's `dir` says
+/// which.
 /// @throw affmap::Error / db::StoreError when the run cannot be resumed
 ///        (finished, owned by a live process, unknown id...)
 ReplicationResult resume_run(const std::string& db_path, db::RunId id, std::int64_t iterations,

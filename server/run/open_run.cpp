@@ -34,6 +34,7 @@ OpenedRun open_new_run(const engine::explore::ExperimentConfig& config, const Ro
     db::NewRun run;
     run.name = record.name;
     run.config = stored_run_config(config, robot, opened.requirements_);
+    if (!record.files.empty()) run.config["files"] = record.files;
     run.tags = record.tags;
     run.notes = record.notes;
     run.code_version = record.code_version;

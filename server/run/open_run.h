@@ -28,6 +28,9 @@ struct NewRunRecord {
   std::vector<std::string> tags;
   std::string notes;
   std::string code_version;
+  /// The folder of the run's files (a headless run's), kept in the stored
+  /// config as "files" so that a resume appends there; empty: none.
+  std::string files;
 };
 
 struct StoredRunOpening {

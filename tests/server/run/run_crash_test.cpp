@@ -159,7 +159,13 @@ TEST(RunCrash, KilledRunsResumeToTheEndWithEveryAcknowledgedIteration) {
     acknowledged = run.iteration_count;
     // No partial iteration: every stored iteration has all its metrics.
     EXPECT_EQ(static_cast<std::int64_t>(store->metrics(1).size()), 16 * run.iteration_count);
-    command = {binary, "run", "--resume", "1", "--db", db, "--out", out};
+    // Resumed by `affmap run --resume` with its folder, or by `affmap runs
+    // resume` without one, which finds the folder the run was started with.
+    if (k % 2 == 0) {
+      command = {binary, "run", "--resume", "1", "--db", db, "--out", out};
+    } else {
+      command = {binary, "runs", "--db", db, "resume", "1"};
+    }
   }
   // The last resume runs to the requested count.
   const std::int64_t target = acknowledged + 3;
