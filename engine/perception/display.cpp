@@ -58,7 +58,7 @@ core::Cloud recolour(const core::Cloud& cloud, const core::Segmentation& s, Colo
 
 core::Rgb weight_colour(float w) {
   w = std::clamp(w, 0.0f, 1.0f);
-  // blue (0) → cyan → green (0.5) → yellow → red (1)
+  // blue (0) → white (0.5) → red (1)
   const float r = std::clamp(2.0f * w - 0.5f, 0.0f, 1.0f) * 2.0f;
   const float g = 1.0f - std::abs(2.0f * w - 1.0f);
   const float b = std::clamp(1.5f - 2.0f * w, 0.0f, 1.0f) * 2.0f;
@@ -130,6 +130,64 @@ core::Image top_view(const core::Cloud& cloud, float pixel_size) {
     image.set(u, v, {p.r, p.g, p.b});
   }
   return image;
+}
+
+core::Image camera_view(const core::Cloud& coloured, const core::Image* background) {
+  if (!coloured.organised()) throw Error("a camera view needs an organised cloud (width × height)");
+  const int w = static_cast<int>(coloured.width), h = static_cast<int>(coloured.height);
+  const bool behind = background && background->width == w && background->height == h;
+  core::Image image(w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const core::Point& p = coloured.points[static_cast<std::size_t>(y) * w + x];
+      if (p.valid()) {
+        image.set(x, y, {p.r, p.g, p.b});
+      } else if (behind) {
+        const core::Rgb c = background->at(x, y);
+        image.set(x, y, {static_cast<std::uint8_t>(c.r / 3), static_cast<std::uint8_t>(c.g / 3),
+                         static_cast<std::uint8_t>(c.b / 3)});
+      }
+    }
+  }
+  return image;
+}
+
+core::Image with_legend(const core::Image& view, const std::string& title, const std::vector<LegendEntry>& entries) {
+  if (view.empty()) throw Error("a legend needs an image to go under");
+  const int strip = 52;
+  core::Image out(view.width, view.height + strip);
+  std::copy(view.rgb.begin(), view.rgb.end(), out.rgb.begin());
+  cv::Mat mat(out.height, out.width, CV_8UC3, out.rgb.data());
+  const cv::Scalar text(235, 235, 235);
+  const int top = view.height;
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  const double scale = 0.45;
+  int baseline = 0;
+  const cv::Size title_size = cv::getTextSize(title, font, scale, 1, &baseline);
+  cv::putText(mat, title, {8, top + 18}, font, scale, text, 1, cv::LINE_AA);
+  const int left = std::min(8 + title_size.width + 16, view.width / 2);
+  if (entries.empty()) {
+    const int right = view.width - 12, y0 = top + 8, y1 = top + 24;
+    for (int x = left; x <= right && right > left; ++x) {
+      const core::Rgb c = weight_colour(static_cast<float>(x - left) / static_cast<float>(right - left));
+      cv::line(mat, {x, y0}, {x, y1}, cv::Scalar(c.r, c.g, c.b));
+    }
+    for (const auto& [at, label] : {std::pair<double, const char*>{0.0, "0"}, {0.5, "0.5"}, {1.0, "1"}}) {
+      const int x = left + static_cast<int>(at * (right - left));
+      const cv::Size size = cv::getTextSize(label, font, scale, 1, &baseline);
+      const int tx = std::clamp(x - size.width / 2, 0, view.width - size.width);
+      cv::line(mat, {x, y1}, {x, y1 + 4}, text);
+      cv::putText(mat, label, {tx, top + 44}, font, scale, text, 1, cv::LINE_AA);
+    }
+  } else {
+    int x = left;
+    for (const LegendEntry& e : entries) {
+      cv::rectangle(mat, {x, top + 7}, {x + 16, top + 21}, cv::Scalar(e.colour.r, e.colour.g, e.colour.b), cv::FILLED);
+      cv::putText(mat, e.name, {x + 22, top + 19}, font, scale, text, 1, cv::LINE_AA);
+      x += 22 + cv::getTextSize(e.name, font, scale, 1, &baseline).width + 18;
+    }
+  }
+  return out;
 }
 
 void write_png(const std::string& path, const core::Image& image) {

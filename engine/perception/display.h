@@ -4,6 +4,7 @@
 /// top-view PNG of a cloud.
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -18,7 +19,7 @@ namespace affmap::engine::perception {
 core::Rgb segment_colour(std::uint32_t id);
 
 /// The colour of a weight in [0, 1] (clamped) on the maps' ramp: blue (0) →
-/// cyan → green (0.5) → yellow → red (1).
+/// white (0.5) → red (1), through light blue and orange.
 core::Rgb weight_colour(float weight);
 
 /// The input cloud (same points, order and organisation) coloured by
@@ -47,6 +48,25 @@ core::Cloud colour_by_map(const core::Cloud& cloud, const core::Segmentation& se
 /// @throw affmap::Error when the cloud has no valid point or the image would
 ///        exceed 8192 pixels a side
 core::Image top_view(const core::Cloud& cloud, float pixel_size = 0.004f);
+
+/// The camera's view of an organised cloud coloured for display: each valid
+/// point's colour at its own pixel; a pixel without one shows `background`
+/// (the camera's RGB image, used when it has the cloud's size) at a third
+/// of its brightness, else black.
+/// @throw affmap::Error when the cloud is not organised
+core::Image camera_view(const core::Cloud& coloured, const core::Image* background = nullptr);
+
+/// One entry of a legend: a colour swatch and its name.
+struct LegendEntry {
+  core::Rgb colour;
+  std::string name;
+};
+
+/// `view` with a legend strip below it: a title, then the weight ramp from
+/// 0 to 1 (blue → red, weight_colour()) with its ticks when `entries` is
+/// empty, else one swatch per entry.
+core::Image with_legend(const core::Image& view, const std::string& title,
+                        const std::vector<LegendEntry>& entries = {});
 
 /// Writes an image as PNG (OpenCV).
 /// @throw affmap::Error when the image is empty or cannot be written, naming the path

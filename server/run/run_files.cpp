@@ -66,11 +66,27 @@ void write_maps(const std::string& dir, const Run& run) {
   const std::filesystem::path base(dir);
   const core::Cloud coloured = perception::colour_by_weight(cloud, scene.segmentation, relevance);
   perception::save_cloud((base / "relevance.ply").string(), coloured);
-  perception::write_png((base / "relevance.png").string(), perception::top_view(coloured));
-  const perception::AffordancesMap map = perception::merge(
-      {{explorer.spec().name, relevance, explorer.spec().colour}}, perception::AffordancesMapOptions{});
-  perception::write_png((base / "affordances.png").string(),
-                        perception::top_view(perception::colour_by_map(cloud, scene.segmentation, map)));
+  const perception::AffordancesMapOptions map_options;
+  const perception::AffordancesMap map =
+      perception::merge({{explorer.spec().name, relevance, explorer.spec().colour}}, map_options);
+  const core::Cloud affords = perception::colour_by_map(cloud, scene.segmentation, map);
+  const std::string name = explorer.spec().name;
+  if (cloud.organised()) {
+    // As the dashboard shows them: the camera's view with the legend.
+    const core::Image* rgb = scene.observation.rgb ? &*scene.observation.rgb : nullptr;
+    perception::write_png((base / "relevance.png").string(),
+                          perception::with_legend(perception::camera_view(coloured, rgb),
+                                                  "relevance, P(" + name + " | x)"));
+    perception::write_png((base / "affordances.png").string(),
+                          perception::with_legend(perception::camera_view(affords, rgb), "affordances map",
+                                                  {{explorer.spec().colour, name}, {map_options.none, "none"}}));
+  } else {
+    perception::write_png((base / "relevance.png").string(),
+                          perception::with_legend(perception::top_view(coloured), "relevance, P(" + name + " | x), from above"));
+    perception::write_png((base / "affordances.png").string(),
+                          perception::with_legend(perception::top_view(affords), "affordances map, from above",
+                                                  {{explorer.spec().colour, name}, {map_options.none, "none"}}));
+  }
   write_supervoxels_csv((base / "supervoxels.csv").string(), scene.segmentation, relevance, run);
 }
 

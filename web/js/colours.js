@@ -1,5 +1,5 @@
 // Colours of the maps, the same as the engine's (engine/perception/display.cpp):
-// the blue → cyan → green → yellow → red ramp of weights, and one colour per
+// the blue → white → red ramp of weights, and one colour per
 // supervoxel id (golden-ratio hues).
 
 import { NO_SEGMENT } from './frame.js';

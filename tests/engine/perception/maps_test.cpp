@@ -159,5 +159,54 @@ TEST(Display, TopViewPutsNearAtTheBottomAndHighestOnTop) {
   EXPECT_EQ(message_of([] { top_view(core::Cloud{}); }), "top view of a cloud without valid points");
 }
 
+TEST(Display, TheCameraViewPutsEachPointAtItsPixelOverTheDimmedImage) {
+  core::Cloud c;
+  c.width = 3;
+  c.height = 2;
+  c.points.resize(6);  // missing returns (NaN) but two
+  c.points[1].x = 0, c.points[1].y = 0, c.points[1].z = 1, c.points[1].r = 250;
+  c.points[5].x = 0, c.points[5].y = 0, c.points[5].z = 1, c.points[5].b = 240;
+  core::Image rgb(3, 2);
+  for (auto& v : rgb.rgb) v = 90;
+  const core::Image im = camera_view(c, &rgb);
+  ASSERT_EQ(im.width, 3);
+  ASSERT_EQ(im.height, 2);
+  EXPECT_EQ(im.at(1, 0).r, 250);
+  EXPECT_EQ(im.at(2, 1).b, 240);
+  EXPECT_EQ(im.at(0, 0).g, 30) << "the camera's image at a third of its brightness";
+  const core::Image wrong_size(4, 4);
+  EXPECT_EQ(camera_view(c, &wrong_size).at(0, 0).g, 0) << "an image of another size is not used";
+  core::Cloud flat;
+  flat.width = 6;
+  flat.points = c.points;
+  EXPECT_EQ(message_of([&] { camera_view(flat); }), "a camera view needs an organised cloud (width × height)");
+}
+
+TEST(Display, TheLegendGoesBelowWithTheRampOrTheSwatches) {
+  core::Image view(300, 40);
+  const core::Image ramp = with_legend(view, "relevance");
+  ASSERT_EQ(ramp.width, 300);
+  ASSERT_EQ(ramp.height, 40 + 52);
+  EXPECT_EQ(ramp.at(10, 10).r, 0) << "the view is kept";
+  const core::Rgb low = weight_colour(0.0f), high = weight_colour(1.0f);
+  const core::Rgb right = ramp.at(300 - 12, 40 + 16);
+  EXPECT_EQ(right.r, high.r);
+  EXPECT_EQ(right.b, high.b);
+  bool has_low = false;
+  for (int x = 0; x < 300; ++x) {
+    const core::Rgb p = ramp.at(x, 40 + 16);
+    has_low = has_low || (p.r == low.r && p.g == low.g && p.b == low.b);
+  }
+  EXPECT_TRUE(has_low);
+  const core::Image swatches = with_legend(view, "map", {{{230, 25, 75}, "push"}});
+  bool has_swatch = false;
+  for (int x = 0; x < 300; ++x) {
+    const core::Rgb p = swatches.at(x, 40 + 14);
+    has_swatch = has_swatch || (p.r == 230 && p.g == 25 && p.b == 75);
+  }
+  EXPECT_TRUE(has_swatch);
+  EXPECT_EQ(message_of([] { with_legend(core::Image{}, "x"); }), "a legend needs an image to go under");
+}
+
 }  // namespace
 }  // namespace affmap::engine::perception
