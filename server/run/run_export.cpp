@@ -14,13 +14,11 @@ namespace {
 
 using nlohmann::json;
 
-
 std::string exact(double value) {
   char text[40];
   std::snprintf(text, sizeof(text), "%.17g", value);  // double round trip
   return text;
 }
-
 
 }  // namespace
 
@@ -46,13 +44,19 @@ json stored_run_json(const db::RunInfo& r) {
 
 namespace {
 
+/// The samples an operator relabelled.
+std::set<db::SampleId> corrected_ids(const std::vector<db::LabelCorrection>& labels) {
+  std::set<db::SampleId> out;
+  for (const db::LabelCorrection& c : labels) out.insert(c.sample_id);
+  return out;
+}
+
 /// The rows of samples.csv: every stored sample (its label the corrected one)
 /// and every iteration that taught nothing, in iteration order.
 std::vector<SampleRow> stored_rows(const std::vector<db::StoredSample>& samples,
                                    const std::vector<db::StoredEvent>& events,
                                    const std::vector<db::LabelCorrection>& labels) {
-  std::set<db::SampleId> corrected;
-  for (const db::LabelCorrection& c : labels) corrected.insert(c.sample_id);
+  const std::set<db::SampleId> corrected = corrected_ids(labels);
   std::vector<SampleRow> rows;
   for (const db::StoredSample& s : samples) rows.push_back(sample_row(s, corrected.count(s.id) > 0));
   for (const db::StoredEvent& e : events) {
@@ -71,7 +75,6 @@ std::string samples_csv(const std::vector<SampleRow>& rows) {
       break;
     }
   }
-  if (rows.empty()) return samples_csv_header(0);
   std::string out = samples_csv_header(dimension);
   for (const SampleRow& r : rows) out += samples_csv_line(r, dimension);
   return out;
@@ -108,7 +111,6 @@ void write_file(const std::string& path, const std::string& text, std::vector<st
   if (!out) throw Error(path + ": write failed (disk full?)");
   written->push_back(path);
 }
-
 
 std::string metrics_csv(const std::vector<db::StoredMetric>& metrics) {
   std::string out = "iteration,name,value\n";
@@ -154,9 +156,8 @@ json export_json(db::Store& store, db::RunId id) {
   const json model = state.model ? state.model->to_json() : json();
   json all = {{"run", stored_run_json(state.run)}, {"model", model}};
   for (const char* key : {"samples", "metrics", "events", "labels"}) all[key] = json::array();
-  std::set<db::SampleId> corrected;
   const auto labels = store.label_history(id);
-  for (const db::LabelCorrection& c : labels) corrected.insert(c.sample_id);
+  const std::set<db::SampleId> corrected = corrected_ids(labels);
   for (const auto& s : store.samples(id)) {
     all["samples"].push_back(sample_json(sample_row(s, corrected.count(s.id) > 0), true));
   }
