@@ -49,6 +49,7 @@ affmap_server_folder(run
     run/pooled_results.cpp
     run/scene_set.cpp
     run/scene_experiment.cpp
+    run/detector_sweep.cpp
   LINKS
     affmap_engine_cmm
     affmap_db

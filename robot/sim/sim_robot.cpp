@@ -201,6 +201,11 @@ std::vector<std::uint8_t> SimRobot::ground_truth(std::string_view affordance,
   return truth_.press(world_, scene_, nearest);
 }
 
+bool SimRobot::lift_holds_at(const Eigen::Vector3f& target) const {
+  World copy = world_;
+  return physics_.lift_holds(copy, scene_, world_from_camera() * target);
+}
+
 std::vector<int> SimRobot::object_labels(const core::Cloud& cloud) const {
   const std::vector<SurfacePoint>& nearest = nearest_parts(cloud);
   std::vector<int> labels(cloud.size(), -1);

@@ -74,6 +74,11 @@ class SimRobot final : public Robot, public GroundTruth {
   ///        (object names), naming the field
   void restore_state(const nlohmann::json& state) override;
 
+  /// What the ground truth's own rollout of a lift aimed at exactly this
+  /// point (camera frame) does in the current state, with no grouping of
+  /// points: for diagnosing the truth (`affmap sim sweep`), never a learner.
+  bool lift_holds_at(const Eigen::Vector3f& target) const;
+
   /// The simulator's own account of the last execute() (tests, CLI, logs).
   const Effect& last_effect() const { return last_effect_; }
   const Scene& scene() const { return scene_; }

@@ -16,9 +16,16 @@
 #include "robot/sim/scene_generator.h"
 #include "robot/sim/scene_json.h"
 #include "robot/sim/sim_robot.h"
+#include "server/run/detector_sweep.h"
 
 namespace affmap::server::cli {
 namespace {
+
+using server::SweepOptions;
+using server::SweepResult;
+using server::sweep_detector;
+using server::sweep_table;
+using server::write_sweep_csv;
 
 struct SimArgs {
   std::string scene = "kitchen";
@@ -36,6 +43,12 @@ struct GenerateArgs {
 
 struct CheckArgs {
   std::string scene;
+};
+
+struct SweepArgs {
+  std::string config, csv;
+  std::vector<std::string> objects;
+  int per_object = 0;
 };
 
 struct ActArgs {
@@ -106,6 +119,26 @@ void act(const SimArgs& sim, const ActArgs& args) {
   if (!args.out.empty()) engine::perception::save_cloud(args.out, after.cloud);
 }
 
+void sweep(const SimArgs& sim, bool scene_given, bool seed_given, const SweepArgs& args) {
+  const engine::explore::ExperimentConfig config = engine::explore::load_experiment(args.config);
+  SweepOptions options;
+  if (scene_given) options.scene = sim.scene;
+  options.objects = args.objects;
+  options.per_object = args.per_object;
+  // As `affmap run --seed`: the robot's seed is derived from the run's.
+  const std::uint64_t seed = seed_given ? sim.seed : config.seed;
+  const SweepResult result =
+      sweep_detector(config, seed, options, [](const SweepResult& so_far, std::size_t planned) {
+        const std::size_t done = so_far.rows.size();
+        if (done % 25 == 0 || done == planned) std::fprintf(stderr, "sweep: %zu of %zu actions\n", done, planned);
+      });
+  std::printf("%s", sweep_table(result).c_str());
+  if (!args.csv.empty()) {
+    write_sweep_csv(args.csv, result);
+    std::printf("rows: %s\n", args.csv.c_str());
+  }
+}
+
 void generate(const GenerateArgs& args) {
   const robot::sim::GeneratedScene g = robot::sim::generate_scene(args.family, args.seed);
   std::ofstream out(args.out, std::ios::binary);
@@ -163,8 +196,12 @@ void add_sim_command(CLI::App& app) {
   auto sim = std::make_shared<SimArgs>();
   CLI::App* cmd = app.add_subcommand("sim", "The built-in simulator: a simulated PR2 at a toy kitchen");
   cmd->require_subcommand(1);
-  cmd->add_option("--scene", sim->scene, "scene name (configs/scenes) or .json path")->capture_default_str();
-  cmd->add_option("--seed", sim->seed, "sensor noise and physics seed")->capture_default_str();
+  CLI::Option* scene =
+      cmd->add_option("--scene", sim->scene, "scene name (configs/scenes) or .json path")->capture_default_str();
+  CLI::Option* seed = cmd->add_option("--seed", sim->seed,
+                                      "sensor noise and physics seed (sweep: the run's seed, as affmap run "
+                                      "--seed; default the preset's)")
+                          ->capture_default_str();
 
   auto shot = std::make_shared<SnapshotArgs>();
   CLI::App* snap = cmd->add_subcommand(
@@ -205,6 +242,23 @@ void add_sim_command(CLI::App& app) {
   a->add_option("--arm", act_args->arm, "automatic, left or right")->capture_default_str();
   a->add_option("--out", act_args->out, "write the frame seen after the action here");
   a->callback([sim, act_args] { act(*sim, *act_args); });
+
+  auto sweep_args = std::make_shared<SweepArgs>();
+  CLI::App* w = cmd->add_subcommand(
+      "sweep",
+      "Check a run's effect detector against the simulator's ground truth: the preset's primitive at every "
+      "supervoxel of the first frame, each from the same state, labelled by the preset's detector; prints the "
+      "agreement per object (the scene: --scene, else the preset's robot.sim.scene)");
+  w->add_option("--config", sweep_args->config, "experiment preset (configs/experiments/*.json)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  w->add_option("--objects", sweep_args->objects, "only the supervoxels on these objects (names, comma-separated)")
+      ->delimiter(',');
+  w->add_option("--per-object", sweep_args->per_object, "at most this many supervoxels per object (0: all)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  w->add_option("--csv", sweep_args->csv, "write one row per action here");
+  w->callback([sim, scene, seed, sweep_args] { sweep(*sim, scene->count() > 0, seed->count() > 0, *sweep_args); });
 }
 
 }  // namespace affmap::server::cli

@@ -1,4 +1,4 @@
-// `affmap sim snapshot|act` end to end.
+// `affmap sim snapshot|act|generate|check|sweep` end to end.
 
 #include <cstdlib>
 #include <filesystem>
@@ -76,6 +76,39 @@ TEST(SimCli, GenerateWritesOneScenePerSeedAndCheckValidatesIt) {
   const Result floating = run(dir, "sim check --scene " + dir.file("floating.json"));
   EXPECT_EQ(floating.code, 1);
   EXPECT_NE(floating.err.find("not a valid scene"), std::string::npos) << floating.err;
+}
+
+TEST(SimCli, SweepSetsTheDetectorBesideTheTruthPerObject) {
+  testing::TempDir dir;
+  const std::string lift = std::string(AFFMAP_SOURCE_DIR) + "/configs/experiments/lift.json";
+  const Result r = run(dir, "sim sweep --config " + lift + " --objects wooden_cube_2,toy_car --per-object 2 --csv " +
+                                dir.file("rows.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("lift on "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("wooden_cube_2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("toy_car"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nall "), std::string::npos) << r.out;
+  // Two supervoxels of each object, one row each, every one of them a lift
+  // of the object it lies on.
+  const std::string rows = testing::read_text(dir.file("rows.csv"));
+  std::size_t lines = 0, cube = 0;
+  for (std::size_t at = rows.find('\n'); at != std::string::npos; at = rows.find('\n', at + 1)) ++lines;
+  for (std::size_t at = rows.find(",wooden_cube_2,"); at != std::string::npos; at = rows.find(",wooden_cube_2,", at + 1)) {
+    ++cube;
+  }
+  EXPECT_EQ(lines, 5u) << rows;
+  EXPECT_EQ(cube, 2u) << rows;
+  EXPECT_EQ(rows.rfind("segment,object,truth,truth_at_target,detected,", 0), 0u) << rows;
+  // A cube's top lifted: the truth says it holds, and the gripper says so.
+  EXPECT_NE(r.out.find("wooden_cube_2              2        2       2      2        2      2     100 %"),
+            std::string::npos)
+      << r.out;
+
+  const Result unknown = run(dir, "sim sweep --config " + lift + " --objects teapot");
+  EXPECT_EQ(unknown.code, 1);
+  EXPECT_NE(unknown.err.find("--objects: no supervoxel of the first frame lies on \"teapot\" (seen: "),
+            std::string::npos)
+      << unknown.err;
 }
 
 }  // namespace
