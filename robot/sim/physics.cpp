@@ -24,6 +24,12 @@ constexpr float kPinnedMargin = 0.006f;
 /// An object none of whose box corners moved this far did not move (soft
 /// contacts let resting objects tremble by a fraction of a millimetre). Metres.
 constexpr double kStill = 1e-3;
+/// A lift whose gripper stayed this far below its lift height failed (the
+/// arm could not raise what it held). Metres.
+constexpr double kStalledBelow = 0.02;
+/// Fingers open less than this at the top hold nothing (the gripper
+/// detector's default `closed_opening`). Metres.
+constexpr double kShut = 0.005;
 
 Eigen::Vector3d d3(const Eigen::Vector3f& v) { return v.cast<double>(); }
 Eigen::Vector3f lift3(const Eigen::Vector2f& v, float z = 0.0f) { return {v.x(), v.y(), z}; }
@@ -40,6 +46,7 @@ class Follower {
   /// stopped, its servo holding it there.
   bool go(const std::vector<Eigen::Vector3d>& path, const std::function<bool()>& watch = {}) {
     const double dt = world_.options().timestep;
+    if (!path.empty()) last_ = path.front();
     double lagging = 0.0;
     for (std::size_t k = 1; k < path.size(); ++k) {
       const Eigen::Vector3d segment = path[k] - path[k - 1];
@@ -479,24 +486,32 @@ struct Raise {
   Eigen::Vector3d closed = Eigen::Vector3d::Zero();
 };
 
-/// Down open to the grasp, close until the fingers stop, up by `rise`.
-/// `quick` (the ground truth): through free space at four times the arm's
-/// speed, and no rise when the fingers closed on nothing.
-Raise grasp_and_raise(World& world, const Scene& scene, const PhysicsOptions& o, const Grasp& grasp, double rise,
-                      bool quick, const std::function<bool()>& watch) {
+/// Down open to the grasp, close until the fingers stop, up by the lift
+/// height, hold there. `quick` (the ground truth): the way down at four
+/// times the arm's speed through the free space above everything that
+/// stands under the gripper, and at the arm's speed from 2 cm above it on,
+/// so that what the fingers meet they meet as fast as the robot's do (a
+/// stack of mugs struck faster topples differently); and no rise when the
+/// fingers closed on nothing (they read shut at the top too).
+Raise grasp_and_raise(World& world, const Scene& scene, const PhysicsOptions& o, const Grasp& grasp, bool quick,
+                      const std::function<bool()>& watch) {
   const Eigen::Vector3d g = d3(grasp.point);
   const Eigen::Vector3d above = g + Eigen::Vector3d(0.0, 0.0, o.lift_height);
-  Follower arm_motion(world, Effector::gripper, quick ? 4.0 * o.arm_speed : o.arm_speed, grasp.yaw);
-  arrive(world, scene, arm_motion, Effector::gripper, above, 0.5 * o.gripper_max_opening + kFingerThickness + 0.01,
-         grasp.yaw, o.gripper_max_opening, quick ? [&] { return !world.touching(Effector::gripper).empty(); } : watch);
+  const double reach = 0.5 * o.gripper_max_opening + kFingerThickness + 0.01;
+  Follower arm_motion(world, Effector::gripper, o.arm_speed, grasp.yaw);
+  arrive(world, scene, arm_motion, Effector::gripper, above, reach, grasp.yaw, o.gripper_max_opening, watch);
+  std::vector<Eigen::Vector3d> down{above, g};
   if (quick) {
-    arm_motion.set_speed(4.0 * o.arm_speed);
-    arm_motion.go({above, g}, [&] { return !world.touching(Effector::gripper).empty(); });
-    arm_motion.set_speed(o.arm_speed);
-    arm_motion.go({arm_motion.last_target(), g});
-  } else {
-    arm_motion.go({above, g}, watch);
+    const double top = internal::highest_top(scene, grasp.point.head<2>(), static_cast<float>(reach));
+    const Eigen::Vector3d near(g.x(), g.y(), std::max(g.z(), top + 0.02));
+    if (near.z() < above.z()) {
+      arm_motion.set_speed(4.0 * o.arm_speed);
+      arm_motion.go({above, near});
+      arm_motion.set_speed(o.arm_speed);
+      down = {near, g};
+    }
   }
+  arm_motion.go(down, watch);
   // The controller lets the hand get there (or stop against something),
   // then closes until the fingers stop (on the object, or shut).
   arm_motion.catch_up(watch);
@@ -511,10 +526,10 @@ Raise grasp_and_raise(World& world, const Scene& scene, const PhysicsOptions& o,
   });
   Raise raise;
   raise.closed = world.position(Effector::gripper);
-  if (quick && world.opening() < 0.005) return raise;
-  const Eigen::Vector3d top = raise.closed + Eigen::Vector3d(0.0, 0.0, rise);
+  if (quick && world.opening() < kShut) return raise;
+  const Eigen::Vector3d top = raise.closed + Eigen::Vector3d(0.0, 0.0, o.lift_height);
   arm_motion.go({raise.closed, top}, watch);
-  arm_motion.hold(quick ? 0.05 : 0.3, watch);
+  arm_motion.hold(0.3, watch);
   // Pads closed on each other interpenetrate by a few micrometres in the
   // contact solver: what the gripper's encoder would read is 0, not the
   // slightly negative sum of the two slides.
@@ -533,9 +548,9 @@ Effect Physics::lift(World& world, const Scene& scene, const Eigen::Vector3f& ta
   if (!plan(effect, arm, target, {above.cast<float>(), grasp.point, above.cast<float>()})) return effect;
   world.sleep_outside(around({above, g}, 0.5 * options_.gripper_max_opening + 0.02));
   const auto watch = first_contact(world, Effector::gripper, scene, effect.contact);
-  const Raise raise = grasp_and_raise(world, scene, options_, grasp, options_.lift_height, false, watch);
+  const Raise raise = grasp_and_raise(world, scene, options_, grasp, false, watch);
   effect.outcome.gripper_opening = raise.opening;
-  if (raise.short_by > 0.02) {
+  if (raise.short_by > kStalledBelow) {
     effect.outcome.status = core::OutcomeStatus::failed;
     char text[96];
     std::snprintf(text, sizeof text, "it stalled %.0f cm below its lift height", 100.0 * raise.short_by);
@@ -560,10 +575,10 @@ bool Physics::lift_holds(World& world, const Scene& scene, const Eigen::Vector3f
   const Eigen::Vector3d g = d3(grasp.point);
   world.sleep_outside(around({g, g + Eigen::Vector3d(0.0, 0.0, options_.lift_height)},
                              0.5 * options_.gripper_max_opening + 0.02));
-  // A short rise tells: what the fingers hold 3 cm up they hold 10 cm up,
-  // and what the arm cannot raise stays where it is.
-  const Raise raise = grasp_and_raise(world, scene, options_, grasp, 0.03, true, {});
-  return raise.opening > 0.005 && raise.short_by <= 0.015;
+  // The robot's lift to its full height: a short rise told differently on
+  // a bowl held by its rim, which slips out of the fingers higher up.
+  const Raise raise = grasp_and_raise(world, scene, options_, grasp, true, {});
+  return raise.opening > kShut && raise.short_by <= kStalledBelow;
 }
 
 std::vector<std::string> Physics::reset(World& world, Scene& scene, internal::Rng& rng,

@@ -95,9 +95,12 @@ class Physics {
   double push_displacement(World& world, const Scene& scene, const Eigen::Vector3f& target,
                            const Eigen::Vector3f& normal, std::size_t watch, double enough) const;
 
-  /// The lift of apply() on object `object` at `target` for the ground
-  /// truth, without reach limits: whether the fingers still hold it open at
-  /// the top (the gripper detector's 5 mm) and the arm rose. `world` is changed.
+  /// The lift of apply() at `target` for the ground truth, without reach
+  /// limits: the same grasp and the same rise to the lift height, only
+  /// faster through the free space above what stands there. Whether the
+  /// fingers still hold something open at the top (the gripper detector's
+  /// 5 mm) and the arm rose within 2 cm of its height (apply() calls less a
+  /// failure). `world` is changed (pass a copy).
   bool lift_holds(World& world, const Scene& scene, const Eigen::Vector3f& target) const;
 
   /// The press of apply() at `target` for the ground truth, without reach

@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
-#include <utility>
-#include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -32,7 +33,11 @@ constexpr float kApproachReach = 0.10f;
 constexpr float kStrokeReach = 0.05f;
 constexpr float kSideMargin = 0.02f;
 /// Points of an object within one cell of this size are decided by one lift. Metres.
-constexpr float kLiftCell = 0.04f;
+constexpr float kLiftCell = 0.03f;
+/// The second member of a lift question's key on an object the gripper
+/// closes across (no cell of a wider object lies this far away).
+constexpr int kNarrowTop = std::numeric_limits<int>::min();
+constexpr int kNarrowSide = std::numeric_limits<int>::min() + 1;
 /// A rollout about an object simulates it and the movable objects within this
 /// of it (and what touches those): what its push's approach and first
 /// centimetres, or its lift's fingers, can meet. Metres.
@@ -55,16 +60,36 @@ struct Group {
   Eigen::Vector3f normal_sum = Eigen::Vector3f::Zero();
 };
 
-/// Moved enough to change what a primitive does near it: a box corner went
-/// 3 mm or more (a neighbour jostled by a millimetre changes nothing).
-/// Whether the gripper can close across the object: its narrowest (nearly)
-/// horizontal side is narrower than the opening.
-bool fits_the_gripper(const SceneObject& object, const PhysicsOptions& options) {
+/// Where a lift's grasp on an object can differ: for an object the gripper
+/// closes across (its narrowest nearly horizontal side is narrower than the
+/// opening), the grasp planner centres the fingers across it, so only where
+/// along its other horizontal side (`along`, a unit vector, from `centre`)
+/// matters; on a wider one everything does (`along` empty).
+struct LiftAxes {
+  std::optional<Eigen::Vector3f> along;
+  Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+};
+
+LiftAxes lift_axes(const SceneObject& object, const PhysicsOptions& options) {
   const Eigen::AlignedBox3f local = object.local_box();
+  int across = -1;
+  float width = std::numeric_limits<float>::infinity();
   for (int k = 0; k < 3; ++k) {
-    if (std::abs(object.pose.linear().col(k).z()) < 0.7f && local.sizes()[k] < options.gripper_max_opening) return true;
+    if (std::abs(object.pose.linear().col(k).z()) >= 0.7f || local.sizes()[k] >= width) continue;
+    width = local.sizes()[k];
+    across = k;
   }
-  return false;
+  LiftAxes axes;
+  axes.centre = object.pose * local.center();
+  if (across < 0 || width >= options.gripper_max_opening) return axes;
+  for (int k = 0; k < 3; ++k) {
+    if (k == across || std::abs(object.pose.linear().col(k).z()) >= 0.7f) continue;
+    Eigen::Vector3f u = object.pose.linear().col(k);
+    u.z() = 0.0f;
+    axes.along = u.normalized();
+  }
+  if (!axes.along) axes.along = Eigen::Vector3f::UnitX();  // lying tipped over: any horizontal will do
+  return axes;
 }
 
 /// The member of a group nearest to the group's mean (where its rollout aims).
@@ -79,6 +104,8 @@ std::size_t nearest_to_mean(const Group& g, const std::vector<SurfacePoint>& poi
   return nearest;
 }
 
+/// Moved enough to change what a primitive does near it: a box corner went
+/// 3 mm or more (a neighbour jostled by a millimetre changes nothing).
 bool moved(const SceneObject& a, const SceneObject& b) {
   const Eigen::AlignedBox3f box = a.local_box();
   for (int corner = 0; corner < 8; ++corner) {
@@ -316,19 +343,23 @@ std::vector<std::uint8_t> RolloutTruth::lift(const World& world, const Scene& sc
   std::vector<std::uint8_t> truth(points.size(), 0);
   std::map<Key, Group> groups;
   // An object the gripper can close across is grasped centred across it
-  // wherever the lift aims (the grasp planner's choice): one question for
-  // its top and one for its sides. On a wider object where the lift aims
-  // matters (a bowl's rim can be held, its middle not): a question per 4 cm
-  // cell of it.
-  std::vector<int> narrow(scene.objects.size(), -1);
+  // wherever the lift aims (the grasp planner's choice), so only which half
+  // of its length it aims at matters (a mug's handle end or the other): a
+  // question per half for its top and one per half for its sides. On a
+  // wider object where the lift aims matters in every direction (a bowl's
+  // rim can be held, its middle not; a toy car by its cabin but not by its
+  // bonnet): a question per 3 cm cell of it.
+  std::vector<std::optional<LiftAxes>> axes(scene.objects.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const SurfacePoint& p = points[i];
     if (p.object < 0 || scene.objects[static_cast<std::size_t>(p.object)].fixed) continue;
     const auto o = static_cast<std::size_t>(p.object);
-    if (narrow[o] < 0) narrow[o] = fits_the_gripper(scene.objects[o], physics_.options()) ? 1 : 0;
+    if (!axes[o]) axes[o] = lift_axes(scene.objects[o], physics_.options());
     Key key;
-    if (narrow[o] == 1) {
-      key = {p.object, -1, push_is_on_top(world_normal(scene.objects[o], p.part, p.world)) ? 1 : 0, 0};
+    if (axes[o]->along) {
+      const bool top = push_is_on_top(world_normal(scene.objects[o], p.part, p.world));
+      key = {p.object, top ? kNarrowTop : kNarrowSide, (p.world - axes[o]->centre).dot(*axes[o]->along) >= 0.0f ? 1 : 0,
+             0};
     } else {
       const Eigen::Vector3i cell = (p.world / kLiftCell).array().floor().cast<int>();
       key = {p.object, cell.x(), cell.y(), cell.z()};

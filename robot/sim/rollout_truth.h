@@ -24,12 +24,15 @@
 ///   fingertip is 1 cm wide); those points are not counted, as a person
 ///   would not call a panel's housing pressable.
 /// - lift: a point affords lift when the lift primitive aimed there holds
-///   the object it lies on when it rises (Physics::lift_holds). An object
-///   the gripper can close across is grasped centred across it wherever the
-///   lift aims: its top points are decided by one lift and its side points
-///   by another; on a wider object (a bowl, whose rim may be held but not
-///   its middle) the points in one 4 cm cell are decided together. Each
-///   group by a lift at its member nearest to the group's mean.
+///   the object it lies on when it has risen to the lift height
+///   (Physics::lift_holds: the robot's own lift, without reach limits). An
+///   object the gripper can close across is grasped centred across it
+///   wherever the lift aims, so what matters is which half of its length
+///   the lift aims at (a mug's handle end or the other): the top points of
+///   each half are decided by one lift, and its side points by another; on
+///   a wider object (a bowl, whose rim may be held but not its middle) the
+///   points in one 3 cm cell are decided together. Each group by a lift at
+///   its member nearest to the group's mean.
 ///
 /// Each answer is remembered while nothing near it moves: after an action or
 /// a reset, forget() drops the answers about the objects that moved (3 mm or
@@ -102,7 +105,8 @@ class RolloutTruth {
 
  private:
   /// push: object, top face or not, stroke direction bin, 0; lift: object
-  /// and the cell's indices, or object, −1, top face or not, 0.
+  /// and the cell's indices, or object, top face or side (the least ints),
+  /// which half, 0.
   using Key = std::tuple<int, int, int, int>;
 
   /// A rollout's world, fresh from the state asked about, as often as it is called.
