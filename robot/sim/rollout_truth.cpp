@@ -23,9 +23,6 @@ namespace {
 constexpr float kBinRadians = 30.0f * 3.14159265f / 180.0f;
 /// A group of fewer points borrows a neighbouring bin's answer when one is known.
 constexpr std::size_t kFewPoints = 12;
-/// A push that moves no point of the object this far did not move it in any
-/// way a sensor (or a person) can tell. Metres.
-constexpr double kVisibleMove = 0.02;
 /// What a push at an object's face can meet: along the stroke direction, its
 /// approach (8 cm back, and the fingertip) and the first centimetres of its
 /// stroke; sideways, the fingertip and a margin. Metres.

@@ -77,6 +77,10 @@ struct SurfacePoint {
 
 class RolloutTruth {
  public:
+  /// A push that moves no point of the object this far did not move it in
+  /// any way a sensor (or a person) can tell. Metres.
+  static constexpr double kVisibleMove = 0.02;
+
   /// @param budget rollouts per question after the first (0: no limit; see
   ///        SimOptions::truth_budget)
   /// @throw affmap::Error when the options do not validate

@@ -201,9 +201,24 @@ std::vector<std::uint8_t> SimRobot::ground_truth(std::string_view affordance,
   return truth_.press(world_, scene_, nearest);
 }
 
-bool SimRobot::lift_holds_at(const Eigen::Vector3f& target) const {
+std::optional<bool> SimRobot::truth_at(core::Primitive primitive, const Eigen::Vector3f& target,
+                                       const Eigen::Vector3f& normal) const {
+  const Eigen::Vector3f at = world_from_camera() * target;
+  Eigen::Vector3f n = world_from_camera().linear() * normal;
+  n = n.norm() > 1e-6f ? Eigen::Vector3f(n.normalized()) : Eigen::Vector3f::UnitZ();
   World copy = world_;
-  return physics_.lift_holds(copy, scene_, world_from_camera() * target);
+  if (primitive == core::Primitive::press) return physics_.press_activates(copy, scene_, at, n);
+  // The object the target lies on, as the truth's points do (within its tolerance).
+  int object = -1;
+  float best = kTruthTolerance;
+  for (std::size_t j = 0; j < scene_.objects.size(); ++j) {
+    const float d = std::abs(scene_.objects[j].signed_distance(at));
+    if (d < best) best = d, object = static_cast<int>(j);
+  }
+  if (object < 0 || scene_.objects[static_cast<std::size_t>(object)].fixed) return std::nullopt;
+  if (primitive == core::Primitive::lift) return physics_.lift_holds(copy, scene_, at);
+  const double enough = RolloutTruth::kVisibleMove;
+  return physics_.push_displacement(copy, scene_, at, n, static_cast<std::size_t>(object), enough) >= enough;
 }
 
 std::vector<int> SimRobot::object_labels(const core::Cloud& cloud) const {

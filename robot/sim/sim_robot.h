@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -74,10 +75,14 @@ class SimRobot final : public Robot, public GroundTruth {
   ///        (object names), naming the field
   void restore_state(const nlohmann::json& state) override;
 
-  /// What the ground truth's own rollout of a lift aimed at exactly this
-  /// point (camera frame) does in the current state, with no grouping of
-  /// points: for diagnosing the truth (`affmap sim sweep`), never a learner.
-  bool lift_holds_at(const Eigen::Vector3f& target) const;
+  /// What the ground truth's own rollout of `primitive` aimed at exactly
+  /// this point and normal (camera frame) does in the current state, with
+  /// no grouping of points: whether a push moves the object the target lies
+  /// on by 2 cm, a lift holds something at the top, a press switches a cap.
+  /// Empty for a push or a lift aimed at no movable object (the truth's 0).
+  /// For diagnosing the truth (`affmap sim sweep`), never for a learner.
+  std::optional<bool> truth_at(core::Primitive primitive, const Eigen::Vector3f& target,
+                               const Eigen::Vector3f& normal) const;
 
   /// The simulator's own account of the last execute() (tests, CLI, logs).
   const Effect& last_effect() const { return last_effect_; }

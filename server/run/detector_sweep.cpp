@@ -133,9 +133,12 @@ SweepResult sweep_detector(const engine::explore::ExperimentConfig& config, std:
     row.truth = truth[s];
     row.target = segment.centroid;
     row.normal = segment.normal;
-    if (action.primitive == core::Primitive::lift) row.truth_at_target = sim->lift_holds_at(segment.centroid);
+    row.truth_at_target = sim->truth_at(action.primitive, segment.centroid, segment.normal);
     row.outcome = sim->execute(action);
-    row.moved = sim->last_effect().moved;
+    const robot::sim::Effect& effect = sim->last_effect();
+    for (std::size_t k = 0; k < effect.moved.size(); ++k) {
+      row.moved.emplace_back(effect.moved[k], k < effect.moved_by.size() ? effect.moved_by[k].norm() : 0.0f);
+    }
     if (row.outcome.status == core::OutcomeStatus::executed) {
       core::Observation after = sim->observe();
       after.cloud.labels.clear();
@@ -184,7 +187,11 @@ void write_sweep_csv(const std::string& path, const SweepResult& result) {
          "target_x,target_y,target_z,normal_x,normal_y,normal_z,moved\n";
   for (const SweepRow& row : result.rows) {
     std::string moved;
-    for (const std::string& m : row.moved) moved += (moved.empty() ? "" : " ") + m;
+    for (const auto& [name, by] : row.moved) {
+      char cm[32];
+      std::snprintf(cm, sizeof cm, ":%.1f", 100.0 * by);
+      moved += (moved.empty() ? "" : " ") + name + cm;
+    }
     out << row.segment << ',' << csv_field(row.object) << ',' << (row.truth ? 1 : 0) << ','
         << (row.truth_at_target ? (*row.truth_at_target ? "1" : "0") : "") << ','
         << (row.detected ? (*row.detected ? "1" : "0") : "") << ',' << csv_field(row.undecided) << ','

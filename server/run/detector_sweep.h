@@ -16,6 +16,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -41,8 +42,9 @@ struct SweepRow {
   std::uint32_t segment = 0;
   std::string object;  ///< what most of its points lie on ("" when nothing)
   bool truth = false;
-  /// lift: what the truth's own rollout says when aimed at exactly the
-  /// target, where the truth decides a group of points by one rollout
+  /// What the truth's own rollout says when aimed at exactly the target
+  /// (SimRobot::truth_at), where the truth decides a group of points by one
+  /// rollout; empty on no movable object
   std::optional<bool> truth_at_target;
   Eigen::Vector3f target = Eigen::Vector3f::Zero();  ///< camera frame, metres
   Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();
@@ -51,7 +53,9 @@ struct SweepRow {
   /// not executed), with the reason in `undecided`.
   std::optional<bool> detected;
   std::string undecided;
-  std::vector<std::string> moved;  ///< the objects the action moved (the simulator's account)
+  /// The objects the action moved and how far (the simulator's account:
+  /// its origin's displacement, metres).
+  std::vector<std::pair<std::string, float>> moved;
 };
 
 struct SweepResult {
@@ -72,13 +76,13 @@ SweepResult sweep_detector(const engine::explore::ExperimentConfig& config, std:
                            const SweepOptions& options, const SweepProgress& progress = {});
 
 /// Per object: supervoxels tried, executed, truth positives, detected
-/// positives, agreement, the two kinds of disagreement, and (lift) the
-/// agreement with the truth's rollout at the target; then the whole.
+/// positives, agreement, the two kinds of disagreement, and the agreement
+/// with the truth's rollout at the target; then the whole.
 std::string sweep_table(const SweepResult& result);
 
 /// One row per action (segment, object, truth, truth_at_target, detected,
 /// undecided, outcome, reason, outcome_arm, gripper_opening, target, normal,
-/// moved).
+/// moved: "name:centimetres" separated by spaces).
 /// @throw affmap::Error naming the file when it cannot be written
 void write_sweep_csv(const std::string& path, const SweepResult& result);
 
