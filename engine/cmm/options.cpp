@@ -12,16 +12,6 @@ namespace {
 
 using core::show;
 
-double number(const std::string& key, const nlohmann::json& value) {
-  if (!value.is_number()) throw Error("cmm option " + key + " must be a number");
-  return value.get<double>();
-}
-
-std::string text(const std::string& key, const nlohmann::json& value) {
-  if (!value.is_string()) throw Error("cmm option " + key + " must be a string");
-  return value.get<std::string>();
-}
-
 }  // namespace
 
 void Options::validate() const {
@@ -76,37 +66,20 @@ nlohmann::json to_json(const Options& options) {
 }
 
 Options options_from_json(const nlohmann::json& json) {
-  if (!json.is_object()) throw Error("cmm options must be a JSON object");
   Options options;
-  for (const auto& [key, value] : json.items()) {
-    if (key == "alpha") {
-      options.alpha = number(key, value);
-    } else if (key == "initial_variance") {
-      options.initial_variance = number(key, value);
-    } else if (key == "prior_strength") {
-      options.prior_strength = number(key, value);
-    } else if (key == "covariance") {
-      options.covariance = covariance_estimator_from_string(text(key, value));
-    } else if (key == "density_unit") {
-      options.density_unit = density_unit_from_string(text(key, value));
-    } else if (key == "k_max") {
-      if (!value.is_number_integer()) throw Error("cmm option k_max must be an integer");
-      const auto k = value.get<long long>();
-      if (k < 1 || k > 64) {
-        throw Error("cmm option k_max must be in [1, 64], got " + std::to_string(k));
-      }
-      options.k_max = static_cast<int>(k);
-    } else if (key == "seed") {
-      if (!value.is_number_unsigned()) {
-        throw Error("cmm option seed must be a non-negative integer");
-      }
-      options.seed = value.get<std::uint64_t>();
-    } else {
-      throw Error("unknown cmm option \"" + key +
-                  "\" (expected alpha, k_max, covariance, initial_variance, prior_strength, "
-                  "density_unit, seed)");
-    }
-  }
+  using Field = core::OptionField;
+  core::read_options(
+      json, "cmm",
+      {{"alpha", &options.alpha},
+       {"k_max", Field::Integer{&options.k_max, 1, 64}},
+       {"covariance", Field::Named{[&](const std::string& name) {
+          options.covariance = covariance_estimator_from_string(name);
+        }}},
+       {"initial_variance", &options.initial_variance},
+       {"prior_strength", &options.prior_strength},
+       {"density_unit",
+        Field::Named{[&](const std::string& name) { options.density_unit = density_unit_from_string(name); }}},
+       {"seed", &options.seed}});
   options.validate();
   return options;
 }

@@ -86,12 +86,18 @@ void read_options(const nlohmann::json& json, const std::string& kind, const std
                     std::to_string(i->hi) + "], got " + std::to_string(v));
       }
       *i->target = static_cast<int>(v);
+    } else if (auto* u = std::get_if<std::uint64_t*>(&field->target)) {
+      if (!value.is_number_unsigned()) fail("a non-negative integer");
+      **u = value.get<std::uint64_t>();
     } else if (auto* b = std::get_if<bool*>(&field->target)) {
       if (!value.is_boolean()) fail("true or false");
       **b = value.get<bool>();
     } else if (auto* s = std::get_if<std::string*>(&field->target)) {
       if (!value.is_string()) fail("a string");
       **s = value.get<std::string>();
+    } else if (auto* n = std::get_if<OptionField::Named>(&field->target)) {
+      if (!value.is_string()) fail("a string");
+      n->set(value.get<std::string>());
     }
   }
 }

@@ -8,6 +8,7 @@
 /// options configure ("change detector", "kinect"), key the field's path
 /// inside them ("noise.min_range").
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <type_traits>
@@ -49,16 +50,20 @@ void check_range(const std::string& kind, const std::string& key, double value, 
                  LowerBound lower = LowerBound::closed);
 
 /// One key of an options object and where its value goes: a number (float,
-/// double), an integer (int, range-checked as it is read), a boolean or a
-/// string.
+/// double), an integer (int, range-checked as it is read), a non-negative
+/// integer (a seed), a boolean, a string, or a name read by a function (an
+/// enumeration's value, which throws naming what it takes).
 struct OptionField {
   struct Integer {
     int* target;
     long long lo;
     long long hi;
   };
+  struct Named {
+    std::function<void(const std::string&)> set;
+  };
   std::string key;
-  std::variant<float*, double*, Integer, bool*, std::string*> target;
+  std::variant<float*, double*, Integer, std::uint64_t*, bool*, std::string*, Named> target;
 };
 
 /// A key the table does not hold: return true when it was read, false when
@@ -69,8 +74,9 @@ using OtherKey = std::function<bool(const std::string& key, const nlohmann::json
 /// @param prefix put before each key in messages ("noise." for a nested object)
 /// @param expected the keys to list when one is unknown (empty: the fields')
 /// @throw affmap::Error "<kind> options must be a JSON object",
-///        "<kind> option KEY must be a number" (an integer, true or false, a
-///        string), "unknown <kind> option "KEY" (expected a, b, c)"
+///        "<kind> option KEY must be a number" (an integer, a non-negative
+///        integer, true or false, a string), "unknown <kind> option "KEY"
+///        (expected a, b, c)", and what a Named field's function throws
 void read_options(const nlohmann::json& json, const std::string& kind, const std::vector<OptionField>& fields,
                   const OtherKey& other = {}, const std::string& prefix = "",
                   const std::string& expected = "");

@@ -4,11 +4,14 @@
 #include "engine/core/options_json.h"
 
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/core/error.h"
 #include "tests/support/error_message.h"
 
 namespace affmap::core {
@@ -98,6 +101,29 @@ TEST(OptionsJson, OtherKeysGoToTheCaller) {
               read_options(nlohmann::json::parse(R"({"other": 1})"), "sample", fields(o), other, "", "f, extra");
             }),
             "unknown sample option \"other\" (expected f, extra)");
+}
+
+TEST(OptionsJson, SeedsAndNamedValuesAreReadToo) {
+  std::uint64_t seed = 3;
+  std::string mode = "fast";
+  const std::vector<OptionField> table = {
+      {"seed", &seed}, {"mode", OptionField::Named{[&](const std::string& name) {
+                          if (name != "fast" && name != "exact") {
+                            throw Error("sample option mode must be \"fast\" or \"exact\", got \"" + name + "\"");
+                          }
+                          mode = name;
+                        }}}};
+  read_options(nlohmann::json::parse(R"({"seed": 18446744073709551615, "mode": "exact"})"), "sample", table);
+  EXPECT_EQ(seed, 18446744073709551615ULL);
+  EXPECT_EQ(mode, "exact");
+  const auto read = [&](const char* text) {
+    return message_of([&] { read_options(nlohmann::json::parse(text), "sample", table); });
+  };
+  EXPECT_EQ(read(R"({"seed": -1})"), "sample option seed must be a non-negative integer");
+  EXPECT_EQ(read(R"({"seed": 1.5})"), "sample option seed must be a non-negative integer");
+  EXPECT_EQ(read(R"({"mode": 2})"), "sample option mode must be a string");
+  EXPECT_EQ(read(R"({"mode": "slow"})"), "sample option mode must be \"fast\" or \"exact\", got \"slow\"");
+  EXPECT_EQ(mode, "exact");
 }
 
 }  // namespace
