@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <set>
 
 #include "engine/core/error.h"
 #include "engine/core/options_json.h"

@@ -68,10 +68,12 @@ struct SweepResult {
 /// Called after each action with the rows so far and the number planned.
 using SweepProgress = std::function<void(const SweepResult&, std::size_t planned)>;
 
-/// @param config the run's preset (affordance, perception, detector, robot.sim)
+/// @param config the run's preset (affordance, perception, detector, and
+///        robot.sim for the simulator's scene and options; the sweep always
+///        runs on the simulator, whose truth it needs)
 /// @param seed the run's seed: the robot's seed is derived from it as a run's
-/// @throw affmap::Error on a config whose robot is not the simulator, an
-///        unknown object name, or what building the robot throws
+/// @throw affmap::Error on an object name no supervoxel lies on, or what
+///        building the robot throws
 SweepResult sweep_detector(const engine::explore::ExperimentConfig& config, std::uint64_t seed,
                            const SweepOptions& options, const SweepProgress& progress = {});
 
