@@ -29,8 +29,12 @@ constexpr std::size_t kFewPoints = 12;
 constexpr float kApproachReach = 0.10f;
 constexpr float kStrokeReach = 0.05f;
 constexpr float kSideMargin = 0.02f;
-/// Points of an object within one cell of this size are decided by one lift. Metres.
-constexpr float kLiftCell = 0.03f;
+/// Points of a wide object within one cell of this size are decided by one
+/// lift, or for each kind of face and stroke direction by one push. Metres.
+constexpr float kCell = 0.03f;
+/// A push question's cells are counted from the object's box, at most this
+/// many along each axis (96 cm: a farther cell shares the last one's).
+constexpr int kPushCellsPerAxis = 32;
 /// The second member of a lift question's key on an object the gripper
 /// closes across (no cell of a wider object lies this far away).
 constexpr int kNarrowTop = std::numeric_limits<int>::min();
@@ -87,6 +91,18 @@ LiftAxes lift_axes(const SceneObject& object, const PhysicsOptions& options) {
   }
   if (!axes.along) axes.along = Eigen::Vector3f::UnitX();  // lying tipped over: any horizontal will do
   return axes;
+}
+
+/// Which cell of a wide object a push question's point lies in, one int:
+/// the indices of its 3 cm cell counted from the object's box corner.
+int push_cell(const SceneObject& object, const Eigen::Vector3f& world) {
+  const Eigen::Vector3i c = ((world - object.world_box().min()) / kCell)
+                                .array()
+                                .floor()
+                                .cast<int>()
+                                .cwiseMax(0)
+                                .cwiseMin(kPushCellsPerAxis - 1);
+  return c.x() + kPushCellsPerAxis * (c.y() + kPushCellsPerAxis * c.z());
 }
 
 /// The member of a group nearest to the group's mean (where its rollout aims).
@@ -260,14 +276,20 @@ std::vector<std::uint8_t> RolloutTruth::push(const World& world, const Scene& sc
                                              const std::vector<SurfacePoint>& points) {
   std::vector<std::uint8_t> truth(points.size(), 0);
   std::map<Key, Group> groups;
+  // On an object the gripper can close across, where along a face the
+  // fingertip lands changes little; on a wider one (a bowl's rim or its
+  // flank, a toy car's bonnet or its cabin) it does: a question per cell.
+  std::vector<std::optional<bool>> wide(scene.objects.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const SurfacePoint& p = points[i];
     if (p.object < 0 || scene.objects[static_cast<std::size_t>(p.object)].fixed) continue;
-    const SceneObject& object = scene.objects[static_cast<std::size_t>(p.object)];
+    const auto o = static_cast<std::size_t>(p.object);
+    const SceneObject& object = scene.objects[o];
+    if (!wide[o]) wide[o] = !lift_axes(object, physics_.options()).along.has_value();
     const Eigen::Vector3f n = world_normal(object, p.part, p.world);
     const Eigen::Vector2f d = push_stroke_direction(p.world, n);
     const int bin = static_cast<int>(std::floor(std::atan2(d.y(), d.x()) / kBinRadians));
-    Group& g = groups[{p.object, push_is_on_top(n) ? 1 : 0, bin, 0}];
+    Group& g = groups[{p.object, push_is_on_top(n) ? 1 : 0, bin, *wide[o] ? push_cell(object, p.world) : 0}];
     g.members.push_back(i);
     g.sum += p.world;
     g.normal_sum += n;
@@ -278,9 +300,9 @@ std::vector<std::uint8_t> RolloutTruth::push(const World& world, const Scene& sc
   std::map<Key, bool> borrowed;
   for (const auto& [key, g] : groups) {
     if (push_.count(key) > 0 || g.members.size() >= kFewPoints) continue;
-    const auto [object, top, bin, zero] = key;
+    const auto [object, top, bin, cell] = key;
     for (const int step : {1, -1, 2, -2}) {
-      const auto near = push_.find(Key{object, top, bin + step, zero});
+      const auto near = push_.find(Key{object, top, bin + step, cell});
       if (near != push_.end()) {
         borrowed[key] = near->second;
         break;
@@ -291,39 +313,15 @@ std::vector<std::uint8_t> RolloutTruth::push(const World& world, const Scene& sc
   std::vector<Task> tasks;
   for (const auto& [key, g] : groups) {
     if (push_.count(key) > 0 || borrowed.count(key) > 0) continue;
-    // Where the group is pushed: the member nearest its mean, and when that
-    // push moves nothing, the two members farthest from it and from each
-    // other (a stroke at one end of a face can meet an obstacle that one at
-    // the other end misses).
-    const Group* group = &g;
-    const std::size_t nearest = nearest_to_mean(g, points);
+    // Where the group is pushed: the member nearest its mean.
+    const Eigen::Vector3f at = points[nearest_to_mean(g, points)].world;
+    const Eigen::Vector3f normal = g.normal_sum.normalized();
     const auto object = static_cast<std::size_t>(std::get<0>(key));
     asked.push_back(key);
-    tasks.push_back({object, false, [this, group, nearest, object, &points, &scene](const Fresh& fresh) {
-      const auto moves = [&](std::size_t at) {
-        return physics_.push_displacement(fresh(), scene, points[at].world, group->normal_sum.normalized(), object,
-                                          kVisibleMove) >= kVisibleMove;
-      };
-      const auto farthest_from = [&](const std::vector<std::size_t>& chosen) {
-        std::size_t far = chosen.front();
-        float most = -1.0f;
-        for (const std::size_t i : group->members) {
-          float d = std::numeric_limits<float>::infinity();
-          for (const std::size_t c : chosen) d = std::min(d, (points[i].world - points[c].world).squaredNorm());
-          if (d > most) most = d, far = i;
-        }
-        return far;
-      };
-      std::vector<std::size_t> tried{nearest};
-      bool pushable = moves(nearest);
-      for (int more = 0; more < 2 && !pushable && group->members.size() > tried.size(); ++more) {
-        const std::size_t next = farthest_from(tried);
-        if (std::find(tried.begin(), tried.end(), next) != tried.end()) break;
-        tried.push_back(next);
-        pushable = moves(next);
-      }
-      return pushable;
-    }});
+    tasks.push_back({object, false, [this, at, normal, object, &scene](const Fresh& fresh) {
+                       return physics_.push_displacement(fresh(), scene, at, normal, object, kVisibleMove) >=
+                              kVisibleMove;
+                     }});
   }
   const std::map<Key, bool> waiting = ask(world, scene, std::move(asked), std::move(tasks), push_, stale_push_);
   for (const auto& [key, g] : groups) {
@@ -358,7 +356,7 @@ std::vector<std::uint8_t> RolloutTruth::lift(const World& world, const Scene& sc
       key = {p.object, top ? kNarrowTop : kNarrowSide, (p.world - axes[o]->centre).dot(*axes[o]->along) >= 0.0f ? 1 : 0,
              0};
     } else {
-      const Eigen::Vector3i cell = (p.world / kLiftCell).array().floor().cast<int>();
+      const Eigen::Vector3i cell = (p.world / kCell).array().floor().cast<int>();
       key = {p.object, cell.x(), cell.y(), cell.z()};
     }
     Group& g = groups[key];

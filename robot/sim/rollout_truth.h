@@ -12,11 +12,11 @@
 ///   nothing anyone can see). Points that share an object, a kind of face
 ///   (top or side, as the push tells them apart) and a stroke direction
 ///   within the same 30° are decided together by one rollout at the member
-///   nearest to their mean — and when it moves nothing, at the two farthest
-///   from it and each other: they afford push when one of these does. A
-///   group of fewer than 12 points (a face's edge, its normals tipped into
-///   the next bin by the sensor's noise) takes the answer of the nearest bin
-///   of its face kind already known.
+///   nearest to their mean; on an object wider than the gripper opens (a
+///   bowl: its rim and its flank push differently), only those within the
+///   same 3 cm cell of it. A group of fewer than 12 points (a face's edge,
+///   its normals tipped into the next bin by the sensor's noise) takes the
+///   answer of the nearest bin of its face kind and cell already known.
 /// - press: a point affords press when it lies on a cap that the press
 ///   primitive aimed at the middle of the cap's face (from in front of it,
 ///   the finger held level for a face, as the robot's is) switches: one
@@ -108,7 +108,8 @@ class RolloutTruth {
   void restore(const nlohmann::json& state);
 
  private:
-  /// push: object, top face or not, stroke direction bin, 0; lift: object
+  /// push: object, top face or not, stroke direction bin, cell (0 on an
+  /// object the gripper closes across); lift: object
   /// and the cell's indices, or object, top face or side (the least ints),
   /// which half, 0.
   using Key = std::tuple<int, int, int, int>;

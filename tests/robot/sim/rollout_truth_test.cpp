@@ -73,6 +73,28 @@ TEST(RolloutTruth, IsWhereThePushMovesTheObjectNotWhereTheObjectIsMovable) {
             World(scene, PhysicsOptions{}).pose(static_cast<std::size_t>(scene.find("free"))).matrix());
 }
 
+TEST(RolloutTruth, AWideObjectsFaceIsDecidedWhereThePushLands) {
+  // A tray wider than the gripper opens, and a fixed post in front of the
+  // left half of its front face: a push there meets the post, one at the
+  // right half moves the tray. The face is one kind and one direction.
+  const Scene scene = scene_from_json(nlohmann::json::parse(R"({"name": "post", "reset": "leave",
+    "workspace": {"min": [0.4, -0.4], "max": [0.75, 0.4]},
+    "objects": [
+      {"name": "table", "fixed": true, "position": [0.6, 0, 0], "parts": [
+        {"shape": "box", "size": [0.5, 1.0, 0.72], "position": [0, 0, 0.36], "colour": [180, 150, 110]}]},
+      {"name": "post", "fixed": true, "position": [0.41, -0.035, 0.72], "parts": [
+        {"shape": "box", "size": [0.02, 0.07, 0.12], "position": [0, 0, 0.06], "colour": [150, 150, 160]}]},
+      {"name": "tray", "position": [0.5, 0.0, 0.72], "parts": [
+        {"shape": "box", "size": [0.12, 0.16, 0.04], "position": [0, 0, 0.02], "colour": [200, 200, 60]}]}]})"));
+  const World world(scene, PhysicsOptions{});
+  RolloutTruth truth{PhysicsOptions{}};
+  const std::vector<SurfacePoint> points = {on(scene, "tray", {-0.06f, -0.05f, kHalf}),   // behind the post
+                                            on(scene, "tray", {-0.06f, -0.04f, kHalf}),
+                                            on(scene, "tray", {-0.06f, 0.05f, kHalf}),    // in the open
+                                            on(scene, "tray", {-0.06f, 0.06f, kHalf})};
+  EXPECT_EQ(truth.push(world, scene, points), (std::vector<std::uint8_t>{0, 0, 1, 1}));
+}
+
 TEST(RolloutTruth, LiftIsWhatTheGripperHolds) {
   const Scene scene = wall_scene(ResetPolicy::leave);
   const World world(scene, PhysicsOptions{});
