@@ -21,12 +21,6 @@
 namespace affmap::server::cli {
 namespace {
 
-using server::SweepOptions;
-using server::SweepResult;
-using server::sweep_detector;
-using server::sweep_table;
-using server::write_sweep_csv;
-
 struct SimArgs {
   std::string scene = "kitchen";
   std::uint64_t seed = 0;
