@@ -1,5 +1,6 @@
 #include "server/run/csv_outputs.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -39,6 +40,18 @@ std::optional<std::size_t> written_dimension(const std::filesystem::path& path) 
   return count;
 }
 
+/// Whether an existing CSV file's header names this column.
+bool has_column(const std::filesystem::path& path, const std::string& column) {
+  std::ifstream in(path);
+  std::string header;
+  if (!std::getline(in, header)) return false;
+  for (std::size_t at = 0, next; at <= header.size(); at = next + 1) {
+    next = std::min(header.find(',', at), header.size());
+    if (header.compare(at, next - at, column) == 0) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 CsvOutputs::CsvOutputs(const std::string& directory, bool append) {
@@ -49,12 +62,15 @@ CsvOutputs::CsvOutputs(const std::string& directory, bool append) {
   const std::filesystem::path samples = std::filesystem::path(directory) / "samples.csv";
   const bool headers = !append || !std::filesystem::exists(metrics) || !std::filesystem::exists(samples);
   metrics_ = open(metrics, append && !headers);
-  if (append && !headers) samples_dimension_ = written_dimension(samples);
+  if (append && !headers) {
+    samples_dimension_ = written_dimension(samples);
+    metrics_truth_ms_ = has_column(metrics, "truth_ms");
+  }
   samples_ = open(samples, append && !headers);
   if (!headers) return;
   metrics_ << "iteration,precision,recall,balanced_accuracy,samples_effect,samples_no_effect,"
               "components_effect,components_no_effect,segments,describe_ms,score_ms,choose_ms,"
-              "detect_ms,learn_ms,observe_ms,execute_ms\n";
+              "detect_ms,learn_ms,observe_ms,execute_ms,truth_ms\n";
   metrics_.flush();
   samples_.flush();
 }
@@ -68,8 +84,9 @@ void CsvOutputs::on_iteration(const IterationReport& r, const engine::explore::E
            << r.samples_no_effect << ',' << r.components_effect << ',' << r.components_no_effect
            << ',' << explorer.scene().size() << ',' << number(t.describe_ms) << ','
            << number(t.score_ms) << ',' << number(t.choose_ms) << ',' << number(t.detect_ms) << ','
-           << number(t.learn_ms) << ',' << number(r.observe_ms) << ',' << number(r.execute_ms)
-           << '\n';
+           << number(t.learn_ms) << ',' << number(r.observe_ms) << ',' << number(r.execute_ms);
+  if (metrics_truth_ms_) metrics_ << ',' << number(r.truth_ms);
+  metrics_ << '\n';
   // The samples' header waits for the first row, which knows the feature's
   // dimension.
   if (!samples_dimension_) {

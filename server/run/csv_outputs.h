@@ -16,7 +16,9 @@ namespace affmap::server {
 ///   iteration, precision, recall, balanced_accuracy (empty when undefined),
 ///   samples_effect, samples_no_effect, components_effect, components_no_effect,
 ///   segments, describe_ms, score_ms, choose_ms, detect_ms, learn_ms,
-///   observe_ms, execute_ms
+///   observe_ms, execute_ms, truth_ms (the metrics' own cost: the ground
+///   truth of the scene observed; files written before it have no such
+///   column, and a run resumed into them keeps their layout)
 /// samples.csv: the layout of server/run/sample_rows.h, one row per
 /// interaction (the target's truth is for checking the detector against
 /// it; the learner never sees it).
@@ -34,6 +36,9 @@ class CsvOutputs final : public RunListener {
   std::ofstream samples_;
   /// The f columns of samples.csv, once its header is written.
   std::optional<std::size_t> samples_dimension_;
+  /// Whether metrics.csv has the truth_ms column (a run resumed into files
+  /// written before it existed keeps their layout).
+  bool metrics_truth_ms_ = true;
 };
 
 }  // namespace affmap::server

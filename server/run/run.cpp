@@ -49,7 +49,7 @@ double Run::truth_fraction(const std::vector<std::uint32_t>& points) const {
 std::optional<IterationReport> Run::step() {
   if (awaiting_label()) throw Error("the run awaits an operator's label");
   unreachable_ = 0;
-  observe_ms_ = execute_ms_ = 0;
+  observe_ms_ = execute_ms_ = truth_ms_ = 0;
   waited_seconds_ = 0;
   int empty_scenes = 0;
   for (;;) {
@@ -59,9 +59,11 @@ std::optional<IterationReport> Run::step() {
       observe_ms_ += ms_since(start);
       // Truth is taken now, while the world is as observed; the labels
       // then leave the observation.
+      const auto truth_start = Clock::now();
       scene_truth_.clear();
       if (truth_) scene_truth_ = truth_(observation.cloud, observation.cloud.labels);
       if (objects_) scene_objects_ = objects_(observation.cloud);
+      truth_ms_ += ms_since(truth_start);
       observation.cloud.labels.clear();
       explorer_->observe(std::move(observation));
     }
@@ -121,6 +123,7 @@ IterationReport Run::complete(const engine::explore::Interaction& interaction) {
   report.times = explorer_->stage_times();
   report.observe_ms = observe_ms_;
   report.execute_ms = execute_ms_;
+  report.truth_ms = truth_ms_;
   report.waited_seconds = waited_seconds_;
   if (truth_) report.quality = explorer_->quality(scene_truth_);
   const auto& segments = explorer_->scene().segmentation.segments;

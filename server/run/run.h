@@ -57,6 +57,10 @@ struct IterationReport {
   engine::explore::StageTimes times;
   /// Robot time: observe and execute, milliseconds.
   double observe_ms = 0, execute_ms = 0;
+  /// The metrics' own cost: the ground truth and the objects of the scene
+  /// observed (the simulator's rollouts), milliseconds; nothing the robot
+  /// or the learner needs.
+  double truth_ms = 0;
   /// How long the robot waited, before acting, for what the detector awaited
   /// (the status screen back to red), seconds of robot time.
   double waited_seconds = 0;
@@ -138,7 +142,7 @@ class Run {
   PointObjects scene_objects_;
   double waited_seconds_ = 0;
   int unreachable_ = 0;
-  double observe_ms_ = 0, execute_ms_ = 0;
+  double observe_ms_ = 0, execute_ms_ = 0, truth_ms_ = 0;
 };
 
 }  // namespace affmap::server

@@ -33,7 +33,8 @@ std::vector<db::Metric> iteration_metrics(const IterationReport& r, std::size_t 
           {"detect_ms", t.detect_ms},
           {"learn_ms", t.learn_ms},
           {"observe_ms", r.observe_ms},
-          {"execute_ms", r.execute_ms}};
+          {"execute_ms", r.execute_ms},
+          {"truth_ms", r.truth_ms}};
 }
 
 void StoreListener::on_iteration(const IterationReport& report,

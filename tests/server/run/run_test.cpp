@@ -2,6 +2,7 @@
 
 #include "server/run/run.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -249,6 +250,40 @@ TEST(CsvOutputs, OneRowPerIterationWithHeaders) {
   EXPECT_EQ(cells[1], std::stoi(cells[9]) >= 5 ? "1" : "0");  // label, by the segment
   EXPECT_EQ(cells[2], "detector");
   EXPECT_EQ(cells[5], cells[1]);  // the scripted detector tells the truth
+  // The last column is what the metrics cost (the truth of the scene observed).
+  const std::string& header = metrics[0];
+  EXPECT_EQ(header.substr(header.rfind(',') + 1), "truth_ms");
+  const std::string& last = metrics[12];
+  EXPECT_EQ(std::count(last.begin(), last.end(), ','), std::count(header.begin(), header.end(), ','));
+  EXPECT_GE(std::stod(last.substr(last.rfind(',') + 1)), 0.0);
+}
+
+TEST(CsvOutputs, AResumedRunKeepsTheLayoutOfFilesWrittenBeforeTruthMs) {
+  testing::TempDir dir;
+  const std::string old_header =
+      "iteration,precision,recall,balanced_accuracy,samples_effect,samples_no_effect,"
+      "components_effect,components_no_effect,segments,describe_ms,score_ms,choose_ms,"
+      "detect_ms,learn_ms,observe_ms,execute_ms";
+  {
+    Fixture f = make();
+    CsvOutputs outputs(dir.file("out"));
+    f.run->add_listener(&outputs);
+    f.run->step();
+  }
+  // As an older build wrote it: the same rows without the last column.
+  const auto written = lines_of(dir.file("out/metrics.csv"));
+  {
+    std::ofstream out(dir.file("out/metrics.csv"), std::ios::trunc);
+    out << old_header << '\n' << written[1].substr(0, written[1].rfind(',')) << '\n';
+  }
+  Fixture f = make();
+  CsvOutputs outputs(dir.file("out"), true);
+  f.run->add_listener(&outputs);
+  f.run->step();
+  const auto metrics = lines_of(dir.file("out/metrics.csv"));
+  ASSERT_EQ(metrics.size(), 3u);
+  EXPECT_EQ(metrics[0], old_header);
+  EXPECT_EQ(std::count(metrics[2].begin(), metrics[2].end(), ','), std::count(old_header.begin(), old_header.end(), ','));
 }
 
 }  // namespace
