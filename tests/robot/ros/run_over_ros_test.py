@@ -69,11 +69,15 @@ def main():
             assert s["primitive"] == "push", s
             assert s["outcome"] in ("executed", "unreachable"), s
             if s["outcome"] == "executed":
-                assert s["source"] == "detector" and s["label"] in ("0", "1"), s
+                # Labelled by the detector, or left unlabelled where it could
+                # not decide (the target hidden after the push, say).
+                decided = s["source"] == "detector" and s["label"] in ("0", "1")
+                assert decided or (s["label"] == "" and s["reason"].startswith("effect undecided")), s
             if not with_truth:
                 assert s["truth"] == "", s  # no ground truth over ROS without a truth topic
         executed = [s for s in samples if s["outcome"] == "executed"]
         assert executed, "no push was executed over ROS"
+        assert any(s["label"] in ("0", "1") for s in executed), "no push over ROS was labelled"
         with open(os.path.join(out, "metrics.csv")) as f:
             metrics = list(csv.DictReader(f))
         assert len(metrics) == iterations

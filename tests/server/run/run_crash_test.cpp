@@ -157,8 +157,9 @@ TEST(RunCrash, KilledRunsResumeToTheEndWithEveryAcknowledgedIteration) {
     EXPECT_LE(csv_last_iteration(out + "/samples.csv"), run.iteration_count);
     EXPECT_GE(run.iteration_count, acknowledged);
     acknowledged = run.iteration_count;
-    // No partial iteration: every stored iteration has all its metrics.
-    EXPECT_EQ(static_cast<std::int64_t>(store->metrics(1).size()), 16 * run.iteration_count);
+    // No partial iteration: every stored iteration has all its metrics (the
+    // 17 of StoreListener's iteration_metrics).
+    EXPECT_EQ(static_cast<std::int64_t>(store->metrics(1).size()), 17 * run.iteration_count);
     // Resumed by `affmap run --resume` with its folder, or by `affmap runs
     // resume` without one, which finds the folder the run was started with.
     if (k % 2 == 0) {
