@@ -114,6 +114,7 @@ struct RosRobot::Impl {
     if (std::find(m->name.begin(), m->name.end(), options.gripper_joint) == m->name.end()) return;
     joints = m;
     ++stats.joint_states_received;
+    fresh.notify_all();
   }
 };
 
@@ -172,7 +173,11 @@ core::Observation RosRobot::observe() {
       }
       return i.truth != nullptr;
     };
-    if (!i.fresh.wait_until(lock, deadline, [&] { return cloud_fresh() && image_fresh() && truth_found(); })) {
+    // The gripper's opening comes with the joint states: the first cloud can
+    // come before the first of them.
+    const auto joints_known = [&] { return options_.joint_states_topic.empty() || i.joints != nullptr; };
+    if (!i.fresh.wait_until(lock, deadline,
+                            [&] { return cloud_fresh() && image_fresh() && joints_known() && truth_found(); })) {
       const std::string after =
           i.last_action_end.isZero() ? "" : " stamped " + seconds(options_.settle_time) + " after the last action";
       if (!cloud_fresh()) {
@@ -180,6 +185,11 @@ core::Observation RosRobot::observe() {
                     options_.cloud_topic + after + " within " + seconds(options_.observe_timeout) + " (" +
                     std::to_string(i.cloud_sub.getNumPublishers()) +
                     " publishers): is the camera driver running? (rostopic hz " + options_.cloud_topic + ")");
+      }
+      if (image_fresh() && !joints_known()) {
+        throw Error("no joint state naming " + options_.gripper_joint + " on " + options_.joint_states_topic +
+                    " within " + seconds(options_.observe_timeout) +
+                    "; set joint_states_topic to \"\" if the robot publishes none");
       }
       if (image_fresh()) {
         throw Error("no ground truth on " + options_.truth_topic + " for the latest cloud within " +
