@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <memory>
 #include <utility>
 
 #include "engine/core/error.h"
@@ -48,6 +49,14 @@ double Run::truth_fraction(const std::vector<std::uint32_t>& points) const {
 
 std::optional<IterationReport> Run::step() {
   if (awaiting_label()) throw Error("the run awaits an operator's label");
+  // When the step fails, a truth still running (it reads the world) is
+  // waited for before the error leaves, and not used.
+  struct Join {
+    std::future<double>& pending;
+    ~Join() {
+      if (pending.valid()) pending.wait();
+    }
+  } join{pending_truth_};
   unreachable_ = 0;
   observe_ms_ = execute_ms_ = truth_ms_ = 0;
   waited_seconds_ = 0;
@@ -57,17 +66,15 @@ std::optional<IterationReport> Run::step() {
       const auto start = Clock::now();
       core::Observation observation = awaited(robot_->observe());
       observe_ms_ += ms_since(start);
-      // Truth is taken now, while the world is as observed; the labels
-      // then leave the observation.
-      const auto truth_start = Clock::now();
-      scene_truth_.clear();
-      if (truth_) scene_truth_ = truth_(observation.cloud, observation.cloud.labels);
-      if (objects_) scene_objects_ = objects_(observation.cloud);
-      truth_ms_ += ms_since(truth_start);
+      // Truth is taken from the world as observed, beside the description
+      // (the metrics' cost off the iteration's path); the labels leave the
+      // observation before the explorer sees it.
+      start_truth(observation.cloud);
       observation.cloud.labels.clear();
       explorer_->observe(std::move(observation));
     }
     const std::optional<core::Action> action = explorer_->next_action();
+    finish_truth();  // before the robot is called again, and before any listener
     if (!action) {
       if (++empty_scenes >= limits_.max_empty_scenes) {
         throw Error("no reachable target in " + std::to_string(empty_scenes) +
@@ -93,6 +100,23 @@ std::optional<IterationReport> Run::step() {
     if (!interaction) return std::nullopt;  // awaiting an operator's label
     return complete(*interaction);
   }
+}
+
+void Run::start_truth(const core::Cloud& cloud) {
+  scene_truth_.clear();
+  if (!truth_ && !objects_) return;
+  // The truth's own copy: the explorer keeps the observation (without labels).
+  auto observed = std::make_shared<const core::Cloud>(cloud);
+  pending_truth_ = std::async(std::launch::async, [this, observed] {
+    const auto start = Clock::now();
+    if (truth_) scene_truth_ = truth_(*observed, observed->labels);
+    if (objects_) scene_objects_ = objects_(*observed);
+    return ms_since(start);
+  });
+}
+
+void Run::finish_truth() {
+  if (pending_truth_.valid()) truth_ms_ += pending_truth_.get();
 }
 
 core::Observation Run::awaited(core::Observation observation) {

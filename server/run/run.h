@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -20,9 +21,12 @@ namespace affmap::server {
 
 /// Per-point ground truth of the run's affordance for an observed cloud (the
 /// simulator's or a labelled replay's side door), called right after the
-/// observation, while the world is as observed. Metrics only: the run then
-/// removes Cloud::labels from the observation before the explorer sees it,
-/// so labels never reach the learner or its detectors.
+/// observation, while the world is as observed, on a thread of its own
+/// while the explorer describes the scene (the robot is not called again
+/// until it has returned; it may read the robot's world, but not the
+/// explorer). Metrics only: the run removes Cloud::labels from the
+/// observation before the explorer sees it, so labels never reach the
+/// learner or its detectors. An ObjectFunction is called the same way.
 /// @param cloud the observed cloud (with its labels, if the robot sent any)
 /// @param labels the same labels, for convenience (possibly empty)
 using TruthFunction = std::function<std::vector<std::uint8_t>(
@@ -58,8 +62,9 @@ struct IterationReport {
   /// Robot time: observe and execute, milliseconds.
   double observe_ms = 0, execute_ms = 0;
   /// The metrics' own cost: the ground truth and the objects of the scene
-  /// observed (the simulator's rollouts), milliseconds; nothing the robot
-  /// or the learner needs.
+  /// observed (the simulator's rollouts), milliseconds of its own thread,
+  /// beside the description: the iteration waits only for what outlasts
+  /// describing, scoring and choosing; nothing the robot or the learner needs.
   double truth_ms = 0;
   /// How long the robot waited, before acting, for what the detector awaited
   /// (the status screen back to red), seconds of robot time.
@@ -130,6 +135,13 @@ class Run {
   /// Waits and observes again while the detector awaits something in the
   /// scene, within its bound; the newest observation.
   core::Observation awaited(core::Observation observation);
+  /// Takes the truth and the objects of an observed cloud on another thread,
+  /// while the explorer describes it (nothing changes the world until the
+  /// robot is called again; finish_truth() comes before that).
+  void start_truth(const core::Cloud& cloud);
+  /// Waits for start_truth's work into scene_truth_ and scene_objects_.
+  /// @throw what the truth or the object source threw
+  void finish_truth();
 
   std::unique_ptr<robot::Robot> robot_;
   std::unique_ptr<engine::explore::Explorer> explorer_;
@@ -140,6 +152,8 @@ class Run {
   std::vector<std::uint8_t> scene_truth_;
   ObjectFunction objects_;
   PointObjects scene_objects_;
+  /// start_truth's work, until finish_truth(): its milliseconds.
+  std::future<double> pending_truth_;
   double waited_seconds_ = 0;
   int unreachable_ = 0;
   double observe_ms_ = 0, execute_ms_ = 0, truth_ms_ = 0;

@@ -3,10 +3,13 @@
 #include "server/run/run.h"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -43,8 +46,12 @@ class FakeRobot final : public robot::Robot {
   int observations = 0, executions = 0;
   bool can_wait = true;
   double waited = 0;
+  /// Set while a truth is being taken: counts the robot's calls meanwhile.
+  const std::atomic<bool>* truth_busy = nullptr;
+  int calls_during_truth = 0;
 
   core::Observation observe() override {
+    if (truth_busy && *truth_busy) ++calls_during_truth;
     core::Observation o;
     o.stamp = ++observations;
     o.cloud.width = kSegments;
@@ -53,6 +60,7 @@ class FakeRobot final : public robot::Robot {
     return o;
   }
   core::Outcome execute(const core::Action& action) override {
+    if (truth_busy && *truth_busy) ++calls_during_truth;
     ++executions;
     core::Outcome out;
     if (unreachable.count(action.segment_id)) {
@@ -109,7 +117,7 @@ struct Fixture {
 };
 
 Fixture make(std::unique_ptr<engine::explore::EffectDetector> detector = std::make_unique<ScriptedDetector>(),
-             std::set<std::uint32_t> unreachable = {}) {
+             std::set<std::uint32_t> unreachable = {}, TruthFunction truth_of = truth) {
   auto robot = std::make_unique<FakeRobot>();
   robot->unreachable = std::move(unreachable);
   Fixture f;
@@ -121,7 +129,7 @@ Fixture make(std::unique_ptr<engine::explore::EffectDetector> detector = std::ma
   auto explorer = std::make_unique<engine::explore::Explorer>(
       spec, engine::explore::ExplorationOptions{}, classifier, 2, describe, std::move(detector),
       std::vector<engine::explore::Requirement>{}, 3);
-  f.run = std::make_unique<Run>(std::move(robot), std::move(explorer), truth);
+  f.run = std::make_unique<Run>(std::move(robot), std::move(explorer), std::move(truth_of));
   return f;
 }
 
@@ -175,6 +183,52 @@ TEST(Run, NothingReachableIsAClearError) {
     EXPECT_EQ(std::string(e.what()).rfind("no reachable target in 20 consecutive scenes", 0), 0u)
         << e.what();
   }
+}
+
+TEST(Run, TruthIsTakenOffTheRunsThreadAndNeverWhileTheRobotIsCalled) {
+  std::atomic<bool> busy{false};
+  std::vector<std::thread::id> threads;
+  auto slow_truth = [&](const core::Cloud& cloud, const std::vector<std::uint32_t>& labels) {
+    busy = true;
+    threads.push_back(std::this_thread::get_id());
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::vector<std::uint8_t> out = truth(cloud, labels);
+    busy = false;
+    return out;
+  };
+  Fixture f = make(std::make_unique<ScriptedDetector>(), {0, 1}, slow_truth);
+  f.robot->truth_busy = &busy;
+  std::optional<IterationReport> report;
+  for (int i = 0; i < 12; ++i) {
+    report = f.run->step();
+    ASSERT_TRUE(report);
+    ASSERT_TRUE(report->quality);
+    EXPECT_GE(report->truth_ms, 5.0);  // the truth's own time, wherever it ran
+  }
+  EXPECT_EQ(f.robot->calls_during_truth, 0);
+  ASSERT_EQ(threads.size(), 12u);  // once per observed scene
+  for (const std::thread::id& t : threads) EXPECT_NE(t, std::this_thread::get_id());
+  ASSERT_TRUE(report->quality->balanced_accuracy);
+  EXPECT_GT(*report->quality->balanced_accuracy, 0.8);  // the truth taken is the one scored
+  EXPECT_EQ(f.run->scene_truth().size(), kSegments);
+}
+
+TEST(Run, ATruthThatFailsFailsTheStepBeforeTheRobotActs) {
+  int calls = 0;
+  auto failing = [&](const core::Cloud& cloud, const std::vector<std::uint32_t>& labels) {
+    if (++calls == 2) throw Error("the ground truth on the truth topic has 3 points, the cloud 10");
+    return truth(cloud, labels);
+  };
+  Fixture f = make(std::make_unique<ScriptedDetector>(), {}, failing);
+  ASSERT_TRUE(f.run->step());
+  try {
+    f.run->step();
+    FAIL() << "the truth's error was lost";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "the ground truth on the truth topic has 3 points, the cloud 10");
+  }
+  EXPECT_EQ(f.robot->executions, 1);  // the second scene was never acted on
+  EXPECT_EQ(f.robot->observations, 3);
 }
 
 TEST(Run, OperatorLabelledIterationsCompleteOnTheAnswer) {
