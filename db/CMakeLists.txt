@@ -16,6 +16,7 @@ affmap_library(affmap_db
     store_iterations.cpp
     store_resume.cpp
     store_reads.cpp
+    store_copy.cpp
     store_error.cpp
     internal/connection.cpp
     internal/statement.cpp

@@ -10,6 +10,7 @@
 #include "server/run/holdout_evaluation.h"
 #include "server/run/open_run.h"
 #include "server/run/progress.h"
+#include "server/run/run_export.h"
 #include "server/run/run_files.h"
 #include "server/version.h"
 
@@ -62,6 +63,13 @@ ReplicationResult drive(OpenedRun& opened, const std::string& dir, const Headles
   result.run_id = opened.id();
   try {
     while (run.explorer().iteration() < config.iterations) {
+      if (options.stop_requested && options.stop_requested()) {
+        result.status = "stopped";
+        result.error = "stopped at iteration " + std::to_string(run.explorer().iteration()) + " of " +
+                       std::to_string(config.iterations) + " (asked to stop)";
+        spdlog::warn("{} seed {}: {}", config.name, config.seed, result.error);
+        break;
+      }
       if (!run.step()) {
         throw Error("the run awaits an operator's label, and a headless run has no operator: "
                     "use the operator detector with affmap serve");
@@ -74,9 +82,10 @@ ReplicationResult drive(OpenedRun& opened, const std::string& dir, const Headles
   }
   if (store) {
     try {
-      store->set_status(*opened.id(), result.status == "finished" ? db::RunStatus::finished
-                                                                 : db::RunStatus::failed,
-                        "cli", result.error);
+      const db::RunStatus status = result.status == "finished"  ? db::RunStatus::finished
+                                   : result.status == "stopped" ? db::RunStatus::stopped
+                                                                : db::RunStatus::failed;
+      store->set_status(*opened.id(), status, "cli", result.error);
     } catch (const Error& e) {
       spdlog::error("run {}: could not record its end in the store: {}", *opened.id(), e.what());
     }
@@ -131,6 +140,35 @@ ReplicationResult resume_run(const std::string& db_path, db::RunId id, std::int6
   spdlog::info("{}: resuming run {} at iteration {} of {}; files in {}", opened.config().name, id,
                opened.next_iteration(), opened.config().iterations, files);
   return drive(opened, files, options, store.get(), true);
+}
+
+ReplicationResult stored_result(db::Store& store, db::RunId id, const std::string& dir) {
+  const db::RunInfo info = store.run(id);
+  ReplicationResult result;
+  result.dir = dir;
+  result.status = std::string(db::to_string(info.status));
+  result.error = info.status == db::RunStatus::failed ? info.status_reason : "";
+  result.iterations = info.iteration_count;
+  result.run_id = id;
+  const std::size_t n = static_cast<std::size_t>(std::max<std::int64_t>(0, info.iteration_count));
+  result.balanced_accuracy.assign(n, std::nullopt);
+  for (const db::StoredMetric& m : store.metrics(id)) {
+    if (m.metric.name == "balanced_accuracy" && m.iteration >= 1 && static_cast<std::size_t>(m.iteration) <= n) {
+      result.balanced_accuracy[static_cast<std::size_t>(m.iteration - 1)] = m.metric.value;
+    }
+  }
+  result.target_objects.assign(n, "");
+  for (const SampleRow& row : stored_sample_rows(store, id)) {
+    if (row.iteration < 1 || static_cast<std::size_t>(row.iteration) > n) continue;
+    if (row.outcome.status == core::OutcomeStatus::executed) {
+      result.target_objects[static_cast<std::size_t>(row.iteration - 1)] = row.target_object;
+    }
+    if (row.sample && row.truth) {
+      ++result.labels_with_truth;
+      result.labels_agreeing += (row.sample->label == core::Label::effect) == *row.truth;
+    }
+  }
+  return result;
 }
 
 }  // namespace affmap::server

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "db/records.h"
+#include "db/store.h"
 #include "engine/explore/experiment_config.h"
 #include "server/run/robot_factory.h"
 
@@ -18,7 +19,7 @@ namespace affmap::server {
 
 struct ReplicationResult {
   std::string dir;
-  std::string status;  ///< "finished" or "failed"
+  std::string status;  ///< "finished", "failed" or "stopped" (HeadlessOptions::stop_requested)
   std::string error;
   std::int64_t iterations = 0;
   /// Balanced accuracy per iteration run in this call (nullopt where undefined).
@@ -53,6 +54,10 @@ struct HeadlessOptions {
   std::vector<std::string> tags;
   /// The caller's listeners, heard after the store's and before the files'.
   std::vector<ListenerFactory> listeners;
+  /// Asked before each iteration (e.g. set by SIGTERM): when it says true,
+  /// the run stops there with status "stopped" (resumable; nothing
+  /// committed is lost).
+  std::function<bool()> stop_requested;
 };
 
 /// Builds the run, runs config.iterations interactions, writes metrics.csv,
@@ -76,5 +81,13 @@ ReplicationResult run_to_folder(const engine::explore::ExperimentConfig& config,
 ///        (finished, owned by a live process, unknown id...)
 ReplicationResult resume_run(const std::string& db_path, db::RunId id, std::int64_t iterations,
                              const std::string& dir, const HeadlessOptions& options);
+
+/// The result of a stored run over all its iterations, however many
+/// processes ran them (a run resumed after a kill included): the same
+/// figures, bit for bit, as run_to_folder() returned for a run made in one
+/// go. status is the store's: "finished", "failed", or another word
+/// (running, stopped, interrupted...) for a run that is not done.
+/// @throw db::StoreError not_found
+ReplicationResult stored_result(db::Store& store, db::RunId id, const std::string& dir);
 
 }  // namespace affmap::server

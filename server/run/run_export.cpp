@@ -67,6 +67,14 @@ std::vector<SampleRow> stored_rows(const std::vector<db::StoredSample>& samples,
   return rows;
 }
 
+}  // namespace
+
+std::vector<SampleRow> stored_sample_rows(db::Store& store, db::RunId id) {
+  return stored_rows(store.samples(id), store.events(id), store.label_history(id));
+}
+
+namespace {
+
 std::string samples_csv(const std::vector<SampleRow>& rows) {
   std::size_t dimension = 0;
   for (const SampleRow& r : rows) {
@@ -172,7 +180,7 @@ json export_json(db::Store& store, db::RunId id) {
 
 std::string export_samples_csv(db::Store& store, db::RunId id) {
   store.run(id);  // not_found for an unknown run
-  return samples_csv(stored_rows(store.samples(id), store.events(id), store.label_history(id)));
+  return samples_csv(stored_sample_rows(store, id));
 }
 
 std::vector<std::string> export_run(db::Store& store, db::RunId id, ExportFormat format,

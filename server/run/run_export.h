@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "db/store.h"
+#include "server/run/sample_rows.h"
 
 namespace affmap::server {
 
@@ -25,6 +26,10 @@ ExportFormat parse_export_format(const std::string& text);
 /// "metrics", "events", "labels"} (what export --format json writes).
 /// @throw db::StoreError not_found
 nlohmann::json export_json(db::Store& store, db::RunId id);
+/// The rows of samples.csv of a stored run: every sample (its label the
+/// corrected one) and every iteration that taught nothing, in iteration order.
+/// @throw db::StoreError not_found
+std::vector<SampleRow> stored_sample_rows(db::Store& store, db::RunId id);
 /// samples.csv of a run (as export --format csv writes it).
 /// @throw db::StoreError not_found
 std::string export_samples_csv(db::Store& store, db::RunId id);

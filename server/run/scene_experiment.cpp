@@ -7,6 +7,8 @@
 #include <mutex>
 #include <thread>
 
+#include <unistd.h>
+
 #include <spdlog/spdlog.h>
 
 #include "engine/core/error.h"
@@ -40,6 +42,8 @@ class Experiment {
   Experiment(const std::vector<SceneSource>& scenes, const SceneExperimentOptions& options);
   /// Runs everything on options.jobs threads, then writes the pooled results.
   void run();
+  std::vector<ProtocolTask> tasks() const;
+  ReplicationResult run_task(std::size_t index, const std::function<ReplicationResult(const std::string&)>& done);
 
  private:
   std::string scene_dir(std::size_t s) const { return options_.out + "/scenes/" + scenes_[s].name; }
@@ -51,8 +55,9 @@ class Experiment {
   /// Under the lock: the next replication to run, or false when all is done.
   bool next(std::unique_lock<std::mutex>& lock, std::size_t* g, int* r, std::vector<std::size_t>* scenes_done);
   void run_one(std::size_t g, int r);
-  /// curves.png and best.json of a group whose replications all ran.
-  void close_group(Group& g);
+  /// curves.png (with `plots`) and best.json of a group whose replications all ran.
+  void close_group(Group& g, bool plots = true);
+  ReplicationResult replicate(const ExperimentConfig& c, const std::string& dir) const;
   /// Marks `g` done; the scene's index goes to `scenes_done` when it was its last group.
   void mark_done(Group& g, std::vector<std::size_t>* scenes_done);
   /// summary.csv and the affordances figure of a scene, then pooled.csv again.
@@ -102,7 +107,11 @@ Experiment::Experiment(const std::vector<SceneSource>& scenes, const SceneExperi
   for (std::size_t s = 0; s < scenes_.size(); ++s) {
     fs::create_directories(scene_dir(s));
     const std::string file = fs::absolute(scene_dir(s) + "/scene.json").string();
-    write_scene_file(scenes_[s], file);
+    if (!options_.scenes_written) {
+      write_scene_file(scenes_[s], file);
+    } else if (!fs::is_regular_file(file)) {
+      throw Error(file + ": the scene's file is missing (the sweep's folder is incomplete)");
+    }
     scene_files_.push_back(file);
     std::vector<std::string> movable;
     for (const robot::sim::SceneObject& o : robot::sim::load_scene(file).objects) {
@@ -186,15 +195,13 @@ void Experiment::run_one(std::size_t k, int r) {
     affordance = groups_[k].affordance;
   }
   const std::string dir = group_dir(groups_[k]) + "/rep" + std::to_string(r + 1);
-  HeadlessOptions headless;
-  headless.plain_progress = true;
   ReplicationResult result;
   std::string error;
   try {
     ExperimentConfig c = config(scene, affordance);
     c.seed = static_cast<std::uint64_t>(options_.seed + r);
     c.classifier.seed = c.seed_for("classifier");
-    result = run_to_folder(c, RobotChoice{}, options_.configs, dir, headless);
+    result = replicate(c, dir);
   } catch (const Error& e) {
     error = e.what();
     spdlog::error("{}: {}", dir, error);
@@ -217,7 +224,14 @@ void Experiment::run_one(std::size_t k, int r) {
   for (std::size_t s : scenes_done) close_scene(s);
 }
 
-void Experiment::close_group(Group& g) {
+ReplicationResult Experiment::replicate(const ExperimentConfig& c, const std::string& dir) const {
+  if (options_.runner) return options_.runner(c, dir);
+  HeadlessOptions headless;
+  headless.plain_progress = true;
+  return run_to_folder(c, RobotChoice{}, options_.configs, dir, headless);
+}
+
+void Experiment::close_group(Group& g, bool plots) {
   const std::string dir = group_dir(g);
   const std::string& name = options_.affordances[g.affordance];
   for (std::size_t r = 0; r < g.errors.size(); ++r) {
@@ -227,10 +241,13 @@ void Experiment::close_group(Group& g) {
   for (std::size_t r = 0; r < g.results.size(); ++r) {
     if (g.errors[r].empty()) dirs.push_back(g.results[r].dir);
   }
-  if (!dirs.empty()) plot_curves(dir + "/curves.png", dirs);
+  if (plots && !dirs.empty()) plot_curves(dir + "/curves.png", dirs);
   if (!g.failure.empty()) return;
   const std::size_t best = best_replication(g.results);
-  fs::copy_file(g.results[best].dir + "/run.json", dir + "/best.json", fs::copy_options::overwrite_existing);
+  // Beside it, then renamed: a reader never sees half a file.
+  const std::string partial = dir + "/best.json.partial-" + std::to_string(::getpid());
+  fs::copy_file(g.results[best].dir + "/run.json", partial, fs::copy_options::overwrite_existing);
+  fs::rename(partial, dir + "/best.json");
   spdlog::info("{} {}: best replication {} (late balanced accuracy {:.3f})", scenes_[g.scene].name, name, best + 1,
                late_accuracy(g.results[best].balanced_accuracy));
 }
@@ -348,7 +365,65 @@ void Experiment::run() {
   spdlog::info("experiment finished: {}/pooled.csv, {}/pooled_summary.csv", options_.out, options_.out);
 }
 
+std::vector<ProtocolTask> Experiment::tasks() const {
+  std::vector<ProtocolTask> out;
+  for (const Group& g : groups_) {
+    for (int r = 0; r < options_.replications; ++r) {
+      ProtocolTask t;
+      t.scene = scenes_[g.scene].name;
+      t.affordance = options_.affordances[g.affordance];
+      t.replication = r + 1;
+      t.seed = options_.seed + r;
+      t.dir = group_dir(g) + "/rep" + std::to_string(r + 1);
+      for (std::size_t req : requires_[g.affordance]) t.requires_.push_back(options_.affordances[req]);
+      out.push_back(std::move(t));
+    }
+  }
+  return out;
+}
+
+ReplicationResult Experiment::run_task(std::size_t index,
+                                       const std::function<ReplicationResult(const std::string&)>& done) {
+  const std::size_t per_group = static_cast<std::size_t>(options_.replications);
+  if (index >= groups_.size() * per_group) {
+    throw Error("task " + std::to_string(index) + ": the sweep has " + std::to_string(groups_.size() * per_group) +
+                " tasks (0 to " + std::to_string(groups_.size() * per_group - 1) + ")");
+  }
+  Group& g = groups_[index / per_group];
+  const int r = static_cast<int>(index % per_group);
+  for (std::size_t req : requires_[g.affordance]) {
+    Group& needed = group(g.scene, req);
+    for (int k = 0; k < options_.replications; ++k) {
+      const std::string dir = group_dir(needed) + "/rep" + std::to_string(k + 1);
+      try {
+        needed.results[static_cast<std::size_t>(k)] = done(dir);
+      } catch (const Error& e) {
+        throw Error(scenes_[g.scene].name + " " + options_.affordances[g.affordance] + " requires " +
+                    options_.affordances[req] + ", which is not done: " + e.what());
+      }
+    }
+    close_group(needed, false);
+    if (!needed.failure.empty()) {
+      throw Error(scenes_[g.scene].name + " " + options_.affordances[req] + " has no best model: " + needed.failure);
+    }
+  }
+  ExperimentConfig c = config(g.scene, g.affordance);
+  c.seed = static_cast<std::uint64_t>(options_.seed + r);
+  c.classifier.seed = c.seed_for("classifier");
+  return replicate(c, group_dir(g) + "/rep" + std::to_string(r + 1));
+}
+
 }  // namespace
+
+std::vector<ProtocolTask> protocol_tasks(const std::vector<SceneSource>& scenes, const SceneExperimentOptions& options) {
+  return Experiment(scenes, options).tasks();
+}
+
+ReplicationResult run_protocol_task(const std::vector<SceneSource>& scenes, const SceneExperimentOptions& options,
+                                    std::size_t index,
+                                    const std::function<ReplicationResult(const std::string& dir)>& done) {
+  return Experiment(scenes, options).run_task(index, done);
+}
 
 void run_scene_experiment(const std::vector<SceneSource>& scenes, const SceneExperimentOptions& options) {
   Experiment(scenes, options).run();
