@@ -50,6 +50,8 @@ affmap_server_folder(run
     run/scene_set.cpp
     run/scene_experiment.cpp
     run/detector_sweep.cpp
+    run/slurm.cpp
+    run/sweep.cpp
   LINKS
     affmap_engine_cmm
     affmap_db

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -20,6 +21,7 @@
 #include "server/run/run_files.h"
 #include "server/run/scene_experiment.h"
 #include "server/run/scene_set.h"
+#include "server/run/sweep.h"
 
 namespace affmap::server::cli {
 namespace {
@@ -38,6 +40,13 @@ struct ExperimentArgs {
   std::string out;
   std::string strategy;
   std::string scenes;
+  // Sweeps (server/run/sweep.h).
+  std::string executor = "local";
+  std::string work;
+  SlurmOptions slurm;
+  bool dry_run = false;
+  std::string collect, progress, task, stage;
+  int index = -1;
 };
 
 std::vector<std::string> split(const std::string& text) {
@@ -82,8 +91,14 @@ std::vector<ReplicationResult> run_replications(const ExperimentConfig& base, co
 }
 
 // The protocol on every scene of --scenes (server/run/scene_experiment.h).
+SceneExperimentOptions scene_options(const ExperimentArgs& args);
+
 void run_on_scenes(const ExperimentArgs& args) {
   if (args.robot != "sim") throw Error("--scenes runs on the simulator: leave --robot out (or give sim)");
+  run_scene_experiment(parse_scene_set(args.scenes), scene_options(args));
+}
+
+SceneExperimentOptions scene_options(const ExperimentArgs& args) {
   SceneExperimentOptions options;
   options.affordances = split(args.affordances);
   options.replications = args.replications;
@@ -93,11 +108,39 @@ void run_on_scenes(const ExperimentArgs& args) {
   options.strategy = args.strategy;
   options.jobs = args.jobs;
   options.out = args.out;
-  run_scene_experiment(parse_scene_set(args.scenes), options);
+  return options;
+}
+
+// --executor slurm: plan the sweep in --work and submit it.
+void plan_and_submit(const ExperimentArgs& args) {
+  if (args.scenes.empty()) throw Error("--executor slurm runs a sweep over scenes: give --scenes FAMILY:FROM-TO or a folder");
+  if (args.robot != "sim") throw Error("--executor slurm runs on the simulator: leave --robot out (or give sim)");
+  if (args.work.empty()) throw Error("--executor slurm needs --work DIR, a folder every node reads and writes");
+  if (!args.out.empty()) throw Error("--executor slurm writes into --work DIR; --out is for a local experiment");
+  // The tasks run this very program: on a cluster it sits on a file
+  // system the nodes share, like --work.
+  std::error_code ec;
+  const std::string binary = fs::read_symlink("/proc/self/exe", ec).string();
+  if (ec) throw Error("cannot tell where this affmap is (/proc/self/exe): " + ec.message());
+  plan_sweep(args.scenes, parse_scene_set(args.scenes), scene_options(args), args.slurm, binary, args.work);
+  submit_sweep(args.work, args.dry_run, std::cout);
 }
 
 void run_experiment(ExperimentArgs args) {
   if (args.jobs <= 0) args.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int modes = !args.collect.empty() + !args.progress.empty() + !args.task.empty();
+  if (modes > 1) throw Error("--collect, --progress and --task are one each: give one of them");
+  if (!args.task.empty()) {
+    if (args.stage.empty() || args.index < 0) throw Error("--task WORK needs --stage AFFORDANCE and --index N");
+    const int status = run_sweep_task(args.task, args.stage, args.index);
+    if (status != 0) std::exit(status);
+    return;
+  }
+  if (!args.progress.empty()) return print_sweep_progress(args.progress, std::cout);
+  if (!args.collect.empty()) return collect_sweep(args.collect, args.jobs);
+  if (args.executor == "slurm") return plan_and_submit(args);
+  if (args.dry_run) throw Error("--dry-run prints a sweep's job scripts: it goes with --executor slurm");
+  if (args.out.empty()) throw Error("--out DIR is required (the experiment's output folder)");
   if (!args.scenes.empty()) return run_on_scenes(args);
   const std::vector<std::string> affordances = split(args.affordances);
   if (affordances.empty()) throw Error("--affordances lists no affordance");
@@ -176,7 +219,35 @@ void add_experiment_command(CLI::App& app) {
                   "run on many scenes: FAMILY:FROM-TO (generated, e.g. eval:1000-1019; see affmap sim generate "
                   "--help for the families) or a folder of scene files; per-scene outputs in OUT/scenes/<scene>, "
                   "pooled.csv and pooled_summary.csv at the top");
-  cmd->add_option("--out", args->out, "output folder")->required();
+  cmd->add_option("--out", args->out, "output folder (a local experiment)");
+  cmd->add_option("--executor", args->executor,
+                  "local (runs here) or slurm (plans a sweep in --work and submits it as Slurm job arrays, one "
+                  "per affordance; needs --scenes)")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
+  cmd->add_option("--work", args->work, "slurm: the sweep's folder, shared by the nodes (must be new or empty)");
+  cmd->add_option("--partition", args->slurm.partition, "slurm: sbatch --partition");
+  cmd->add_option("--time", args->slurm.time_limit, "slurm: sbatch --time per task, e.g. 1:00:00");
+  cmd->add_option("--cpus-per-task", args->slurm.cpus_per_task, "slurm: sbatch --cpus-per-task")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--mem", args->slurm.memory, "slurm: sbatch --mem per task, e.g. 4G");
+  cmd->add_option("--sbatch", args->slurm.sbatch_args,
+                  "slurm: a further sbatch option for every task, e.g. --sbatch=--requeue (repeatable)");
+  cmd->add_option("--scratch", args->slurm.scratch,
+                  "slurm: the node-local folder of the tasks' SQLite files (default $SLURM_TMPDIR, $TMPDIR, /tmp)");
+  cmd->add_option("--sync-every", args->slurm.sync_every,
+                  "slurm: iterations between copies of a running task's store into --work")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_flag("--dry-run", args->dry_run, "slurm: plan the sweep and print its job scripts, submit nothing");
+  cmd->add_option("--progress", args->progress, "a sweep's state: every task's, from Slurm's queue and its store");
+  cmd->add_option("--collect", args->collect,
+                  "build a sweep's outputs in its folder (those of a local experiment, bit for bit), running "
+                  "here first what did not finish, resumed from its store");
+  cmd->add_option("--task", args->task, "what a sweep's job script runs: the sweep's folder (with --stage, --index)");
+  cmd->add_option("--stage", args->stage, "with --task: the stage (affordance)");
+  cmd->add_option("--index", args->index, "with --task: the element of the stage's array ($SLURM_ARRAY_TASK_ID)");
   cmd->callback([args] { run_experiment(*args); });
 }
 
