@@ -17,6 +17,7 @@ affmap_library(affmap_db
     store_resume.cpp
     store_reads.cpp
     store_copy.cpp
+    store_import.cpp
     store_error.cpp
     internal/connection.cpp
     internal/statement.cpp

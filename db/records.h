@@ -95,6 +95,20 @@ struct StoredEvent {
   Event event;
 };
 
+/// What Store::import_runs() did with one run of the other store.
+struct ImportedRun {
+  RunId source_id = 0;
+  std::string name;
+  std::int64_t iterations = 0;
+  /// Its id in this store when it was imported now.
+  std::optional<RunId> id;
+  /// Its id in this store when it had been imported before (then skipped).
+  std::optional<RunId> already;
+  /// Iterations of that earlier import (fewer than `iterations`: the source
+  /// went on since; delete the earlier one to import it again).
+  std::int64_t already_iterations = 0;
+};
+
 /// One label correction.
 struct LabelCorrection {
   std::int64_t id = 0;

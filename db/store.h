@@ -156,6 +156,23 @@ class Store {
   engine::cmm::Model relabel_sample(RunId id, SampleId sample, core::Label label,
                                     const std::string& who, const std::string& reason = "");
 
+  // ---- merging stores --------------------------------------------------------
+
+  /// Copies every run of the store at `source` into this one, each in one
+  /// transaction, with new ids: samples, classifier snapshots, metrics,
+  /// iteration states, scenes, events and label corrections, bit for bit. A
+  /// run left running or paused there arrives interrupted (resumable here).
+  /// Each gets an "imported" event naming the source file, the host it last
+  /// ran on and its id there. Idempotent: a run imported before (the same
+  /// run: its id, name, creation time and first process) is skipped, and
+  /// said so; the source is never written.
+  /// @throw StoreError as open_reader() for the source (not a store, a newer
+  ///        schema...), invalid when it is this store's own file
+  /// @param recorded_as the file to record as the source when `source` is a
+  ///        local copy of it (empty: `source` itself)
+  std::vector<ImportedRun> import_runs(const std::string& source, const std::string& origin,
+                                       const std::string& recorded_as = "");
+
   // ---- reads -----------------------------------------------------------------
 
   /// All runs, newest first, with their iteration and sample counts. On a

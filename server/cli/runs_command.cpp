@@ -116,6 +116,43 @@ void add_runs_command(CLI::App& app) {
     }
   });
 
+  auto files = std::make_shared<std::vector<std::string>>();
+  CLI::App* imp = runs->add_subcommand(
+      "import",
+      "Merge the runs of other stores into --db (new ids; the source file, host and id recorded; a run "
+      "imported before is skipped): a sweep's task stores into the lab's one");
+  imp->add_option("FILE", *files, "stores to import from (never written)")->required()->check(CLI::ExistingFile);
+  imp->callback([=] {
+    auto store = db::Store::open(*db_path);
+    std::string failed;
+    int imported = 0, skipped = 0;
+    for (const std::string& file : *files) {
+      try {
+        for (const db::ImportedRun& r : store->import_runs(file, "cli")) {
+          if (r.id) {
+            ++imported;
+            std::cout << file << ": run " << r.source_id << " (\"" << r.name << "\", " << r.iterations
+                      << " iterations) -> run " << *r.id << "\n";
+          } else {
+            ++skipped;
+            std::cout << file << ": run " << r.source_id << " (\"" << r.name << "\") was imported before as run "
+                      << *r.already;
+            if (r.already_iterations < r.iterations) {
+              std::cout << ", with " << r.already_iterations << " of its " << r.iterations
+                        << " iterations now: delete run " << *r.already << " to import it again";
+            }
+            std::cout << "; skipped\n";
+          }
+        }
+      } catch (const Error& e) {
+        std::cerr << file << ": not imported: " << e.what() << "\n";
+        failed += (failed.empty() ? "" : ", ") + file;
+      }
+    }
+    std::cout << imported << " runs imported, " << skipped << " skipped, into " << *db_path << "\n";
+    if (!failed.empty()) throw Error("not imported (see above; the others were): " + failed);
+  });
+
   auto yes = std::make_shared<bool>(false);
   CLI::App* del = runs->add_subcommand("delete", "Delete a run and everything of it");
   del->add_option("ID", *id, "run id")->required();

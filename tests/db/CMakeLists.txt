@@ -13,6 +13,7 @@ affmap_test(affmap_db_test
     store_faults_test.cpp
     store_concurrency_test.cpp
     store_owner_test.cpp
+    store_import_test.cpp
   LINKS affmap_db SQLite::SQLite3 Threads::Threads
   LABELS db)
 
