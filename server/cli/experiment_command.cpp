@@ -45,7 +45,7 @@ struct ExperimentArgs {
   std::string work;
   SlurmOptions slurm;
   bool dry_run = false;
-  std::string collect, progress, task, stage;
+  std::string collect, progress, task, stage, db;
   int index = -1;
 };
 
@@ -137,7 +137,8 @@ void run_experiment(ExperimentArgs args) {
     return;
   }
   if (!args.progress.empty()) return print_sweep_progress(args.progress, std::cout);
-  if (!args.collect.empty()) return collect_sweep(args.collect, args.jobs);
+  if (!args.db.empty() && args.collect.empty()) throw Error("--db goes with --collect (the store to import the sweep's runs into)");
+  if (!args.collect.empty()) return collect_sweep(args.collect, args.jobs, args.db);
   if (args.executor == "slurm") return plan_and_submit(args);
   if (args.dry_run) throw Error("--dry-run prints a sweep's job scripts: it goes with --executor slurm");
   if (args.out.empty()) throw Error("--out DIR is required (the experiment's output folder)");
@@ -245,6 +246,7 @@ void add_experiment_command(CLI::App& app) {
   cmd->add_option("--collect", args->collect,
                   "build a sweep's outputs in its folder (those of a local experiment, bit for bit), running "
                   "here first what did not finish, resumed from its store");
+  cmd->add_option("--db", args->db, "with --collect: import every task's run into this store (the lab's)");
   cmd->add_option("--task", args->task, "what a sweep's job script runs: the sweep's folder (with --stage, --index)");
   cmd->add_option("--stage", args->stage, "with --task: the stage (affordance)");
   cmd->add_option("--index", args->index, "with --task: the element of the stage's array ($SLURM_ARRAY_TASK_ID)");

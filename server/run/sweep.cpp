@@ -583,7 +583,7 @@ void print_sweep_progress(const std::string& work, std::ostream& out) {
   out << " (the store's copy in WORK is refreshed every " << p.slurm.sync_every << " iterations)\n";
 }
 
-void collect_sweep(const std::string& work, int jobs) {
+void collect_sweep(const std::string& work, int jobs, const std::string& lab_db) {
   const Plan p = load_plan(work);
   std::vector<std::string> submitted;
   for (const Stage& s : p.stages) {
@@ -620,6 +620,23 @@ void collect_sweep(const std::string& work, int jobs) {
     return r;
   };
   run_scene_experiment(p.scenes(), options);
+  if (lab_db.empty()) return;
+  const std::unique_ptr<db::Store> lab = db::Store::open(lab_db);
+  int imported = 0, skipped = 0;
+  for (std::size_t i = 0; i < p.tasks.size(); ++i) {
+    // Read from a local copy: SQLite never opens a file in WORK.
+    const std::string local =
+        (fs::temp_directory_path() / ("affmap-import-" + std::to_string(getpid()) + ".db")).string();
+    fs::copy_file(p.work + "/" + p.tasks[i].store, local, fs::copy_options::overwrite_existing);
+    try {
+      for (const db::ImportedRun& r : lab->import_runs(local, "sweep:" + p.id, p.work + "/" + p.tasks[i].store)) (r.id ? imported : skipped)++;
+    } catch (...) {
+      remove_store_files(local);
+      throw;
+    }
+    remove_store_files(local);
+  }
+  spdlog::info("{} runs of the sweep imported into {} ({} imported before)", imported, lab_db, skipped);
 }
 
 }  // namespace affmap::server

@@ -67,8 +67,10 @@ void print_sweep_progress(const std::string& work, std::ostream& out);
 /// curves, best.json, the affordances figures, pooled.csv,
 /// pooled_summary.csv, pooled curves) from the tasks' stores; tasks that are
 /// not finished (failed to start, cancelled, preempted) are run here first,
-/// resumed from their stores, on `jobs` threads.
+/// resumed from their stores, on `jobs` threads. With `lab_db`, every
+/// task's run is then imported into that store (Store::import_runs: a run
+/// imported before is skipped), so that the server shows the whole sweep.
 /// @throw affmap::Error as run_scene_experiment()
-void collect_sweep(const std::string& work, int jobs);
+void collect_sweep(const std::string& work, int jobs, const std::string& lab_db = "");
 
 }  // namespace affmap::server

@@ -13,6 +13,10 @@ affmap_test(affmap_server_headless_test
   SOURCES run/headless_test.cpp
   LINKS affmap_server LABELS server)
 
+affmap_test(affmap_server_sweep_test
+  SOURCES run/sweep_test.cpp
+  LINKS affmap_server LABELS server)
+
 affmap_test(affmap_server_scene_experiment_test
   SOURCES run/scene_experiment_test.cpp
   LINKS affmap_server LABELS server)
@@ -61,3 +65,10 @@ affmap_test(affmap_server_open_run_test
 affmap_test(affmap_server_api_requests_test
   SOURCES api/run_requests_test.cpp
   LINKS affmap_server_api LABELS server)
+
+# A sweep through a real one-node Slurm (scripts/slurm-local), one task
+# cancelled halfway and resumed by the collection, against the same
+# experiment run locally. Exit 77 = skipped where Slurm cannot start.
+add_test(NAME affmap_server_slurm_sweep_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep/slurm_sweep_test.sh $<TARGET_FILE:affmap> ${PROJECT_SOURCE_DIR})
+set_tests_properties(affmap_server_slurm_sweep_test PROPERTIES LABELS "server;slurm" TIMEOUT 1200 SKIP_RETURN_CODE 77)
