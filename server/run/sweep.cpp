@@ -213,6 +213,28 @@ void remove_store_files(const std::string& path) {
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix, ec);
 }
 
+/// A store in WORK copied to this machine's temporary folder for reading
+/// (SQLite never opens a file in WORK), removed when it goes.
+class LocalCopy {
+ public:
+  explicit LocalCopy(const std::string& work_copy) {
+    static std::atomic<int> counter{0};
+    path_ = (fs::temp_directory_path() /
+             ("affmap-sweep-read-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".db"))
+                .string();
+    std::error_code ec;
+    fs::copy_file(work_copy, path_, fs::copy_options::overwrite_existing, ec);
+    if (ec) throw Error(work_copy + ": cannot read it: " + ec.message());
+  }
+  ~LocalCopy() { remove_store_files(path_); }
+  LocalCopy(const LocalCopy&) = delete;
+  LocalCopy& operator=(const LocalCopy&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 /// The run of a task's store (each holds one), nullopt when it holds none.
 std::optional<db::RunInfo> the_run(const std::string& path) {
   std::error_code ec;
@@ -339,28 +361,15 @@ ReplicationResult done_result(const Plan& p, std::size_t i) {
   const std::string work_copy = p.work + "/" + p.tasks[i].store;
   std::error_code ec;
   if (!fs::exists(work_copy, ec)) throw Error(p.task_name(i) + " has not run (no " + work_copy + ")");
-  static std::atomic<int> counter{0};
-  const std::string local =
-      (fs::temp_directory_path() / ("affmap-read-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".db"))
-          .string();
-  fs::copy_file(work_copy, local, fs::copy_options::overwrite_existing, ec);
-  if (ec) throw Error(work_copy + ": cannot read it: " + ec.message());
-  ReplicationResult result;
-  try {
-    const std::optional<db::RunInfo> run = the_run(local);
-    if (!run) throw Error(p.task_name(i) + ": its store holds no run yet");
-    if (run->status != db::RunStatus::finished && run->status != db::RunStatus::failed) {
-      throw Error(p.task_name(i) + " is " + std::string(db::to_string(run->status)) + " at iteration " +
-                  std::to_string(run->iteration_count) + " of " + std::to_string(p.options.iterations));
-    }
-    const std::unique_ptr<db::Store> store = db::Store::open_reader(local);
-    result = stored_result(*store, run->id, p.tasks[i].protocol.dir);
-  } catch (...) {
-    remove_store_files(local);
-    throw;
+  const LocalCopy local(work_copy);
+  const std::optional<db::RunInfo> run = the_run(local.path());
+  if (!run) throw Error(p.task_name(i) + ": its store holds no run yet");
+  if (run->status != db::RunStatus::finished && run->status != db::RunStatus::failed) {
+    throw Error(p.task_name(i) + " is " + std::string(db::to_string(run->status)) + " at iteration " +
+                std::to_string(run->iteration_count) + " of " + std::to_string(p.options.iterations));
   }
-  remove_store_files(local);
-  return result;
+  const std::unique_ptr<db::Store> store = db::Store::open_reader(local.path());
+  return stored_result(*store, run->id, p.tasks[i].protocol.dir);
 }
 
 std::map<std::string, std::size_t> tasks_by_dir(const Plan& p) {
@@ -534,12 +543,11 @@ void print_sweep_progress(const std::string& work, std::ostream& out) {
     const std::string work_copy = p.work + "/" + p.tasks[i].store;
     std::error_code ec;
     if (fs::exists(work_copy, ec)) {
-      const std::string local = (fs::temp_directory_path() / ("affmap-progress-" + std::to_string(getpid()) + ".db")).string();
       try {
-        fs::copy_file(work_copy, local, fs::copy_options::overwrite_existing);
-        if (const std::optional<db::RunInfo> run = the_run(local)) {
+        const LocalCopy local(work_copy);
+        if (const std::optional<db::RunInfo> run = the_run(local.path())) {
           state = std::string(db::to_string(run->status));
-          const std::unique_ptr<db::Store> store = db::Store::open_reader(local);
+          const std::unique_ptr<db::Store> store = db::Store::open_reader(local.path());
           const ReplicationResult r = stored_result(*store, run->id, t.dir);
           iterations = r.iterations;
           if (r.balanced_accuracy.size() >= 150) at_150 = r.balanced_accuracy[149];
@@ -549,7 +557,6 @@ void print_sweep_progress(const std::string& work, std::ostream& out) {
         state = "unreadable";
         spdlog::warn("{}: {}", work_copy, e.what());
       }
-      remove_store_files(local);
     }
     if (const auto q = queued.find(i); q != queued.end()) {
       std::string s = q->second;
@@ -624,17 +631,10 @@ void collect_sweep(const std::string& work, int jobs, const std::string& lab_db)
   const std::unique_ptr<db::Store> lab = db::Store::open(lab_db);
   int imported = 0, skipped = 0;
   for (std::size_t i = 0; i < p.tasks.size(); ++i) {
-    // Read from a local copy: SQLite never opens a file in WORK.
-    const std::string local =
-        (fs::temp_directory_path() / ("affmap-import-" + std::to_string(getpid()) + ".db")).string();
-    fs::copy_file(p.work + "/" + p.tasks[i].store, local, fs::copy_options::overwrite_existing);
-    try {
-      for (const db::ImportedRun& r : lab->import_runs(local, "sweep:" + p.id, p.work + "/" + p.tasks[i].store)) (r.id ? imported : skipped)++;
-    } catch (...) {
-      remove_store_files(local);
-      throw;
+    const LocalCopy local(p.work + "/" + p.tasks[i].store);
+    for (const db::ImportedRun& r : lab->import_runs(local.path(), "sweep:" + p.id, p.work + "/" + p.tasks[i].store)) {
+      (r.id ? imported : skipped)++;
     }
-    remove_store_files(local);
   }
   spdlog::info("{} runs of the sweep imported into {} ({} imported before)", imported, lab_db, skipped);
 }
