@@ -54,10 +54,10 @@ void run_headless(const RunArgs& args) {
   if (args.config.empty()) throw Error("--config is required (or --resume ID with --db)");
   engine::explore::ExperimentConfig config = engine::explore::load_experiment(args.config);
   if (args.iterations > 0) config.iterations = args.iterations;
+  // Only the strategy: the rest of the config's exploration (coverage...) stays.
   if (!args.strategy.empty()) {
-    config.exploration = engine::explore::exploration_from_json(
-        nlohmann::json{{"strategy", args.strategy},
-                       {"max_unreachable_per_scene", config.exploration.max_unreachable_per_scene}});
+    config.exploration.strategy =
+        args.strategy == "random" ? engine::explore::Strategy::random : engine::explore::Strategy::cmm;
   }
   if (args.seed >= 0) {
     config.seed = static_cast<std::uint64_t>(args.seed);

@@ -1,6 +1,6 @@
 affmap_test(affmap_server_cli_test
   SOURCES cli/csv_test.cpp cli/cmm_command_test.cpp cli/sim_command_test.cpp
-    cli/perception_commands_test.cpp
+    cli/perception_commands_test.cpp cli/run_command_test.cpp
   LINKS affmap_server LABELS server)
 target_compile_definitions(affmap_server_cli_test PRIVATE AFFMAP_BINARY="$<TARGET_FILE:affmap>")
 add_dependencies(affmap_server_cli_test affmap)
