@@ -9,6 +9,7 @@
 #include "server/api/api_error.h"
 #include "server/api/json_input.h"
 #include "server/api/run_requests.h"
+#include "server/api/ws_messages.h"
 #include "server/live/records_json.h"
 #include "server/run/run_export.h"
 
@@ -334,15 +335,23 @@ void Api::route(const ApiRequest& request, Respond& respond) {
     if (m != "GET") throw method_not_allowed("GET");
     const auto stream = live::parse_map_stream(p[4]);
     if (!stream) throw not_found("no map \"" + p[4] + "\" (scene, relevance, choice or affordances)");
-    const std::int64_t max_points = query_integer(request.query, "max_points", 1, 200000).value_or(50000);
+    const std::int64_t max_points = query_integer(request.query, "max_points", 1, kMaxPoints).value_or(kDefaultMaxPoints);
     auto format = request.query.count("format") ? request.query.at("format") : std::string("binary");
     if (format != "binary" && format != "json") throw invalid_field("format", "binary or json, got \"" + format + "\"");
     const auto maps = manager_.latest_maps(id);
     if (!maps) throw not_found("run " + std::to_string(id) + " has no map in this server yet");
-    if (format == "json") return reply(200, maps->to_json(*stream, static_cast<std::size_t>(max_points)));
+    // The scene is the geometry (decimated to max_points), the other maps
+    // the values per supervoxel of that scene (docs/api.md, "Map frames").
+    const bool scene = *stream == live::MapStream::scene;
+    if (format == "json") {
+      if (!scene) return reply(200, maps->to_json(*stream));
+      json j = maps->scene().to_json(static_cast<std::size_t>(max_points));
+      j["target"] = maps->to_json(*stream)["target"];
+      return reply(200, j);
+    }
     ApiResponse r;
     r.content_type = "application/octet-stream";
-    r.body = *maps->frame(*stream, static_cast<std::size_t>(max_points));
+    r.body = scene ? *maps->scene_frame(static_cast<std::size_t>(max_points)) : *maps->frame(*stream);
     Respond done = std::move(respond);
     respond = nullptr;
     return done(std::move(r));

@@ -18,7 +18,8 @@ namespace affmap::server::api {
 inline const std::set<std::string> kStreams{"state",  "metrics",   "events",     "scene",
                                             "relevance", "choice", "affordances"};
 inline constexpr std::int64_t kDefaultMaxPoints = 50000;
-inline constexpr std::int64_t kMaxPoints = 200000;
+/// The largest point budget of a scene frame: every point of any depth camera.
+inline constexpr std::int64_t kMaxPoints = 1000000;
 
 struct Subscribe {
   std::int64_t run = 0;

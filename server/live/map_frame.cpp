@@ -15,13 +15,52 @@
 namespace affmap::server::live {
 namespace {
 
-constexpr std::uint32_t kNoSegment = 0xFFFFFFFFu;
-
 template <typename T>
 void put(std::string& out, std::size_t offset, T value) {
   static_assert(std::is_trivially_copyable_v<T>);
   std::memcpy(out.data() + offset, &value, sizeof(T));  // the host is little-endian (x86-64, arm64)
 }
+
+std::uint32_t now_ms32() {
+  return static_cast<std::uint32_t>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count() &
+      0xFFFFFFFFu);
+}
+
+/// A 64-bit hash of bytes, eight at a time (not cryptographic: it tells
+/// scenes apart, nobody forges them).
+class Hash {
+ public:
+  void add(const void* data, std::size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    std::size_t i = 0;
+    for (; i + 8 <= bytes; i += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, p + i, 8);
+      mix(word);
+    }
+    std::uint64_t tail = 0;
+    std::memcpy(&tail, p + i, bytes - i);
+    mix(tail ^ (static_cast<std::uint64_t>(bytes) << 56));
+  }
+  std::uint64_t value() const {
+    std::uint64_t h = h_;
+    h ^= h >> 33;
+    h *= 0xFF51AFD7ED558CCDull;
+    h ^= h >> 33;
+    return h;
+  }
+
+ private:
+  void mix(std::uint64_t word) {
+    h_ = (h_ ^ word) * 0x9E3779B97F4A7C15ull;
+    h_ ^= h_ >> 29;
+  }
+  std::uint64_t h_ = 0x243F6A8885A308D3ull;
+};
+
+std::uint8_t weight_byte(float w) { return static_cast<std::uint8_t>(std::lround(255.0f * std::clamp(w, 0.0f, 1.0f))); }
 
 }  // namespace
 
@@ -42,10 +81,124 @@ std::optional<MapStream> parse_map_stream(std::string_view text) {
   return std::nullopt;
 }
 
+std::size_t scene_frame_bytes(std::size_t n) {
+  const std::size_t ids = (kSceneHeaderBytes + 9 * n + 3) / 4 * 4;
+  return ids + 8 * n;
+}
+
+std::optional<std::uint64_t> frame_scene_id(const std::string& frame) {
+  if (frame.size() < kValueHeaderBytes) return std::nullopt;
+  std::uint64_t id;
+  std::memcpy(&id, frame.data() + 24, 8);
+  return id;
+}
+
+// ---------------------------------------------------------------- MapScene
+
+std::size_t MapScene::stride(std::size_t max_points) const {
+  const std::size_t n = size();
+  max_points = std::max<std::size_t>(max_points, 1);
+  return n <= max_points ? 1 : (n + max_points - 1) / max_points;
+}
+
+bool MapScene::same_points(const MapScene& other) const {
+  return width_ == other.width_ && height_ == other.height_ && frame_id_ == other.frame_id_ &&
+         segment_ == other.segment_ && pixel_ == other.pixel_ && rgb_ == other.rgb_ &&
+         positions_.size() == other.positions_.size() &&
+         std::memcmp(positions_.data(), other.positions_.data(), positions_.size() * sizeof(float)) == 0;
+}
+
+std::shared_ptr<const std::string> MapScene::frame(std::size_t max_points) const {
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    auto it = cache_.find(max_points);
+    if (it != cache_.end()) return it->second;
+  }
+  const std::size_t k = stride(max_points);
+  const std::size_t total = size();
+  const std::size_t n = (total + k - 1) / k;
+  // Quantised positions: origin + q · scale per axis, q in [0, 65535] over
+  // the points' bounding box (the error is at most half a step).
+  std::array<float, 3> origin{0, 0, 0}, scale{0, 0, 0};
+  if (n > 0) {
+    std::array<float, 3> lo, hi;
+    lo.fill(std::numeric_limits<float>::max());
+    hi.fill(std::numeric_limits<float>::lowest());
+    for (std::size_t i = 0; i < total; i += k) {
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], positions_[3 * i + a]);
+        hi[a] = std::max(hi[a], positions_[3 * i + a]);
+      }
+    }
+    for (int a = 0; a < 3; ++a) {
+      origin[a] = lo[a];
+      scale[a] = (hi[a] - lo[a]) / 65535.0f;
+    }
+  }
+  auto out = std::make_shared<std::string>(scene_frame_bytes(n), '\0');
+  std::string& f = *out;
+  std::memcpy(f.data(), "AFS2", 4);
+  put<std::uint8_t>(f, 4, static_cast<std::uint8_t>(MapStream::scene));
+  put<std::uint8_t>(f, 5, k > 1 ? 1 : 0);
+  put<std::uint16_t>(f, 6, static_cast<std::uint16_t>(kSceneHeaderBytes));
+  put<std::int64_t>(f, 8, run_);
+  put<std::int64_t>(f, 16, iteration_);
+  put<std::uint64_t>(f, 24, id_);
+  put<std::uint32_t>(f, 32, static_cast<std::uint32_t>(n));
+  put<std::uint32_t>(f, 36, published_ms_);
+  put<std::uint32_t>(f, 40, static_cast<std::uint32_t>(total));
+  put<std::uint32_t>(f, 44, width_);
+  put<std::uint32_t>(f, 48, height_);
+  put<std::uint32_t>(f, 52, static_cast<std::uint32_t>(k));
+  for (int a = 0; a < 3; ++a) {
+    put<float>(f, 56 + 4 * a, origin[a]);
+    put<float>(f, 68 + 4 * a, scale[a]);
+  }
+  char* positions = f.data() + kSceneHeaderBytes;
+  char* colours = positions + 6 * n;
+  char* segments = f.data() + (kSceneHeaderBytes + 9 * n + 3) / 4 * 4;
+  char* pixels = segments + 4 * n;
+  for (std::size_t j = 0, i = 0; j < n; ++j, i += k) {
+    for (int a = 0; a < 3; ++a) {
+      const float q = scale[a] > 0 ? (positions_[3 * i + a] - origin[a]) / scale[a] : 0.0f;
+      const auto v = static_cast<std::uint16_t>(std::clamp<long>(std::lround(q), 0, 65535));
+      std::memcpy(positions + 6 * j + 2 * a, &v, 2);
+    }
+    std::memcpy(colours + 3 * j, &rgb_[3 * i], 3);
+    std::memcpy(segments + 4 * j, &segment_[i], 4);
+    std::memcpy(pixels + 4 * j, &pixel_[i], 4);
+  }
+  std::shared_ptr<const std::string> frame = std::move(out);
+  std::lock_guard<std::mutex> lock(cache_mutex_);
+  return cache_.emplace(max_points, frame).first->second;
+}
+
+nlohmann::json MapScene::to_json(std::size_t max_points) const {
+  const std::size_t k = stride(max_points);
+  nlohmann::json points = nlohmann::json::array();
+  for (std::size_t i = 0; i < size(); i += k) {
+    const std::uint32_t s = segment_[i];
+    points.push_back({positions_[3 * i], positions_[3 * i + 1], positions_[3 * i + 2], rgb_[3 * i], rgb_[3 * i + 1],
+                      rgb_[3 * i + 2], s == kNoSegment ? nlohmann::json() : nlohmann::json(s), pixel_[i]});
+  }
+  return {{"run", run_},
+          {"iteration", iteration_},
+          {"scene", std::to_string(id_)},
+          {"total_points", size()},
+          {"width", width_},
+          {"height", height_},
+          {"stride", k},
+          {"frame_id", frame_id_},
+          {"points", std::move(points)}};
+}
+
+// --------------------------------------------------------------- MapSource
+
 std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64_t iteration,
                                                     const engine::explore::Explorer& explorer,
                                                     const std::optional<core::Action>& target,
-                                                    const std::vector<ExtraLayer>& extra) {
+                                                    const std::vector<ExtraLayer>& extra,
+                                                    const MapSource* previous) {
   const engine::explore::Scene& scene = explorer.scene();
   const core::Cloud& cloud = scene.observation.cloud;
   if (cloud.empty()) return nullptr;
@@ -53,9 +206,16 @@ std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64
   MapSource& m = *source;
   m.run_ = run;
   m.iteration_ = iteration;
-  m.frame_id_ = cloud.frame_id;
-  m.width_ = cloud.organised() ? cloud.width : 0;
-  m.height_ = cloud.organised() ? cloud.height : 0;
+  m.sequence_ = previous ? previous->sequence_ + 1 : 1;
+  m.published_ms_ = 0;
+
+  auto geometry = std::make_shared<MapScene>();
+  MapScene& g = *geometry;
+  g.run_ = run;
+  g.iteration_ = iteration;
+  g.frame_id_ = cloud.frame_id;
+  g.width_ = cloud.organised() ? cloud.width : 0;
+  g.height_ = cloud.organised() ? cloud.height : 0;
   const std::size_t segments = scene.size();
   std::vector<std::uint32_t> point_segment(cloud.size(), kNoSegment);
   for (const core::Segment& s : scene.segmentation.segments) {
@@ -64,17 +224,32 @@ std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64
     }
   }
   const std::size_t valid = cloud.valid_count();
-  m.positions_.reserve(3 * valid);
-  m.rgb_.reserve(3 * valid);
-  m.segment_.reserve(valid);
-  m.pixel_.reserve(valid);
+  g.positions_.reserve(3 * valid);
+  g.rgb_.reserve(3 * valid);
+  g.segment_.reserve(valid);
+  g.pixel_.reserve(valid);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const core::Point& p = cloud.points[i];
     if (!p.valid()) continue;
-    m.positions_.insert(m.positions_.end(), {p.x, p.y, p.z});
-    m.rgb_.insert(m.rgb_.end(), {p.r, p.g, p.b});
-    m.segment_.push_back(point_segment[i]);
-    m.pixel_.push_back(static_cast<std::uint32_t>(i));
+    g.positions_.insert(g.positions_.end(), {p.x, p.y, p.z});
+    g.rgb_.insert(g.rgb_.end(), {p.r, p.g, p.b});
+    g.segment_.push_back(point_segment[i]);
+    g.pixel_.push_back(static_cast<std::uint32_t>(i));
+  }
+  if (previous && previous->scene_->same_points(g)) {
+    m.scene_ = previous->scene_;  // the same cloud: its frames are already encoded
+  } else {
+    Hash h;
+    const std::uint32_t dims[2] = {g.width_, g.height_};
+    h.add(dims, sizeof dims);
+    h.add(g.frame_id_.data(), g.frame_id_.size());
+    h.add(g.positions_.data(), g.positions_.size() * sizeof(float));
+    h.add(g.rgb_.data(), g.rgb_.size());
+    h.add(g.segment_.data(), g.segment_.size() * sizeof(std::uint32_t));
+    h.add(g.pixel_.data(), g.pixel_.size() * sizeof(std::uint32_t));
+    g.id_ = h.value();
+    g.published_ms_ = now_ms32();
+    m.scene_ = std::move(geometry);
   }
 
   const Eigen::VectorXd& relevance = explorer.relevance();
@@ -116,24 +291,20 @@ std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64
     m.target_point_.setConstant(std::numeric_limits<float>::quiet_NaN());
   }
   // Captured: from now on the map is on its way to the subscribers.
-  m.published_ms_ = static_cast<std::uint32_t>(
-      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
-          .count() &
-      0xFFFFFFFFu);
+  m.published_ms_ = now_ms32();
   return source;
 }
 
-MapSource::PointColour MapSource::colour(MapStream stream, std::size_t i) const {
-  const std::uint32_t s = segment_[i];
-  auto weight_byte = [](float w) {
-    return static_cast<std::uint8_t>(std::lround(255.0f * std::clamp(w, 0.0f, 1.0f)));
-  };
-  if (stream == MapStream::scene) return {rgb_[3 * i], rgb_[3 * i + 1], rgb_[3 * i + 2], 255};
-  if (s == kNoSegment || s >= relevance_.size()) {
-    // Outside every supervoxel: the camera's colour, dimmed, weight 0.
-    return {static_cast<std::uint8_t>(rgb_[3 * i] / 3), static_cast<std::uint8_t>(rgb_[3 * i + 1] / 3),
-            static_cast<std::uint8_t>(rgb_[3 * i + 2] / 3), 0};
+float MapSource::value(MapStream stream, std::size_t s) const {
+  switch (stream) {
+    case MapStream::relevance: return relevance_[s];
+    case MapStream::choice: return choice_[s];
+    case MapStream::affordances: return affordance_weight_[s];
+    default: return 0.0f;
   }
+}
+
+MapSource::Rgbw MapSource::supervoxel_colour(MapStream stream, std::size_t s) const {
   float w = 0;
   core::Rgb c;
   switch (stream) {
@@ -153,78 +324,64 @@ MapSource::PointColour MapSource::colour(MapStream stream, std::size_t i) const 
   return {c.r, c.g, c.b, weight_byte(w)};
 }
 
-std::size_t MapSource::stride(std::size_t max_points) const {
-  const std::size_t n = size();
-  max_points = std::max<std::size_t>(max_points, 1);
-  return n <= max_points ? 1 : (n + max_points - 1) / max_points;
+MapSource::Rgbw MapSource::point_colour(MapStream stream, std::size_t i) const {
+  const MapScene& g = *scene_;
+  const std::uint8_t* rgb = &g.rgb_[3 * i];
+  if (stream == MapStream::scene) return {rgb[0], rgb[1], rgb[2], 255};
+  const std::uint32_t s = g.segment_[i];
+  if (s == kNoSegment || s >= relevance_.size()) {
+    // Outside every supervoxel: the camera's colour, dimmed, weight 0.
+    return {static_cast<std::uint8_t>(rgb[0] / 3), static_cast<std::uint8_t>(rgb[1] / 3),
+            static_cast<std::uint8_t>(rgb[2] / 3), 0};
+  }
+  return supervoxel_colour(stream, s);
 }
 
-std::shared_ptr<const std::string> MapSource::frame(MapStream stream, std::size_t max_points) const {
+std::shared_ptr<const std::string> MapSource::frame(MapStream stream) const {
   {
     std::lock_guard<std::mutex> lock(cache_mutex_);
-    auto it = cache_.find({stream, max_points});
+    auto it = cache_.find(stream);
     if (it != cache_.end()) return it->second;
   }
-  const std::size_t k = stride(max_points);
-  const std::size_t total = size();
-  const std::size_t n = (total + k - 1) / k;
-  auto out = std::make_shared<std::string>(kMapHeaderBytes + kMapPointBytes * n, '\0');
+  const std::size_t n = stream == MapStream::scene ? 0 : supervoxels();
+  auto out = std::make_shared<std::string>(kValueHeaderBytes + kValueBytes * n, '\0');
   std::string& f = *out;
-  std::memcpy(f.data(), "AFM1", 4);
+  std::memcpy(f.data(), "AFV2", 4);
   put<std::uint8_t>(f, 4, static_cast<std::uint8_t>(stream));
-  put<std::uint8_t>(f, 5, k > 1 ? 1 : 0);
-  put<std::uint16_t>(f, 6, static_cast<std::uint16_t>(kMapHeaderBytes));
+  put<std::uint8_t>(f, 5, 0);
+  put<std::uint16_t>(f, 6, static_cast<std::uint16_t>(kValueHeaderBytes));
   put<std::int64_t>(f, 8, run_);
   put<std::int64_t>(f, 16, iteration_);
-  put<std::uint32_t>(f, 24, static_cast<std::uint32_t>(n));
-  put<std::uint32_t>(f, 28, static_cast<std::uint32_t>(total));
-  put<std::uint32_t>(f, 32, width_);
-  put<std::uint32_t>(f, 36, height_);
+  put<std::uint64_t>(f, 24, scene_->id());
+  put<std::uint32_t>(f, 32, static_cast<std::uint32_t>(n));
+  put<std::uint32_t>(f, 36, published_ms_);
   put<std::int32_t>(f, 40, target_segment_);
   put<float>(f, 44, target_point_.x());
   put<float>(f, 48, target_point_.y());
   put<float>(f, 52, target_point_.z());
   put<float>(f, 56, stream == MapStream::choice ? choice_max_ : 1.0f);
-  put<std::uint32_t>(f, 60, published_ms_);
-  char* positions = f.data() + kMapHeaderBytes;
-  char* colours = positions + 12 * n;
-  char* segments = colours + 4 * n;
-  char* pixels = segments + 4 * n;
-  for (std::size_t j = 0, i = 0; j < n; ++j, i += k) {
-    std::memcpy(positions + 12 * j, &positions_[3 * i], 12);
-    const PointColour c = colour(stream, i);
+  put<std::uint32_t>(f, 60, sequence_);
+  char* colours = f.data() + kValueHeaderBytes;
+  char* values = colours + 4 * n;
+  for (std::size_t s = 0; s < n; ++s) {
+    const Rgbw c = supervoxel_colour(stream, s);
     const std::uint8_t rgbw[4] = {c.r, c.g, c.b, c.w};
-    std::memcpy(colours + 4 * j, rgbw, 4);
-    std::memcpy(segments + 4 * j, &segment_[i], 4);
-    std::memcpy(pixels + 4 * j, &pixel_[i], 4);
+    std::memcpy(colours + 4 * s, rgbw, 4);
+    const float v = value(stream, s);
+    std::memcpy(values + 4 * s, &v, 4);
   }
   std::shared_ptr<const std::string> frame = std::move(out);
   std::lock_guard<std::mutex> lock(cache_mutex_);
-  return cache_.emplace(std::make_pair(stream, max_points), frame).first->second;
+  return cache_.emplace(stream, frame).first->second;
 }
 
-MapSource::Points MapSource::points(MapStream stream) const {
-  Points out;
-  out.positions.reserve(size());
-  out.colours.reserve(size());
-  out.weights.reserve(size());
-  for (std::size_t i = 0; i < size(); ++i) {
-    const PointColour c = colour(stream, i);
-    out.positions.emplace_back(positions_[3 * i], positions_[3 * i + 1], positions_[3 * i + 2]);
-    out.colours.push_back({c.r, c.g, c.b});
-    out.weights.push_back(c.w / 255.0f);
-  }
-  return out;
-}
-
-nlohmann::json MapSource::to_json(MapStream stream, std::size_t max_points) const {
-  const std::size_t k = stride(max_points);
-  nlohmann::json points = nlohmann::json::array();
-  for (std::size_t i = 0; i < size(); i += k) {
-    const PointColour c = colour(stream, i);
-    const std::uint32_t s = segment_[i];
-    points.push_back({positions_[3 * i], positions_[3 * i + 1], positions_[3 * i + 2], c.r, c.g, c.b,
-                      c.w, s == kNoSegment ? nlohmann::json() : nlohmann::json(s)});
+nlohmann::json MapSource::to_json(MapStream stream) const {
+  nlohmann::json supervoxels = nlohmann::json::array();
+  if (stream != MapStream::scene) {
+    for (std::size_t s = 0; s < this->supervoxels(); ++s) {
+      const Rgbw c = supervoxel_colour(stream, s);
+      supervoxels.push_back({value(stream, s), c.r, c.g, c.b, c.w});
+    }
   }
   nlohmann::json target = nullptr;
   if (target_segment_ >= 0) {
@@ -233,14 +390,29 @@ nlohmann::json MapSource::to_json(MapStream stream, std::size_t max_points) cons
   }
   return {{"run", run_},
           {"iteration", iteration_},
+          {"scene", std::to_string(scene_->id())},
           {"stream", to_string(stream)},
-          {"total_points", size()},
-          {"width", width_},
-          {"height", height_},
+          {"sequence", sequence_},
           {"max_value", stream == MapStream::choice ? choice_max_ : 1.0f},
           {"published_ms", published_ms_},
           {"target", target},
-          {"points", std::move(points)}};
+          {"supervoxels", std::move(supervoxels)}};
+}
+
+MapSource::Points MapSource::points(MapStream stream) const {
+  const std::size_t n = scene_->size();
+  const std::vector<float>& xyz = scene_->positions_;
+  Points out;
+  out.positions.reserve(n);
+  out.colours.reserve(n);
+  out.weights.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Rgbw c = point_colour(stream, i);
+    out.positions.emplace_back(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    out.colours.push_back({c.r, c.g, c.b});
+    out.weights.push_back(c.w / 255.0f);
+  }
+  return out;
 }
 
 }  // namespace affmap::server::live

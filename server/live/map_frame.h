@@ -1,9 +1,12 @@
 #pragma once
 /// @file
-/// A run's scene and maps as the dashboard draws them: captured once from the
-/// explorer after a choice or a learning step, immutable, shared by every
-/// subscriber, encoded on demand to the binary frame of docs/api.md ("Map
-/// frames") — once per (stream, point budget), then cached.
+/// A run's scene and maps as the dashboard draws them (docs/api.md, "Map
+/// frames", protocol 2). The geometry of an observed cloud (MapScene) is
+/// captured once and shared by every capture of that cloud; the maps
+/// (MapSource: relevance, choice, affordances) are values per supervoxel
+/// that refer to it by its id. Both are immutable once captured, shared by
+/// every subscriber, and encoded on demand, then cached: a scene frame once
+/// per point budget, a value frame once per stream.
 
 #include <array>
 #include <cstdint>
@@ -35,10 +38,23 @@ std::string_view to_string(MapStream stream);
 /// nullopt when the text names no map stream.
 std::optional<MapStream> parse_map_stream(std::string_view text);
 
-/// Size of the binary frame's header, bytes.
-inline constexpr std::size_t kMapHeaderBytes = 64;
-/// Bytes per point in a frame: xyz float32, rgba uint8, segment uint32, pixel uint32.
-inline constexpr std::size_t kMapPointBytes = 24;
+/// The version of the map frames (the `hello` message's `map_protocol`).
+inline constexpr int kMapProtocol = 2;
+/// Header sizes of the two kinds of frame, bytes.
+inline constexpr std::size_t kSceneHeaderBytes = 80;
+inline constexpr std::size_t kValueHeaderBytes = 64;
+/// Bytes per supervoxel in a value frame: rgbw uint8 ×4, value float32.
+inline constexpr std::size_t kValueBytes = 8;
+/// Supervoxel id of a point in no supervoxel.
+inline constexpr std::uint32_t kNoSegment = 0xFFFFFFFFu;
+
+/// Size of a scene frame of n points: positions uint16 ×3, colours uint8 ×3,
+/// padding to 4 bytes, then supervoxel id and pixel index uint32 each.
+std::size_t scene_frame_bytes(std::size_t n);
+
+/// The scene id a frame refers to (both kinds: bytes 24–31).
+/// @return nullopt when `frame` is shorter than a header
+std::optional<std::uint64_t> frame_scene_id(const std::string& frame);
 
 /// One more affordance drawn on the affordances map (a composite run's
 /// requirement): its name, colour and relevance per supervoxel.
@@ -48,6 +64,55 @@ struct ExtraLayer {
   Eigen::VectorXf weights;
 };
 
+/// The valid points of one observed cloud: where they are, their camera
+/// colour, their supervoxel and pixel. Its id is a 64-bit hash of all of it,
+/// so the same cloud segmented the same way has the same id (in this server
+/// and the next).
+class MapScene {
+ public:
+  std::uint64_t id() const { return id_; }
+  std::int64_t run() const { return run_; }
+  /// Valid points (before decimation).
+  std::size_t size() const { return segment_.size(); }
+  std::uint32_t width() const { return width_; }
+  std::uint32_t height() const { return height_; }
+  /// The frame of the positions (the cloud's frame_id).
+  const std::string& frame_id() const { return frame_id_; }
+  /// The iteration the scene was first captured in.
+  std::int64_t iteration() const { return iteration_; }
+
+  /// The scene frame with at most max_points points (every k-th point, k the
+  /// smallest stride that fits). Cached per max_points.
+  /// @param max_points ≥ 1
+  std::shared_ptr<const std::string> frame(std::size_t max_points) const;
+  /// The same content as JSON (exact positions, not quantised).
+  nlohmann::json to_json(std::size_t max_points) const;
+
+  const std::vector<float>& positions() const { return positions_; }  // 3 per point
+  const std::vector<std::uint8_t>& rgb() const { return rgb_; }       // 3 per point
+  const std::vector<std::uint32_t>& segments() const { return segment_; }
+
+ private:
+  friend class MapSource;
+  std::size_t stride(std::size_t max_points) const;
+  bool same_points(const MapScene& other) const;
+
+  std::uint64_t id_ = 0;
+  std::int64_t run_ = 0, iteration_ = 0;
+  std::uint32_t width_ = 0, height_ = 0;
+  std::string frame_id_;
+  std::uint32_t published_ms_ = 0;
+  std::vector<float> positions_;
+  std::vector<std::uint8_t> rgb_;
+  std::vector<std::uint32_t> segment_, pixel_;
+
+  mutable std::mutex cache_mutex_;  // guards cache_ (subscribers encode from any thread)
+  mutable std::map<std::size_t, std::shared_ptr<const std::string>> cache_;
+};
+
+/// The maps of one capture: per supervoxel of its scene, the relevance,
+/// the choice probability and the affordances' colour and weight, and the
+/// chosen target.
 class MapSource {
  public:
   /// Captures the explorer's current scene and maps.
@@ -55,67 +120,77 @@ class MapSource {
   /// @param target the action chosen on this scene, if any
   /// @param extra the requirements' layers for the affordances map (their
   ///        weights one per supervoxel of the scene)
+  /// @param previous the run's capture before this one, if any: its scene is
+  ///        shared when the explorer still holds the same one, and this
+  ///        capture's sequence number follows its
   /// @return nullptr when the explorer holds no scene
   static std::shared_ptr<const MapSource> capture(std::int64_t run, std::int64_t iteration,
                                                   const engine::explore::Explorer& explorer,
                                                   const std::optional<core::Action>& target,
-                                                  const std::vector<ExtraLayer>& extra);
+                                                  const std::vector<ExtraLayer>& extra,
+                                                  const MapSource* previous = nullptr);
 
   std::int64_t run() const { return run_; }
   std::int64_t iteration() const { return iteration_; }
-  /// Valid points of the scene (before decimation).
-  std::size_t size() const { return positions_.size() / 3; }
+  /// This run's captures are numbered from 1 in the server's life: a client
+  /// that sees a gap in a stream skipped maps.
+  std::uint32_t sequence() const { return sequence_; }
+  const MapScene& scene() const { return *scene_; }
+  std::shared_ptr<const MapScene> shared_scene() const { return scene_; }
+  std::uint64_t scene_id() const { return scene_->id(); }
+  /// Supervoxels the values are given for.
+  std::size_t supervoxels() const { return relevance_.size(); }
 
-  /// The binary frame of one stream with at most max_points points (every
-  /// k-th point, k the smallest stride that fits). Cached per (stream,
-  /// max_points): the same string is shared by every subscriber.
-  /// @param max_points ≥ 1
-  std::shared_ptr<const std::string> frame(MapStream stream, std::size_t max_points) const;
+  /// The scene frame of this capture's scene (MapScene::frame).
+  std::shared_ptr<const std::string> scene_frame(std::size_t max_points) const {
+    return scene_->frame(max_points);
+  }
+  /// The value frame of one stream (the scene stream's carries the target
+  /// and no values). Cached: the same string is shared by every subscriber.
+  std::shared_ptr<const std::string> frame(MapStream stream) const;
+  /// A value frame as JSON (the API's format=json).
+  nlohmann::json to_json(MapStream stream) const;
 
-  /// One stream at full resolution as plain arrays (for RViz): positions,
-  /// colours and weights in [0, 1].
+  /// One stream at full resolution as plain arrays, one entry per point (for
+  /// RViz): positions, colours and weights in [0, 1].
   struct Points {
     std::vector<Eigen::Vector3f> positions;
     std::vector<core::Rgb> colours;
     std::vector<float> weights;
   };
   Points points(MapStream stream) const;
-  /// The frame of the positions (the cloud's frame_id).
-  const std::string& frame_id() const { return frame_id_; }
+  const std::string& frame_id() const { return scene_->frame_id(); }
   /// The chosen target, if any.
   std::optional<Eigen::Vector3f> target() const {
     if (target_segment_ < 0) return std::nullopt;
     return target_point_;
   }
 
-  /// The same content as JSON (the API's format=json).
-  nlohmann::json to_json(MapStream stream, std::size_t max_points) const;
-
  private:
-  struct PointColour {
+  struct Rgbw {
     std::uint8_t r, g, b, w;
   };
-  PointColour colour(MapStream stream, std::size_t point) const;
-  std::size_t stride(std::size_t max_points) const;
+  /// Colour and weight of supervoxel s in a value stream.
+  Rgbw supervoxel_colour(MapStream stream, std::size_t s) const;
+  /// Colour and weight of point i (its supervoxel's, or its camera colour
+  /// dimmed with weight 0 when it is in none): what a client draws.
+  Rgbw point_colour(MapStream stream, std::size_t i) const;
+  float value(MapStream stream, std::size_t s) const;
 
   std::int64_t run_ = 0, iteration_ = 0;
-  std::uint32_t width_ = 0, height_ = 0;
+  std::uint32_t sequence_ = 1;
+  std::shared_ptr<const MapScene> scene_;
   std::int32_t target_segment_ = -1;
-  std::string frame_id_;
   /// Low 32 bits of the Unix time in ms at capture (latency measurements).
   std::uint32_t published_ms_ = 0;
   Eigen::Vector3f target_point_;
-  std::vector<float> positions_;  // 3 per point
-  std::vector<std::uint8_t> rgb_;  // 3 per point
-  std::vector<std::uint32_t> segment_, pixel_;
-  // Per supervoxel.
   std::vector<float> relevance_, choice_;
   float choice_max_ = 0;
   std::vector<core::Rgb> affordance_colour_;
   std::vector<float> affordance_weight_;
 
-  mutable std::mutex cache_mutex_;  // guards cache_ (every subscriber encodes from the same frame)
-  mutable std::map<std::pair<MapStream, std::size_t>, std::shared_ptr<const std::string>> cache_;
+  mutable std::mutex cache_mutex_;  // guards cache_ (every subscriber encodes from the same capture)
+  mutable std::map<MapStream, std::shared_ptr<const std::string>> cache_;
 };
 
 }  // namespace affmap::server::live

@@ -59,7 +59,14 @@ class RunManager::Publisher final : public RunListener {
   void publish_maps(std::int64_t iteration, const core::Action& action,
                     const engine::explore::Explorer& explorer) {
     const std::vector<ExtraLayer> layers = requirement_layers(requirements_, explorer, colours_);
-    auto maps = MapSource::capture(id_, iteration, explorer, action, layers);
+    std::shared_ptr<const MapSource> previous;
+    {
+      std::lock_guard<std::mutex> lock(manager_.mutex_);
+      previous = manager_.entry_locked(id_).maps;
+    }
+    // The same cloud as the last capture shares its scene: subscribers get
+    // the geometry once per observed cloud, the values at every capture.
+    auto maps = MapSource::capture(id_, iteration, explorer, action, layers, previous.get());
     if (!maps) return;
     if (rviz_) {
       try {

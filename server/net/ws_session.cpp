@@ -52,13 +52,24 @@ void WsSession::on_events(std::int64_t run, const json& events) {
 void WsSession::on_maps(std::int64_t run, const std::shared_ptr<const live::MapSource>& maps) {
   auto it = subs_.find(run);
   if (it == subs_.end() || closing_) return;
+  Subscription& sub = it->second;
   bool any = false;
   for (live::MapStream s : live::kMapStreams) {
-    if (!it->second.streams.count(std::string(live::to_string(s)))) continue;
-    maps_[{run, static_cast<int>(s)}] = maps->frame(s, static_cast<std::size_t>(it->second.max_points));
+    if (!sub.streams.count(std::string(live::to_string(s)))) continue;
+    maps_[{run, static_cast<int>(s)}] = maps->frame(s);
     any = true;
   }
-  if (any) write_next();
+  if (!any) return;
+  // The values refer to their scene: a client that does not hold it gets it
+  // first (write_next sends a run's scene before its values). A scene still
+  // waiting that the newest values no longer refer to is dropped.
+  const std::pair<std::uint64_t, std::int64_t> scene{maps->scene_id(), sub.max_points};
+  if (sub.scene_sent != scene) {
+    maps_[{run, kSceneSlot}] = maps->scene_frame(static_cast<std::size_t>(sub.max_points));
+  } else {
+    maps_.erase({run, kSceneSlot});
+  }
+  write_next();
 }
 
 void WsSession::send_json(const json& message) {
@@ -86,6 +97,20 @@ void WsSession::shutdown() {
   arm_close_timer();
 }
 
+void WsSession::drop_unsubscribed_maps(std::int64_t run) {
+  auto sub = subs_.find(run);
+  for (auto m = maps_.begin(); m != maps_.end();) {
+    const int slot = m->first.second;
+    const bool wanted =
+        m->first.first != run ||
+        (sub != subs_.end() &&
+         (slot == kSceneSlot ? std::any_of(live::kMapStreams.begin(), live::kMapStreams.end(),
+                                           [&](live::MapStream s) { return subscribed(run, std::string(live::to_string(s))); })
+                             : subscribed(run, std::string(live::to_string(static_cast<live::MapStream>(slot))))));
+    m = wanted ? std::next(m) : maps_.erase(m);
+  }
+}
+
 bool WsSession::subscribed(std::int64_t run, const std::string& stream) const {
   auto it = subs_.find(run);
   return it != subs_.end() && it->second.streams.count(stream);
@@ -101,6 +126,7 @@ void WsSession::on_accept(beast::error_code ec) {
              {"session", session_id_},
              {"runs", runs},
              {"streams", api::kStreams},
+             {"map_protocol", live::kMapProtocol},
              {"limits", {{"max_message_bytes", server_.options.max_message_bytes},
                          {"max_points", api::kMaxPoints},
                          {"control_backlog_bytes", server_.options.control_backlog_bytes}}}});
@@ -152,11 +178,7 @@ void WsSession::handle(const std::string& text) {
         }
         if (!u->streams || it->second.streams.empty()) subs_.erase(it);
       }
-      for (auto m = maps_.begin(); m != maps_.end();) {
-        m = m->first.first == u->run && !subscribed(u->run, std::string(live::to_string(static_cast<live::MapStream>(m->first.second))))
-                ? maps_.erase(m)
-                : std::next(m);
-      }
+      drop_unsubscribed_maps(u->run);
       send_json({{"op", "unsubscribed"}, {"run", u->run}});
     } else {
       subscribe(std::get<api::Subscribe>(message));
@@ -177,6 +199,9 @@ void WsSession::subscribe(const api::Subscribe& s) {
   sub.max_points = s.max_points;
   sub.last_metrics = s.metrics_from > 0 ? s.metrics_from - 1 : 0;
   sub.last_event = s.events_after;
+  sub.scene_sent = {0, -1};  // the scene comes again with the latest maps
+  maps_.erase({s.run, kSceneSlot});
+  drop_unsubscribed_maps(s.run);
   if (s.map_window) {
     map_window_ = *s.map_window;
     maps_unacked_ = 0;  // a new window starts afresh (a reconnecting page's subscribe)
@@ -196,12 +221,19 @@ void WsSession::write_next() {
     control_bytes_ -= in_flight_->size();
     ws_.text(true);
   } else if (!maps_.empty() && (map_window_ == 0 || maps_unacked_ < map_window_)) {
-    // Round robin over the slots: the one after the last sent.
+    // Round robin over the slots: the one after the last sent; a run's
+    // scene before its values.
     auto it = maps_.upper_bound(last_map_);
     if (it == maps_.end()) it = maps_.begin();
+    auto scene = maps_.find({it->first.first, kSceneSlot});
+    if (scene != maps_.end()) it = scene;
     last_map_ = it->first;
     in_flight_ = std::move(it->second);
     maps_.erase(it);
+    if (last_map_.second == kSceneSlot) {
+      auto sub = subs_.find(last_map_.first);
+      if (sub != subs_.end()) sub->second.scene_sent = {live::frame_scene_id(*in_flight_).value_or(0), sub->second.max_points};
+    }
     ++maps_unacked_;
     ws_.binary(true);
   } else {

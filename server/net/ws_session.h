@@ -42,7 +42,15 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     std::int64_t max_points = api::kDefaultMaxPoints;
     std::int64_t last_metrics = 0;
     std::int64_t last_event = 0;
+    /// The scene (id, max_points) this client was sent last for the run.
+    std::pair<std::uint64_t, std::int64_t> scene_sent{0, -1};
   };
+  /// The slot of a run's scene frame in maps_ (the value streams' slots are
+  /// their stream codes, 1–4).
+  static constexpr int kSceneSlot = 0;
+
+  /// Forgets maps waiting for streams of `run` no longer subscribed.
+  void drop_unsubscribed_maps(std::int64_t run);
 
   bool subscribed(std::int64_t run, const std::string& stream) const;
 
@@ -74,6 +82,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   std::map<std::int64_t, Subscription> subs_;
   std::deque<std::shared_ptr<const std::string>> control_;
   std::size_t control_bytes_ = 0;
+  /// The maps waiting, latest-value per (run, slot): a scene frame (slot 0)
+  /// and a value frame per stream.
   std::map<std::pair<std::int64_t, int>, std::shared_ptr<const std::string>> maps_;
   std::pair<std::int64_t, int> last_map_{0, 0};
   std::shared_ptr<const std::string> in_flight_;

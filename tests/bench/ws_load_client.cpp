@@ -1,6 +1,7 @@
 // WebSocket load client for scripts/bench-server: N clients subscribed to a
-// run's map streams, counting maps and their delivery latency (the frame's
-// capture time against this machine's clock). Prints one JSON object.
+// run's map streams, counting value frames (maps), the ones skipped (gaps in
+// their capture numbers), their delivery latency (the frame's capture time
+// against this machine's clock) and the scene frames. Prints one JSON object.
 //
 //   affmap_ws_load --port P --token T --run ID [--clients 20] [--seconds 20]
 //                  [--max-points 5000] [--streams scene,relevance,choice,affordances]
@@ -75,7 +76,8 @@ class Client : public std::enable_shared_from_this<Client> {
   }
 
   std::vector<std::uint32_t> latencies;
-  std::size_t maps = 0;
+  std::size_t maps = 0, scenes = 0, scene_bytes = 0, skipped = 0;
+  std::uint32_t last_sequence[8] = {};
   double first = -1, last = -1;
 
  private:
@@ -83,17 +85,28 @@ class Client : public std::enable_shared_from_this<Client> {
     ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
       if (ec) return;
       const auto now = std::chrono::steady_clock::now();
-      if (!self->ws_.got_text() && self->buffer_.size() >= 64) {
-        std::uint32_t published;
-        std::memcpy(&published, static_cast<const char*>(self->buffer_.cdata().data()) + 60, 4);
+      const char* data = static_cast<const char*>(self->buffer_.cdata().data());
+      if (!self->ws_.got_text() && self->buffer_.size() >= 64 && std::memcmp(data, "AFS2", 4) == 0) {
+        ++self->scenes;
+        self->scene_bytes += self->buffer_.size();
+      } else if (!self->ws_.got_text() && self->buffer_.size() >= 64 && std::memcmp(data, "AFV2", 4) == 0) {
+        // A value frame: its capture time, and its capture number (a gap
+        // in a stream is maps this client skipped).
+        std::uint32_t published, sequence;
+        std::memcpy(&published, data + 36, 4);
+        std::memcpy(&sequence, data + 60, 4);
+        const auto stream = static_cast<unsigned char>(data[4]);
+        std::uint32_t& last = self->last_sequence[stream & 7];
         const double t = std::chrono::duration<double>(now.time_since_epoch()).count();
         if (self->first < 0) {
-          self->first = t;  // the first map was waiting already: the clock starts here
+          self->first = t;  // the first maps were waiting already: the clock starts here
         } else {
           self->latencies.push_back(now_ms32() - published);
           ++self->maps;
           self->last = t;
+          if (last && sequence > last + 1) self->skipped += sequence - last - 1;
         }
+        last = sequence;
       }
       self->buffer_.consume(self->buffer_.size());
       if (now >= self->stop_) {
@@ -146,9 +159,13 @@ int main(int argc, char** argv) {
   ioc.run();
   std::vector<double> rates;
   std::vector<std::uint32_t> all;
+  std::size_t scenes = 0, scene_bytes = 0, skipped = 0;
   for (const auto& c : clients) {
     rates.push_back(c->last > c->first && c->first >= 0 ? c->maps / (c->last - c->first) : 0.0);
     all.insert(all.end(), c->latencies.begin(), c->latencies.end());
+    scenes += c->scenes;
+    scene_bytes += c->scene_bytes;
+    skipped += c->skipped;
   }
   std::sort(rates.begin(), rates.end());
   std::sort(all.begin(), all.end());
@@ -157,7 +174,10 @@ int main(int argc, char** argv) {
                                      {"rate_median", rates.empty() ? 0 : rates[rates.size() / 2]},
                                      {"latency_median", at(0.5)},
                                      {"latency_p95", at(0.95)},
-                                     {"maps", all.size()}}
+                                     {"maps", all.size()},
+                                     {"skipped", skipped},
+                                     {"scenes", scenes},
+                                     {"scene_bytes", scene_bytes}}
                           .dump()
                           .c_str());
   return 0;

@@ -1,14 +1,17 @@
 // The dashboard's speed in headless chromium (software rendering), as the
 // page measures it itself (window.affmapState):
 //
-//  1. live: a push run on the simulator, the run page subscribed with
-//     ≤ 100k points; the maps the server sends while the run iterates.
-//  2. 10 Hz: the run paused, a 100,000-point relevance map handed to the
-//     page's WebSocket message handler every 100 ms for 10 s. The map is the
-//     run's real one (GET /api/runs/{id}/map/relevance); the simulator's
-//     scene has fewer points, so its points are repeated (shifted 1 cm) up to
-//     100,000. Frames go through the page's whole path from the message
-//     event: decoding, latest-only hand-over, colouring, upload, draw.
+//  1. live: a push run on the simulator, the run page subscribed to every
+//     point (no decimation); the scenes and maps the server sends while the
+//     run iterates.
+//  2. 10 Hz: the run paused, frames handed to the page's WebSocket message
+//     handler every 100 ms for 10 s: (a) a relevance map of one 100,000-point
+//     scene, (b) a new 100,000-point scene and its map each time. The frames
+//     are the run's real ones (GET /api/runs/{id}/map/scene and
+//     /map/relevance); the simulator's scene has fewer points, so its points
+//     are repeated (shifted 1 cm) up to 100,000. Frames go through the page's
+//     whole path from the message event: decoding, composing the map on its
+//     scene, latest-only hand-over, colouring, upload, draw.
 //
 // Figures: animation frames per second (the page's own frame rate), maps
 // drawn per second, frames skipped (newer map arrived before drawing), and
@@ -40,30 +43,43 @@ if (!args.affmap || !args.web) {
   process.exit(2);
 }
 const seconds = Number(args.seconds), points = Number(args.points), hz = Number(args.hz);
+/** The server's largest point budget: no decimation. */
+const MAX_POINTS = 1000000;
 const webDir = path.resolve(args.web);
 const chromium = await loadPlaywrightOrSkip(webDir, args.affmap);
 const tmp = tempDir('affmap-web-bench-');
 const server = new Server({ affmap: args.affmap, web: webDir, dir: tmp, log: path.join(tmp, 'server.log') });
 
-/** A frame of exactly `n` points from a real one (points repeated, shifted 1 cm in z). */
-function tile(frame, n) {
+/** A scene frame of exactly `n` points from a real one (points repeated, shifted 1 cm in z). */
+function tileScene(frame, n) {
   const header = frame.readUInt16LE(6);
-  const m = frame.readUInt32LE(24);
-  if (m === 0) throw new Error('the run\'s map has no point');
-  const out = Buffer.alloc(header + 24 * n);
+  const m = frame.readUInt32LE(32);
+  if (m === 0) throw new Error('the run\'s scene has no point');
+  const origin = [0, 1, 2].map((a) => frame.readFloatLE(56 + 4 * a));
+  const scale = [0, 1, 2].map((a) => frame.readFloatLE(68 + 4 * a));
+  const idsIn = Math.ceil((header + 9 * m) / 4) * 4;
+  const laps = Math.ceil(n / m);
+  const xyz = (i, a) => origin[a] + frame.readUInt16LE(header + 6 * (i % m) + 2 * a) * scale[a] + (a === 2 ? 0.01 * Math.floor(i / m) : 0);
+  const lo = [...origin];
+  const hi = origin.map((o, a) => o + 65535 * scale[a] + (a === 2 ? 0.01 * (laps - 1) : 0));
+  const outScale = lo.map((x, a) => (hi[a] - x) / 65535);
+  const ids = Math.ceil((header + 9 * n) / 4) * 4;
+  const out = Buffer.alloc(ids + 8 * n);
   frame.copy(out, 0, 0, header);
   out.writeUInt8(0, 5);
-  out.writeUInt32LE(n, 24);
-  out.writeUInt32LE(n, 28);
-  const src = (offset, size, i) => header + offset * m + size * (i % m);
+  out.writeUInt32LE(n, 32);
+  out.writeUInt32LE(n, 40);
+  out.writeUInt32LE(1, 52);
+  outScale.forEach((x, a) => out.writeFloatLE(x, 68 + 4 * a));
   for (let i = 0; i < n; i += 1) {
-    const lap = Math.floor(i / m);
-    for (let c = 0; c < 3; c += 1) {
-      out.writeFloatLE(frame.readFloatLE(src(12, 12, i) + 4 * c) + (c === 2 ? 0.01 * lap : 0), header + 12 * i + 4 * c);
+    const j = i % m;
+    for (let a = 0; a < 3; a += 1) {
+      const q = outScale[a] > 0 ? Math.round((xyz(i, a) - lo[a]) / outScale[a]) : 0;
+      out.writeUInt16LE(Math.min(65535, Math.max(0, q)), header + 6 * i + 2 * a);
     }
-    frame.copy(out, header + 12 * n + 4 * i, src(12, 4, i), src(12, 4, i) + 4);
-    frame.copy(out, header + 16 * n + 4 * i, src(16, 4, i), src(16, 4, i) + 4);
-    frame.copy(out, header + 20 * n + 4 * i, src(20, 4, i), src(20, 4, i) + 4);
+    frame.copy(out, header + 6 * n + 3 * i, header + 6 * m + 3 * j, header + 6 * m + 3 * j + 3);
+    frame.copy(out, ids + 4 * i, idsIn + 4 * j, idsIn + 4 * j + 4);
+    frame.copy(out, ids + 4 * n + 4 * i, idsIn + 4 * m + 4 * j, idsIn + 4 * m + 4 * j + 4);
   }
   return out;
 }
@@ -90,6 +106,7 @@ function summarise(samples, first) {
     frames_received: last.framesReceived - first.framesReceived,
     frames_drawn: last.framesDrawn - first.framesDrawn,
     frames_skipped: last.framesSkipped - first.framesSkipped,
+    scenes_received: last.scenesReceived - first.scenesReceived,
     points_drawn: last.pointsDrawn,
     receive_to_draw_ms: last.drawLatencyMs,
     capture_to_draw_ms: last.captureToDrawMs,
@@ -113,16 +130,16 @@ try {
       constructor(...a) { super(...a); window.benchSockets.push(this); }
     };
   });
-  await page.addInitScript(() => sessionStorage.setItem('affmap.maxPoints', '100000'));
+  await page.addInitScript((all) => sessionStorage.setItem('affmap.maxPoints', String(all)), MAX_POINTS);
 
   const run = await server.api('POST', '/api/runs', { preset: 'push', config: { iterations: 1000 }, name: 'bench', start: true });
   await page.goto(`${server.base}/?token=${server.token}#/runs/${run.id}`);
   await page.waitForFunction(() => window.affmapState.framesDrawn >= 1, null, { timeout: 120000 });
   // Chosen by hand, the size stays (the page would otherwise ask for fewer
   // points when maps arrive late).
-  await page.selectOption('#max-points', String(Math.min(points, 200000)));
+  await page.selectOption('#max-points', String(MAX_POINTS));
 
-  // 1. live maps from the server.
+  // 1. live maps from the server, every point (no decimation).
   const liveFirst = await page.evaluate(() => window.affmapState);
   result.live = summarise(await watch(page, 2 * seconds), liveFirst);
   result.live.scene_points = liveFirst.lastFrame.totalPoints;
@@ -134,27 +151,46 @@ try {
     if (Date.now() > deadline) throw new Error('the run did not pause in 120 s');
     await page.waitForTimeout(200);
   }
-  const frame = tile(await server.mapFrame(run.id, 'relevance', 200000), points);
+  const scene = tileScene(await server.mapFrame(run.id, 'scene', MAX_POINTS), points);
+  const values = await server.mapFrame(run.id, 'relevance', MAX_POINTS);
   await page.reload();
   await page.waitForFunction(() => window.affmapState.connection === 'open' && window.affmapState.framesDrawn >= 1, null, { timeout: 60000 });
-  await page.selectOption('#max-points', String(Math.min(points, 200000)));
-  await page.evaluate(({ b64, period }) => {
-    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-    const ws = window.benchSockets[window.benchSockets.length - 1];
-    let iteration = 1000000;
-    window.benchTimer = setInterval(() => {
-      const copy = bytes.slice().buffer;
-      new DataView(copy).setBigInt64(16, BigInt(iteration += 1), true);
-      ws.onmessage(new MessageEvent('message', { data: copy }));
-    }, period);
-  }, { b64: frame.toString('base64'), period: 1000 / hz });
+  await page.selectOption('#max-points', String(MAX_POINTS));
   await page.waitForTimeout(1000);
-  const loadFirst = await page.evaluate(() => window.affmapState);
-  result.load = summarise(await watch(page, seconds), loadFirst);
-  // The handed-over frames keep the real map's capture time.
-  delete result.load.capture_to_draw_ms;
-  delete result.load.capture_to_receive_ms;
-  await page.evaluate(() => clearInterval(window.benchTimer));
+  // 2a. the same scene, its values anew every 1/hz s (what a live map between
+  //     actions sends while nothing moves); 2b. a new scene and its values
+  //     every 1/hz s (a new cloud each time).
+  for (const [key, newScenes] of [['load', false], ['load_scenes', true]]) {
+    await page.evaluate(({ sceneB64, valuesB64, period, newScenes }) => {
+      const decode = (b64) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+      const sceneBytes = decode(sceneB64), valueBytes = decode(valuesB64);
+      const ws = window.benchSockets[window.benchSockets.length - 1];
+      let iteration = 1000000;
+      const hand = (bytes, scene) => {
+        const copy = bytes.slice().buffer;
+        const v = new DataView(copy);
+        v.setBigInt64(16, BigInt(iteration), true);
+        v.setBigUint64(24, BigInt(scene), true);
+        ws.onmessage(new MessageEvent('message', { data: copy }));
+      };
+      hand(sceneBytes, iteration);
+      const first = iteration;
+      window.benchTimer = setInterval(() => {
+        iteration += 1;
+        if (newScenes) hand(sceneBytes, iteration);
+        hand(valueBytes, newScenes ? iteration : first);
+      }, period);
+    }, { sceneB64: scene.toString('base64'), valuesB64: values.toString('base64'), period: 1000 / hz, newScenes });
+    await page.waitForTimeout(1000);
+    const loadFirst = await page.evaluate(() => window.affmapState);
+    result[key] = summarise(await watch(page, seconds), loadFirst);
+    // The handed-over frames keep the real map's capture time.
+    delete result[key].capture_to_draw_ms;
+    delete result[key].capture_to_receive_ms;
+    await page.evaluate(() => clearInterval(window.benchTimer));
+  }
+  result.scene_frame_bytes = scene.length;
+  result.value_frame_bytes = values.length;
   await page.screenshot({ path: path.join(tmp, 'bench.png') });
   result.page_errors = errors;
 } catch (e) {
@@ -166,13 +202,17 @@ try {
 }
 
 const f = (x) => (x === null || x === undefined ? '—' : Number(x).toFixed(1));
-console.log(`live (simulator, ≤100k points, scene of ${result.live.scene_points} points): ` +
-  `${result.live.frames_received} frames received (scene and relevance streams), ${result.live.frames_drawn} relevance maps drawn, ${result.live.frames_skipped} skipped in ${2 * seconds} s; ` +
+console.log(`live (simulator, every point: scenes of ${result.live.scene_points} points): ` +
+  `${result.live.frames_received} frames received (${result.live.scenes_received} scenes, the rest values), ${result.live.frames_drawn} relevance maps drawn, ${result.live.frames_skipped} skipped in ${2 * seconds} s; ` +
   `page ${result.live.fps_median} fps (min ${result.live.fps_min}); receive→draw median ${f(result.live.receive_to_draw_ms.median)} ms, p95 ${f(result.live.receive_to_draw_ms.p95)} ms; ` +
-  `capture on the server→draw median ${f(result.live.capture_to_draw_ms.median)} ms, p95 ${f(result.live.capture_to_draw_ms.p95)} ms (${result.live.capture_to_draw_ms.count} maps), of which capture→received median ${f(result.live.capture_to_receive_ms.median)} ms`);
-console.log(`${points} points at ${hz} Hz for ${seconds} s: page ${result.load.fps_median} fps (min ${result.load.fps_min}), ` +
-  `${result.load.map_draws_per_s_median} maps drawn/s, ${result.load.frames_received} received, ${result.load.frames_drawn} drawn, ` +
-  `${result.load.frames_skipped} skipped; ${result.load.points_drawn} points drawn; receive→draw median ${f(result.load.receive_to_draw_ms.median)} ms, p95 ${f(result.load.receive_to_draw_ms.p95)} ms`);
+  `capture on the server→draw median ${f(result.live.capture_to_draw_ms.median)} ms, p95 ${f(result.live.capture_to_draw_ms.p95)} ms (target ≤ 150; ${result.live.capture_to_draw_ms.count} maps), of which capture→received median ${f(result.live.capture_to_receive_ms.median)} ms`);
+for (const [key, what] of [['load', 'the same scene, new values'], ['load_scenes', 'a new scene and its values']]) {
+  const r = result[key];
+  console.log(`${points} points, ${what} at ${hz} Hz for ${seconds} s: page ${r.fps_median} fps (min ${r.fps_min}), ` +
+    `${r.map_draws_per_s_median} maps drawn/s, ${r.frames_received} frames received, ${r.frames_drawn} drawn, ` +
+    `${r.frames_skipped} skipped; ${r.points_drawn} points drawn; receive→draw median ${f(r.receive_to_draw_ms.median)} ms, p95 ${f(r.receive_to_draw_ms.p95)} ms`);
+}
+console.log(`frames of that scene: ${(result.scene_frame_bytes / 1e6).toFixed(2)} MB the scene (${points} points), ${(result.value_frame_bytes / 1e3).toFixed(1)} kB a map`);
 if (result.page_errors.length) console.log(`page errors: ${result.page_errors.join('; ')}`);
 if (args.out) fs.writeFileSync(args.out, JSON.stringify(result, null, 2));
 fs.rmSync(tmp, { recursive: true, force: true });

@@ -184,6 +184,12 @@ test('a push run from the preset: maps, plots, pause, relabel, resume, stop', { 
   const later = await state();
   assert.ok(later.pointsDrawn > 0);
   assert.ok(later.lastFrame.iteration >= first.lastFrame.iteration);
+  // Every point, the scene once per observed cloud: fewer scenes than maps.
+  assert.equal(later.lastFrame.decimated, false);
+  assert.equal(later.pointsDrawn, later.lastFrame.totalPoints);
+  assert.ok(later.scenesReceived >= 1 && later.scenesReceived < later.framesReceived - later.scenesReceived,
+    `${later.scenesReceived} scenes of ${later.framesReceived} frames`);
+  assert.equal(later.framesInvalid, 0);
   await shot('03-run-live');
 
   // Layers: supervoxels and the affordances map, with their legends.

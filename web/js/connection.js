@@ -4,7 +4,7 @@
 // events_after so that the page catches up without reloading.
 
 import { api, ApiError, getToken } from './api.js';
-import { decodeFrame, FrameError } from './frame.js';
+import { composeMap, decodeFrame, FrameError, MAP_PROTOCOL } from './frame.js';
 import { pageStatus, recordCaptureToReceive, recordError } from './state.js';
 
 const PING_EVERY_MS = 15000;
@@ -12,10 +12,13 @@ const PONG_WITHIN_MS = 20000;
 const BACKOFF_FIRST_MS = 500;
 const BACKOFF_MAX_MS = 15000;
 const MAP_WINDOW = 2;  // maps on their way at most (see onMessage)
+/** The server's largest point budget (docs/api.md): every point, no decimation. */
+export const ALL_POINTS = 1000000;
 
 /**
  * Events: 'state' (detail: {state, text}), 'hello', 'message' (detail: the
- * JSON message), 'map' (detail: a decoded frame, with `receivedAt`).
+ * JSON message), 'map' (detail: a value frame drawn on its scene —
+ * composeMap — with `receivedAt`).
  */
 export class Connection extends EventTarget {
   constructor() {
@@ -32,6 +35,8 @@ export class Connection extends EventTarget {
     this.subscriptions = new Map();
     /** run id → map streams whose next frame answers a subscription */
     this.replays = new Map();
+    /** run id → the last scene frame received (the values refer to it) */
+    this.scenes = new Map();
   }
 
   /** Opens the connection (again). */
@@ -73,7 +78,19 @@ export class Connection extends EventTarget {
       pageStatus.framesReceived += 1;
       let frame;
       try {
-        frame = decodeFrame(event.data);
+        const decoded = decodeFrame(event.data);
+        if (decoded.kind === 'scene') {
+          // The geometry of the values that follow (docs/api.md: a run's
+          // scene comes before the values that refer to it).
+          this.scenes.set(decoded.run, decoded);
+          pageStatus.scenesReceived += 1;
+          return;
+        }
+        const scene = this.scenes.get(decoded.run);
+        if (!scene || scene.scene !== decoded.scene) {
+          throw new FrameError(`a ${decoded.stream} map of run ${decoded.run} refers to scene ${decoded.scene}, which has not arrived`);
+        }
+        frame = composeMap(scene, decoded);
       } catch (err) {
         if (!(err instanceof FrameError)) throw err;
         pageStatus.framesInvalid += 1;
@@ -98,6 +115,10 @@ export class Connection extends EventTarget {
     }
     if (msg.op === 'hello') {
       this.hello = msg;
+      this.scenes.clear();
+      if (msg.map_protocol !== MAP_PROTOCOL) {
+        recordError(`the server sends map protocol ${msg.map_protocol ?? 1}; this page reads ${MAP_PROTOCOL}: reload it`);
+      }
       this.attempt = 0;
       pageStatus.session = msg.session;
       this.setState('open', 'connected');
@@ -188,7 +209,7 @@ export class Connection extends EventTarget {
    * is called at each (re)subscription and returns {metrics_from,
    * events_after} so that only what the page lacks is sent again.
    */
-  subscribe(runId, streams, { maxPoints = 50000, from = () => ({}) } = {}) {
+  subscribe(runId, streams, { maxPoints = ALL_POINTS, from = () => ({}) } = {}) {
     this.subscriptions.set(runId, { streams: [...streams], maxPoints, from });
     this.sendSubscribe(runId);
   }
@@ -202,6 +223,7 @@ export class Connection extends EventTarget {
 
   unsubscribe(runId) {
     if (!this.subscriptions.delete(runId)) return;
+    this.scenes.delete(runId);
     this.send({ op: 'unsubscribe', run: runId });
   }
 

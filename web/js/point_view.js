@@ -19,6 +19,7 @@ export class PointView {
     this.threshold = 0;
     this.highlight = null;  // supervoxel id
     this.capacity = 0;
+    this.uploadedPositions = null;  // the scene positions in the GPU buffer
     this.dirty = false;
     this.viewSet = false;
     this.disposed = false;
@@ -146,8 +147,11 @@ export class PointView {
       this.colours = new THREE.BufferAttribute(new Uint8Array(3 * this.capacity), 3, true).setUsage(THREE.DynamicDrawUsage);
       this.geometry.setAttribute('position', this.positions);
       this.geometry.setAttribute('color', this.colours);
+      this.uploadedPositions = null;
     }
-    if (frame !== this.frame) {
+    // Maps of the same scene share its positions: uploaded once per scene.
+    if (frame.positions !== this.uploadedPositions) {
+      this.uploadedPositions = frame.positions;
       this.positions.array.set(frame.positions);
       this.positions.clearUpdateRanges();
       this.positions.addUpdateRange(0, 3 * n);

@@ -4,6 +4,7 @@
 import { api, ApiError } from './api.js';
 import { fmt, h, keepFocus, replaceChildren, typingIn } from './dom.js';
 import { CameraView } from './camera_view.js';
+import { ALL_POINTS } from './connection.js';
 import { rampGradient } from './colours.js';
 import { EventLog } from './event_log.js';
 import { countsPlot, columnsOf, qualityPlot } from './plots.js';
@@ -31,7 +32,7 @@ export class RunPage {
     this.layer = sessionStorage.getItem('affmap.layer') || 'relevance';
     if (!LAYERS[this.layer]) this.layer = 'relevance';
     this.threshold = 0;
-    this.maxPoints = Number(sessionStorage.getItem('affmap.maxPoints') || 50000);
+    this.maxPoints = Number(sessionStorage.getItem('affmap.maxPoints') || ALL_POINTS);
     // Maps that queue up on their way (the browser's WebSocket slower than the
     // maps) are noticed from their capture times, and the page asks for fewer
     // points, until the operator picks a size.
@@ -114,7 +115,7 @@ export class RunPage {
       this.maxPoints = Number(this.pointsSelect.value);
       sessionStorage.setItem('affmap.maxPoints', String(this.maxPoints));
       this.subscribe();
-    } }, [10000, 20000, 50000, 100000, 200000].map((n) => h('option', { value: n }, `≤ ${n / 1000}k points`)));
+    } }, [10000, 20000, 50000, 100000, ALL_POINTS].map((n) => h('option', { value: n }, n === ALL_POINTS ? 'every point' : `≤ ${n / 1000}k points`)));
     this.pointsSelect.value = String(this.maxPoints);
     this.view3d = h('div', { class: 'view3d', id: 'view3d' });
     this.legend = h('div', { class: 'legend', id: 'legend' });
@@ -200,6 +201,9 @@ export class RunPage {
 
   setSummary(summary) {
     const before = this.summary;
+    // A command's answer can arrive after a newer state over the WebSocket
+    // (a labelled run that finished meanwhile): the older one is dropped.
+    if (before && before.id === summary.id && olderSummary(summary, before)) return;
     this.summary = summary;
     const q = summary.quality || {};
     keepFocus(this.head, () => replaceChildren(this.head,
@@ -446,4 +450,11 @@ export class RunPage {
     if (e.key === 'e' || e.key === 'E') { e.preventDefault(); this.label('effect'); }
     else if (e.key === 'n' || e.key === 'N') { e.preventDefault(); this.label('no_effect'); }
   }
+}
+
+/** Whether summary a of a run is older than b: by update time, then iteration; at one moment the end comes after the run. */
+export function olderSummary(a, b) {
+  if (a.updated_at !== b.updated_at) return a.updated_at < b.updated_at;
+  if (a.iteration !== b.iteration) return a.iteration < b.iteration;
+  return Boolean(a.live) && !b.live;
 }

@@ -14,6 +14,7 @@ const status = {
   framesDrawn: 0,
   framesSkipped: 0,
   framesInvalid: 0,
+  scenesReceived: 0,
   lastFrame: null,
   pointsDrawn: 0,
   layer: null,

@@ -158,17 +158,28 @@ class Server:
 
 
 def parse_map(frame):
-    """The header and point arrays of a binary map frame."""
-    fields = struct.unpack_from("<4sBBHqqIIIIiffffI", frame, 0)
-    magic, stream, flags, header, run, iteration, n, total, width, height, segment, tx, ty, tz, maxv, _ = fields
-    return {
-        "magic": magic, "stream": stream, "flags": flags, "header": header, "run": run,
-        "iteration": iteration, "n": n, "total": total, "width": width, "height": height,
-        "target_segment": segment, "target": (tx, ty, tz), "max_value": maxv,
-        "size": len(frame),
-        "positions": struct.unpack_from("<%df" % (3 * n), frame, header) if n else (),
-        "colours": frame[header + 12 * n: header + 16 * n],
-    }
+    """The header and arrays of a binary map frame (docs/api.md, "Map frames"):
+    a scene frame (magic AFS2: the points) or a value frame (AFV2: per supervoxel)."""
+    magic, stream, flags, header, run, iteration, scene, n, published = struct.unpack_from("<4sBBHqqQII", frame, 0)
+    out = {"magic": magic, "stream": stream, "flags": flags, "header": header, "run": run,
+           "iteration": iteration, "scene": scene, "n": n, "published_ms": published, "size": len(frame)}
+    if magic == b"AFS2":
+        total, width, height, stride = struct.unpack_from("<IIII", frame, 40)
+        origin = struct.unpack_from("<3f", frame, 56)
+        scale = struct.unpack_from("<3f", frame, 68)
+        q = struct.unpack_from("<%dH" % (3 * n), frame, header) if n else ()
+        ids = (header + 9 * n + 3) // 4 * 4
+        out.update({"kind": "scene", "total": total, "width": width, "height": height, "stride": stride,
+                    "positions": tuple(origin[i % 3] + v * scale[i % 3] for i, v in enumerate(q)),
+                    "colours": frame[header + 6 * n: header + 9 * n],
+                    "segments": struct.unpack_from("<%dI" % n, frame, ids) if n else (),
+                    "pixels": struct.unpack_from("<%dI" % n, frame, ids + 4 * n) if n else ()})
+    elif magic == b"AFV2":
+        segment, tx, ty, tz, maxv, sequence = struct.unpack_from("<iffffI", frame, 40)
+        out.update({"kind": "values", "target_segment": segment, "target": (tx, ty, tz), "max_value": maxv,
+                    "sequence": sequence, "colours": frame[header: header + 4 * n],
+                    "values": struct.unpack_from("<%df" % n, frame, header + 4 * n) if n else ()})
+    return out
 
 
 async def receive_until(ws, predicate, timeout=60):

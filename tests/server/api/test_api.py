@@ -122,6 +122,7 @@ class AccessTest(ServerTest):
                 hello = json.loads(await ws.recv())
                 self.assertEqual(hello["op"], "hello")
                 self.assertIn("relevance", hello["streams"])
+                self.assertEqual(hello["map_protocol"], 2)
                 self.assertIsInstance(hello["runs"], list)
             # The bearer header works too (scripts).
             async with websockets.connect(self.server.ws_url(), extra_headers=self.server.headers(),
@@ -351,22 +352,43 @@ class RunLifecycleTest(ServerTest):
                         maps.append(parse_map(m))
                     elif m["op"] in got:
                         got[m["op"]] += 1
-                    return got["metrics"] >= 3 and got["map"] >= 2 and got["state"] >= 2
+                    return got["metrics"] >= 3 and got["map"] >= 6 and got["state"] >= 2
                 seen += await receive_until(ws, enough, timeout=120)
                 return seen, maps
         seen, maps = run_async(watch())
+        scenes = {}
         for f in maps:
-            self.assertEqual(f["magic"], b"AFM1")
             self.assertEqual(f["run"], rid)
-            self.assertEqual(f["header"], 64)
-            self.assertIn(f["stream"], (1, 2))
-            self.assertLessEqual(f["n"], 5000)
-            self.assertEqual(f["size"], 64 + 24 * f["n"])
-            self.assertGreater(f["n"], 1000)
-            self.assertGreater(f["total"], f["n"])
-            self.assertEqual(f["flags"] & 1, 1)
-            zs = f["positions"][2::3]
-            self.assertTrue(all(0.3 < z < 1.5 for z in zs))
+            if f["kind"] == "scene":
+                # The geometry, once per observed cloud, before the values that refer to it.
+                self.assertEqual(f["header"], 80)
+                self.assertNotIn(f["scene"], scenes)
+                scenes[f["scene"]] = f
+                self.assertLessEqual(f["n"], 5000)
+                self.assertGreater(f["n"], 1000)
+                self.assertGreater(f["total"], f["n"])
+                self.assertEqual(f["flags"] & 1, 1)
+                self.assertEqual(f["stride"], -(-f["total"] // 5000))
+                self.assertEqual(f["size"], (80 + 9 * f["n"] + 3) // 4 * 4 + 8 * f["n"])
+                zs = f["positions"][2::3]
+                self.assertTrue(all(0.3 < z < 1.5 for z in zs))
+                self.assertTrue(all(p < f["width"] * f["height"] for p in f["pixels"]))
+            else:
+                self.assertEqual(f["kind"], "values")
+                self.assertEqual(f["header"], 64)
+                self.assertIn(f["stream"], (1, 2))
+                self.assertIn(f["scene"], scenes)  # its scene came first
+                segments = [x for x in scenes[f["scene"]]["segments"] if x != 0xFFFFFFFF]
+                if f["stream"] == 2:
+                    self.assertEqual(f["n"], max(segments) + 1)
+                    self.assertEqual(f["size"], 64 + 8 * f["n"])
+                    self.assertTrue(all(0 <= v <= 1 for v in f["values"]))
+                else:
+                    self.assertEqual(f["n"], 0)  # the scene's own frame: target only
+        # Two captures per iteration (choice, learning) share a scene: fewer scenes than values.
+        values = [f for f in maps if f["kind"] == "values" and f["stream"] == 2]
+        self.assertGreater(len(values), len(scenes))
+        self.assertEqual([f["sequence"] for f in values], sorted(f["sequence"] for f in values))
         metrics = [m for m in seen if isinstance(m, dict) and m["op"] == "metrics"]
         iterations = [row["iteration"] for m in metrics for row in m["rows"]]
         self.assertEqual(iterations, sorted(set(iterations)))  # in order, none twice
@@ -440,12 +462,22 @@ class RunLifecycleTest(ServerTest):
         csv = s.get("/api/runs/%d/export?format=csv" % rid)
         self.assertTrue(csv.headers["Content-Type"].startswith("text/csv"))
         self.assertEqual(len(csv.text.strip().splitlines()), stopped["iteration"] + 1)
-        m = s.get("/api/runs/%d/map/affordances?format=json&max_points=100" % rid).json()
+        m = s.get("/api/runs/%d/map/scene?format=json&max_points=100" % rid).json()
         self.assertLessEqual(len(m["points"]), 100)
-        self.assertEqual(m["stream"], "affordances")
+        self.assertGreater(len(m["points"]), 50)
+        a = s.get("/api/runs/%d/map/affordances?format=json" % rid).json()
+        self.assertEqual(a["stream"], "affordances")
+        self.assertEqual(a["scene"], m["scene"])
+        # Every point's supervoxel has its value (the 100 points show some of them).
+        self.assertGreater(len(a["supervoxels"]), max(p[6] for p in m["points"] if p[6] is not None))
         b = s.get("/api/runs/%d/map/choice?max_points=2000" % rid)
         self.assertEqual(b.headers["Content-Type"], "application/octet-stream")
-        self.assertEqual(parse_map(b.content)["stream"], 3)
+        choice = parse_map(b.content)
+        self.assertEqual((choice["kind"], choice["stream"]), ("values", 3))
+        self.assertAlmostEqual(sum(choice["values"]), 1.0, places=3)
+        g = parse_map(s.get("/api/runs/%d/map/scene?max_points=2000" % rid).content)
+        self.assertEqual((g["kind"], g["scene"]), ("scene", choice["scene"]))
+        self.assertLessEqual(g["n"], 2000)
 
     def test_map_window_holds_maps_until_acknowledged(self):
         s = self.server
@@ -467,11 +499,18 @@ class RunLifecycleTest(ServerTest):
                     return len(rows) >= 3
                 await receive_until(ws, three_iterations, timeout=120)
                 self.assertEqual(len(maps), 1)  # nothing more until it is acknowledged
+                self.assertEqual(maps[0]["kind"], "scene")  # the geometry goes first
                 await ws.send(json.dumps({"op": "ack"}))
                 seen = await receive_until(ws, lambda m: isinstance(m, bytes), timeout=60)
                 newest = parse_map(seen[-1])
-                # The next map is a recent one: those in between were skipped.
+                # The next map is a recent one: those in between were skipped
+                # (a newer scene, then values that refer to it).
                 self.assertGreaterEqual(newest["iteration"], maps[0]["iteration"] + 2)
+                if newest["kind"] == "scene":
+                    await ws.send(json.dumps({"op": "ack"}))
+                    seen = await receive_until(ws, lambda m: isinstance(m, bytes), timeout=60)
+                    values = parse_map(seen[-1])
+                    self.assertEqual((values["kind"], values["scene"]), ("values", newest["scene"]))
         run_async(go())
 
     def test_several_runs_at_once_each_in_its_own_world(self):
@@ -509,15 +548,17 @@ class RunLifecycleTest(ServerTest):
                 got = {}
 
                 def done(m):
-                    key = "map" if isinstance(m, bytes) else m["op"]
+                    key = ("scene" if m[:4] == b"AFS2" else "map") if isinstance(m, bytes) else m["op"]
                     got[key] = m
-                    return all(k in got for k in ("state", "metrics", "map"))
+                    return all(k in got for k in ("state", "metrics", "scene", "map"))
                 await receive_until(ws, done, timeout=20)
                 return got
         got = run_async(go())
         self.assertEqual(got["state"]["state"]["status"], "finished")
         self.assertEqual([r["iteration"] for r in got["metrics"]["rows"]], [2, 3])
         self.assertEqual(parse_map(got["map"])["stream"], 4)
+        self.assertEqual(parse_map(got["map"])["kind"], "values")
+        self.assertEqual(parse_map(got["scene"])["scene"], parse_map(got["map"])["scene"])
 
     def test_documented_endpoints_answer(self):
         """Every endpoint docs/api.md lists exists (no 404 "no API path", no 405)."""
@@ -619,9 +660,12 @@ class RestartTest(unittest.TestCase):
             self.assertFalse(run["live"])
             self.assertGreaterEqual(run["iteration"], before)
             # Its map, rebuilt from the last stored scene and classifier.
-            m = again.get("/api/runs/%d/map/relevance?format=json&max_points=500" % rid)
+            m = again.get("/api/runs/%d/map/scene?format=json&max_points=500" % rid)
             self.assertEqual(m.status_code, 200, m.text)
             self.assertGreater(len(m.json()["points"]), 100)
+            v = again.get("/api/runs/%d/map/relevance?format=json" % rid)
+            self.assertEqual(v.json()["scene"], m.json()["scene"])
+            self.assertGreater(len(v.json()["supervoxels"]), 10)
             self.assertGreaterEqual(m.json()["iteration"], 1)
             self.assertLessEqual(m.json()["iteration"], run["iteration"])
             r = again.post("/api/runs/%d/resume" % rid)
