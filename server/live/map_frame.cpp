@@ -81,9 +81,14 @@ std::optional<MapStream> parse_map_stream(std::string_view text) {
   return std::nullopt;
 }
 
-std::size_t scene_frame_bytes(std::size_t n) {
-  const std::size_t ids = (kSceneHeaderBytes + 9 * n + 3) / 4 * 4;
-  return ids + 8 * n;
+SceneLayout scene_layout(std::size_t n, std::size_t segment_bytes, std::size_t pixels) {
+  auto align4 = [](std::size_t x) { return (x + 3) / 4 * 4; };
+  SceneLayout l;
+  l.colours = kSceneHeaderBytes + 6 * n;
+  l.segments = align4(l.colours + 3 * n);
+  l.pixels = align4(l.segments + segment_bytes * n);
+  l.bytes = l.pixels + (pixels + 7) / 8;
+  return l;
 }
 
 std::optional<std::uint64_t> frame_scene_id(const std::string& frame) {
@@ -135,11 +140,18 @@ std::shared_ptr<const std::string> MapScene::frame(std::size_t max_points) const
       scale[a] = (hi[a] - lo[a]) / 65535.0f;
     }
   }
-  auto out = std::make_shared<std::string>(scene_frame_bytes(n), '\0');
+  // Supervoxel ids in 16 bits when they fit; pixels as a bitmap of the
+  // image (the points are in pixel order), none for an unorganised cloud.
+  const bool narrow = std::all_of(segment_.begin(), segment_.end(),
+                                  [](std::uint32_t s) { return s == kNoSegment || s < 0xFFFFu; });
+  const std::size_t image = static_cast<std::size_t>(width_) * height_;
+  const SceneLayout layout = scene_layout(n, narrow ? 2 : 4, image);
+  auto out = std::make_shared<std::string>(layout.bytes, '\0');
   std::string& f = *out;
   std::memcpy(f.data(), "AFS2", 4);
   put<std::uint8_t>(f, 4, static_cast<std::uint8_t>(MapStream::scene));
-  put<std::uint8_t>(f, 5, k > 1 ? 1 : 0);
+  put<std::uint8_t>(f, 5, static_cast<std::uint8_t>((k > 1 ? kSceneDecimated : 0) | (narrow ? kSceneSegments16 : 0) |
+                                                    (image > 0 ? kScenePixelBitmap : 0)));
   put<std::uint16_t>(f, 6, static_cast<std::uint16_t>(kSceneHeaderBytes));
   put<std::int64_t>(f, 8, run_);
   put<std::int64_t>(f, 16, iteration_);
@@ -155,9 +167,9 @@ std::shared_ptr<const std::string> MapScene::frame(std::size_t max_points) const
     put<float>(f, 68 + 4 * a, scale[a]);
   }
   char* positions = f.data() + kSceneHeaderBytes;
-  char* colours = positions + 6 * n;
-  char* segments = f.data() + (kSceneHeaderBytes + 9 * n + 3) / 4 * 4;
-  char* pixels = segments + 4 * n;
+  char* colours = f.data() + layout.colours;
+  char* segments = f.data() + layout.segments;
+  auto* bitmap = reinterpret_cast<unsigned char*>(f.data() + layout.pixels);
   for (std::size_t j = 0, i = 0; j < n; ++j, i += k) {
     for (int a = 0; a < 3; ++a) {
       const float q = scale[a] > 0 ? (positions_[3 * i + a] - origin[a]) / scale[a] : 0.0f;
@@ -165,8 +177,13 @@ std::shared_ptr<const std::string> MapScene::frame(std::size_t max_points) const
       std::memcpy(positions + 6 * j + 2 * a, &v, 2);
     }
     std::memcpy(colours + 3 * j, &rgb_[3 * i], 3);
-    std::memcpy(segments + 4 * j, &segment_[i], 4);
-    std::memcpy(pixels + 4 * j, &pixel_[i], 4);
+    if (narrow) {
+      const auto s = static_cast<std::uint16_t>(segment_[i] == kNoSegment ? 0xFFFFu : segment_[i]);
+      std::memcpy(segments + 2 * j, &s, 2);
+    } else {
+      std::memcpy(segments + 4 * j, &segment_[i], 4);
+    }
+    if (image > 0 && pixel_[i] < image) bitmap[pixel_[i] / 8] |= static_cast<unsigned char>(1u << (pixel_[i] % 8));
   }
   std::shared_ptr<const std::string> frame = std::move(out);
   std::lock_guard<std::mutex> lock(cache_mutex_);

@@ -48,9 +48,20 @@ inline constexpr std::size_t kValueBytes = 8;
 /// Supervoxel id of a point in no supervoxel.
 inline constexpr std::uint32_t kNoSegment = 0xFFFFFFFFu;
 
-/// Size of a scene frame of n points: positions uint16 ×3, colours uint8 ×3,
-/// padding to 4 bytes, then supervoxel id and pixel index uint32 each.
-std::size_t scene_frame_bytes(std::size_t n);
+/// Flags of a scene frame (byte 5).
+inline constexpr std::uint8_t kSceneDecimated = 1;     ///< every k-th point
+inline constexpr std::uint8_t kSceneSegments16 = 2;    ///< supervoxel ids uint16 (0xFFFF: none)
+inline constexpr std::uint8_t kScenePixelBitmap = 4;   ///< the points' pixels as a bitmap
+
+/// The layout of a scene frame of n points: positions uint16 ×3 at the
+/// header's end, colours uint8 ×3, then (from a multiple of 4) the
+/// supervoxel ids, uint16 or uint32 each, then (from a multiple of 4) for an
+/// organised cloud a bitmap of its width × height pixels, bit set where a
+/// point of the frame is (the points are in pixel order).
+struct SceneLayout {
+  std::size_t colours = 0, segments = 0, pixels = 0, bytes = 0;
+};
+SceneLayout scene_layout(std::size_t n, std::size_t segment_bytes, std::size_t pixels);
 
 /// The scene id a frame refers to (both kinds: bytes 24–31).
 /// @return nullopt when `frame` is shorter than a header

@@ -50,36 +50,51 @@ const chromium = await loadPlaywrightOrSkip(webDir, args.affmap);
 const tmp = tempDir('affmap-web-bench-');
 const server = new Server({ affmap: args.affmap, web: webDir, dir: tmp, log: path.join(tmp, 'server.log') });
 
-/** A scene frame of exactly `n` points from a real one (points repeated, shifted 1 cm in z). */
+/**
+ * A scene frame of exactly `n` points from a real one (docs/api.md; 16-bit
+ * supervoxel ids, pixels as a bitmap): its points repeated, each lap shifted
+ * 1 cm in z and placed one image further down, so the camera view shows the
+ * laps stacked.
+ */
 function tileScene(frame, n) {
   const header = frame.readUInt16LE(6);
+  const flags = frame.readUInt8(5);
+  if ((flags & 6) !== 6) throw new Error(`the run's scene frame has flags ${flags}, expected 16-bit ids and a pixel bitmap`);
   const m = frame.readUInt32LE(32);
   if (m === 0) throw new Error('the run\'s scene has no point');
+  const width = frame.readUInt32LE(44), height = frame.readUInt32LE(48);
+  const align4 = (x) => Math.ceil(x / 4) * 4;
+  const idsIn = align4(header + 9 * m), pixelsIn = align4(idsIn + 2 * m);
+  const pixels = [];
+  for (let b = pixelsIn; b < frame.length; b += 1) {
+    const byte = frame[b];
+    for (let k = 0; k < 8; k += 1) if (byte & (1 << k)) pixels.push(8 * (b - pixelsIn) + k);
+  }
   const origin = [0, 1, 2].map((a) => frame.readFloatLE(56 + 4 * a));
   const scale = [0, 1, 2].map((a) => frame.readFloatLE(68 + 4 * a));
-  const idsIn = Math.ceil((header + 9 * m) / 4) * 4;
   const laps = Math.ceil(n / m);
   const xyz = (i, a) => origin[a] + frame.readUInt16LE(header + 6 * (i % m) + 2 * a) * scale[a] + (a === 2 ? 0.01 * Math.floor(i / m) : 0);
-  const lo = [...origin];
-  const hi = origin.map((o, a) => o + 65535 * scale[a] + (a === 2 ? 0.01 * (laps - 1) : 0));
-  const outScale = lo.map((x, a) => (hi[a] - x) / 65535);
-  const ids = Math.ceil((header + 9 * n) / 4) * 4;
-  const out = Buffer.alloc(ids + 8 * n);
+  const outScale = scale.map((x, a) => (65535 * x + (a === 2 ? 0.01 * (laps - 1) : 0)) / 65535);
+  const outHeight = height * laps;
+  const ids = align4(header + 9 * n), pixelsAt = align4(ids + 2 * n);
+  const out = Buffer.alloc(pixelsAt + Math.ceil((width * outHeight) / 8));
   frame.copy(out, 0, 0, header);
-  out.writeUInt8(0, 5);
+  out.writeUInt8(flags & ~1, 5);
   out.writeUInt32LE(n, 32);
   out.writeUInt32LE(n, 40);
+  out.writeUInt32LE(outHeight, 48);
   out.writeUInt32LE(1, 52);
   outScale.forEach((x, a) => out.writeFloatLE(x, 68 + 4 * a));
   for (let i = 0; i < n; i += 1) {
     const j = i % m;
     for (let a = 0; a < 3; a += 1) {
-      const q = outScale[a] > 0 ? Math.round((xyz(i, a) - lo[a]) / outScale[a]) : 0;
+      const q = outScale[a] > 0 ? Math.round((xyz(i, a) - origin[a]) / outScale[a]) : 0;
       out.writeUInt16LE(Math.min(65535, Math.max(0, q)), header + 6 * i + 2 * a);
     }
     frame.copy(out, header + 6 * n + 3 * i, header + 6 * m + 3 * j, header + 6 * m + 3 * j + 3);
-    frame.copy(out, ids + 4 * i, idsIn + 4 * j, idsIn + 4 * j + 4);
-    frame.copy(out, ids + 4 * n + 4 * i, idsIn + 4 * m + 4 * j, idsIn + 4 * m + 4 * j + 4);
+    frame.copy(out, ids + 2 * i, idsIn + 2 * j, idsIn + 2 * j + 2);
+    const p = pixels[j] + Math.floor(i / m) * width * height;
+    out[pixelsAt + (p >> 3)] |= 1 << (p & 7);
   }
   return out;
 }

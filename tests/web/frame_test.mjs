@@ -19,14 +19,20 @@ function writeCommon(v, magic, { stream, flags = 0, headerSize, run, iteration, 
   v.setUint32(36, captured, true);
 }
 
-/** A scene frame of `points` ({xyz, rgb, segment, pixel}), positions quantised as the server does. */
+/**
+ * A scene frame of `points` ({xyz, rgb, segment, pixel}, in pixel order), positions quantised as
+ * the server does; supervoxel ids in 16 bits unless `wide`, pixels as a bitmap when width × height > 0.
+ */
 function makeScene(points, { flags = 0, headerSize = 80, run = 3, iteration = 12, scene = '18446744073709551557',
-  total = points.length, width = 4, height = 2, stride = 1, captured = 4000000000 } = {}) {
+  total = points.length, width = 4, height = 2, stride = 1, captured = 4000000000, wide = false } = {}) {
   const n = points.length;
-  const ids = Math.ceil((headerSize + 9 * n) / 4) * 4;
-  const buffer = new ArrayBuffer(ids + 8 * n);
+  const align4 = (x) => Math.ceil(x / 4) * 4;
+  const idsAt = align4(headerSize + 9 * n);
+  const pixelsAt = align4(idsAt + (wide ? 4 : 2) * n);
+  const image = width * height;
+  const buffer = new ArrayBuffer(pixelsAt + Math.ceil(image / 8));
   const v = new DataView(buffer);
-  writeCommon(v, 'AFS2', { stream: 1, flags, headerSize, run, iteration, scene, n, captured });
+  writeCommon(v, 'AFS2', { stream: 1, flags: flags | (wide ? 0 : 2) | (image ? 4 : 0), headerSize, run, iteration, scene, n, captured });
   v.setUint32(40, total, true);
   v.setUint32(44, width, true);
   v.setUint32(48, height, true);
@@ -40,8 +46,9 @@ function makeScene(points, { flags = 0, headerSize = 80, run = 3, iteration = 12
   points.forEach((p, i) => {
     p.xyz.forEach((x, a) => v.setUint16(headerSize + 6 * i + 2 * a, scale[a] > 0 ? Math.round((x - origin[a]) / scale[a]) : 0, true));
     p.rgb.forEach((x, c) => v.setUint8(headerSize + 6 * n + 3 * i + c, x));
-    v.setUint32(ids + 4 * i, p.segment, true);
-    v.setUint32(ids + 4 * n + 4 * i, p.pixel, true);
+    if (wide) v.setUint32(idsAt + 4 * i, p.segment, true);
+    else v.setUint16(idsAt + 2 * i, p.segment === NO_SEGMENT ? 0xFFFF : p.segment, true);
+    if (image) v.setUint8(pixelsAt + (p.pixel >> 3), v.getUint8(pixelsAt + (p.pixel >> 3)) | (1 << (p.pixel & 7)));
   });
   return buffer;
 }
@@ -65,9 +72,9 @@ function makeValues(supervoxels, { stream = 2, headerSize = 64, run = 3, iterati
 }
 
 const threePoints = [
-  { xyz: [0.5, -0.25, 1.5], rgb: [90, 60, 30], segment: 1, pixel: 6 },
-  { xyz: [-1, 2, 3], rgb: [0, 0, 255], segment: NO_SEGMENT, pixel: 1 },
-  { xyz: [0, 0, 2], rgb: [30, 30, 30], segment: 0, pixel: 2 },
+  { xyz: [0.5, -0.25, 1.5], rgb: [90, 60, 30], segment: 1, pixel: 1 },
+  { xyz: [-1, 2, 3], rgb: [0, 0, 255], segment: NO_SEGMENT, pixel: 2 },
+  { xyz: [0, 0, 2], rgb: [30, 30, 30], segment: 0, pixel: 6 },
 ];
 const twoSupervoxels = [{ rgbw: [0, 0, 255, 20], value: 0.08 }, { rgbw: [255, 0, 0, 200], value: 0.78 }];
 
@@ -83,7 +90,14 @@ test('a scene frame decodes to its header fields and point arrays', () => {
   threePoints.forEach((p, i) => p.xyz.forEach((x, a) => assert.ok(Math.abs(f.positions[3 * i + a] - x) < 1e-4, `${i}.${a}`)));
   assert.deepEqual([...f.rgbw], [90, 60, 30, 255, 0, 0, 255, 255, 30, 30, 30, 255]);
   assert.deepEqual([...f.segments], [1, NO_SEGMENT, 0]);
-  assert.deepEqual([...f.pixels], [6, 1, 2]);
+  assert.deepEqual([...f.pixels], [1, 2, 6]);
+});
+
+test('32-bit supervoxel ids; an unorganised cloud has no pixels', () => {
+  const f = decodeFrame(makeScene(threePoints, { wide: true, width: 0, height: 0 }));
+  assert.deepEqual([...f.segments], [1, NO_SEGMENT, 0]);
+  assert.deepEqual([f.width, f.height], [0, 0]);
+  assert.deepEqual([...f.pixels], [0, 1, 2]);
 });
 
 test('a value frame decodes; composed on its scene it colours every point by its supervoxel', () => {
@@ -136,7 +150,8 @@ test('frames off the layout are refused naming what is wrong', () => {
   assert.throws(() => decodeFrame(bad(values, (v) => v.setUint16(6, 62, true))), { message: 'map frame header size 62 is not a multiple of 4 ≥ 64' });
   assert.throws(() => decodeFrame(bad(scene, (v) => v.setUint16(6, 64, true))), { message: 'map frame header size 64 is not a multiple of 4 ≥ 80' });
   assert.throws(() => decodeFrame(bad(values, (v) => v.setUint32(32, 3, true))), { message: 'value frame of 3 supervoxels has 80 bytes, expected 88' });
-  assert.throws(() => decodeFrame(bad(scene, (v) => v.setUint32(32, 4, true))), { message: 'scene frame of 4 points has 132 bytes, expected 148' });
+  assert.throws(() => decodeFrame(bad(scene, (v) => v.setUint32(32, 4, true))), { message: 'scene frame of 4 points has 117 bytes, expected 125' });
+  assert.throws(() => decodeFrame(bad(scene, (v) => v.setUint8(116, 0x06))), { message: 'scene frame of 3 points marks 2 pixels' });
   assert.throws(() => decodeFrame('AFV2'), { message: 'map frame is not binary' });
 });
 

@@ -11,7 +11,7 @@ const PING_EVERY_MS = 15000;
 const PONG_WITHIN_MS = 20000;
 const BACKOFF_FIRST_MS = 500;
 const BACKOFF_MAX_MS = 15000;
-const MAP_WINDOW = 2;  // maps on their way at most (see onMessage)
+const MAP_WINDOW = 3;  // maps on their way at most: a scene and two maps (see onMessage)
 /** The server's largest point budget (docs/api.md): every point, no decimation. */
 export const ALL_POINTS = 1000000;
 

@@ -53,12 +53,20 @@ export function decodeFrame(buffer) {
   throw new FrameError(`map frame magic is "${magic}", expected "AFS2" or "AFV2"`);
 }
 
+const SEGMENTS_16 = 2, PIXEL_BITMAP = 4;
+
 function decodeScene(view, buffer) {
   if (buffer.byteLength < 80) throw new FrameError(`scene frame of ${buffer.byteLength} bytes is shorter than its header`);
   const f = common(view, buffer, 80);
   const { n, headerSize } = f;
-  const ids = Math.ceil((headerSize + 9 * n) / 4) * 4;
-  const expected = ids + 8 * n;
+  const flags = view.getUint8(5);
+  const width = view.getUint32(44, true), height = view.getUint32(48, true);
+  const narrow = (flags & SEGMENTS_16) !== 0;
+  const image = (flags & PIXEL_BITMAP) !== 0 ? width * height : 0;
+  const align4 = (x) => Math.ceil(x / 4) * 4;
+  const idsAt = align4(headerSize + 9 * n);
+  const pixelsAt = align4(idsAt + (narrow ? 2 : 4) * n);
+  const expected = pixelsAt + Math.ceil(image / 8);
   if (buffer.byteLength !== expected) {
     throw new FrameError(`scene frame of ${n} points has ${buffer.byteLength} bytes, expected ${expected}`);
   }
@@ -77,19 +85,41 @@ function decodeScene(view, buffer) {
   for (let i = 0, j = 0; i < 3 * n; i += 3, j += 4) {
     rgbw[j] = rgb[i]; rgbw[j + 1] = rgb[i + 1]; rgbw[j + 2] = rgb[i + 2]; rgbw[j + 3] = 255;
   }
+  let segments;
+  if (narrow) {
+    const ids = new Uint16Array(buffer, idsAt, n);
+    segments = new Uint32Array(n);
+    for (let i = 0; i < n; i += 1) segments[i] = ids[i] === 0xFFFF ? NO_SEGMENT : ids[i];
+  } else {
+    segments = new Uint32Array(buffer, idsAt, n);
+  }
+  // The points' pixels: the set bits of the image's bitmap, in order.
+  const pixels = new Uint32Array(n);
+  if (image) {
+    const bits = new Uint8Array(buffer, pixelsAt, Math.ceil(image / 8));
+    let k = 0;
+    for (let b = 0; b < bits.length && k < n; b += 1) {
+      const byte = bits[b];
+      if (!byte) continue;
+      for (let bit = 0; bit < 8; bit += 1) if (byte & (1 << bit)) pixels[k++] = 8 * b + bit;
+    }
+    if (k !== n) throw new FrameError(`scene frame of ${n} points marks ${k} pixels`);
+  } else {
+    for (let i = 0; i < n; i += 1) pixels[i] = i;
+  }
   return {
     ...f,
     kind: 'scene',
-    decimated: (view.getUint8(5) & 1) === 1,
+    decimated: (flags & 1) === 1,
     totalPoints: view.getUint32(40, true),
-    width: view.getUint32(44, true),
-    height: view.getUint32(48, true),
+    width: image ? width : 0,
+    height: image ? height : 0,
     stride: view.getUint32(52, true),
     positions,
     rgb,
     rgbw,
-    segments: new Uint32Array(buffer, ids, n),
-    pixels: new Uint32Array(buffer, ids + 4 * n, n),
+    segments,
+    pixels,
   };
 }
 

@@ -168,12 +168,18 @@ def parse_map(frame):
         origin = struct.unpack_from("<3f", frame, 56)
         scale = struct.unpack_from("<3f", frame, 68)
         q = struct.unpack_from("<%dH" % (3 * n), frame, header) if n else ()
+        narrow, bitmap = flags & 2, flags & 4
         ids = (header + 9 * n + 3) // 4 * 4
+        pixels_at = (ids + (2 if narrow else 4) * n + 3) // 4 * 4
+        segments = struct.unpack_from("<%d%s" % (n, "H" if narrow else "I"), frame, ids) if n else ()
+        if narrow:
+            segments = tuple(0xFFFFFFFF if x == 0xFFFF else x for x in segments)
+        bits = frame[pixels_at:] if bitmap else b""
+        pixels = tuple(8 * b + k for b, byte in enumerate(bits) if byte for k in range(8) if byte >> k & 1)
         out.update({"kind": "scene", "total": total, "width": width, "height": height, "stride": stride,
                     "positions": tuple(origin[i % 3] + v * scale[i % 3] for i, v in enumerate(q)),
-                    "colours": frame[header + 6 * n: header + 9 * n],
-                    "segments": struct.unpack_from("<%dI" % n, frame, ids) if n else (),
-                    "pixels": struct.unpack_from("<%dI" % n, frame, ids + 4 * n) if n else ()})
+                    "colours": frame[header + 6 * n: header + 9 * n], "segments": segments, "pixels": pixels,
+                    "expected_size": pixels_at + ((width * height + 7) // 8 if bitmap else 0)})
     elif magic == b"AFV2":
         segment, tx, ty, tz, maxv, sequence = struct.unpack_from("<iffffI", frame, 40)
         out.update({"kind": "values", "target_segment": segment, "target": (tx, ty, tz), "max_value": maxv,

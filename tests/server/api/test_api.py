@@ -369,9 +369,11 @@ class RunLifecycleTest(ServerTest):
                 self.assertGreater(f["total"], f["n"])
                 self.assertEqual(f["flags"] & 1, 1)
                 self.assertEqual(f["stride"], -(-f["total"] // 5000))
-                self.assertEqual(f["size"], (80 + 9 * f["n"] + 3) // 4 * 4 + 8 * f["n"])
+                self.assertEqual(f["flags"] & 6, 6)  # 16-bit supervoxel ids, pixels as a bitmap
+                self.assertEqual(f["size"], f["expected_size"])
                 zs = f["positions"][2::3]
                 self.assertTrue(all(0.3 < z < 1.5 for z in zs))
+                self.assertEqual(len(f["pixels"]), f["n"])
                 self.assertTrue(all(p < f["width"] * f["height"] for p in f["pixels"]))
             else:
                 self.assertEqual(f["kind"], "values")

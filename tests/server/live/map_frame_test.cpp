@@ -69,7 +69,7 @@ struct World {
   }
 };
 
-// Where the segments and pixels of a scene frame of n points begin.
+// Where the supervoxel ids of a scene frame of n points begin (16 bits each).
 std::size_t ids_at(std::size_t n) { return (kSceneHeaderBytes + 9 * n + 3) / 4 * 4; }
 
 TEST(MapFrame, TheSceneFrameCarriesEveryPointQuantised) {
@@ -80,11 +80,12 @@ TEST(MapFrame, TheSceneFrameCarriesEveryPointQuantised) {
   EXPECT_EQ(maps->scene().size(), testing::kScriptedSegments);  // the missing returns are left out
   const std::string& f = *maps->scene_frame(1000);
   const std::size_t n = testing::kScriptedSegments;
-  ASSERT_EQ(f.size(), scene_frame_bytes(n));
-  EXPECT_EQ(f.size(), ids_at(n) + 8 * n);
+  // Not organised: no pixels.
+  ASSERT_EQ(f.size(), scene_layout(n, 2, 0).bytes);
+  EXPECT_EQ(f.size(), (ids_at(n) + 2 * n + 3) / 4 * 4);
   EXPECT_EQ(f.substr(0, 4), "AFS2");
   EXPECT_EQ(read<std::uint8_t>(f, 4), 1);
-  EXPECT_EQ(read<std::uint8_t>(f, 5), 0);  // not decimated
+  EXPECT_EQ(read<std::uint8_t>(f, 5), kSceneSegments16);  // not decimated, no pixel bitmap
   EXPECT_EQ(read<std::uint16_t>(f, 6), kSceneHeaderBytes);
   EXPECT_EQ(read<std::int64_t>(f, 8), 7);
   EXPECT_EQ(read<std::int64_t>(f, 16), 9);
@@ -108,9 +109,34 @@ TEST(MapFrame, TheSceneFrameCarriesEveryPointQuantised) {
     EXPECT_FLOAT_EQ(origin[1] + read<std::uint16_t>(f, kSceneHeaderBytes + 6 * i + 2) * scale[1], -0.2f);
     EXPECT_EQ(read<std::uint8_t>(f, kSceneHeaderBytes + 6 * n + 3 * i), std::uint8_t(10 * i));  // r
     EXPECT_EQ(read<std::uint8_t>(f, kSceneHeaderBytes + 6 * n + 3 * i + 2), 30);                // b
-    EXPECT_EQ(read<std::uint32_t>(f, ids_at(n) + 4 * i), i);      // supervoxel of point i
-    EXPECT_EQ(read<std::uint32_t>(f, ids_at(n) + 4 * n + 4 * i), i);  // its pixel
+    EXPECT_EQ(read<std::uint16_t>(f, ids_at(n) + 2 * i), i);  // supervoxel of point i
   }
+}
+
+TEST(MapFrame, AnOrganisedCloudsPixelsAreABitmap) {
+  World w;
+  w.explorer.outcome(core::Outcome{}, World::observation(101));
+  core::Observation o = World::observation(102);
+  o.cloud.width = 7;
+  o.cloud.height = 2;  // 14 pixels, the last two without a return
+  w.explorer.observe(std::move(o));
+  const auto maps = MapSource::capture(1, 2, w.explorer, std::nullopt, {});
+  const std::size_t n = testing::kScriptedSegments;
+  const std::string& f = *maps->scene_frame(1000);
+  const SceneLayout layout = scene_layout(n, 2, 14);
+  ASSERT_EQ(f.size(), layout.bytes);
+  EXPECT_EQ(layout.bytes - layout.pixels, 2u);  // 14 bits
+  EXPECT_EQ(read<std::uint8_t>(f, 5), kSceneSegments16 | kScenePixelBitmap);
+  EXPECT_EQ(read<std::uint32_t>(f, 44), 7u);
+  EXPECT_EQ(read<std::uint32_t>(f, 48), 2u);
+  EXPECT_EQ(read<std::uint16_t>(f, layout.pixels), 0x0FFF);  // pixels 0–11
+  // Every 3rd point: pixels 0, 3, 6, 9.
+  const std::string& d = *maps->scene_frame(5);
+  const SceneLayout dl = scene_layout(4, 2, 14);
+  ASSERT_EQ(d.size(), dl.bytes);
+  EXPECT_EQ(read<std::uint8_t>(d, 5), kSceneDecimated | kSceneSegments16 | kScenePixelBitmap);
+  EXPECT_EQ(read<std::uint16_t>(d, dl.pixels), (1 << 0) | (1 << 3) | (1 << 6) | (1 << 9));
+  EXPECT_EQ(read<std::uint16_t>(d, dl.segments + 2), 3u);
 }
 
 TEST(MapFrame, AValueFrameHoldsOneColourAndValuePerSupervoxel) {
@@ -181,9 +207,9 @@ TEST(MapFrame, DecimatesTheSceneToTheBudgetAndCachesPerBudget) {
   const auto a = maps->scene_frame(5);
   EXPECT_EQ(read<std::uint32_t>(*a, 32), 4u);  // every 3rd of 12
   EXPECT_EQ(read<std::uint32_t>(*a, 52), 3u);
-  EXPECT_EQ(read<std::uint8_t>(*a, 5), 1);
-  EXPECT_EQ(a->size(), scene_frame_bytes(4));
-  EXPECT_EQ(read<std::uint32_t>(*a, ids_at(4) + 4), 3u);  // the second point is supervoxel 3
+  EXPECT_EQ(read<std::uint8_t>(*a, 5), kSceneDecimated | kSceneSegments16);
+  EXPECT_EQ(a->size(), scene_layout(4, 2, 0).bytes);
+  EXPECT_EQ(read<std::uint16_t>(*a, ids_at(4) + 2), 3u);  // the second point is supervoxel 3
   EXPECT_EQ(maps->scene_frame(5).get(), a.get());  // shared
   EXPECT_NE(maps->scene_frame(6).get(), a.get());
   const auto values = maps->frame(MapStream::relevance);
