@@ -218,6 +218,12 @@ std::map<RolloutTruth::Key, bool> RolloutTruth::ask(const World& world, const Sc
   return waiting;
 }
 
+// Local worlds kept per thread. Each holds a MuJoCo model and data of a few
+// megabytes (njmax² constraint numbers); neighbourhoods change as things
+// move, so few are met again: 4 keep a 40-iteration kitchen push run at
+// 217 MB where 64 took 486 MB, in the same time.
+constexpr std::size_t kLocalWorldsPerThread = 4;
+
 std::vector<bool> RolloutTruth::simulate(const World& world, const Scene& scene, const std::vector<Task>& tasks) {
   std::vector<bool> results(tasks.size(), false);
   if (tasks.empty()) return results;
@@ -238,7 +244,7 @@ std::vector<bool> RolloutTruth::simulate(const World& world, const Scene& scene,
         const ModelSubset& mask = masks.at(std::make_pair(tasks[t].object, tasks[t].lift));
         auto found = cache.find(mask);
         if (found == cache.end()) {
-          if (cache.size() >= 64) cache.clear();  // neighbourhoods come and go as things move
+          if (cache.size() >= kLocalWorldsPerThread) cache.clear();  // neighbourhoods come and go as things move
           found = cache.emplace(mask, World::local(world, scene, mask)).first;
         }
         World& here = *found->second;
