@@ -14,6 +14,13 @@ void WsSession::accept(Request req) {
     if (protocol) res.set(http::field::sec_websocket_protocol, std::string(kProtocol));
   }));
   ws_.read_message_max(server_.options.max_message_bytes);
+  // A message is one frame, written in one go: Beast's default fragments
+  // into 4 kB frames, a thousand system calls for a scene of a megabyte.
+  ws_.auto_fragment(false);
+  // Without TCP_NODELAY a small map right after a scene waits for the
+  // peer's delayed acknowledgement (40 ms on Linux) under Nagle's rule.
+  beast::error_code ignored;
+  beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), ignored);
   ws_.async_accept(req, beast::bind_front_handler(&WsSession::on_accept, shared_from_this()));
 }
 
