@@ -55,37 +55,30 @@ nlohmann::json to_json(const SupervoxelOptions& o) {
 }
 
 SupervoxelOptions supervoxel_options_from_json(const nlohmann::json& json) {
-  if (!json.is_object()) throw Error("supervoxel options must be a JSON object");
   SupervoxelOptions o;
-  for (const auto& [key, value] : json.items()) {
-    float* target = key == "voxel_resolution"     ? &o.voxel_resolution
-                    : key == "seed_resolution"    ? &o.seed_resolution
-                    : key == "colour_importance"  ? &o.colour_importance
-                    : key == "spatial_importance" ? &o.spatial_importance
-                    : key == "normal_importance"  ? &o.normal_importance
-                                                  : nullptr;
-    if (target) {
-      if (!value.is_number()) throw Error("supervoxel option " + key + " must be a number");
-      *target = value.get<float>();
-    } else if (key == "min_voxels") {
-      if (!value.is_number_unsigned()) {
-        throw Error("supervoxel option min_voxels must be a non-negative integer");
-      }
-      o.min_voxels = value.get<std::uint32_t>();
-    } else if (key == "threads") {
-      if (!value.is_number_integer()) throw Error("supervoxel option threads must be an integer");
-      o.threads = static_cast<int>(std::clamp<long long>(value.get<long long>(), -1, 1000));
-    } else if (key == "method") {
-      o.method = method_from_json(value);
-    } else if (key == "single_camera_transform") {
-      if (!value.is_boolean()) throw Error("supervoxel option single_camera_transform must be a boolean");
-      o.single_camera_transform = value.get<bool>();
-    } else {
-      throw Error("unknown supervoxel option \"" + key +
-                  "\" (expected method, voxel_resolution, seed_resolution, colour_importance, "
-                  "spatial_importance, normal_importance, min_voxels, single_camera_transform, threads)");
-    }
-  }
+  core::read_options(
+      json, "supervoxel",
+      {{"voxel_resolution", &o.voxel_resolution},
+       {"seed_resolution", &o.seed_resolution},
+       {"colour_importance", &o.colour_importance},
+       {"spatial_importance", &o.spatial_importance},
+       {"normal_importance", &o.normal_importance},
+       {"single_camera_transform", &o.single_camera_transform},
+       {"threads", core::OptionField::Integer{&o.threads, 1, 64}}},
+      [&](const std::string& key, const nlohmann::json& value) {
+        if (key == "method") {
+          o.method = method_from_json(value);  // its message lists the methods
+        } else if (key == "min_voxels") {
+          if (!value.is_number_unsigned()) throw Error("supervoxel option min_voxels must be a non-negative integer");
+          o.min_voxels = static_cast<std::uint32_t>(std::min<std::uint64_t>(value.get<std::uint64_t>(), 1u << 31));
+        } else {
+          return false;
+        }
+        return true;
+      },
+      "",
+      "method, voxel_resolution, seed_resolution, colour_importance, spatial_importance, normal_importance, "
+      "min_voxels, single_camera_transform, threads");
   o.validate();
   return o;
 }

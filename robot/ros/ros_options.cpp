@@ -2,11 +2,11 @@
 
 #include <cmath>
 #include <fstream>
-#include <map>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 
 namespace affmap::robot::ros {
 namespace {
@@ -65,33 +65,27 @@ void RosOptions::validate() const {
 }
 
 RosOptions ros_options_from_json(const nlohmann::json& json, RosOptions o) {
-  if (!json.is_object()) throw Error("ros options must be a JSON object");
-  const std::map<std::string, std::string*> strings = {
-      {"node_name", &o.node_name},       {"cloud_topic", &o.cloud_topic},
-      {"image_topic", &o.image_topic},   {"joint_states_topic", &o.joint_states_topic},
-      {"gripper_joint", &o.gripper_joint}, {"action", &o.action},
-      {"base_frame", &o.base_frame},     {"camera_frame", &o.camera_frame},
-      {"map_topic_prefix", &o.map_topic_prefix}, {"truth_topic", &o.truth_topic}};
-  const std::map<std::string, double*> numbers = {
-      {"master_timeout", &o.master_timeout}, {"observe_timeout", &o.observe_timeout},
-      {"settle_time", &o.settle_time},       {"server_timeout", &o.server_timeout},
-      {"action_timeout", &o.action_timeout}, {"tf_timeout", &o.tf_timeout},
-      {"max_tilt", &o.max_tilt},             {"roll_tolerance", &o.roll_tolerance},
-      {"approach_distance", &o.approach_distance}, {"push_distance", &o.push_distance}};
-  for (const auto& [key, value] : json.items()) {
-    if (const auto s = strings.find(key); s != strings.end()) {
-      if (!value.is_string()) throw Error("ros option " + key + " must be a string");
-      *s->second = value.get<std::string>();
-    } else if (const auto n = numbers.find(key); n != numbers.end()) {
-      if (!value.is_number()) throw Error("ros option " + key + " must be a number");
-      *n->second = value.get<double>();
-    } else {
-      std::string known;
-      for (const auto& [k, v] : strings) known += (known.empty() ? "" : ", ") + k;
-      for (const auto& [k, v] : numbers) known += ", " + k;
-      throw Error("unknown ros option \"" + key + "\" (expected " + known + ")");
-    }
-  }
+  core::read_options(json, "ros",
+                     {{"node_name", &o.node_name},
+                      {"cloud_topic", &o.cloud_topic},
+                      {"image_topic", &o.image_topic},
+                      {"joint_states_topic", &o.joint_states_topic},
+                      {"gripper_joint", &o.gripper_joint},
+                      {"action", &o.action},
+                      {"base_frame", &o.base_frame},
+                      {"camera_frame", &o.camera_frame},
+                      {"map_topic_prefix", &o.map_topic_prefix},
+                      {"truth_topic", &o.truth_topic},
+                      {"master_timeout", &o.master_timeout},
+                      {"observe_timeout", &o.observe_timeout},
+                      {"settle_time", &o.settle_time},
+                      {"server_timeout", &o.server_timeout},
+                      {"action_timeout", &o.action_timeout},
+                      {"tf_timeout", &o.tf_timeout},
+                      {"max_tilt", &o.max_tilt},
+                      {"roll_tolerance", &o.roll_tolerance},
+                      {"approach_distance", &o.approach_distance},
+                      {"push_distance", &o.push_distance}});
   o.validate();
   return o;
 }

@@ -13,13 +13,8 @@
 namespace affmap::robot::sim {
 namespace {
 
-using core::show;
-
 void in_range(double value, double lo, double hi, const char* field) {
-  if (!(value >= lo && value <= hi) || !std::isfinite(value)) {
-    throw Error(std::string("physics option ") + field + " must be in [" + show(lo) + ", " +
-                show(hi) + "], got " + show(value));
-  }
+  core::check_range("physics", field, value, lo, hi);
 }
 
 std::vector<std::pair<const char*, double*>> scalars(PhysicsOptions& o) {
@@ -79,28 +74,26 @@ void PhysicsOptions::validate() const {
 }
 
 PhysicsOptions physics_options_from_json(const nlohmann::json& json) {
-  if (!json.is_object()) throw Error("physics options must be a JSON object");
   PhysicsOptions o;
-  auto fields = scalars(o);
-  for (const auto& [key, value] : json.items()) {
-    bool known = false;
-    for (const auto& [name, target] : fields) {
-      if (key != name) continue;
-      if (!value.is_number()) throw Error("physics option " + key + " must be a number");
-      *target = value.get<double>();
-      known = true;
-    }
-    if (key == "left_shoulder" || key == "right_shoulder") {
-      if (!value.is_array() || value.size() != 3 || !value[0].is_number() ||
-          !value[1].is_number() || !value[2].is_number()) {
-        throw Error("physics option " + key + " must be [x, y, z]");
-      }
-      (key == "left_shoulder" ? o.left_shoulder : o.right_shoulder) =
-          Eigen::Vector3d(value[0].get<double>(), value[1].get<double>(), value[2].get<double>());
-      known = true;
-    }
-    if (!known) throw Error("unknown physics option \"" + key + "\"");
+  std::vector<core::OptionField> fields;
+  std::string expected;
+  for (const auto& [name, target] : scalars(o)) {
+    fields.push_back({name, target});
+    expected += std::string(expected.empty() ? "" : ", ") + name;
   }
+  core::read_options(
+      json, "physics", fields,
+      [&](const std::string& key, const nlohmann::json& value) {
+        if (key != "left_shoulder" && key != "right_shoulder") return false;
+        if (!value.is_array() || value.size() != 3 || !value[0].is_number() || !value[1].is_number() ||
+            !value[2].is_number()) {
+          throw Error("physics option " + key + " must be [x, y, z]");
+        }
+        (key == "left_shoulder" ? o.left_shoulder : o.right_shoulder) =
+            Eigen::Vector3d(value[0].get<double>(), value[1].get<double>(), value[2].get<double>());
+        return true;
+      },
+      "", expected + ", left_shoulder, right_shoulder");
   o.validate();
   return o;
 }

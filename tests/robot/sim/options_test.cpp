@@ -51,13 +51,34 @@ TEST(SimOptions, JsonOverridesDefaultsAndRejectsUnknownKeys) {
   EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"truth_budget": -2})")); }),
             "sim option truth_budget must be in [0, 100000], got -2");
   EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"sed": 1})")); }),
-            "unknown sim option \"sed\" (seed, pacing, frame_period, truth_budget, kinect, physics)");
+            "unknown sim option \"sed\" (expected seed, pacing, frame_period, truth_budget, kinect, physics)");
+  EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"seed": -1})")); }),
+            "sim option seed must be a non-negative integer");
+  EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"truth_budget": 1.5})")); }),
+            "sim option truth_budget must be an integer");
+  EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"frame_period": 0})")); }),
+            "sim option frame_period must be in (0, 10], got 0");
+  EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"([1])")); }),
+            "sim options must be a JSON object");
+  EXPECT_EQ(message_of([] { physics_options_from_json(nlohmann::json::parse(R"({"push_force": "x"})")); }),
+            "physics option push_force must be a number");
+  EXPECT_EQ(message_of([] { physics_options_from_json(nlohmann::json::parse(R"({"push_force": 900})")); }),
+            "physics option push_force must be in [0.5, 500], got 900");
+  EXPECT_EQ(message_of([] { physics_options_from_json(nlohmann::json::parse(R"({"left_shoulder": [1, 2]})")); }),
+            "physics option left_shoulder must be [x, y, z]");
+  EXPECT_DOUBLE_EQ(physics_options_from_json(nlohmann::json::parse(R"({"right_shoulder": [0.1, -0.2, 0.3]})"))
+                       .right_shoulder.y(),
+                   -0.2);
   EXPECT_EQ(message_of([] { kinect_options_from_json(nlohmann::json::parse(R"({"noise": {"sigma": 1}})")); }),
             "unknown kinect option \"noise.sigma\" (expected min_range, max_range, depth_sigma_at_1m, "
             "quantisation, edge_jump, flying_probability, grazing_start_deg, grazing_end_deg, dark_luminance, "
             "colour_sigma)");
   EXPECT_EQ(message_of([] { physics_options_from_json(nlohmann::json::parse(R"({"reach": 1})")); }),
-            "unknown physics option \"reach\"");
+            "unknown physics option \"reach\" (expected timestep, settle_seconds, rest_speed, tip_radius, "
+            "servo_stiffness, push_force, lift_force, gripper_max_opening, grip_force, finger_friction, "
+            "approach_distance, push_travel, push_depth, push_scatter, press_depth, button_stiffness, "
+            "button_travel, press_activation, grasp_depth, lift_height, min_reach, max_reach, arm_speed, "
+            "overhead_seconds, left_shoulder, right_shoulder)");
   EXPECT_EQ(message_of([] { kinect_options_from_json(nlohmann::json::parse(R"({"width": 4})")); }),
             "kinect option width must be in [8, 4096], got 4");
 }
