@@ -31,6 +31,9 @@ void ExplorationOptions::validate() const {
     throw Error("exploration.max_unreachable_per_scene must be in [1, 10000], got " +
                 std::to_string(max_unreachable_per_scene));
   }
+  if (!(max_thickness == 0.0 || (max_thickness >= 0.001 && max_thickness <= 0.5))) {
+    throw Error("exploration.max_thickness must be 0 or in [0.001, 0.5] m, got " + show(max_thickness));
+  }
   if (!(coverage.radius == 0.0 || (coverage.radius >= 0.005 && coverage.radius <= 1.0))) {
     throw Error("exploration.coverage.radius must be 0 or in [0.005, 1] m, got " + show(coverage.radius));
   }
@@ -45,6 +48,7 @@ void ExplorationOptions::validate() const {
 nlohmann::json to_json(const ExplorationOptions& options) {
   return {{"strategy", options.strategy == Strategy::cmm ? "cmm" : "random"},
           {"max_unreachable_per_scene", core::as_written(options.max_unreachable_per_scene)},
+          {"max_thickness", core::as_written(options.max_thickness)},
           {"coverage",
            {{"radius", core::as_written(options.coverage.radius)}, {"visits", core::as_written(options.coverage.visits)}, {"floor", core::as_written(options.coverage.floor)}}}};
 }
@@ -72,10 +76,13 @@ ExplorationOptions exploration_from_json(const nlohmann::json& json) {
                     std::to_string(n));
       }
       options.max_unreachable_per_scene = static_cast<int>(n);
+    } else if (key == "max_thickness") {
+      if (!value.is_number()) throw Error("exploration.max_thickness must be a number");
+      options.max_thickness = value.get<double>();
     } else if (key == "coverage") {
       options.coverage = coverage_from_json(value);
     } else {
-      throw Error("unknown key exploration." + key + " (expected strategy, max_unreachable_per_scene, coverage)");
+      throw Error("unknown key exploration." + key + " (expected strategy, max_unreachable_per_scene, max_thickness, coverage)");
     }
   }
   options.validate();

@@ -39,6 +39,13 @@ struct ExplorationOptions {
   /// Targets that may be found unreachable in one scene before the scene is
   /// given up (observed anew). Range [1, 10000].
   int max_unreachable_per_scene = 50;
+  /// Metres; 0 turns it off. A supervoxel whose points lie further than this
+  /// from their plane (the square root of the smallest eigenvalue of their
+  /// covariance) is never chosen, by any strategy: it straddles an edge, an
+  /// object and what lies behind it, and has no surface to act on. A scene
+  /// where it would leave nothing keeps every supervoxel. Range 0 or
+  /// [0.001, 0.5].
+  double max_thickness = 0.0;
 
   /// @throw affmap::Error naming the field and value
   void validate() const;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <utility>
 
+#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
@@ -102,10 +103,39 @@ void Explorer::observe(core::Observation observation) {
   times_.describe_ms = ms_since(start);
   scene_ = std::move(scene);
   allowed_.assign(scene_.size(), true);
+  if (exploration_.max_thickness > 0.0) keep_surfaces();
   unreachable_in_scene_ = 0;
   scene_bootstrap_ = bootstrapping();
   score();
   phase_ = Phase::ready;
+}
+
+void Explorer::keep_surfaces() {
+  const core::Cloud& cloud = scene_.observation.cloud;
+  std::vector<bool> allowed(scene_.size(), true);
+  bool any = false;
+  for (std::size_t k = 0; k < scene_.size(); ++k) {
+    const core::Segment& s = scene_.segmentation.segments[k];
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+    std::size_t n = 0;
+    for (std::uint32_t i : s.point_indices) {
+      if (i >= cloud.size() || !cloud.points[i].valid()) continue;
+      const Eigen::Vector3d p(cloud.points[i].x, cloud.points[i].y, cloud.points[i].z);
+      mean += p;
+      second += p * p.transpose();
+      ++n;
+    }
+    if (n >= 3) {
+      mean /= static_cast<double>(n);
+      const Eigen::Matrix3d covariance = second / static_cast<double>(n) - mean * mean.transpose();
+      const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance, Eigen::EigenvaluesOnly)
+                                  .eigenvalues()[0];
+      allowed[k] = std::sqrt(std::max(smallest, 0.0)) <= exploration_.max_thickness;
+    }
+    any = any || allowed[k];
+  }
+  if (any) allowed_ = std::move(allowed);
 }
 
 void Explorer::score() {

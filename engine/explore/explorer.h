@@ -165,6 +165,8 @@ class Explorer {
   void score();
   /// Applies ExplorationOptions::coverage to the choice weights.
   void cover(Eigen::VectorXd& weights) const;
+  /// Disallows the supervoxels thicker than exploration.max_thickness.
+  void keep_surfaces();
   Interaction learn(core::Label label, core::LabelSource source);
 
   AffordanceSpec spec_;

@@ -359,3 +359,70 @@ TEST(Explorer, TheRandomBaselineOfACompositeAffordanceIsFilteredLikeTheCmm) {
 
 }  // namespace
 }  // namespace affmap::engine::explore
+
+namespace affmap::engine::explore {
+namespace {
+
+// Each supervoxel four points of the cloud, the corners of a 5 cm square in a
+// plane, except in those in `thick`: two opposite corners 4 cm deeper, so
+// that no plane holds them (an object's edge and the table behind it).
+SceneDescriber with_thickness(std::set<std::uint32_t> thick) {
+  return [thick](core::Observation o) {
+    core::Cloud cloud;
+    cloud.width = static_cast<std::uint32_t>(4 * kSegments);
+    cloud.height = 1;
+    Scene scene = describe_scripted(std::move(o));
+    for (core::Segment& s : scene.segmentation.segments) {
+      s.point_indices.clear();
+      for (int k = 0; k < 4; ++k) {
+        const float depth = thick.count(s.id) && (k == 1 || k == 2) ? 1.04f : 1.0f;  // no plane holds them
+        s.point_indices.push_back(static_cast<std::uint32_t>(cloud.points.size()));
+        cloud.points.push_back({float(s.id) + 0.05f * float(k % 2), 0.05f * float(k / 2), depth, 0, 0, 0});
+      }
+    }
+    scene.observation.cloud = std::move(cloud);
+    return scene;
+  };
+}
+
+TEST(Explorer, NoStrategyChoosesASupervoxelThickerThanTheLimit) {
+  for (Strategy strategy : {Strategy::cmm, Strategy::random}) {
+    ExplorationOptions e;
+    e.strategy = strategy;
+    e.max_thickness = 0.01;
+    Explorer explorer(spec(), e, classifier(), 2, with_thickness({6, 7, 2}), std::make_unique<ScriptedDetector>(), {},
+                      3);
+    std::set<std::uint32_t> chosen;
+    for (const Interaction& i : run(explorer, 60)) chosen.insert(i.action.segment_id);
+    EXPECT_EQ(chosen.count(6) + chosen.count(7) + chosen.count(2), 0u);
+    EXPECT_GE(chosen.size(), 6u);  // the others are still chosen
+    EXPECT_EQ(explorer.choice_distribution()[6], 0.0);
+  }
+  // When every supervoxel is thick, none is excluded (the scene is not given up).
+  ExplorationOptions e;
+  e.max_thickness = 0.01;
+  std::set<std::uint32_t> all;
+  for (std::uint32_t i = 0; i < kSegments; ++i) all.insert(i);
+  Explorer explorer(spec(), e, classifier(), 2, with_thickness(all), std::make_unique<ScriptedDetector>(), {}, 3);
+  EXPECT_EQ(run(explorer, 5).size(), 5u);
+  // Off (0), the thick ones are chosen too.
+  Explorer off(spec(), ExplorationOptions{}, classifier(), 2, with_thickness({6, 7, 2}),
+               std::make_unique<ScriptedDetector>(), {}, 3);
+  std::set<std::uint32_t> chosen;
+  for (const Interaction& i : run(off, 60)) chosen.insert(i.action.segment_id);
+  EXPECT_GT(chosen.count(6) + chosen.count(7) + chosen.count(2), 0u);
+}
+
+TEST(Explorer, MaxThicknessIsReadAndChecked) {
+  EXPECT_DOUBLE_EQ(exploration_from_json(nlohmann::json::parse(R"({"max_thickness": 0.01})")).max_thickness, 0.01);
+  EXPECT_EQ(to_json(ExplorationOptions{})["max_thickness"], 0.0);
+  try {
+    exploration_from_json(nlohmann::json::parse(R"({"max_thickness": 0.0001})"));
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& err) {
+    EXPECT_STREQ(err.what(), "exploration.max_thickness must be 0 or in [0.001, 0.5] m, got 0.0001");
+  }
+}
+
+}  // namespace
+}  // namespace affmap::engine::explore
