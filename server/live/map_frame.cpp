@@ -224,7 +224,6 @@ std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64
   m.run_ = run;
   m.iteration_ = iteration;
   m.sequence_ = previous ? previous->sequence_ + 1 : 1;
-  m.published_ms_ = 0;
 
   auto geometry = std::make_shared<MapScene>();
   MapScene& g = *geometry;

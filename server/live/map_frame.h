@@ -89,8 +89,6 @@ class MapScene {
   std::uint32_t height() const { return height_; }
   /// The frame of the positions (the cloud's frame_id).
   const std::string& frame_id() const { return frame_id_; }
-  /// The iteration the scene was first captured in.
-  std::int64_t iteration() const { return iteration_; }
 
   /// The scene frame with at most max_points points (every k-th point, k the
   /// smallest stride that fits). Cached per max_points.
@@ -98,10 +96,6 @@ class MapScene {
   std::shared_ptr<const std::string> frame(std::size_t max_points) const;
   /// The same content as JSON (exact positions, not quantised).
   nlohmann::json to_json(std::size_t max_points) const;
-
-  const std::vector<float>& positions() const { return positions_; }  // 3 per point
-  const std::vector<std::uint8_t>& rgb() const { return rgb_; }       // 3 per point
-  const std::vector<std::uint32_t>& segments() const { return segment_; }
 
  private:
   friend class MapSource;
@@ -147,7 +141,6 @@ class MapSource {
   /// that sees a gap in a stream skipped maps.
   std::uint32_t sequence() const { return sequence_; }
   const MapScene& scene() const { return *scene_; }
-  std::shared_ptr<const MapScene> shared_scene() const { return scene_; }
   std::uint64_t scene_id() const { return scene_->id(); }
   /// Supervoxels the values are given for.
   std::size_t supervoxels() const { return relevance_.size(); }
