@@ -8,4 +8,5 @@ affmap_library(affmap_engine_explore
     explorer.cpp
     metrics.cpp
     perception_pipeline.cpp
+    scoring.cpp
   LINKS affmap_engine_perception affmap_engine_cmm affmap_engine_core Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <utility>
 
-#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
@@ -102,71 +101,28 @@ void Explorer::observe(core::Observation observation) {
   }
   times_.describe_ms = ms_since(start);
   scene_ = std::move(scene);
-  allowed_.assign(scene_.size(), true);
-  if (exploration_.max_thickness > 0.0) keep_surfaces();
+  allowed_ = surfaces(scene_, exploration_.max_thickness);
   unreachable_in_scene_ = 0;
   scene_bootstrap_ = bootstrapping();
   score();
   phase_ = Phase::ready;
 }
 
-void Explorer::keep_surfaces() {
-  const core::Cloud& cloud = scene_.observation.cloud;
-  std::vector<bool> allowed(scene_.size(), true);
-  bool any = false;
-  for (std::size_t k = 0; k < scene_.size(); ++k) {
-    const core::Segment& s = scene_.segmentation.segments[k];
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
-    std::size_t n = 0;
-    for (std::uint32_t i : s.point_indices) {
-      if (i >= cloud.size() || !cloud.points[i].valid()) continue;
-      const Eigen::Vector3d p(cloud.points[i].x, cloud.points[i].y, cloud.points[i].z);
-      mean += p;
-      second += p * p.transpose();
-      ++n;
-    }
-    if (n >= 3) {
-      mean /= static_cast<double>(n);
-      const Eigen::Matrix3d covariance = second / static_cast<double>(n) - mean * mean.transpose();
-      const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance, Eigen::EigenvaluesOnly)
-                                  .eigenvalues()[0];
-      allowed[k] = std::sqrt(std::max(smallest, 0.0)) <= exploration_.max_thickness;
-    }
-    any = any || allowed[k];
-  }
-  if (any) allowed_ = std::move(allowed);
-}
-
 void Explorer::score() {
   const auto start = Clock::now();
-  const auto n = static_cast<Eigen::Index>(scene_.size());
-  Eigen::VectorXd required = Eigen::VectorXd::Ones(n);
-  for (const Requirement& r : requirements_) {
-    required.array() *= r.model.evaluate(scene_.features).probability.array();
-  }
-  const cmm::Scores scores = model_.evaluate(scene_.features);
-  relevance_ = scores.probability.cwiseProduct(required);
-  if (exploration_.strategy == Strategy::random) {
-    // A composite affordance's baseline draws among what its requirements
-    // afford, as the CMM's choice is filtered: only the choice differs.
-    choice_weights_ = requirements_.empty() ? Eigen::VectorXd::Ones(n) : required;
-  } else if (scene_bootstrap_) {
-    choice_weights_ = spec_.bootstrap.choice == BootstrapChoice::uniform
-                          ? Eigen::VectorXd::Ones(n)
-                          : required;
-  } else {
-    choice_weights_ = scores.choice_weight.cwiseProduct(required);
-    if (exploration_.coverage.on()) cover(choice_weights_);
-  }
+  ChoiceRule rule;
+  rule.strategy = exploration_.strategy;
+  rule.bootstrap = scene_bootstrap_;
+  rule.bootstrap_choice = spec_.bootstrap.choice;
+  rule.coverage = exploration_.coverage;
+  SceneScores scores = score_scene(scene_, model_, requirements_, rule, visited_);
+  relevance_ = std::move(scores.relevance);
+  choice_weights_ = std::move(scores.choice_weights);
   times_.score_ms = ms_since(start);
 }
 
-void Explorer::cover(Eigen::VectorXd& weights) const {
-  std::vector<Eigen::Vector3f> centres;
-  centres.reserve(scene_.size());
-  for (const core::Segment& s : scene_.segmentation.segments) centres.push_back(s.centroid);
-  weights = covered(weights, centres, visited_, exploration_.coverage);
+Scoring Explorer::scoring() const {
+  return Scoring(spec_, exploration_, model_, requirements_, bootstrapping(), visited_);
 }
 
 Eigen::VectorXd Explorer::score(const Eigen::MatrixXf& features) const {
@@ -176,16 +132,7 @@ Eigen::VectorXd Explorer::score(const Eigen::MatrixXf& features) const {
 }
 
 Eigen::VectorXd Explorer::choice_distribution() const {
-  Eigen::VectorXd d = choice_weights_;
-  for (std::size_t i = 0; i < allowed_.size(); ++i) {
-    if (!allowed_[i]) d[static_cast<Eigen::Index>(i)] = 0.0;
-  }
-  const double total = d.sum();
-  if (total > 0.0) return d / total;
-  // All weights zero: the draw is uniform over the allowed targets.
-  for (std::size_t i = 0; i < allowed_.size(); ++i) d[static_cast<Eigen::Index>(i)] = allowed_[i];
-  const double allowed = d.sum();
-  return allowed > 0.0 ? Eigen::VectorXd(d / allowed) : d;
+  return explore::choice_distribution(choice_weights_, allowed_);
 }
 
 std::optional<core::Action> Explorer::next_action() {

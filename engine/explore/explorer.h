@@ -34,15 +34,9 @@
 #include "engine/explore/exploration_options.h"
 #include "engine/explore/metrics.h"
 #include "engine/explore/scene.h"
+#include "engine/explore/scoring.h"
 
 namespace affmap::engine::explore {
-
-/// A required affordance (composite affordances): its name and the model
-/// that scores it, e.g. the push model of a finished push run for lift.
-struct Requirement {
-  std::string name;
-  cmm::Model model;
-};
 
 enum class Phase {
   needs_observation,  ///< call observe()
@@ -149,6 +143,10 @@ class Explorer {
   Eigen::VectorXd choice_distribution() const;
   const StageTimes& stage_times() const { return times_; }
 
+  /// This explorer's scoring as it stands, detached (a copy of its models):
+  /// scores another scene as observe() would score it now, on any thread.
+  Scoring scoring() const;
+
   /// Quality of the relevance map against per-point truth of the current
   /// scene's cloud (seed paper's soft metrics).
   Quality quality(const std::vector<std::uint8_t>& point_truth) const;
@@ -163,10 +161,6 @@ class Explorer {
  private:
   void require_phase(Phase expected, const char* call) const;
   void score();
-  /// Applies ExplorationOptions::coverage to the choice weights.
-  void cover(Eigen::VectorXd& weights) const;
-  /// Disallows the supervoxels thicker than exploration.max_thickness.
-  void keep_surfaces();
   Interaction learn(core::Label label, core::LabelSource source);
 
   AffordanceSpec spec_;

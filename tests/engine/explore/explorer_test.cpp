@@ -413,6 +413,55 @@ TEST(Explorer, NoStrategyChoosesASupervoxelThickerThanTheLimit) {
   EXPECT_GT(chosen.count(6) + chosen.count(7) + chosen.count(2), 0u);
 }
 
+TEST(Explorer, ItsScoringScoresAnotherSceneAsObservingItWould) {
+  // Lift with its push requirement, coverage and thickness on: every input
+  // of the choice counts. The scoring, taken between iterations, must give
+  // the next scene exactly the maps observe() gives it, and stay as it was
+  // while the explorer learns on.
+  for (bool bootstrap : {false, true}) {
+    std::vector<Requirement> requirements;
+    requirements.push_back({"push", push_on_every_third()});
+    AffordanceSpec lift = lift_requiring_push();
+    lift.bootstrap.min_per_class = bootstrap ? 50 : 0;
+    lift.bootstrap.choice = BootstrapChoice::required;
+    ExplorationOptions e;
+    e.coverage = Coverage{0.5, 1.0, 0.1};
+    e.max_thickness = 0.01;
+    Explorer explorer(lift, e, classifier(), 2, with_thickness({6, 7}), std::make_unique<ScriptedDetector>(),
+                      std::move(requirements), 4);
+    run(explorer, 20);
+    const Scoring scoring = explorer.scoring();
+    EXPECT_EQ(scoring.samples(), 20u);
+    EXPECT_EQ(scoring.spec().name, "lift");
+    ASSERT_EQ(scoring.requirements().size(), 1u);
+    explorer.observe(observation(100.5));
+    const Scoring::Maps maps = scoring.score(explorer.scene());
+    EXPECT_EQ(maps.relevance, explorer.relevance()) << bootstrap;  // bit for bit
+    EXPECT_EQ(maps.choice, explorer.choice_distribution()) << bootstrap;
+    EXPECT_EQ(maps.choice[6], 0.0);  // thick
+    ASSERT_EQ(maps.required.size(), 1u);
+    EXPECT_EQ(maps.required[0], push_on_every_third().evaluate(explorer.scene().features).probability);
+    // Detached: the explorer learns on, the scoring does not.
+    const Scene scene = explorer.scene();
+    ASSERT_TRUE(explorer.next_action());
+    ASSERT_TRUE(explorer.outcome(core::Outcome{}, observation(101.5)));
+    run(explorer, 10, 200);
+    EXPECT_EQ(scoring.score(scene).relevance, maps.relevance);
+    EXPECT_NE(explorer.scoring().score(scene).relevance, maps.relevance);
+  }
+  // A scene of another dimension is refused, by name.
+  Explorer explorer = make();
+  core::Observation o = observation(0);
+  Scene wrong = describe_scripted(o);
+  wrong.features = Eigen::MatrixXf::Zero(3, static_cast<Eigen::Index>(wrong.size()));
+  try {
+    explorer.scoring().score(wrong);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the model expects 2 values"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Explorer, MaxThicknessIsReadAndChecked) {
   EXPECT_DOUBLE_EQ(exploration_from_json(nlohmann::json::parse(R"({"max_thickness": 0.01})")).max_thickness, 0.01);
   EXPECT_EQ(to_json(ExplorationOptions{})["max_thickness"], 0.0);

@@ -1,0 +1,115 @@
+#include "engine/explore/scoring.h"
+
+#include <cmath>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
+
+#include "engine/core/error.h"
+#include "engine/explore/choice.h"
+
+namespace affmap::engine::explore {
+
+SceneScores score_scene(const Scene& scene, const cmm::Model& model, const std::vector<Requirement>& requirements,
+                        const ChoiceRule& rule, const std::vector<Eigen::Vector3f>& visited) {
+  const auto n = static_cast<Eigen::Index>(scene.size());
+  SceneScores out;
+  Eigen::VectorXd required = Eigen::VectorXd::Ones(n);
+  for (const Requirement& r : requirements) {
+    out.required.push_back(r.model.evaluate(scene.features).probability);
+    required.array() *= out.required.back().array();
+  }
+  const cmm::Scores scores = model.evaluate(scene.features);
+  out.relevance = scores.probability.cwiseProduct(required);
+  if (rule.strategy == Strategy::random) {
+    // A composite affordance's baseline draws among what its requirements
+    // afford, as the CMM's choice is filtered: only the choice differs.
+    out.choice_weights = requirements.empty() ? Eigen::VectorXd::Ones(n) : required;
+  } else if (rule.bootstrap) {
+    out.choice_weights = rule.bootstrap_choice == BootstrapChoice::uniform ? Eigen::VectorXd::Ones(n) : required;
+  } else {
+    out.choice_weights = scores.choice_weight.cwiseProduct(required);
+    if (rule.coverage.on()) {
+      std::vector<Eigen::Vector3f> centres;
+      centres.reserve(scene.size());
+      for (const core::Segment& s : scene.segmentation.segments) centres.push_back(s.centroid);
+      out.choice_weights = covered(out.choice_weights, centres, visited, rule.coverage);
+    }
+  }
+  return out;
+}
+
+std::vector<bool> surfaces(const Scene& scene, double max_thickness) {
+  std::vector<bool> all(scene.size(), true);
+  if (max_thickness <= 0.0) return all;
+  const core::Cloud& cloud = scene.observation.cloud;
+  std::vector<bool> allowed(scene.size(), true);
+  bool any = false;
+  for (std::size_t k = 0; k < scene.size(); ++k) {
+    const core::Segment& s = scene.segmentation.segments[k];
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+    std::size_t n = 0;
+    for (std::uint32_t i : s.point_indices) {
+      if (i >= cloud.size() || !cloud.points[i].valid()) continue;
+      const Eigen::Vector3d p(cloud.points[i].x, cloud.points[i].y, cloud.points[i].z);
+      mean += p;
+      second += p * p.transpose();
+      ++n;
+    }
+    if (n >= 3) {
+      mean /= static_cast<double>(n);
+      const Eigen::Matrix3d covariance = second / static_cast<double>(n) - mean * mean.transpose();
+      const double smallest =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance, Eigen::EigenvaluesOnly).eigenvalues()[0];
+      allowed[k] = std::sqrt(std::max(smallest, 0.0)) <= max_thickness;
+    }
+    any = any || allowed[k];
+  }
+  return any ? allowed : all;
+}
+
+Eigen::VectorXd choice_distribution(const Eigen::VectorXd& weights, const std::vector<bool>& allowed) {
+  Eigen::VectorXd d = weights;
+  for (std::size_t i = 0; i < allowed.size(); ++i) {
+    if (!allowed[i]) d[static_cast<Eigen::Index>(i)] = 0.0;
+  }
+  const double total = d.sum();
+  if (total > 0.0) return d / total;
+  // All weights zero: the draw is uniform over the allowed targets.
+  for (std::size_t i = 0; i < allowed.size(); ++i) d[static_cast<Eigen::Index>(i)] = allowed[i];
+  const double count = d.sum();
+  return count > 0.0 ? Eigen::VectorXd(d / count) : d;
+}
+
+Scoring::Scoring(AffordanceSpec spec, ExplorationOptions exploration, cmm::Model model,
+                 std::vector<Requirement> requirements, bool bootstrap, std::vector<Eigen::Vector3f> visited)
+    : spec_(std::move(spec)),
+      exploration_(exploration),
+      model_(std::move(model)),
+      requirements_(std::move(requirements)),
+      visited_(std::move(visited)) {
+  rule_.strategy = exploration_.strategy;
+  rule_.bootstrap = bootstrap;
+  rule_.bootstrap_choice = spec_.bootstrap.choice;
+  rule_.coverage = exploration_.coverage;
+}
+
+Scoring::Maps Scoring::score(const Scene& scene) const {
+  if (static_cast<std::size_t>(scene.features.rows()) != model_.dimension() ||
+      static_cast<std::size_t>(scene.features.cols()) != scene.size()) {
+    throw Error("the scene has " + std::to_string(scene.features.cols()) + " features of " +
+                std::to_string(scene.features.rows()) + " values for " + std::to_string(scene.size()) +
+                " segments; the model expects " + std::to_string(model_.dimension()) + " values");
+  }
+  SceneScores scores = score_scene(scene, model_, requirements_, rule_, visited_);
+  Maps out;
+  out.choice = choice_distribution(scores.choice_weights, surfaces(scene, exploration_.max_thickness));
+  out.relevance = std::move(scores.relevance);
+  out.required = std::move(scores.required);
+  return out;
+}
+
+std::size_t Scoring::samples() const { return model_.sample_count(); }
+
+}  // namespace affmap::engine::explore

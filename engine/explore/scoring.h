@@ -1,0 +1,97 @@
+#pragma once
+/// @file
+/// How a scene is scored: the relevance map and the choice distribution
+/// (DESIGN.md steps 4–5). The Explorer scores its own scene with these
+/// functions; a Scoring is the same rule detached from the explorer, taken
+/// between iterations, that scores any other scene as the explorer would if
+/// it observed it then (the server's live relevance map between actions).
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/cmm/model.h"
+#include "engine/explore/affordance_spec.h"
+#include "engine/explore/exploration_options.h"
+#include "engine/explore/scene.h"
+
+namespace affmap::engine::explore {
+
+/// A required affordance (composite affordances): its name and the model
+/// that scores it, e.g. the push model of a finished push run for lift.
+struct Requirement {
+  std::string name;
+  cmm::Model model;
+};
+
+/// What decides the choice weights besides the models.
+struct ChoiceRule {
+  Strategy strategy = Strategy::cmm;
+  /// The scene is scored during the bootstrap phase...
+  bool bootstrap = false;
+  /// ...which draws this way.
+  BootstrapChoice bootstrap_choice = BootstrapChoice::uniform;
+  Coverage coverage;
+};
+
+/// A scene's scores, one value per supervoxel.
+struct SceneScores {
+  /// P(affordance | x) times the requirements' probabilities.
+  Eigen::VectorXd relevance;
+  /// The choice weights before any supervoxel is excluded.
+  Eigen::VectorXd choice_weights;
+  /// Each requirement's probability, in the requirements' order.
+  std::vector<Eigen::VectorXd> required;
+};
+
+/// Scores a scene's features.
+/// @param visited targets acted on so far (coverage), the scene's frame
+SceneScores score_scene(const Scene& scene, const cmm::Model& model, const std::vector<Requirement>& requirements,
+                        const ChoiceRule& rule, const std::vector<Eigen::Vector3f>& visited);
+
+/// Which supervoxels may be chosen by thickness (ExplorationOptions::
+/// max_thickness; all when it is 0, or when none would be left).
+std::vector<bool> surfaces(const Scene& scene, double max_thickness);
+
+/// The choice distribution: the weights over the allowed supervoxels,
+/// summing to 1 (uniform over them when every allowed weight is 0; all zero
+/// when nothing is allowed).
+Eigen::VectorXd choice_distribution(const Eigen::VectorXd& weights, const std::vector<bool>& allowed);
+
+/// An explorer's scoring as of when it was taken (Explorer::scoring()): its
+/// classifier and requirements, the choice rule it would apply to a scene
+/// observed now, the places acted on. Immutable, so it may be used on any
+/// thread while the explorer goes on; what it returns never reaches the
+/// explorer.
+class Scoring {
+ public:
+  Scoring(AffordanceSpec spec, ExplorationOptions exploration, cmm::Model model,
+          std::vector<Requirement> requirements, bool bootstrap, std::vector<Eigen::Vector3f> visited);
+
+  /// The maps of a scene: what Explorer::relevance() and
+  /// Explorer::choice_distribution() would be had the explorer observed it
+  /// (no target found unreachable in it yet).
+  struct Maps {
+    Eigen::VectorXd relevance, choice;
+    /// Each requirement's probability, in requirements()' order.
+    std::vector<Eigen::VectorXd> required;
+  };
+  /// @throw affmap::Error when the scene's features do not have the model's dimension
+  Maps score(const Scene& scene) const;
+
+  const AffordanceSpec& spec() const { return spec_; }
+  const std::vector<Requirement>& requirements() const { return requirements_; }
+  /// Samples the classifier had learnt from when this was taken.
+  std::size_t samples() const;
+
+ private:
+  AffordanceSpec spec_;
+  ExplorationOptions exploration_;
+  cmm::Model model_;
+  std::vector<Requirement> requirements_;
+  ChoiceRule rule_;
+  std::vector<Eigen::Vector3f> visited_;
+};
+
+}  // namespace affmap::engine::explore
