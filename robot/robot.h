@@ -4,7 +4,9 @@
 /// Adapters: robot/sim (the built-in simulator), robot/ros (a PR2 over
 /// ROS1), robot/replay (recorded scenes).
 
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -38,6 +40,30 @@ class Robot {
   virtual bool wait(double seconds) {
     (void)seconds;
     return false;
+  }
+
+  /// A view of the scene the sensors delivered on their own, between the
+  /// run's observations (a camera's stream): for a live map only, never
+  /// learnt from (the run learns from observe()'s).
+  struct View {
+    /// Increases with every view the robot received (1 for the first).
+    std::uint64_t sequence = 0;
+    /// The cloud in the camera frame (no labels); no image.
+    core::Observation observation;
+  };
+
+  /// Whether this robot delivers views between observations (next_view()).
+  virtual bool streams_views() const { return false; }
+
+  /// The newest view received after the one numbered `after` (0: any),
+  /// waiting up to `timeout_seconds` for one. Called from another thread
+  /// than observe() and execute(), while they run.
+  /// @return nullopt when none came in time or the robot streams none
+  /// @throw affmap::Error when the view cannot be read (naming why)
+  virtual std::optional<View> next_view(std::uint64_t after, double timeout_seconds) {
+    (void)after;
+    (void)timeout_seconds;
+    return std::nullopt;
   }
 
   /// A short human-readable name ("sim", "ros", "replay").

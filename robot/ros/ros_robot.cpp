@@ -1,5 +1,6 @@
 #include "robot/ros/ros_robot.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -237,6 +238,32 @@ core::Observation RosRobot::observe() {
   i.have_observation = true;
   i.observed_pub.publish(cloud->header);
   return observation;
+}
+
+std::optional<Robot::View> RosRobot::next_view(std::uint64_t after, double timeout_seconds) {
+  Impl& i = *impl_;
+  sensor_msgs::PointCloud2ConstPtr cloud;
+  sensor_msgs::JointStateConstPtr joints;
+  View view;
+  {
+    std::unique_lock<std::mutex> lock(i.mutex);
+    const auto newer = [&] { return i.cloud && i.stats.clouds_received > after; };
+    if (!i.fresh.wait_for(lock, std::chrono::duration<double>(std::max(0.0, timeout_seconds)), newer)) {
+      return std::nullopt;
+    }
+    cloud = i.cloud;
+    joints = i.joints;
+    view.sequence = i.stats.clouds_received;
+  }
+  try {
+    view.observation.cloud = cloud_from_message(*cloud);
+  } catch (const Error& e) {
+    throw Error("cloud on " + options_.cloud_topic + " rejected: " + e.what());
+  }
+  view.observation.cloud.labels.clear();
+  if (joints) view.observation.gripper_opening = joint_position(*joints, options_.gripper_joint);
+  view.observation.stamp = cloud->header.stamp.toSec();
+  return view;
 }
 
 core::Outcome RosRobot::execute(const core::Action& action) {

@@ -17,7 +17,7 @@ namespace affmap::robot::ros {
 /// the ROS callbacks run on the robot's own spinner thread and only replace
 /// the latest message of each topic (one cloud, one image, one joint state
 /// are held at most: a slow run skips clouds, it never queues them);
-/// cancel() and stats() may be called from any thread.
+/// cancel(), next_view() and stats() may be called from any thread.
 class RosRobot final : public Robot {
  public:
   /// Starts the node (ros_node.h), subscribes and connects the action client.
@@ -43,6 +43,14 @@ class RosRobot final : public Robot {
   /// @throw affmap::Error when no action server appears within server_timeout,
   ///        or when execute() comes before any observe()
   core::Outcome execute(const core::Action& action) override;
+
+  /// The camera's stream: every cloud on cloud_topic is a view.
+  bool streams_views() const override { return true; }
+  /// The latest cloud received after view `after` (its sequence number is
+  /// the count of clouds received), converted on the calling thread; the
+  /// gripper opening of the latest joint state, if any.
+  /// @throw affmap::Error when the cloud is rejected (naming the field)
+  std::optional<View> next_view(std::uint64_t after, double timeout_seconds) override;
 
   std::string name() const override { return "ros"; }
   /// Sleeps `seconds` of wall time (the robot holds still; the next

@@ -85,7 +85,7 @@ std::optional<IterationReport> Run::step() {
     }
     for (RunListener* listener : listeners_) listener->on_action(*action, *explorer_);
     auto start = Clock::now();
-    const core::Outcome outcome = robot_->execute(*action);
+    const core::Outcome outcome = execute(*action);
     execute_ms_ += ms_since(start);
     if (outcome.status == core::OutcomeStatus::unreachable) {
       ++unreachable_;
@@ -100,6 +100,32 @@ std::optional<IterationReport> Run::step() {
     if (!interaction) return std::nullopt;  // awaiting an operator's label
     return complete(*interaction);
   }
+}
+
+namespace {
+
+/// Tells the listeners that the thread waits for the robot, and that it is
+/// back (on_robot does not throw: it is called from a destructor too).
+struct RobotTime {
+  const std::vector<RunListener*>& listeners;
+  explicit RobotTime(const std::vector<RunListener*>& l) : listeners(l) {
+    for (RunListener* listener : listeners) listener->on_robot(true);
+  }
+  ~RobotTime() {
+    for (RunListener* listener : listeners) listener->on_robot(false);
+  }
+};
+
+}  // namespace
+
+core::Outcome Run::execute(const core::Action& action) {
+  const RobotTime robot_time(listeners_);
+  return robot_->execute(action);
+}
+
+bool Run::wait(double seconds) {
+  const RobotTime robot_time(listeners_);
+  return robot_->wait(seconds);
 }
 
 void Run::start_truth(const core::Cloud& cloud) {
@@ -122,7 +148,7 @@ void Run::finish_truth() {
 core::Observation Run::awaited(core::Observation observation) {
   double waited = 0.0;
   while (const std::optional<engine::explore::Wait> wait = explorer_->wait_before(observation)) {
-    if (waited + wait->step_seconds > wait->max_seconds + 1e-9 || !robot_->wait(wait->step_seconds)) break;
+    if (waited + wait->step_seconds > wait->max_seconds + 1e-9 || !this->wait(wait->step_seconds)) break;
     waited += wait->step_seconds;
     observation = robot_->observe();
   }

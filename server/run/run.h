@@ -80,6 +80,10 @@ class RunListener {
   /// target tried: an unreachable one is followed by another choice).
   virtual void on_action(const core::Action& /*action*/, const engine::explore::Explorer& /*explorer*/) {}
   virtual void on_iteration(const IterationReport& report, const engine::explore::Explorer& explorer) = 0;
+  /// The run's thread waits for the robot (`waiting` true: an execute() or
+  /// a wait() begins; false: it returned): the run computes nothing
+  /// meanwhile. Called on the run's thread; must not throw.
+  virtual void on_robot(bool waiting) { (void)waiting; }
 };
 
 struct RunLimits {
@@ -139,6 +143,9 @@ class Run {
   /// while the explorer describes it (nothing changes the world until the
   /// robot is called again; finish_truth() comes before that).
   void start_truth(const core::Cloud& cloud);
+  /// The robot's execute() / wait(), the listeners told around it.
+  core::Outcome execute(const core::Action& action);
+  bool wait(double seconds);
   /// Waits for start_truth's work into scene_truth_ and scene_objects_.
   /// @throw what the truth or the object source threw
   void finish_truth();

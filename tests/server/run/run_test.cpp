@@ -141,6 +141,22 @@ class Recorder final : public RunListener {
   }
 };
 
+/// Which robot calls the run's thread waited in, as its listeners hear it.
+class RobotTimeRecorder final : public RunListener {
+ public:
+  explicit RobotTimeRecorder(const FakeRobot& robot) : robot_(robot) {}
+  std::vector<std::string> calls;
+  void on_iteration(const IterationReport&, const engine::explore::Explorer&) override { calls.push_back("iteration"); }
+  void on_robot(bool waiting) override {
+    // Told before the call (the robot has not counted it yet) and after.
+    calls.push_back(std::string(waiting ? "begin" : "end") + " e" + std::to_string(robot_.executions) + " w" +
+                    std::to_string(static_cast<int>(robot_.waited)));
+  }
+
+ private:
+  const FakeRobot& robot_;
+};
+
 TEST(Run, StepsObserveActObserveAndTellListenersInOrder) {
   Fixture f = make();
   Recorder recorder;
@@ -338,6 +354,23 @@ TEST(CsvOutputs, AResumedRunKeepsTheLayoutOfFilesWrittenBeforeTruthMs) {
   ASSERT_EQ(metrics.size(), 3u);
   EXPECT_EQ(metrics[0], old_header);
   EXPECT_EQ(std::count(metrics[2].begin(), metrics[2].end(), ','), std::count(old_header.begin(), old_header.end(), ','));
+}
+
+}  // namespace
+}  // namespace affmap::server
+
+namespace affmap::server {
+namespace {
+
+TEST(Run, TellsItsListenersWhenItsThreadWaitsForTheRobot) {
+  // The detector awaits observation 3: two waits, then the action.
+  Fixture f = make(std::make_unique<AwaitingDetector>(3.0));
+  RobotTimeRecorder recorder(*f.robot);
+  f.run->add_listener(&recorder);
+  ASSERT_TRUE(f.run->step());
+  const std::vector<std::string> expected{"begin e0 w0", "end e0 w1", "begin e0 w1", "end e0 w2",
+                                          "begin e0 w2", "end e1 w2", "iteration"};
+  EXPECT_EQ(recorder.calls, expected);
 }
 
 }  // namespace
