@@ -76,6 +76,7 @@ affmap_server_folder(live
     live/map_frame.cpp
     live/records_json.cpp
     live/run_manager.cpp
+    live/live_map.cpp
     live/run_worker.cpp
     live/rviz_maps.cpp
   LINKS affmap_server_run)

@@ -32,6 +32,7 @@ struct ServeArgs {
   double label_timeout = 0;
   double idle_timeout = 20;
   double owner_check = 5;
+  double live_map_hz = 30;
 };
 
 std::string generated_token() {
@@ -61,6 +62,7 @@ void serve(const ServeArgs& args) {
   for (const std::string& dir : args.data) manager_options.data_roots.emplace_back(dir);
   manager_options.label_timeout_s = args.label_timeout;
   manager_options.owner_check_s = args.owner_check;
+  manager_options.live_map.max_hz = args.live_map_hz;
   manager_options.code_version = std::string(kVersion) + " (" + kRevision + ")";
 
   net::ServerOptions options;
@@ -117,6 +119,20 @@ void add_serve_command(CLI::App& app) {
                   "alive (0: only when runs are listed or resumed)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 86400.0));
+  cmd->add_option("--live-map-hz", args->live_map_hz,
+                  "the live relevance map between actions, for robots that stream their camera (ros): views "
+                  "scored per second at most (0: off)")
+      ->capture_default_str()
+      ->check([](const std::string& text) {
+        try {
+          live::LiveMapOptions o;
+          o.max_hz = std::stod(text);
+          o.validate();
+          return std::string();
+        } catch (const std::exception& e) {
+          return std::string(e.what());
+        }
+      });
   cmd->add_option("--idle-timeout", args->idle_timeout,
                   "seconds of WebSocket silence before a client is dropped (pinged at half)")
       ->capture_default_str()

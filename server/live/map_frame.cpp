@@ -216,7 +216,19 @@ std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64
                                                     const std::optional<core::Action>& target,
                                                     const std::vector<ExtraLayer>& extra,
                                                     const MapSource* previous) {
-  const engine::explore::Scene& scene = explorer.scene();
+  ScoredScene scored{explorer.scene(), explorer.relevance(), explorer.choice_distribution(), explorer.spec().name,
+                     explorer.spec().colour, false};
+  return capture(run, iteration, scored, target ? std::optional<Eigen::Vector3f>(target->target) : std::nullopt,
+                 target ? static_cast<std::int32_t>(target->segment_id) : -1, extra, previous);
+}
+
+std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64_t iteration,
+                                                    const ScoredScene& scored,
+                                                    const std::optional<Eigen::Vector3f>& target,
+                                                    std::int32_t target_segment,
+                                                    const std::vector<ExtraLayer>& extra,
+                                                    const MapSource* previous) {
+  const engine::explore::Scene& scene = scored.scene;
   const core::Cloud& cloud = scene.observation.cloud;
   if (cloud.empty()) return nullptr;
   auto source = std::make_shared<MapSource>();
@@ -224,6 +236,7 @@ std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64
   m.run_ = run;
   m.iteration_ = iteration;
   m.sequence_ = previous ? previous->sequence_ + 1 : 1;
+  m.live_ = scored.live;
 
   auto geometry = std::make_shared<MapScene>();
   MapScene& g = *geometry;
@@ -268,8 +281,8 @@ std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64
     m.scene_ = std::move(geometry);
   }
 
-  const Eigen::VectorXd& relevance = explorer.relevance();
-  const Eigen::VectorXd choice = explorer.choice_distribution();
+  const Eigen::VectorXd& relevance = scored.relevance;
+  const Eigen::VectorXd& choice = scored.choice;
   m.relevance_.assign(segments, 0.0f);
   m.choice_.assign(segments, 0.0f);
   for (std::size_t k = 0; k < segments; ++k) {
@@ -287,11 +300,11 @@ std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64
         layers.push_back({e.name, e.weights.cwiseMax(0.0f).cwiseMin(1.0f), e.colour});
       }
     }
-    layers.push_back({explorer.spec().name,
+    layers.push_back({scored.affordance,
                       Eigen::Map<const Eigen::VectorXf>(m.relevance_.data(), segments)
                           .cwiseMax(0.0f)
                           .cwiseMin(1.0f),
-                      explorer.spec().colour});
+                      scored.colour});
     const engine::perception::AffordancesMap map =
         engine::perception::merge(layers, engine::perception::AffordancesMapOptions{});
     for (std::size_t k = 0; k < segments; ++k) {
@@ -301,8 +314,8 @@ std::shared_ptr<const MapSource> MapSource::capture(std::int64_t run, std::int64
   }
 
   if (target) {
-    m.target_segment_ = static_cast<std::int32_t>(target->segment_id);
-    m.target_point_ = target->target;
+    m.target_segment_ = target_segment;
+    m.target_point_ = *target;
   } else {
     m.target_point_.setConstant(std::numeric_limits<float>::quiet_NaN());
   }
@@ -364,7 +377,7 @@ std::shared_ptr<const std::string> MapSource::frame(MapStream stream) const {
   std::string& f = *out;
   std::memcpy(f.data(), "AFV2", 4);
   put<std::uint8_t>(f, 4, static_cast<std::uint8_t>(stream));
-  put<std::uint8_t>(f, 5, 0);
+  put<std::uint8_t>(f, 5, live_ ? kValuesLive : 0);
   put<std::uint16_t>(f, 6, static_cast<std::uint16_t>(kValueHeaderBytes));
   put<std::int64_t>(f, 8, run_);
   put<std::int64_t>(f, 16, iteration_);
@@ -400,8 +413,8 @@ nlohmann::json MapSource::to_json(MapStream stream) const {
     }
   }
   nlohmann::json target = nullptr;
-  if (target_segment_ >= 0) {
-    target = {{"segment", target_segment_},
+  if (!std::isnan(target_point_.x())) {
+    target = {{"segment", target_segment_ >= 0 ? nlohmann::json(target_segment_) : nlohmann::json()},
               {"point", {target_point_.x(), target_point_.y(), target_point_.z()}}};
   }
   return {{"run", run_},
@@ -409,6 +422,7 @@ nlohmann::json MapSource::to_json(MapStream stream) const {
           {"scene", std::to_string(scene_->id())},
           {"stream", to_string(stream)},
           {"sequence", sequence_},
+          {"live", live_},
           {"max_value", stream == MapStream::choice ? choice_max_ : 1.0f},
           {"published_ms", published_ms_},
           {"target", target},

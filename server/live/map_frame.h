@@ -9,6 +9,7 @@
 /// per point budget, a value frame once per stream.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -27,6 +28,7 @@
 
 namespace affmap::engine::explore {
 class Explorer;
+struct Scene;
 }
 
 namespace affmap::server::live {
@@ -53,6 +55,9 @@ inline constexpr std::uint8_t kSceneDecimated = 1;     ///< every k-th point
 inline constexpr std::uint8_t kSceneSegments16 = 2;    ///< supervoxel ids uint16 (0xFFFF: none)
 inline constexpr std::uint8_t kScenePixelBitmap = 4;   ///< the points' pixels as a bitmap
 
+/// Flags of a value frame (byte 5).
+inline constexpr std::uint8_t kValuesLive = 1;  ///< a view scored between actions, not acted on
+
 /// The layout of a scene frame of n points: positions uint16 ×3 at the
 /// header's end, colours uint8 ×3, then (from a multiple of 4) the
 /// supervoxel ids, uint16 or uint32 each, then (from a multiple of 4) for an
@@ -73,6 +78,19 @@ struct ExtraLayer {
   std::string name;
   core::Rgb colour;
   Eigen::VectorXf weights;
+};
+
+/// A scene and its maps, scored by an explorer or apart from it (a live
+/// view: engine::explore::Scoring). The vectors have one value per
+/// supervoxel of the scene.
+struct ScoredScene {
+  const engine::explore::Scene& scene;
+  const Eigen::VectorXd& relevance;
+  const Eigen::VectorXd& choice;
+  std::string affordance;
+  core::Rgb colour;
+  /// A view scored between actions (value frames flag it), not the scene acted on.
+  bool live = false;
 };
 
 /// The valid points of one observed cloud: where they are, their camera
@@ -135,8 +153,22 @@ class MapSource {
                                                   const std::vector<ExtraLayer>& extra,
                                                   const MapSource* previous = nullptr);
 
+  /// Captures a scene scored elsewhere.
+  /// @param target where the robot acts (or is about to), if anywhere
+  /// @param target_segment its supervoxel in this scene, -1 for none (a live
+  ///        view's supervoxels are not the scene's acted on)
+  /// @return nullptr when the scene has no points
+  static std::shared_ptr<const MapSource> capture(std::int64_t run, std::int64_t iteration,
+                                                  const ScoredScene& scored,
+                                                  const std::optional<Eigen::Vector3f>& target,
+                                                  std::int32_t target_segment,
+                                                  const std::vector<ExtraLayer>& extra,
+                                                  const MapSource* previous = nullptr);
+
   std::int64_t run() const { return run_; }
   std::int64_t iteration() const { return iteration_; }
+  /// A view scored between actions (the live relevance map).
+  bool live() const { return live_; }
   /// This run's captures are numbered from 1 in the server's life: a client
   /// that sees a gap in a stream skipped maps.
   std::uint32_t sequence() const { return sequence_; }
@@ -166,7 +198,7 @@ class MapSource {
   const std::string& frame_id() const { return scene_->frame_id(); }
   /// The chosen target, if any.
   std::optional<Eigen::Vector3f> target() const {
-    if (target_segment_ < 0) return std::nullopt;
+    if (std::isnan(target_point_.x())) return std::nullopt;
     return target_point_;
   }
 
@@ -183,6 +215,7 @@ class MapSource {
 
   std::int64_t run_ = 0, iteration_ = 0;
   std::uint32_t sequence_ = 1;
+  bool live_ = false;
   std::shared_ptr<const MapScene> scene_;
   std::int32_t target_segment_ = -1;
   /// Low 32 bits of the Unix time in ms at capture (latency measurements).

@@ -50,6 +50,7 @@ nlohmann::json affordance_layers(const nlohmann::json& stored) {
 // ---- construction ------------------------------------------------------------
 
 RunManager::RunManager(ManagerOptions options, Hub& hub) : options_(std::move(options)), hub_(hub) {
+  options_.live_map.validate();
   options_.data_roots = resolved_data_roots(
       options_.data_roots.empty() ? default_data_roots(options_.db_path) : options_.data_roots);
   writer_ = db::Store::open(options_.db_path);

@@ -30,6 +30,7 @@
 #include "db/store.h"
 #include "engine/core/label.h"
 #include "server/live/hub.h"
+#include "server/live/live_map.h"
 #include "server/live/map_frame.h"
 #include "server/run/robot_factory.h"
 
@@ -72,6 +73,9 @@ struct ManagerOptions {
   /// `running` and no worker of this server drives (0: only when listed or
   /// resumed).
   double owner_check_s = 5;
+  /// The live relevance map between actions of runs whose robot streams
+  /// views (over ROS): views scored per second at most, 0 off.
+  LiveMapOptions live_map;
   /// affmap version and revision, kept with each run.
   std::string code_version;
 };

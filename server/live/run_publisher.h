@@ -2,10 +2,11 @@
 /// @file
 /// What a live run shows while it runs: after every choice and iteration,
 /// its maps (to the hub's subscribers and, over ROS, to RViz), its metrics,
-/// summary and new events. Part of the run manager (server/live only); the
+/// summary and new events; between them, the views its live map scored. Part of the run manager (server/live only); the
 /// worker attaches it after the store's listener.
 
 #include <map>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "engine/explore/explorer.h"
 #include "server/live/run_manager.h"
 #include "server/live/run_manager_parts.h"
+#include "server/live/live_map.h"
 #include "server/live/rviz_maps.h"
 #include "server/run/store_listener.h"
 
@@ -59,34 +61,73 @@ class RunManager::Publisher final : public RunListener {
   void publish_maps(std::int64_t iteration, const core::Action& action,
                     const engine::explore::Explorer& explorer) {
     const std::vector<ExtraLayer> layers = requirement_layers(requirements_, explorer, colours_);
-    std::shared_ptr<const MapSource> previous;
+    std::shared_ptr<const MapSource> maps;
     {
-      std::lock_guard<std::mutex> lock(manager_.mutex_);
-      previous = manager_.entry_locked(id_).maps;
+      std::lock_guard<std::mutex> publishing(publish_mutex_);
+      // The same cloud as the last capture shares its scene: subscribers get
+      // the geometry once per observed cloud, the values at every capture.
+      maps = MapSource::capture(id_, iteration, explorer, action, layers, latest().get());
+      if (!maps) return;
+      record(maps, nlohmann::json{{"iteration", iteration},
+                                  {"target", {action.target.x(), action.target.y(), action.target.z()}},
+                                  {"normal", {action.normal.x(), action.normal.y(), action.normal.z()}},
+                                  {"segment", action.segment_id},
+                                  {"primitive", core::to_string(action.primitive)},
+                                  {"arm", core::to_string(action.arm)}});
     }
-    // The same cloud as the last capture shares its scene: subscribers get
-    // the geometry once per observed cloud, the values at every capture.
-    auto maps = MapSource::capture(id_, iteration, explorer, action, layers, previous.get());
-    if (!maps) return;
-    if (rviz_) {
-      try {
-        rviz_->publish(*maps);
-      } catch (const Error& e) {
-        spdlog::warn("run {}: maps for RViz not published: {}", id_, e.what());
-      }
+    to_rviz(*maps);
+  }
+
+ public:
+  /// A view scored by the run's live map (its own thread): published as the
+  /// run's newest maps, flagged live.
+  void publish_live(const LiveFrame& frame) {
+    std::vector<ExtraLayer> layers;
+    const auto& requirements = frame.scoring.requirements();
+    for (std::size_t r = 0; r < requirements.size() && r < frame.maps.required.size(); ++r) {
+      layers.push_back({requirements[r].name, r < colours_.size() ? colours_[r] : core::Rgb{245, 130, 48},
+                        frame.maps.required[r].cast<float>()});
     }
+    const ScoredScene scored{frame.scene, frame.maps.relevance, frame.maps.choice, frame.scoring.spec().name,
+                             frame.scoring.spec().colour, true};
+    std::shared_ptr<const MapSource> maps;
+    {
+      std::lock_guard<std::mutex> publishing(publish_mutex_);
+      maps = MapSource::capture(id_, frame.iteration, scored, frame.target, -1, layers, latest().get());
+      if (!maps) return;
+      record(maps, std::nullopt);
+    }
+    to_rviz(*maps);
+  }
+
+ private:
+  /// The run's newest capture (numbers the next).
+  std::shared_ptr<const MapSource> latest() const {
+    std::lock_guard<std::mutex> lock(manager_.mutex_);
+    return manager_.entry_locked(id_).maps;
+  }
+
+  /// Makes `maps` the run's newest (with the action it shows, if new) and
+  /// sends it to the subscribers. Under publish_mutex_.
+  void record(const std::shared_ptr<const MapSource>& maps, std::optional<nlohmann::json> action) {
     {
       std::lock_guard<std::mutex> lock(manager_.mutex_);
       Entry& e = manager_.entry_locked(id_);
       e.maps = maps;
-      e.last_action = {{"iteration", iteration},
-                       {"target", {action.target.x(), action.target.y(), action.target.z()}},
-                       {"normal", {action.normal.x(), action.normal.y(), action.normal.z()}},
-                       {"segment", action.segment_id},
-                       {"primitive", core::to_string(action.primitive)},
-                       {"arm", core::to_string(action.arm)}};
+      if (action) e.last_action = std::move(*action);
     }
     manager_.hub_.maps(id_, maps);
+  }
+
+  /// RViz's copy (outside publish_mutex_: the run's thread never waits for
+  /// the live map's conversion to ROS messages).
+  void to_rviz(const MapSource& maps) {
+    if (!rviz_) return;
+    try {
+      rviz_->publish(maps);
+    } catch (const Error& e) {
+      spdlog::warn("run {}: maps for RViz not published: {}", id_, e.what());
+    }
   }
 
   RunManager& manager_;
@@ -95,6 +136,9 @@ class RunManager::Publisher final : public RunListener {
   std::vector<engine::explore::Requirement> requirements_;
   std::vector<core::Rgb> colours_;
   RvizMaps* rviz_;
+  /// Orders the captures of the run's thread and of its live map: each is
+  /// numbered after the one before and reaches the subscribers in that order.
+  std::mutex publish_mutex_;
 };
 
 }  // namespace affmap::server::live

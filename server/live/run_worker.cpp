@@ -7,7 +7,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include "engine/explore/perception_pipeline.h"
 #include "server/live/command_error.h"
+#include "server/live/live_map.h"
 #include "server/live/run_manager.h"
 #include "server/live/run_manager_parts.h"
 #include "server/live/run_publisher.h"
@@ -15,6 +17,26 @@
 #include "server/run/open_run.h"
 
 namespace affmap::server::live {
+namespace {
+
+/// The worker computes (an iteration, a command) while in scope: its live
+/// map starts no view meanwhile.
+class Computing {
+ public:
+  explicit Computing(LiveMap* live_map) : live_map_(live_map) {
+    if (live_map_) live_map_->busy(true);
+  }
+  ~Computing() {
+    if (live_map_) live_map_->busy(false);
+  }
+  Computing(const Computing&) = delete;
+  Computing& operator=(const Computing&) = delete;
+
+ private:
+  LiveMap* live_map_;
+};
+
+}  // namespace
 
 // ---- the worker ---------------------------------------------------------------------
 
@@ -42,7 +64,17 @@ void RunManager::work(std::shared_ptr<Live> live) {
       std::unique_ptr<RvizMaps> rviz = rviz_maps_for(opened.robot(), id, opened.requirements());
       Publisher publisher(*this, id, *store, opened.requirements(),
                           required_colours(opened.stored_config(), opened.requirements()), rviz.get());
-      opened.listen(store.get(), {&publisher});
+      // The live relevance map, where the robot streams views: its thread
+      // publishes through the publisher, so it is declared after it (and
+      // stopped before it goes).
+      std::unique_ptr<LiveMap> live_map;
+      if (options_.live_map.max_hz > 0 && run.robot().streams_views()) {
+        live_map = std::make_unique<LiveMap>(
+            id, run.robot(), engine::explore::make_describer(opened.config().perception), run.explorer(),
+            [&publisher](const LiveFrame& frame) { publisher.publish_live(frame); }, options_.live_map);
+      }
+      opened.listen(store.get(), {&publisher, live_map.get()});
+      if (live_map) live_map->busy(false);
       {
         std::lock_guard<std::mutex> lock(live->m);
         live->state = Live::State::running;
@@ -66,8 +98,10 @@ void RunManager::work(std::shared_ptr<Live> live) {
           lock.unlock();
           nlohmann::json result;
           std::exception_ptr error;
+          const Computing computing(live_map.get());
           try {
             result = command.apply(*store, run);
+            if (live_map) live_map->update(run.explorer());
           } catch (const CommandError&) {
             error = std::current_exception();
           } catch (const db::StoreError& e) {
@@ -164,6 +198,7 @@ void RunManager::work(std::shared_ptr<Live> live) {
         }
         lock.unlock();
         try {
+          const Computing computing(live_map.get());
           run.step();  // the listeners record and publish it
         } catch (const db::StoreError&) {
           throw;

@@ -54,12 +54,13 @@ function makeScene(points, { flags = 0, headerSize = 80, run = 3, iteration = 12
 }
 
 /** A value frame of `supervoxels` ({rgbw, value}). */
-function makeValues(supervoxels, { stream = 2, headerSize = 64, run = 3, iteration = 12, scene = '18446744073709551557',
-  targetSegment = 5, target = [0.1, -0.2, 0.9], max = 1, sequence = 7, captured = 4000000001 } = {}) {
+function makeValues(supervoxels, { stream = 2, flags = 0, headerSize = 64, run = 3, iteration = 12,
+  scene = '18446744073709551557', targetSegment = 5, target = [0.1, -0.2, 0.9], max = 1, sequence = 7,
+  captured = 4000000001 } = {}) {
   const n = supervoxels.length;
   const buffer = new ArrayBuffer(headerSize + 8 * n);
   const v = new DataView(buffer);
-  writeCommon(v, 'AFV2', { stream, headerSize, run, iteration, scene, n, captured });
+  writeCommon(v, 'AFV2', { stream, flags, headerSize, run, iteration, scene, n, captured });
   v.setInt32(40, targetSegment, true);
   (target || [NaN, NaN, NaN]).forEach((x, i) => v.setFloat32(44 + 4 * i, x, true));
   v.setFloat32(56, max, true);
@@ -117,6 +118,17 @@ test('a value frame decodes; composed on its scene it colours every point by its
   assert.equal(onScene.stream, 'scene');
   assert.equal(onScene.target, null);
   assert.deepEqual([...onScene.rgbw.slice(0, 4)], [90, 60, 30, 255]);
+});
+
+test('a live map (a view scored between actions) says so; its target may lie in no supervoxel', () => {
+  const scene = decodeFrame(makeScene(threePoints));
+  assert.equal(decodeFrame(makeValues(twoSupervoxels)).live, false);
+  const live = decodeFrame(makeValues(twoSupervoxels, { flags: 1, targetSegment: -1 }));
+  assert.equal(live.live, true);
+  const map = composeMap(scene, live);
+  assert.equal(map.live, true);
+  assert.equal(map.targetSegment, -1);
+  assert.deepEqual(map.target.map((x) => Math.round(x * 10) / 10), [0.1, -0.2, 0.9]);
 });
 
 test('a point whose supervoxel has no value is drawn as in none', () => {

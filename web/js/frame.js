@@ -54,6 +54,8 @@ export function decodeFrame(buffer) {
 }
 
 const SEGMENTS_16 = 2, PIXEL_BITMAP = 4;
+/** Value frame flag (byte 5): a view scored between actions. */
+const VALUES_LIVE = 1;
 
 function decodeScene(view, buffer) {
   if (buffer.byteLength < 80) throw new FrameError(`scene frame of ${buffer.byteLength} bytes is shorter than its header`);
@@ -134,6 +136,8 @@ function decodeValues(view, buffer) {
   return {
     ...f,
     kind: 'values',
+    // A view scored between actions (the live relevance map), not the scene acted on.
+    live: (view.getUint8(5) & VALUES_LIVE) !== 0,
     targetSegment: view.getInt32(40, true),
     target: Number.isNaN(targetX) ? null : [targetX, view.getFloat32(48, true), view.getFloat32(52, true)],
     maxValue: view.getFloat32(56, true),
@@ -176,6 +180,7 @@ export function composeMap(scene, values) {
     iteration: values.iteration,
     scene: scene.scene,
     sequence: values.sequence,
+    live: values.live,
     decimated: scene.decimated,
     n,
     totalPoints: scene.totalPoints,

@@ -323,9 +323,13 @@ export class RunPage {
   showInfo() {
     const f = this.lastShown;
     if (!f) return;
-    this.viewInfo.textContent = `${LAYERS[this.layer].label} of iteration ${f.iteration}: ${f.n.toLocaleString()} points` +
-      (f.decimated ? ` of ${f.totalPoints.toLocaleString()}` : '') +
-      (f.targetSegment >= 0 ? ` · target supervoxel ${f.targetSegment}` : ' · no target');
+    // A live map is the camera's newest view scored between actions; the
+    // others are the scene the robot acts on in that iteration.
+    const what = f.live ? `live view before iteration ${f.iteration}` : `iteration ${f.iteration}`;
+    const target = f.targetSegment >= 0 ? ` · target supervoxel ${f.targetSegment}`
+      : f.target ? ' · the robot acts at the marked target' : ' · no target';
+    this.viewInfo.textContent = `${LAYERS[this.layer].label} of ${what}: ${f.n.toLocaleString()} points` +
+      (f.decimated ? ` of ${f.totalPoints.toLocaleString()}` : '') + target;
     if (this.layer === 'choice' || this.layer === 'supervoxels') this.showLegend();
   }
 

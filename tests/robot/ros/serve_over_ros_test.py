@@ -1,10 +1,14 @@
 """affmap serve --robot ros against rosmaster + sim_pr2_node: a served run
-over ROS iterates; when the robot's node dies (camera silent, primitive
+over ROS iterates; paused, its live relevance map goes on scoring the
+camera's newest views (WebSocket value frames flagged live, and RViz's
+/affmap/relevance); when the robot's node dies (camera silent, primitive
 server gone) the run is paused (not failed, not crashed) with the robot's
 error; the robot stays its own while that run is
 live; once the camera is back, resume continues it and stop ends it.
 
     serve_over_ros_test.py AFFMAP SIM_PR2_NODE SOURCE_DIR"""
+import asyncio
+import json
 import os
 import sys
 import time
@@ -15,10 +19,49 @@ from ros_session import RosSession  # noqa: E402
 ROOT = sys.argv[3] if len(sys.argv) > 3 else "."
 sys.path.insert(0, os.path.join(ROOT, "tests", "server", "api"))
 try:
-    from affmap_server import Server, remove_temporary  # noqa: E402
+    from affmap_server import Server, parse_map, remove_temporary  # noqa: E402
 except ImportError as e:
     print("skipped: %s (python3-requests and python3-websockets: scripts/setup)" % e)
     sys.exit(77)
+
+
+async def live_frames(server, rid, seconds):
+    """The relevance value frames a subscriber gets in `seconds` (every one acknowledged)."""
+    frames = []
+    async with server.connect() as ws:
+        await ws.send(json.dumps({"op": "subscribe", "run": rid, "streams": ["relevance"], "max_points": 2000,
+                                  "map_window": 2}))
+        deadline = time.time() + seconds
+        while time.time() < deadline:
+            try:
+                raw = await asyncio.wait_for(ws.recv(), max(0.01, deadline - time.time()))
+            except asyncio.TimeoutError:
+                break
+            if isinstance(raw, bytes):
+                await ws.send(json.dumps({"op": "ack"}))
+                frame = parse_map(raw)
+                if frame["kind"] == "values":
+                    frames.append(frame)
+    return frames
+
+
+def check_live_map(server, ros, rid):
+    """Paused, the run's live map keeps scoring the newest views."""
+    r = server.post("/api/runs/%d/pause" % rid)
+    assert r.status_code in (200, 202), r.text
+    paused = server.wait_for(rid, lambda s: s["status"] == "paused", timeout=90, what="paused by the operator")
+    frames = asyncio.run(live_frames(server, rid, 6))
+    live = [f for f in frames if f["flags"] & 1]
+    # The camera streams at 10 Hz; describing a view takes ~0.1 s here.
+    assert len(live) >= 5, [(f["sequence"], f["flags"]) for f in frames]
+    sequences = [f["sequence"] for f in live]
+    assert sequences == sorted(sequences) and len(set(sequences)) == len(sequences), sequences
+    assert all(f["iteration"] == paused["iteration"] + 1 for f in live), [f["iteration"] for f in live]
+    assert all(f["target_segment"] == -1 and f["n"] > 50 for f in live), live[-1]
+    topic = ros.run(["rostopic", "echo", "-n", "1", "--noarr", "/affmap/relevance/header"], timeout=30)
+    assert topic.returncode == 0 and "frame_id" in topic.stdout, topic.stdout + topic.stderr
+    r = server.post("/api/runs/%d/resume" % rid)
+    assert r.status_code == 200, r.text
 
 
 def main():
@@ -36,6 +79,7 @@ def main():
             first = server.wait_for(rid, lambda s: s["iteration"] >= 1, timeout=120, what="an iteration over ROS")
             other = server.post("/api/runs", {"preset": "push", "config": {"iterations": 5}, "start": True})
             assert other.status_code == 409 and "driven by run %d" % rid in other.text, other.text
+            check_live_map(server, ros, rid)
 
             camera.terminate()
             camera.wait(timeout=10)

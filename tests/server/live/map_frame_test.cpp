@@ -172,6 +172,43 @@ TEST(MapFrame, AValueFrameHoldsOneColourAndValuePerSupervoxel) {
   EXPECT_EQ(read<std::int32_t>(scene, 40), static_cast<std::int32_t>(w.action->segment_id));
 }
 
+TEST(MapFrame, ALiveViewIsFlaggedAndSharesTheRunsNumbering) {
+  World w;
+  const auto acted = MapSource::capture(7, 9, w.explorer, w.action, {});
+  EXPECT_FALSE(acted->live());
+  EXPECT_EQ(read<std::uint8_t>(*acted->frame(MapStream::relevance), 5), 0);
+  // Another view, scored apart from the explorer (the live map does so).
+  const engine::explore::Scoring scoring = w.explorer.scoring();
+  const engine::explore::Scene view = testing::describe_scripted(World::observation(200));
+  const engine::explore::Scoring::Maps scored = scoring.score(view);
+  const ScoredScene live_scene{view, scored.relevance, scored.choice, "push", {230, 25, 75}, true};
+  const Eigen::Vector3f target(0.3f, -0.2f, 1.0f);
+  const auto live = MapSource::capture(7, 10, live_scene, target, -1, {}, acted.get());
+  ASSERT_TRUE(live);
+  EXPECT_TRUE(live->live());
+  EXPECT_EQ(live->sequence(), 2u);  // after the run's own capture
+  // The scripted view has the same points as the scene acted on: it shares its scene.
+  EXPECT_EQ(&live->scene(), &acted->scene());
+  for (MapStream stream : kMapStreams) {
+    const std::string& f = *live->frame(stream);
+    EXPECT_EQ(read<std::uint8_t>(f, 5), kValuesLive) << to_string(stream);
+    EXPECT_EQ(read<std::int32_t>(f, 40), -1);  // the target lies in no supervoxel of this view
+    EXPECT_FLOAT_EQ(read<float>(f, 44), 0.3f);
+  }
+  const std::string& relevance = *live->frame(MapStream::relevance);
+  const std::size_t n = testing::kScriptedSegments;
+  for (std::size_t s = 0; s < n; ++s) {
+    EXPECT_FLOAT_EQ(read<float>(relevance, kValueHeaderBytes + 4 * n + 4 * s),
+                    static_cast<float>(scored.relevance[static_cast<Eigen::Index>(s)]));
+  }
+  ASSERT_TRUE(live->target());
+  EXPECT_TRUE(live->target()->isApprox(target));
+  const nlohmann::json json = live->to_json(MapStream::choice);
+  EXPECT_EQ(json["live"], true);
+  EXPECT_TRUE(json["target"]["segment"].is_null());
+  EXPECT_EQ(acted->to_json(MapStream::choice)["target"]["segment"], w.action->segment_id);
+}
+
 TEST(MapFrame, StreamsColourAndWeighDifferently) {
   World w;
   const auto maps = MapSource::capture(1, 1, w.explorer, w.action, {});
