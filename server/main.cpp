@@ -26,6 +26,13 @@ int main(int argc, char** argv) {
   // the kernel after each training step, and every store commit would pay
   // the page faults again (measured: 2.0 → 0.2 ms CPU per commit).
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  // Setting it fixes glibc's threshold for serving a block by its own mmap
+  // at 128 kB, so every cloud, image and PCL buffer (megabytes) would be
+  // mapped and unmapped again, its pages faulted in at each use: keep blocks
+  // up to 32 MB in the heap. Measured (push, 30 sim iterations): describe
+  // 133 → 96 ms, observe 60 → 23 ms; peak memory 226 → 347 MB. Results
+  // unchanged (the allocator decides addresses, not values).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
   // Logs go to stderr so that stdout carries only results (CSV, JSON).
   spdlog::set_default_logger(spdlog::stderr_color_mt("affmap"));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");

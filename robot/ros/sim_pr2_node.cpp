@@ -3,6 +3,8 @@
 // tf, and the affmap_msgs/Primitive action. The contract it meets is the one a
 // real PR2's primitive server must meet: robot/ros/README.md.
 
+#include <malloc.h>
+
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -258,6 +260,11 @@ int run(const NodeArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A rendered cloud and its message are megabytes, 30 times a second: keep
+  // such blocks in the heap instead of mapping fresh pages for each (as affmap
+  // itself does, server/main.cpp).
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
   ros::init(argc, argv, "sim_pr2_node");  // takes ROS remappings (__name:=, topic:=...) off argv
   CLI::App app{"sim_pr2_node: affmap's simulated PR2 served over ROS1 (see robot/ros/README.md)"};
   NodeArgs args;
