@@ -64,6 +64,17 @@ void RosMapPublisher::publish_map(const std::string& map, const std::vector<Eige
   publisher.publish(message);
 }
 
+bool RosMapPublisher::watched(const std::string& map) const {
+  ::ros::Publisher publisher;
+  {
+    const std::lock_guard<std::mutex> lock(impl_->mutex);
+    auto it = impl_->maps.find(map);
+    if (it == impl_->maps.end()) return false;
+    publisher = it->second;
+  }
+  return publisher.getNumSubscribers() > 0;
+}
+
 void RosMapPublisher::publish_target(const Eigen::Vector3f& target, const std::string& frame_id, double stamp) {
   geometry_msgs::PointStamped message;
   message.header.frame_id = frame_id;

@@ -43,6 +43,10 @@ class RosMapPublisher {
   /// Publishes the chosen target on PREFIX/target.
   void publish_target(const Eigen::Vector3f& target, const std::string& frame_id, double stamp = 0.0);
 
+  /// Whether anyone subscribes to PREFIX/<map> now (false before its first
+  /// publish_map()).
+  bool watched(const std::string& map) const;
+
   /// Full topic name of a map ("PREFIX/map").
   std::string topic(const std::string& map) const;
 

@@ -436,8 +436,16 @@ MapSource::Points MapSource::points(MapStream stream) const {
   out.positions.reserve(n);
   out.colours.reserve(n);
   out.weights.reserve(n);
+  // Each supervoxel's colour once, not once per point (a live map converts
+  // every view for RViz); the points outside take point_colour's rule.
+  std::vector<Rgbw> table;
+  if (stream != MapStream::scene) {
+    table.reserve(supervoxels());
+    for (std::size_t k = 0; k < supervoxels(); ++k) table.push_back(supervoxel_colour(stream, k));
+  }
+  const std::vector<std::uint32_t>& segment = scene_->segment_;
   for (std::size_t i = 0; i < n; ++i) {
-    const Rgbw c = point_colour(stream, i);
+    const Rgbw c = stream != MapStream::scene && segment[i] < table.size() ? table[segment[i]] : point_colour(stream, i);
     out.positions.emplace_back(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
     out.colours.push_back({c.r, c.g, c.b});
     out.weights.push_back(c.w / 255.0f);

@@ -39,6 +39,7 @@ std::unique_ptr<RvizMaps> rviz_maps_for(const RobotChoice& robot, std::int64_t r
 
 void RvizMaps::publish(const MapSource& maps) {
   for (MapStream stream : {MapStream::relevance, MapStream::choice, MapStream::affordances}) {
+    if (maps.live() && !publisher_->watched(std::string(to_string(stream)))) continue;
     const MapSource::Points p = maps.points(stream);
     publisher_->publish_map(std::string(to_string(stream)), p.positions, p.colours, p.weights, maps.frame_id());
   }

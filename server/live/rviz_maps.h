@@ -26,7 +26,10 @@ class RvizMaps final : public RunListener {
 
   void on_action(const core::Action& action, const engine::explore::Explorer& explorer) override;
   void on_iteration(const IterationReport& report, const engine::explore::Explorer& explorer) override;
-  /// Publishes maps captured elsewhere (the run manager captures once for both).
+  /// Publishes maps captured elsewhere (the run manager captures once for
+  /// both). A live map's stream that nobody subscribes to is not converted
+  /// (the next live map comes soon); the others always are, so that a late
+  /// subscriber gets the run's maps from the latched topic.
   void publish(const MapSource& maps);
 
  private:

@@ -1,0 +1,98 @@
+"""The live relevance map's rate over ROS: `affmap serve --robot ros` against
+its own rosmaster and sim_pr2_node (the camera at --cloud-rate), a push run
+started, then paused after its first iteration; for --seconds, the rate of
+/affmap/relevance (`rostopic hz`) and of the live value frames a WebSocket
+subscriber receives, and the live map's delivery latency (capture → received).
+
+    live_map_rate.py AFFMAP SIM_PR2_NODE SOURCE_DIR [--seconds S] [--cloud-rate HZ] [--supervoxels pcl|organised]"""
+import argparse
+import asyncio
+import json
+import os
+import re
+import statistics
+import struct
+import sys
+import time
+
+ROOT = sys.argv[3] if len(sys.argv) > 3 else "."
+sys.path.insert(0, os.path.join(ROOT, "tests", "robot", "ros"))
+sys.path.insert(0, os.path.join(ROOT, "tests", "server", "api"))
+from ros_session import RosSession  # noqa: E402
+from affmap_server import Server  # noqa: E402
+
+
+async def subscriber(server, rid, seconds, max_points):
+    frames = []
+    async with server.connect() as ws:
+        await ws.send(json.dumps({"op": "subscribe", "run": rid, "streams": ["relevance"],
+                                  "max_points": max_points, "map_window": 2}))
+        deadline = time.time() + seconds
+        while time.time() < deadline:
+            try:
+                raw = await asyncio.wait_for(ws.recv(), max(0.01, deadline - time.time()))
+            except asyncio.TimeoutError:
+                break
+            if isinstance(raw, bytes):
+                received = int(time.time() * 1000) & 0xFFFFFFFF
+                await ws.send(json.dumps({"op": "ack"}))
+                # The header only: the client must not be what limits the rate.
+                magic, _, flags, _, _, _, _, _, published = struct.unpack_from("<4sBBHqqQII", raw, 0)
+                if magic == b"AFV2" and flags & 1:
+                    frames.append((time.monotonic(), (received - published) % (1 << 32)))
+    return frames
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("affmap")
+    p.add_argument("node")
+    p.add_argument("root")
+    p.add_argument("--seconds", type=float, default=20)
+    p.add_argument("--cloud-rate", type=float, default=30)
+    p.add_argument("--max-points", type=int, default=1000000)
+    p.add_argument("--supervoxels", default="", help="perception.supervoxels.method of the run (default: the preset's)")
+    a = p.parse_args()
+    config = os.path.join(a.root, "configs", "ros", "pr2.json")
+    with RosSession() as ros:
+        ros.start([a.node, "--cloud-rate", str(a.cloud_rate), "--config", config], "node.log")
+        os.environ.update(ros.env)
+        server = Server(a.affmap, extra=["--robot", "ros:" + config]).start()
+        try:
+            overrides = {"iterations": 300}
+            if a.supervoxels:
+                overrides["perception"] = {"supervoxels": {"method": a.supervoxels}}
+            r = server.post("/api/runs", {"preset": "push", "config": overrides, "start": True})
+            assert r.status_code == 201, r.text
+            rid = r.json()["id"]
+            server.wait_for(rid, lambda s: s["iteration"] >= 1, timeout=180, what="a first iteration")
+            assert server.post("/api/runs/%d/pause" % rid).status_code in (200, 202)
+            server.wait_for(rid, lambda s: s["status"] == "paused", timeout=120, what="paused")
+            hz = ros.start(["timeout", "-s", "INT", str(a.seconds), "rostopic", "hz", "-w", "1000",
+                            "/affmap/relevance"], "hz.log")
+            frames = asyncio.run(subscriber(server, rid, a.seconds, a.max_points))
+            hz.wait(timeout=a.seconds + 30)
+            text = open(os.path.join(ros.dir, "hz.log")).read()
+            rates = [float(x) for x in re.findall(r"average rate: ([0-9.]+)", text)]
+            if len(frames) >= 2:
+                span = frames[-1][0] - frames[0][0]
+                ws_rate = (len(frames) - 1) / span if span > 0 else 0
+                latency = sorted(ms for _, ms in frames)
+                p95 = latency[min(len(latency) - 1, int(0.95 * len(latency)))]
+                print("live map (%s supervoxels), paused run, camera %.0f Hz, WebSocket at %s points: %.1f live maps/s "
+                      "(%d in %.0f s), capture -> received median %.0f ms, p95 %.0f ms"
+                      % (a.supervoxels or "the preset's", a.cloud_rate, "every" if a.max_points >= 1000000 else a.max_points, ws_rate,
+                         len(frames), a.seconds, statistics.median(latency), p95))
+            else:
+                print("live map: %d live maps in %.0f s" % (len(frames), a.seconds))
+            print("rostopic hz /affmap/relevance: %s Hz (last average over the run: %s)"
+                  % (", ".join("%.1f" % x for x in rates[-3:]) or "none", "%.1f" % rates[-1] if rates else "-"))
+            stats = [line for line in server.log().splitlines() if "live map" in line]
+            for line in stats[-3:]:
+                print("  server: " + line)
+        finally:
+            server.stop()
+
+
+if __name__ == "__main__":
+    main()
