@@ -114,12 +114,13 @@ bool MapScene::same_points(const MapScene& other) const {
 }
 
 std::shared_ptr<const std::string> MapScene::frame(std::size_t max_points) const {
+  // Cached by stride: every budget that keeps the same points shares a frame.
+  const std::size_t k = stride(max_points);
   {
     std::lock_guard<std::mutex> lock(cache_mutex_);
-    auto it = cache_.find(max_points);
+    auto it = cache_.find(k);
     if (it != cache_.end()) return it->second;
   }
-  const std::size_t k = stride(max_points);
   const std::size_t total = size();
   const std::size_t n = (total + k - 1) / k;
   // Quantised positions: origin + q · scale per axis, q in [0, 65535] over
@@ -187,7 +188,7 @@ std::shared_ptr<const std::string> MapScene::frame(std::size_t max_points) const
   }
   std::shared_ptr<const std::string> frame = std::move(out);
   std::lock_guard<std::mutex> lock(cache_mutex_);
-  return cache_.emplace(max_points, frame).first->second;
+  return cache_.emplace(k, frame).first->second;
 }
 
 nlohmann::json MapScene::to_json(std::size_t max_points) const {

@@ -109,7 +109,8 @@ class MapScene {
   const std::string& frame_id() const { return frame_id_; }
 
   /// The scene frame with at most max_points points (every k-th point, k the
-  /// smallest stride that fits). Cached per max_points.
+  /// smallest stride that fits). Cached per stride (budgets that keep the
+  /// same points share the frame).
   /// @param max_points ≥ 1
   std::shared_ptr<const std::string> frame(std::size_t max_points) const;
   /// The same content as JSON (exact positions, not quantised).
@@ -130,7 +131,7 @@ class MapScene {
   std::vector<std::uint32_t> segment_, pixel_;
 
   mutable std::mutex cache_mutex_;  // guards cache_ (subscribers encode from any thread)
-  mutable std::map<std::size_t, std::shared_ptr<const std::string>> cache_;
+  mutable std::map<std::size_t, std::shared_ptr<const std::string>> cache_;  // by stride
 };
 
 /// The maps of one capture: per supervoxel of its scene, the relevance,

@@ -95,6 +95,11 @@ class RunManager::Publisher final : public RunListener {
       std::lock_guard<std::mutex> publishing(publish_mutex_);
       maps = MapSource::capture(id_, frame.iteration, scored, frame.target, -1, layers, latest().get());
       if (!maps) return;
+      // Every view is a new scene: its frames are encoded here, at the live
+      // map's priority, rather than by the I/O threads, which outrank the
+      // run's worker (the scene at every point: the dashboard's default).
+      maps->scene_frame(maps->scene().size());
+      for (MapStream stream : kMapStreams) maps->frame(stream);
       record(maps, std::nullopt);
     }
     to_rviz(*maps);

@@ -51,13 +51,17 @@ def main():
     p.add_argument("--seconds", type=float, default=20)
     p.add_argument("--cloud-rate", type=float, default=30)
     p.add_argument("--max-points", type=int, default=1000000)
+    p.add_argument("--running", type=int, default=0,
+                   help="instead: the wall time of this many iterations of a running run, and its live maps")
+    p.add_argument("--live-map-hz", default="30", help="affmap serve --live-map-hz")
+    p.add_argument("--no-subscriber", action="store_true", help="with --running: nobody watches the maps")
     p.add_argument("--supervoxels", default="", help="perception.supervoxels.method of the run (default: the preset's)")
     a = p.parse_args()
     config = os.path.join(a.root, "configs", "ros", "pr2.json")
     with RosSession() as ros:
         ros.start([a.node, "--cloud-rate", str(a.cloud_rate), "--config", config], "node.log")
         os.environ.update(ros.env)
-        server = Server(a.affmap, extra=["--robot", "ros:" + config]).start()
+        server = Server(a.affmap, extra=["--robot", "ros:" + config, "--live-map-hz", a.live_map_hz]).start()
         try:
             overrides = {"iterations": 300}
             if a.supervoxels:
@@ -66,6 +70,25 @@ def main():
             assert r.status_code == 201, r.text
             rid = r.json()["id"]
             server.wait_for(rid, lambda s: s["iteration"] >= 1, timeout=180, what="a first iteration")
+            if a.running:
+                start = time.monotonic()
+                first = server.run(rid)["iteration"]
+                frames = asyncio.run(subscriber(server, rid, 0.5, a.max_points))  # warm the subscription
+                async def watch():
+                    seen = []
+                    while server.run(rid)["iteration"] < first + a.running:
+                        if a.no_subscriber:
+                            await asyncio.sleep(0.2)
+                        else:
+                            seen += await subscriber(server, rid, 2, a.max_points)
+                    return seen
+                frames = asyncio.run(watch())
+                wall = time.monotonic() - start
+                print("running push run over ROS, live map %s Hz (%s supervoxels): %d iterations in %.1f s "
+                      "(%.2f s each), %d live maps meanwhile"
+                      % (a.live_map_hz, a.supervoxels or "the preset's", a.running, wall, wall / a.running,
+                         len(frames)))
+                return
             assert server.post("/api/runs/%d/pause" % rid).status_code in (200, 202)
             server.wait_for(rid, lambda s: s["status"] == "paused", timeout=120, what="paused")
             hz = ros.start(["timeout", "-s", "INT", str(a.seconds), "rostopic", "hz", "-w", "1000",
