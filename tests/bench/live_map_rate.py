@@ -7,7 +7,6 @@ subscriber receives, and the live map's delivery latency (capture → received).
     live_map_rate.py AFFMAP SIM_PR2_NODE SOURCE_DIR [--seconds S] [--cloud-rate HZ] [--supervoxels pcl|organised]"""
 import argparse
 import asyncio
-import json
 import os
 import re
 import statistics
@@ -19,28 +18,18 @@ ROOT = sys.argv[3] if len(sys.argv) > 3 else "."
 sys.path.insert(0, os.path.join(ROOT, "tests", "robot", "ros"))
 sys.path.insert(0, os.path.join(ROOT, "tests", "server", "api"))
 from ros_session import RosSession  # noqa: E402
-from affmap_server import Server  # noqa: E402
+from affmap_server import Server, map_frames  # noqa: E402
 
 
 async def subscriber(server, rid, seconds, max_points):
-    frames = []
-    async with server.connect() as ws:
-        await ws.send(json.dumps({"op": "subscribe", "run": rid, "streams": ["relevance"],
-                                  "max_points": max_points, "map_window": 2}))
-        deadline = time.time() + seconds
-        while time.time() < deadline:
-            try:
-                raw = await asyncio.wait_for(ws.recv(), max(0.01, deadline - time.time()))
-            except asyncio.TimeoutError:
-                break
-            if isinstance(raw, bytes):
-                received = int(time.time() * 1000) & 0xFFFFFFFF
-                await ws.send(json.dumps({"op": "ack"}))
-                # The header only: the client must not be what limits the rate.
-                magic, _, flags, _, _, _, _, _, published = struct.unpack_from("<4sBBHqqQII", raw, 0)
-                if magic == b"AFV2" and flags & 1:
-                    frames.append((time.monotonic(), (received - published) % (1 << 32)))
-    return frames
+    """(time, capture -> received ms) of each live value frame; the header
+    only is read: the client must not be what limits the rate."""
+    out = []
+    for at, received, raw in await map_frames(server, rid, seconds, max_points=max_points):
+        magic, _, flags, _, _, _, _, _, published = struct.unpack_from("<4sBBHqqQII", raw, 0)
+        if magic == b"AFV2" and flags & 1:
+            out.append((at, (received - published) % (1 << 32)))
+    return out
 
 
 def main():

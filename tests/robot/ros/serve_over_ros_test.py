@@ -8,7 +8,6 @@ live; once the camera is back, resume continues it and stop ends it.
 
     serve_over_ros_test.py AFFMAP SIM_PR2_NODE SOURCE_DIR"""
 import asyncio
-import json
 import os
 import sys
 import time
@@ -19,30 +18,10 @@ from ros_session import RosSession  # noqa: E402
 ROOT = sys.argv[3] if len(sys.argv) > 3 else "."
 sys.path.insert(0, os.path.join(ROOT, "tests", "server", "api"))
 try:
-    from affmap_server import Server, parse_map, remove_temporary  # noqa: E402
+    from affmap_server import Server, map_frames, parse_map, remove_temporary  # noqa: E402
 except ImportError as e:
     print("skipped: %s (python3-requests and python3-websockets: scripts/setup)" % e)
     sys.exit(77)
-
-
-async def live_frames(server, rid, seconds):
-    """The relevance value frames a subscriber gets in `seconds` (every one acknowledged)."""
-    frames = []
-    async with server.connect() as ws:
-        await ws.send(json.dumps({"op": "subscribe", "run": rid, "streams": ["relevance"], "max_points": 2000,
-                                  "map_window": 2}))
-        deadline = time.time() + seconds
-        while time.time() < deadline:
-            try:
-                raw = await asyncio.wait_for(ws.recv(), max(0.01, deadline - time.time()))
-            except asyncio.TimeoutError:
-                break
-            if isinstance(raw, bytes):
-                await ws.send(json.dumps({"op": "ack"}))
-                frame = parse_map(raw)
-                if frame["kind"] == "values":
-                    frames.append(frame)
-    return frames
 
 
 def check_live_map(server, ros, rid):
@@ -50,7 +29,8 @@ def check_live_map(server, ros, rid):
     r = server.post("/api/runs/%d/pause" % rid)
     assert r.status_code in (200, 202), r.text
     paused = server.wait_for(rid, lambda s: s["status"] == "paused", timeout=90, what="paused by the operator")
-    frames = asyncio.run(live_frames(server, rid, 6))
+    frames = [parse_map(raw) for _, _, raw in asyncio.run(map_frames(server, rid, 6))]
+    frames = [f for f in frames if f["kind"] == "values"]
     live = [f for f in frames if f["flags"] & 1]
     # The camera streams at 10 Hz; describing a view takes ~0.1 s here.
     assert len(live) >= 5, [(f["sequence"], f["flags"]) for f in frames]

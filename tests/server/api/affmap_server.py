@@ -188,6 +188,26 @@ def parse_map(frame):
     return out
 
 
+async def map_frames(server, run, seconds, streams=("relevance",), max_points=2000, window=2):
+    """The binary map frames a subscriber to `streams` of `run` receives in
+    `seconds`, each acknowledged: (monotonic time, Unix ms mod 2^32 received,
+    bytes)."""
+    frames = []
+    async with server.connect() as ws:
+        await ws.send(json.dumps({"op": "subscribe", "run": run, "streams": list(streams),
+                                  "max_points": max_points, "map_window": window}))
+        deadline = time.time() + seconds
+        while time.time() < deadline:
+            try:
+                raw = await asyncio.wait_for(ws.recv(), max(0.01, deadline - time.time()))
+            except asyncio.TimeoutError:
+                break
+            if isinstance(raw, bytes):
+                frames.append((time.monotonic(), int(time.time() * 1000) & 0xFFFFFFFF, raw))
+                await ws.send(json.dumps({"op": "ack"}))
+    return frames
+
+
 async def receive_until(ws, predicate, timeout=60):
     """Messages (dicts for text, bytes for binary) until predicate(message) holds."""
     seen = []
