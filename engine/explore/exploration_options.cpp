@@ -34,6 +34,9 @@ void ExplorationOptions::validate() const {
   if (!(max_thickness == 0.0 || (max_thickness >= 0.001 && max_thickness <= 0.5))) {
     throw Error("exploration.max_thickness must be 0 or in [0.001, 0.5] m, got " + show(max_thickness));
   }
+  if (min_points < 0 || min_points > 100000) {
+    throw Error("exploration.min_points must be 0 or in [1, 100000], got " + std::to_string(min_points));
+  }
   if (!(coverage.radius == 0.0 || (coverage.radius >= 0.005 && coverage.radius <= 1.0))) {
     throw Error("exploration.coverage.radius must be 0 or in [0.005, 1] m, got " + show(coverage.radius));
   }
@@ -49,6 +52,7 @@ nlohmann::json to_json(const ExplorationOptions& options) {
   return {{"strategy", options.strategy == Strategy::cmm ? "cmm" : "random"},
           {"max_unreachable_per_scene", core::as_written(options.max_unreachable_per_scene)},
           {"max_thickness", core::as_written(options.max_thickness)},
+          {"min_points", core::as_written(options.min_points)},
           {"coverage",
            {{"radius", core::as_written(options.coverage.radius)}, {"visits", core::as_written(options.coverage.visits)}, {"floor", core::as_written(options.coverage.floor)}}}};
 }
@@ -79,10 +83,17 @@ ExplorationOptions exploration_from_json(const nlohmann::json& json) {
     } else if (key == "max_thickness") {
       if (!value.is_number()) throw Error("exploration.max_thickness must be a number");
       options.max_thickness = value.get<double>();
+    } else if (key == "min_points") {
+      if (!value.is_number_integer()) throw Error("exploration.min_points must be an integer");
+      const auto n = value.get<long long>();
+      if (n < 0 || n > 100000) {
+        throw Error("exploration.min_points must be 0 or in [1, 100000], got " + std::to_string(n));
+      }
+      options.min_points = static_cast<int>(n);
     } else if (key == "coverage") {
       options.coverage = coverage_from_json(value);
     } else {
-      throw Error("unknown key exploration." + key + " (expected strategy, max_unreachable_per_scene, max_thickness, coverage)");
+      throw Error("unknown key exploration." + key + " (expected strategy, max_unreachable_per_scene, max_thickness, min_points, coverage)");
     }
   }
   options.validate();

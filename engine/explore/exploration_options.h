@@ -46,6 +46,12 @@ struct ExplorationOptions {
   /// where it would leave nothing keeps every supervoxel. Range 0 or
   /// [0.001, 0.5].
   double max_thickness = 0.0;
+  /// Points; 0 turns it off. A supervoxel of fewer valid points than this
+  /// is never chosen, by any strategy: a handful of points (the mixed depths
+  /// at an object's silhouette) has no surface to act on, and its features
+  /// are noise the classifier is unsure of. A scene where it would leave
+  /// nothing keeps every supervoxel. Range 0 or [1, 100000].
+  int min_points = 0;
 
   /// @throw affmap::Error naming the field and value
   void validate() const;

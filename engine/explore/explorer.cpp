@@ -101,7 +101,7 @@ void Explorer::observe(core::Observation observation) {
   }
   times_.describe_ms = ms_since(start);
   scene_ = std::move(scene);
-  allowed_ = surfaces(scene_, exploration_.max_thickness);
+  allowed_ = surfaces(scene_, exploration_);
   unreachable_in_scene_ = 0;
   scene_bootstrap_ = bootstrapping();
   score();

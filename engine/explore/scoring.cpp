@@ -1,5 +1,6 @@
 #include "engine/explore/scoring.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -39,9 +40,11 @@ SceneScores score_scene(const Scene& scene, const cmm::Model& model, const std::
   return out;
 }
 
-std::vector<bool> surfaces(const Scene& scene, double max_thickness) {
+std::vector<bool> surfaces(const Scene& scene, const ExplorationOptions& exploration) {
   std::vector<bool> all(scene.size(), true);
-  if (max_thickness <= 0.0) return all;
+  const double max_thickness = exploration.max_thickness;
+  const auto min_points = static_cast<std::size_t>(std::max(exploration.min_points, 0));
+  if (max_thickness <= 0.0 && min_points == 0) return all;
   const core::Cloud& cloud = scene.observation.cloud;
   std::vector<bool> allowed(scene.size(), true);
   bool any = false;
@@ -57,12 +60,13 @@ std::vector<bool> surfaces(const Scene& scene, double max_thickness) {
       second += p * p.transpose();
       ++n;
     }
-    if (n >= 3) {
+    if (n < min_points) allowed[k] = false;
+    if (max_thickness > 0.0 && n >= 3) {
       mean /= static_cast<double>(n);
       const Eigen::Matrix3d covariance = second / static_cast<double>(n) - mean * mean.transpose();
       const double smallest =
           Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance, Eigen::EigenvaluesOnly).eigenvalues()[0];
-      allowed[k] = std::sqrt(std::max(smallest, 0.0)) <= max_thickness;
+      allowed[k] = allowed[k] && std::sqrt(std::max(smallest, 0.0)) <= max_thickness;
     }
     any = any || allowed[k];
   }
@@ -104,7 +108,7 @@ Scoring::Maps Scoring::score(const Scene& scene) const {
   }
   SceneScores scores = score_scene(scene, model_, requirements_, rule_, visited_);
   Maps out;
-  out.choice = choice_distribution(scores.choice_weights, surfaces(scene, exploration_.max_thickness));
+  out.choice = choice_distribution(scores.choice_weights, surfaces(scene, exploration_));
   out.relevance = std::move(scores.relevance);
   out.required = std::move(scores.required);
   return out;

@@ -50,9 +50,10 @@ struct SceneScores {
 SceneScores score_scene(const Scene& scene, const cmm::Model& model, const std::vector<Requirement>& requirements,
                         const ChoiceRule& rule, const std::vector<Eigen::Vector3f>& visited);
 
-/// Which supervoxels may be chosen by thickness (ExplorationOptions::
-/// max_thickness; all when it is 0, or when none would be left).
-std::vector<bool> surfaces(const Scene& scene, double max_thickness);
+/// Which supervoxels may be chosen by their shape: no thicker than
+/// ExplorationOptions::max_thickness, with at least min_points valid points
+/// (each test off at 0); all when none would be left.
+std::vector<bool> surfaces(const Scene& scene, const ExplorationOptions& exploration);
 
 /// The choice distribution: the weights over the allowed supervoxels,
 /// summing to 1 (uniform over them when every allowed weight is 0; all zero

@@ -4,6 +4,7 @@
 
 #include "engine/explore/explorer.h"
 
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -459,6 +460,61 @@ TEST(Explorer, ItsScoringScoresAnotherSceneAsObservingItWould) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("the model expects 2 values"), std::string::npos) << e.what();
+  }
+}
+
+// The scripted scene with four points a supervoxel on one plane, except those
+// in `tiny`, which keep one valid point (the others missing returns).
+SceneDescriber with_tiny(std::set<std::uint32_t> tiny) {
+  return [tiny, thick = with_thickness({})](core::Observation o) {
+    Scene scene = thick(std::move(o));
+    for (const core::Segment& s : scene.segmentation.segments) {
+      if (!tiny.count(s.id)) continue;
+      for (std::size_t k = 1; k < s.point_indices.size(); ++k) {
+        scene.observation.cloud.points[s.point_indices[k]].z = std::numeric_limits<float>::quiet_NaN();
+      }
+    }
+    return scene;
+  };
+}
+
+TEST(Explorer, NoStrategyChoosesASupervoxelOfTooFewPoints) {
+  for (Strategy strategy : {Strategy::cmm, Strategy::random}) {
+    ExplorationOptions e;
+    e.strategy = strategy;
+    e.min_points = 3;
+    Explorer explorer(spec(), e, classifier(), 2, with_tiny({8, 9, 1}), std::make_unique<ScriptedDetector>(), {}, 3);
+    std::set<std::uint32_t> chosen;
+    for (const Interaction& i : run(explorer, 60)) chosen.insert(i.action.segment_id);
+    EXPECT_EQ(chosen.count(8) + chosen.count(9) + chosen.count(1), 0u);
+    EXPECT_GE(chosen.size(), 6u);
+    EXPECT_EQ(explorer.choice_distribution()[9], 0.0);
+    EXPECT_EQ(explorer.scoring().score(explorer.scene()).choice, explorer.choice_distribution());
+  }
+  // Both limits together; every supervoxel too small: none excluded.
+  ExplorationOptions e;
+  e.min_points = 5;
+  e.max_thickness = 0.01;
+  Explorer all_small(spec(), e, classifier(), 2, with_tiny({}), std::make_unique<ScriptedDetector>(), {}, 3);
+  EXPECT_EQ(run(all_small, 5).size(), 5u);
+  // Off (0), the small ones are chosen too.
+  Explorer off(spec(), ExplorationOptions{}, classifier(), 2, with_tiny({8, 9, 1}),
+               std::make_unique<ScriptedDetector>(), {}, 3);
+  std::set<std::uint32_t> chosen;
+  for (const Interaction& i : run(off, 60)) chosen.insert(i.action.segment_id);
+  EXPECT_GT(chosen.count(8) + chosen.count(9) + chosen.count(1), 0u);
+}
+
+TEST(Explorer, MinPointsIsReadAndChecked) {
+  EXPECT_EQ(exploration_from_json(nlohmann::json::parse(R"({"min_points": 20})")).min_points, 20);
+  EXPECT_EQ(to_json(ExplorationOptions{})["min_points"], 0);
+  for (const char* bad : {R"({"min_points": -1})", R"({"min_points": 2.5})"}) {
+    try {
+      exploration_from_json(nlohmann::json::parse(bad));
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const Error& err) {
+      EXPECT_NE(std::string(err.what()).find("exploration.min_points must be"), std::string::npos) << err.what();
+    }
   }
 }
 
