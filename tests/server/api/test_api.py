@@ -378,6 +378,7 @@ class RunLifecycleTest(ServerTest):
             else:
                 self.assertEqual(f["kind"], "values")
                 self.assertEqual(f["header"], 64)
+                self.assertEqual(f["flags"], 0)  # the simulator streams no views: no live map
                 self.assertIn(f["stream"], (1, 2))
                 self.assertIn(f["scene"], scenes)  # its scene came first
                 segments = [x for x in scenes[f["scene"]]["segments"] if x != 0xFFFFFFFF]
