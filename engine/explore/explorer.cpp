@@ -110,12 +110,8 @@ void Explorer::observe(core::Observation observation) {
 
 void Explorer::score() {
   const auto start = Clock::now();
-  ChoiceRule rule;
-  rule.strategy = exploration_.strategy;
-  rule.bootstrap = scene_bootstrap_;
-  rule.bootstrap_choice = spec_.bootstrap.choice;
-  rule.coverage = exploration_.coverage;
-  SceneScores scores = score_scene(scene_, model_, requirements_, rule, visited_);
+  SceneScores scores =
+      score_scene(scene_, model_, requirements_, choice_rule(spec_, exploration_, scene_bootstrap_), visited_);
   relevance_ = std::move(scores.relevance);
   choice_weights_ = std::move(scores.choice_weights);
   times_.score_ms = ms_since(start);

@@ -11,6 +11,15 @@
 
 namespace affmap::engine::explore {
 
+ChoiceRule choice_rule(const AffordanceSpec& spec, const ExplorationOptions& exploration, bool bootstrap) {
+  ChoiceRule rule;
+  rule.strategy = exploration.strategy;
+  rule.bootstrap = bootstrap;
+  rule.bootstrap_choice = spec.bootstrap.choice;
+  rule.coverage = exploration.coverage;
+  return rule;
+}
+
 SceneScores score_scene(const Scene& scene, const cmm::Model& model, const std::vector<Requirement>& requirements,
                         const ChoiceRule& rule, const std::vector<Eigen::Vector3f>& visited) {
   const auto n = static_cast<Eigen::Index>(scene.size());
@@ -93,10 +102,7 @@ Scoring::Scoring(AffordanceSpec spec, ExplorationOptions exploration, cmm::Model
       model_(std::move(model)),
       requirements_(std::move(requirements)),
       visited_(std::move(visited)) {
-  rule_.strategy = exploration_.strategy;
-  rule_.bootstrap = bootstrap;
-  rule_.bootstrap_choice = spec_.bootstrap.choice;
-  rule_.coverage = exploration_.coverage;
+  rule_ = choice_rule(spec_, exploration_, bootstrap);
 }
 
 Scoring::Maps Scoring::score(const Scene& scene) const {

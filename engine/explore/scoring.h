@@ -35,6 +35,10 @@ struct ChoiceRule {
   Coverage coverage;
 };
 
+/// The choice rule of an affordance explored with these options, in or out
+/// of its bootstrap.
+ChoiceRule choice_rule(const AffordanceSpec& spec, const ExplorationOptions& exploration, bool bootstrap);
+
 /// A scene's scores, one value per supervoxel.
 struct SceneScores {
   /// P(affordance | x) times the requirements' probabilities.
