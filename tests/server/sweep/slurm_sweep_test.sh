@@ -22,7 +22,7 @@ cleanup() {
 trap cleanup EXIT
 
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-check() { local what=$1; shift; if "$@"; then echo "ok: $what"; else fail "$what"; fi; }
+check() { local what=$1; shift; if "$@"; then echo "ok: $what"; else fail "$what"; return 1; fi; }
 
 # Waits up to $1 seconds for the command that follows to succeed.
 wait_for() {
@@ -97,9 +97,20 @@ PY
     }
     check "best.json's model is the local one" same "$work/sweep/$f" "$work/local/$f"
   else
-    check "$f is the local experiment's, byte for byte" cmp -s "$work/sweep/$f" "$work/local/$f"
+    if ! check "$f is the local experiment's, byte for byte" cmp -s "$work/sweep/$f" "$work/local/$f"; then
+      diff "$work/sweep/$f" "$work/local/$f" | head -n 12
+    fi
   fi
 done
+if [ $failures -ne 0 ]; then  # which task's figures differ (timings aside)
+  for m in $(cd "$work/local" && find scenes -name metrics.csv | sort); do
+    cmp -s <(cut -d, -f1-9 "$work/sweep/$m") <(cut -d, -f1-9 "$work/local/$m") || {
+      echo "differs: $m"; diff <(cut -d, -f1-9 "$work/sweep/$m") <(cut -d, -f1-9 "$work/local/$m") | head -n 6; }
+    s=${m%metrics.csv}samples.csv
+    cmp -s "$work/sweep/$s" "$work/local/$s" || echo "differs: $s"
+  done
+  grep -h "resuming\|warn\|error" "$work/collect.log" | head -n 10
+fi
 "$affmap" runs --db "$work/lab.db" list >"$work/lab.txt" 2>&1
 check "the lab's store holds the sweep's 8 runs, finished" test "$(grep -c ' finished ' "$work/lab.txt")" -eq 8
 out=$("$affmap" runs --db "$work/lab.db" import "$work/sweep/stores/tuning-1/push-rep1.db" 2>&1)
