@@ -8,3 +8,8 @@ add_subdirectory(web)
 if(AFFMAP_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The docs lost nothing of the README they were moved from, and their links hold.
+find_package(Python3 COMPONENTS Interpreter)
+add_test(NAME affmap_docs_check COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-docs)
+set_tests_properties(affmap_docs_check PROPERTIES LABELS "docs" TIMEOUT 60 SKIP_RETURN_CODE 77)
