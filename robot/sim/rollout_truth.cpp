@@ -37,10 +37,6 @@ constexpr float kCell = 0.03f;
 constexpr int kPushCellsPerAxis = 32;
 /// The second member of a lift question's key on an object the gripper
 /// closes across (no cell of a wider object lies this far away).
-/// How lift's points are grouped into questions, kept with the answers: a
-/// state saved by a build that grouped them otherwise has its lift answers
-/// asked again rather than read under other keys.
-constexpr int kLiftGroups = 2;
 constexpr int kNarrowTop = std::numeric_limits<int>::min();
 constexpr int kNarrowSide = std::numeric_limits<int>::min() + 1;
 /// A rollout about an object simulates it and the movable objects within this
@@ -69,11 +65,10 @@ struct Group {
 /// closes across (its narrowest nearly horizontal side is narrower than the
 /// opening), the grasp planner centres the fingers across it, so only where
 /// along its other horizontal side (`along`, a unit vector, from `centre`)
-/// and how high matter; on a wider one everything does (`along` empty).
+/// matters; on a wider one everything does (`along` empty).
 struct LiftAxes {
   std::optional<Eigen::Vector3f> along;
   Eigen::Vector3f centre = Eigen::Vector3f::Zero();
-  float bottom = 0.0f;  // the lowest point of its box (world z)
 };
 
 LiftAxes lift_axes(const SceneObject& object, const PhysicsOptions& options) {
@@ -87,7 +82,6 @@ LiftAxes lift_axes(const SceneObject& object, const PhysicsOptions& options) {
   }
   LiftAxes axes;
   axes.centre = object.pose * local.center();
-  axes.bottom = object.world_box().min().z();
   if (across < 0 || width >= options.gripper_max_opening) return axes;
   for (int k = 0; k < 3; ++k) {
     if (k == across || std::abs(object.pose.linear().col(k).z()) >= 0.7f) continue;
@@ -350,9 +344,9 @@ std::vector<std::uint8_t> RolloutTruth::lift(const World& world, const Scene& sc
   std::vector<std::uint8_t> truth(points.size(), 0);
   std::map<Key, Group> groups;
   // An object the gripper can close across is grasped centred across it
-  // wherever the lift aims (the grasp planner's choice), so only where
-  // along its length and how high it aims matter: a question per bin along
-  // it for its top, and per bin along and of height for its sides. On a
+  // wherever the lift aims (the grasp planner's choice), so only which half
+  // of its length it aims at matters (a mug's handle end or the other): a
+  // question per half for its top and one per half for its sides. On a
   // wider object where the lift aims matters in every direction (a bowl's
   // rim can be held, its middle not; a toy car by its cabin but not by its
   // bonnet): a question per 3 cm cell of it.
@@ -364,14 +358,9 @@ std::vector<std::uint8_t> RolloutTruth::lift(const World& world, const Scene& sc
     if (!axes[o]) axes[o] = lift_axes(scene.objects[o], physics_.options());
     Key key;
     if (axes[o]->along) {
-      // The grasp's place along the object (off its middle the fingers
-      // close on a chord of a can or a ball) and, for a side, its height
-      // (a ball held above its equator slips out; a can held low, not):
-      // 3 cm bins of each. A top's points all grasp at the same height.
       const bool top = push_is_on_top(world_normal(scene.objects[o], p.part, p.world));
-      const int along = static_cast<int>(std::floor((p.world - axes[o]->centre).dot(*axes[o]->along) / kCell));
-      const int height = top ? 0 : static_cast<int>(std::floor((p.world.z() - axes[o]->bottom) / kCell));
-      key = {p.object, top ? kNarrowTop : kNarrowSide, along, height};
+      key = {p.object, top ? kNarrowTop : kNarrowSide, (p.world - axes[o]->centre).dot(*axes[o]->along) >= 0.0f ? 1 : 0,
+             0};
     } else {
       const Eigen::Vector3i cell = (p.world / kCell).array().floor().cast<int>();
       key = {p.object, cell.x(), cell.y(), cell.z()};
@@ -550,7 +539,6 @@ std::map<std::tuple<int, int, int, int>, bool> read_entries(const nlohmann::json
 nlohmann::json RolloutTruth::state() const {
   return {{"push", entries(push_)},
           {"lift", entries(lift_)},
-          {"lift_groups", kLiftGroups},
           {"stale_push", entries(stale_push_)},
           {"stale_lift", entries(stale_lift_)},
           {"press", entries(press_)},
@@ -571,11 +559,6 @@ void RolloutTruth::restore(const nlohmann::json& state) {
   };
   std::map<Key, bool> stale_push = optional("stale_push"), stale_lift = optional("stale_lift");
   std::map<Key, bool> press = optional("press"), stale_press = optional("stale_press");
-  if (!state.contains("lift_groups") || state.at("lift_groups") != kLiftGroups) {
-    // Answers about the groups of an earlier build: asked again.
-    lift.clear();
-    stale_lift.clear();
-  }
   push_ = std::move(push);
   lift_ = std::move(lift);
   stale_push_ = std::move(stale_push);

@@ -27,15 +27,12 @@
 ///   the object it lies on when it has risen to the lift height
 ///   (Physics::lift_holds: the robot's own lift, without reach limits). An
 ///   object the gripper can close across is grasped centred across it
-///   wherever the lift aims, so what matters is where along its length the
-///   lift aims (a mug's handle end or the other; off a can's or a ball's
-///   middle the fingers close on a chord) and, on its sides, how high (a
-///   ball held above its equator slips out): its top points in one 3 cm
-///   bin along it are decided by one lift, its side points by one lift per
-///   3 cm bin along and 3 cm of height; on a wider object (a bowl, whose
-///   rim may be held but not its middle) the points in one 3 cm cell are
-///   decided together. Each group by a lift at its member nearest to the
-///   group's mean.
+///   wherever the lift aims, so what matters is which half of its length
+///   the lift aims at (a mug's handle end or the other): the top points of
+///   each half are decided by one lift, and its side points by another; on
+///   a wider object (a bowl, whose rim may be held but not its middle) the
+///   points in one 3 cm cell are decided together. Each group by a lift at
+///   its member nearest to the group's mean.
 ///
 /// Each answer is remembered while nothing near it moves: after an action or
 /// a reset, forget() drops the answers about the objects that moved (3 mm or

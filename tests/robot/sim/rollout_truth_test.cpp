@@ -106,40 +106,6 @@ TEST(RolloutTruth, LiftIsWhatTheGripperHolds) {
   EXPECT_EQ(truth.lift(world, scene, points), (std::vector<std::uint8_t>{1, 0, 0, 0}));
 }
 
-TEST(RolloutTruth, ALiftIsAskedPerPlaceAlongAnObjectAndPerHeightOfItsSides) {
-  // A can the gripper closes across, 14 cm tall: where along it and how
-  // high the lift aims decide where the fingers close (on a chord off its
-  // middle, above or below its centre of mass), so those are separate
-  // questions; two points within 3 cm of each other along it and in
-  // height are one.
-  const Scene scene = scene_from_json(nlohmann::json::parse(R"({"name": "can", "reset": "leave",
-    "workspace": {"min": [0.4, -0.4], "max": [0.75, 0.4]},
-    "objects": [
-      {"name": "table", "fixed": true, "position": [0.6, 0, 0], "parts": [
-        {"shape": "box", "size": [0.5, 1.0, 0.72], "position": [0, 0, 0.36], "colour": [180, 150, 110]}]},
-      {"name": "can", "position": [0.5, 0.0, 0.72], "parts": [
-        {"shape": "cylinder", "radius": 0.033, "height": 0.14, "position": [0, 0, 0.07], "colour": [200, 60, 60]}]}]})"));
-  const World world(scene, PhysicsOptions{});
-  RolloutTruth truth{PhysicsOptions{}};
-  const float r = 0.033f;
-  const std::vector<SurfacePoint> low = {on(scene, "can", {-r, 0.001f, 0.015f}), on(scene, "can", {-r, 0.002f, 0.025f})};
-  truth.lift(world, scene, low);
-  EXPECT_EQ(truth.rollouts(), 1u) << "one bin along, one of height";
-  truth.lift(world, scene, {on(scene, "can", {-r, 0.001f, 0.125f})});
-  EXPECT_EQ(truth.rollouts(), 2u) << "the same place along it, 11 cm higher";
-  truth.lift(world, scene, {on(scene, "can", {0.0f, 0.001f, 0.14f}), on(scene, "can", {0.01f, 0.002f, 0.14f})});
-  EXPECT_EQ(truth.rollouts(), 3u) << "its top: one question for the bin";
-  // A state saved by a build that grouped lift's points otherwise (no
-  // "lift_groups") has its lift answers asked again, its push answers kept.
-  nlohmann::json old = nlohmann::json::parse(truth.state().dump());
-  old.erase("lift_groups");
-  RolloutTruth resumed{PhysicsOptions{}};
-  resumed.restore(old);
-  EXPECT_TRUE(resumed.state().at("lift").empty());
-  resumed.restore(nlohmann::json::parse(truth.state().dump()));
-  EXPECT_EQ(resumed.state(), truth.state());
-}
-
 TEST(RolloutTruth, PressIsWhereThePressSwitchesACap) {
   const Scene scene = testing::kitchen();
   const World world(scene, PhysicsOptions{});
