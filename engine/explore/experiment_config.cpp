@@ -51,6 +51,9 @@ void ExperimentConfig::validate() const {
   if (iterations < 1 || iterations > 100000) {
     throw Error("iterations must be in [1, 100000], got " + std::to_string(iterations));
   }
+  if (metrics_every < 1 || metrics_every > 100000) {
+    throw Error("metrics_every must be in [1, 100000], got " + std::to_string(metrics_every));
+  }
   if (!robot.is_object()) throw Error("robot must be an object");
   if (!requirements.is_object()) throw Error("requirements must be an object");
   if (affordance.detector == DetectorKind::screen) {
@@ -72,6 +75,7 @@ nlohmann::json to_json(const ExperimentConfig& c) {
           {"perception", to_json(c.perception)},
           {"detectors", to_json(c.detectors)},
           {"iterations", c.iterations},
+          {"metrics_every", c.metrics_every},
           {"seed", c.seed},
           {"robot", c.robot},
           {"requirements", c.requirements}};
@@ -98,6 +102,9 @@ ExperimentConfig experiment_from_json(const nlohmann::json& json) {
     } else if (key == "iterations") {
       if (!value.is_number_integer()) throw Error("iterations must be an integer");
       c.iterations = value.get<std::int64_t>();
+    } else if (key == "metrics_every") {
+      if (!value.is_number_integer()) throw Error("metrics_every must be an integer");
+      c.metrics_every = value.get<std::int64_t>();
     } else if (key == "seed") {
       if (!value.is_number_unsigned() && !(value.is_number_integer() && value.get<long long>() >= 0)) {
         throw Error("seed must be a non-negative integer");
@@ -110,7 +117,7 @@ ExperimentConfig experiment_from_json(const nlohmann::json& json) {
     } else {
       throw Error("unknown key " + key +
                   " (expected name, affordance, classifier, exploration, perception, detectors, "
-                  "iterations, seed, robot, requirements)");
+                  "iterations, metrics_every, seed, robot, requirements)");
     }
   }
   if (c.name.empty()) c.name = c.affordance.name;

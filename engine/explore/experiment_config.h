@@ -42,6 +42,12 @@ struct ExperimentConfig {
   DetectorOptions detectors;
   /// Range [1, 100000].
   std::int64_t iterations = 300;
+  /// The ground truth, and the metrics against it, are taken at every this
+  /// many iterations and at the last (1: at every one). Nothing the run
+  /// learns depends on it; a larger value saves the simulator's rollouts
+  /// in long sweeps, leaving the other iterations' metrics empty. Range
+  /// [1, 100000].
+  std::int64_t metrics_every = 1;
   std::uint64_t seed = 0;
   nlohmann::json robot = nlohmann::json::object();
   nlohmann::json requirements = nlohmann::json::object();

@@ -39,6 +39,7 @@ struct ExperimentArgs {
   int jobs = 0;
   std::string out;
   std::string strategy;
+  std::int64_t metrics_every = 0;
   std::string scenes;
   // Sweeps (server/run/sweep.h).
   std::string executor = "local";
@@ -106,6 +107,7 @@ SceneExperimentOptions scene_options(const ExperimentArgs& args) {
   options.seed = args.seed;
   options.configs = args.configs;
   options.strategy = args.strategy;
+  options.metrics_every = args.metrics_every;
   options.jobs = args.jobs;
   options.out = args.out;
   return options;
@@ -154,6 +156,7 @@ void run_experiment(ExperimentArgs args) {
   for (const std::string& name : affordances) {
     ExperimentConfig config = engine::explore::load_experiment(args.configs + "/" + name + ".json");
     config.iterations = args.iterations;
+    if (args.metrics_every > 0) config.metrics_every = args.metrics_every;
     if (!args.strategy.empty()) {
       config.exploration.strategy = args.strategy == "random" ? engine::explore::Strategy::random
                                                               : engine::explore::Strategy::cmm;
@@ -213,6 +216,10 @@ void add_experiment_command(CLI::App& app) {
   cmd->add_option("--configs", args->configs, "folder of the presets NAME.json")
       ->check(CLI::ExistingDirectory)
       ->capture_default_str();
+  cmd->add_option("--metrics-every", args->metrics_every,
+                  "take the ground truth and the metrics at every N-th iteration and the last (default: the "
+                  "presets' metrics_every, 1); what the runs learn is the same")
+      ->check(CLI::Range(1, 100000));
   cmd->add_option("--strategy", args->strategy, "cmm (default: the presets') or random (the baseline)")
       ->check(CLI::IsMember({"cmm", "random"}));
   cmd->add_option("--jobs", args->jobs, "runs at once (default: the cores)");

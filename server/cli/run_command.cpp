@@ -28,6 +28,7 @@ struct RunArgs {
   std::vector<std::string> tags;
   std::int64_t resume = 0;
   std::string strategy;
+  std::int64_t metrics_every = 0;
 };
 
 // A headless run's options as the command line gives them: over ROS, its
@@ -54,6 +55,7 @@ void run_headless(const RunArgs& args) {
   if (args.config.empty()) throw Error("--config is required (or --resume ID with --db)");
   engine::explore::ExperimentConfig config = engine::explore::load_experiment(args.config);
   if (args.iterations > 0) config.iterations = args.iterations;
+  if (args.metrics_every > 0) config.metrics_every = args.metrics_every;
   // Only the strategy: the rest of the config's exploration (coverage...) stays.
   if (!args.strategy.empty()) {
     config.exploration.strategy =
@@ -103,6 +105,10 @@ void add_run_command(CLI::App& app) {
                   "--require push=runs/push/run.json for lift");
   cmd->add_option("--strategy", args->strategy, "cmm (the seed paper's) or random (the baseline)")
       ->check(CLI::IsMember({"cmm", "random"}));
+  cmd->add_option("--metrics-every", args->metrics_every,
+                  "take the ground truth and the metrics at every N-th iteration and the last (default: the "
+                  "config's metrics_every, 1); what the run learns is the same")
+      ->check(CLI::Range(1, 100000));
   cmd->add_option("--db", args->db, "record the run in this store (SQLite; created if absent)");
   cmd->add_option("--tag", args->tags, "tag of the run in the store (repeatable)");
   cmd->add_option("--resume", args->resume, "continue stored run ID from --db (to --iterations in all)")

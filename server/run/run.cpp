@@ -28,6 +28,13 @@ Run::Run(std::unique_ptr<robot::Robot> robot, std::unique_ptr<engine::explore::E
     throw Error("run limit max_empty_scenes must be in [1, 1000], got " +
                 std::to_string(limits_.max_empty_scenes));
   }
+  if (limits_.metrics_every < 1 || limits_.metrics_every > 100000) {
+    throw Error("run limit metrics_every must be in [1, 100000], got " + std::to_string(limits_.metrics_every));
+  }
+}
+
+bool Run::measures(std::int64_t iteration) const {
+  return iteration % limits_.metrics_every == 0 || iteration == limits_.last_iteration;
 }
 
 std::string PointObjects::majority(const std::vector<std::uint32_t>& points) const {
@@ -130,12 +137,13 @@ bool Run::wait(double seconds) {
 
 void Run::start_truth(const core::Cloud& cloud) {
   scene_truth_.clear();
-  if (!truth_ && !objects_) return;
+  measured_ = truth_ && measures(explorer_->iteration() + 1);
+  if (!measured_ && !objects_) return;
   // The truth's own copy: the explorer keeps the observation (without labels).
   auto observed = std::make_shared<const core::Cloud>(cloud);
   pending_truth_ = std::async(std::launch::async, [this, observed] {
     const auto start = Clock::now();
-    if (truth_) scene_truth_ = truth_(*observed, observed->labels);
+    if (measured_) scene_truth_ = truth_(*observed, observed->labels);
     if (objects_) scene_objects_ = objects_(*observed);
     return ms_since(start);
   });
@@ -175,11 +183,11 @@ IterationReport Run::complete(const engine::explore::Interaction& interaction) {
   report.execute_ms = execute_ms_;
   report.truth_ms = truth_ms_;
   report.waited_seconds = waited_seconds_;
-  if (truth_) report.quality = explorer_->quality(scene_truth_);
+  if (measured_) report.quality = explorer_->quality(scene_truth_);
   const auto& segments = explorer_->scene().segmentation.segments;
   if (interaction.action.segment_id < segments.size()) {
     const auto& points = segments[interaction.action.segment_id].point_indices;
-    if (truth_) report.target_truth = truth_fraction(points) > 0.5;
+    if (measured_) report.target_truth = truth_fraction(points) > 0.5;
     if (objects_) report.target_object = scene_objects_.majority(points);
   }
   for (RunListener* listener : listeners_) listener->on_iteration(report, *explorer_);

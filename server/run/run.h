@@ -90,6 +90,12 @@ struct RunLimits {
   /// Consecutive scenes with no target left (all unreachable, or empty)
   /// before the run gives up with an error. Range [1, 1000].
   int max_empty_scenes = 20;
+  /// The truth (and the metrics against it) is taken at iterations that are
+  /// a multiple of this and at `last_iteration` (ExperimentConfig::metrics_every).
+  /// Range [1, 100000].
+  std::int64_t metrics_every = 1;
+  /// The run's last iteration (0: none known).
+  std::int64_t last_iteration = 0;
 };
 
 class Run {
@@ -143,6 +149,8 @@ class Run {
   /// while the explorer describes it (nothing changes the world until the
   /// robot is called again; finish_truth() comes before that).
   void start_truth(const core::Cloud& cloud);
+  /// Whether the truth is taken at this iteration (RunLimits::metrics_every).
+  bool measures(std::int64_t iteration) const;
   /// The robot's execute() / wait(), the listeners told around it.
   core::Outcome execute(const core::Action& action);
   bool wait(double seconds);
@@ -157,6 +165,8 @@ class Run {
   std::vector<RunListener*> listeners_;
   /// Per-point truth of the scene the explorer acts on, taken when observed.
   std::vector<std::uint8_t> scene_truth_;
+  /// Whether scene_truth_ was taken for the scene the explorer acts on.
+  bool measured_ = false;
   ObjectFunction objects_;
   PointObjects scene_objects_;
   /// start_truth's work, until finish_truth(): its milliseconds.

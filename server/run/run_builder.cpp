@@ -77,7 +77,10 @@ BuiltRun build_run(const engine::explore::ExperimentConfig& config, const RobotC
       out.held_out.push_back({h.name, std::move(scene), std::move(truth)});
     }
   }
-  out.run = std::make_unique<Run>(std::move(built.robot), std::move(explorer), std::move(built.truth));
+  RunLimits limits;
+  limits.metrics_every = config.metrics_every;
+  limits.last_iteration = config.iterations;
+  out.run = std::make_unique<Run>(std::move(built.robot), std::move(explorer), std::move(built.truth), limits);
   if (built.objects) out.run->set_object_source(std::move(built.objects));
   return out;
 }

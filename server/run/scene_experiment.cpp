@@ -86,6 +86,7 @@ Experiment::Experiment(const std::vector<SceneSource>& scenes, const SceneExperi
     const std::string& name = options_.affordances[a];
     ExperimentConfig c = engine::explore::load_experiment(options_.configs + "/" + name + ".json");
     c.iterations = options_.iterations;
+    if (options_.metrics_every > 0) c.metrics_every = options_.metrics_every;
     if (!options_.strategy.empty()) {
       c.exploration.strategy =
           options_.strategy == "random" ? engine::explore::Strategy::random : engine::explore::Strategy::cmm;

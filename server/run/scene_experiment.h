@@ -35,6 +35,8 @@ struct SceneExperimentOptions {
   std::string configs;
   /// "" (the presets'), "cmm" or "random".
   std::string strategy;
+  /// ExperimentConfig::metrics_every of every run; 0: the presets'.
+  std::int64_t metrics_every = 0;
   /// Runs at once.
   int jobs = 1;
   std::string out;

@@ -129,6 +129,7 @@ json plan_json(const Plan& p) {
           {"iterations", p.options.iterations},
           {"seed", p.options.seed},
           {"strategy", p.options.strategy},
+          {"metrics_every", p.options.metrics_every},
           {"slurm", to_json(p.slurm)},
           {"stages", stages},
           {"tasks", tasks}};
@@ -160,6 +161,8 @@ Plan load_plan(const std::string& work_arg) {
     p.options.iterations = j.at("iterations").get<std::int64_t>();
     p.options.seed = j.at("seed").get<std::int64_t>();
     p.options.strategy = j.at("strategy").get<std::string>();
+    p.options.metrics_every = j.value("metrics_every", std::int64_t{0});  // plans written before it: the presets'
+
     p.slurm = slurm_from_json(j.at("slurm"));
     for (const json& s : j.at("stages")) {
       p.stages.push_back({s.at("affordance").get<std::string>(), s.at("tasks").get<std::vector<std::size_t>>(),

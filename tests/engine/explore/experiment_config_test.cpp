@@ -61,7 +61,11 @@ TEST(ExperimentConfig, ErrorsNameTheKeyPath) {
   EXPECT_EQ(error_of(R"({"iterations": 10})"), "affordance is missing");
   EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "iteration": 10})"),
             "unknown key iteration (expected name, affordance, classifier, exploration, "
-            "perception, detectors, iterations, seed, robot, requirements)");
+            "perception, detectors, iterations, metrics_every, seed, robot, requirements)");
+  EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "metrics_every": 0})"),
+            "metrics_every must be in [1, 100000], got 0");
+  EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "metrics_every": "10"})"), "metrics_every must be an integer");
+  EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "metrics_every": 10})"), "(accepted)");
   EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "classifier": {"alpha": 2}})"),
             "classifier: cmm option alpha must be in (0, 1), got 2");
   EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "classifier": {"seed": 2}})"),

@@ -117,7 +117,7 @@ struct Fixture {
 };
 
 Fixture make(std::unique_ptr<engine::explore::EffectDetector> detector = std::make_unique<ScriptedDetector>(),
-             std::set<std::uint32_t> unreachable = {}, TruthFunction truth_of = truth) {
+             std::set<std::uint32_t> unreachable = {}, TruthFunction truth_of = truth, RunLimits limits = {}) {
   auto robot = std::make_unique<FakeRobot>();
   robot->unreachable = std::move(unreachable);
   Fixture f;
@@ -129,7 +129,7 @@ Fixture make(std::unique_ptr<engine::explore::EffectDetector> detector = std::ma
   auto explorer = std::make_unique<engine::explore::Explorer>(
       spec, engine::explore::ExplorationOptions{}, classifier, 2, describe, std::move(detector),
       std::vector<engine::explore::Requirement>{}, 3);
-  f.run = std::make_unique<Run>(std::move(robot), std::move(explorer), std::move(truth_of));
+  f.run = std::make_unique<Run>(std::move(robot), std::move(explorer), std::move(truth_of), limits);
   return f;
 }
 
@@ -227,6 +227,37 @@ TEST(Run, TruthIsTakenOffTheRunsThreadAndNeverWhileTheRobotIsCalled) {
   ASSERT_TRUE(report->quality->balanced_accuracy);
   EXPECT_GT(*report->quality->balanced_accuracy, 0.8);  // the truth taken is the one scored
   EXPECT_EQ(f.run->scene_truth().size(), kSegments);
+}
+
+TEST(Run, TakesTheTruthEveryNIterationsAndAtTheLastLearningTheSame) {
+  int asked = 0;
+  auto counted = [&](const core::Cloud& cloud, const std::vector<std::uint32_t>& labels) {
+    ++asked;
+    return truth(cloud, labels);
+  };
+  RunLimits limits;
+  limits.metrics_every = 3;
+  limits.last_iteration = 10;
+  Fixture sparse = make(std::make_unique<ScriptedDetector>(), {}, counted, limits);
+  Fixture every = make();
+  std::vector<std::int64_t> measured;
+  for (int i = 1; i <= 10; ++i) {
+    const auto a = sparse.run->step();
+    const auto b = every.run->step();
+    ASSERT_TRUE(a && b);
+    // What the run does and learns does not depend on when it is measured.
+    EXPECT_EQ(a->interaction.action.segment_id, b->interaction.action.segment_id);
+    ASSERT_TRUE(a->interaction.sample && b->interaction.sample);
+    EXPECT_EQ(a->interaction.sample->label, b->interaction.sample->label);
+    EXPECT_EQ(a->quality.has_value(), a->target_truth.has_value());
+    if (a->quality) {
+      measured.push_back(i);
+      EXPECT_EQ(a->quality->balanced_accuracy, b->quality->balanced_accuracy);
+    }
+  }
+  EXPECT_EQ(measured, (std::vector<std::int64_t>{3, 6, 9, 10}));
+  EXPECT_EQ(asked, 4);
+  EXPECT_THROW(make(std::make_unique<ScriptedDetector>(), {}, truth, RunLimits{20, 0, 0}), Error);
 }
 
 TEST(Run, ATruthThatFailsFailsTheStepBeforeTheRobotActs) {
