@@ -1,5 +1,6 @@
 #include "robot/sim/sim_robot.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -70,6 +71,25 @@ core::Outcome SimRobot::execute(const core::Action& action) {
   const Eigen::Vector3f normal = world_from_camera().linear() * action.normal;
   const Scene before = scene_;
   const World world_before = world_;
+  // A paced simulator shows the motion as it happens: the scene a frame
+  // period of simulated time apart, recorded as the physics steps (reading
+  // it only), played back while execute() takes the motion's time.
+  std::vector<std::pair<double, Scene>> recorded;
+  if (options_.pacing > 0.0) {
+    const double start = world_.time();
+    const int every = std::max(1, static_cast<int>(std::lround(options_.frame_period / options_.physics.timestep)));
+    world_.observe_steps(
+        [&recorded, &before, start](const World& w) {
+          Scene s = before;
+          w.write_poses(s);
+          recorded.emplace_back(w.time() - start, std::move(s));
+        },
+        every);
+  }
+  struct Unobserved {
+    World& world;
+    ~Unobserved() { world.observe_steps({}, 0); }
+  } unobserved{world_};
   try {
     last_effect_ = physics_.apply(world_, scene_, action.primitive, target, normal, action.arm, time_, rng_);
   } catch (const PhysicsDiverged& e) {
@@ -87,20 +107,74 @@ core::Outcome SimRobot::execute(const core::Action& action) {
   last_opening_ = last_effect_.outcome.gripper_opening.value_or(0.0);
   reset_pending_ = true;
   ++world_version_;
+  const double started = time_;
   time_ += last_effect_.outcome.duration;
-  if (options_.pacing > 0.0) {
-    std::this_thread::sleep_for(
-        std::chrono::duration<double>(options_.pacing * last_effect_.outcome.duration));
-  }
+  if (options_.pacing > 0.0) play(std::move(recorded), last_effect_.outcome.duration, scene_, started);
   return last_effect_.outcome;
+}
+
+void SimRobot::show(Scene scene, double time) {
+  {
+    const std::lock_guard<std::mutex> lock(shown_mutex_);
+    shown_.scene = std::move(scene);
+    shown_.time = time;
+    ++shown_.sequence;
+  }
+  shown_changed_.notify_all();
+}
+
+void SimRobot::play(std::vector<std::pair<double, Scene>> recorded, double seconds, const Scene& last,
+                    double start_time) {
+  using Clock = std::chrono::steady_clock;
+  const auto begin = Clock::now();
+  const auto at = [&](double simulated) {
+    return begin + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.pacing * simulated));
+  };
+  // The physics steps the motion and what settles after it; the primitive's
+  // duration also counts the arm's way there and back: the stepped motion
+  // is fitted into it when it is longer.
+  const double stepped = recorded.empty() ? 0.0 : recorded.back().first;
+  const double scale = stepped > seconds && stepped > 0.0 ? seconds / stepped : 1.0;
+  for (auto& [t, scene] : recorded) {
+    std::this_thread::sleep_until(at(t * scale));
+    show(std::move(scene), start_time + t * scale);
+  }
+  show(last, start_time + seconds);
+  std::this_thread::sleep_until(at(seconds));
+}
+
+std::optional<Robot::View> SimRobot::next_view(std::uint64_t after, double timeout_seconds) {
+  if (!streams_views()) return std::nullopt;
+  Shown shown;
+  {
+    std::unique_lock<std::mutex> lock(shown_mutex_);
+    const auto timeout = std::chrono::duration<double>(std::isfinite(timeout_seconds) ? std::max(0.0, timeout_seconds) : 0.0);
+    if (!shown_changed_.wait_for(lock, timeout, [&] { return shown_.sequence > after; })) return std::nullopt;
+    shown = shown_;
+  }
+  // The views' noise is their own (a seed of their own, numbered by view):
+  // observe()'s frames are the same whether views are taken or not.
+  constexpr std::uint64_t kViewNoise = 0x76696577ULL;  // "view"
+  Frame frame = kinect_.render(shown.scene, shown.time, options_.seed ^ kViewNoise, shown.sequence);
+  View view;
+  view.sequence = shown.sequence;
+  view.observation.cloud = std::move(frame.cloud);
+  view.observation.cloud.labels.clear();
+  view.observation.stamp = shown.time;
+  return view;
 }
 
 bool SimRobot::wait(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0.0) {
     throw Error("sim: a wait must be a finite, non-negative number of seconds, got " + std::to_string(seconds));
   }
+  const double from = time_;
   time_ += seconds;
-  if (options_.pacing > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(options_.pacing * seconds));
+  if (options_.pacing > 0.0) {
+    show(scene_, from);
+    std::this_thread::sleep_for(std::chrono::duration<double>(options_.pacing * seconds));
+    show(scene_, time_);
+  }
   return true;
 }
 

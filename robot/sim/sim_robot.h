@@ -4,8 +4,10 @@
 /// scene of composed primitives. The learner only gets observations and
 /// outcomes; the ground truth is a separate side door for the metrics.
 
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -26,7 +28,8 @@
 
 namespace affmap::robot::sim {
 
-/// Not thread-safe: one run's worker thread owns it.
+/// Not thread-safe: one run's worker thread owns it — but for next_view(),
+/// which another thread may call while it runs.
 class SimRobot final : public Robot, public GroundTruth {
  public:
   /// Builds the scene's physics and lets it settle (World).
@@ -44,7 +47,9 @@ class SimRobot final : public Robot, public GroundTruth {
   /// not grasp or nothing was held).
   core::Observation observe() override;
   /// Target and normal in the camera frame. Advances the simulated clock by
-  /// the motion's duration (and sleeps pacing × that).
+  /// the motion's duration (and sleeps pacing × that, meanwhile showing the
+  /// motion to next_view() as it happened, a frame period of simulated time
+  /// apart).
   /// @throw affmap::Error when the target or normal is not finite
   core::Outcome execute(const core::Action& action) override;
   std::string name() const override { return "sim"; }
@@ -52,6 +57,16 @@ class SimRobot final : public Robot, public GroundTruth {
   /// the status screen's timer runs) and sleeps pacing × that.
   /// @throw affmap::Error when `seconds` is negative or not finite
   bool wait(double seconds) override;
+
+  /// A paced simulator (pacing > 0) takes the time its motions last: its
+  /// camera then streams what it sees meanwhile, for a live map.
+  bool streams_views() const override { return options_.pacing > 0.0; }
+  /// The newest scene shown during execute() or wait() after view `after`,
+  /// rendered on the calling thread with the Kinect's noise of its own
+  /// frames (never the run's: what the run observes and learns is the same
+  /// with views taken or not). nullopt without pacing or when none came in
+  /// time.
+  std::optional<View> next_view(std::uint64_t after, double timeout_seconds) override;
 
   /// push: points where the robot's push moves the object they lie on, in
   /// the scene as it is; lift: points on objects the robot's lift holds;
@@ -130,6 +145,22 @@ class SimRobot final : public Robot, public GroundTruth {
   /// Objects the physics diverged on, put back at the next reset.
   std::vector<std::size_t> put_back_;
   Effect last_effect_;
+
+  /// The scene as shown to next_view() at simulated time `time`.
+  struct Shown {
+    std::uint64_t sequence = 0;  // 0: nothing shown yet
+    double time = 0.0;
+    Scene scene;
+  };
+  /// Shows `scene` at `time` to next_view() (the run's thread).
+  void show(Scene scene, double time);
+  /// Sleeps pacing × `seconds` of simulated time from now, showing the
+  /// recorded scenes (simulated seconds since the motion began) at their
+  /// times, then `last`.
+  void play(std::vector<std::pair<double, Scene>> recorded, double seconds, const Scene& last, double start_time);
+  mutable std::mutex shown_mutex_;  // guards shown_ (the run's thread writes, a live-map thread reads)
+  std::condition_variable shown_changed_;
+  Shown shown_;
 };
 
 /// A SimRobot at a scene given by name ("kitchen": configs/scenes/kitchen.json,

@@ -441,7 +441,18 @@ void World::step(int steps) {
           "sim: the physics diverged at t = " + std::to_string(at) + " s (bad accelerations of " + what + ")", object);
     }
     if (k % kWakeEvery == kWakeEvery - 1) wake_near_motion();
+    if (step_observer_ && ++steps_since_observed_ >= observe_every_) {
+      steps_since_observed_ = 0;
+      step_observer_(*this);
+    }
   }
+}
+
+void World::observe_steps(std::function<void(const World&)> observer, int every) {
+  if (observer && every < 1) throw Error("sim: a step observer needs a period of at least one step");
+  step_observer_ = std::move(observer);
+  observe_every_ = every;
+  steps_since_observed_ = 0;
 }
 
 void World::restore_saved() {

@@ -14,6 +14,7 @@
 /// model and data): what the ground truth's rollouts use.
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -88,6 +89,11 @@ class World {
   /// @throw PhysicsDiverged naming the body whose accelerations were bad,
   ///        with the world as it was before the step that failed
   void step(int steps = 1);
+  /// Calls `observer` with the world after every `every` steps of step()
+  /// (a paced simulator's camera following the motion); it must only read
+  /// the world. An empty observer: none. Neither a copy nor an assignment
+  /// of the world takes or changes it.
+  void observe_steps(std::function<void(const World&)> observer, int every);
   /// Steps until every awake object is at rest — no point of it moved
   /// faster than options().rest_speed on average over the last 20 ms (soft
   /// contacts tremble; what matters is that nothing goes anywhere) — or for
@@ -224,6 +230,8 @@ class World {
   unsigned char finger_sameframe_ = 0;
   std::vector<bool> asleep_;
   std::vector<double> sleep_qpos_, sleep_qvel_;  // 7 and 6 per object
+  std::function<void(const World&)> step_observer_;
+  int observe_every_ = 0, steps_since_observed_ = 0;
   struct Saved {
     double time = 0;
     std::vector<double> qpos, qvel, act, warm, ctrl, applied;

@@ -1,5 +1,10 @@
 #include "robot/sim/sim_robot.h"
 
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <thread>
+
 #include <gtest/gtest.h>
 
 #include "sim_fixtures.h"
@@ -86,6 +91,71 @@ TEST(SimRobot, GroundTruthFollowsTheObjectsWhenTheyMove) {
   robot.execute(testing::action_at(robot, core::Primitive::push, start + Eigen::Vector3f(-0.023f, 0, 0.022f),
                                    -Eigen::Vector3f::UnitX()));
   EXPECT_EQ(robot.ground_truth("push", one_point(before)), std::vector<std::uint8_t>{0});
+}
+
+TEST(SimRobot, APacedRobotStreamsTheMotionWithoutChangingWhatItObserves) {
+  SimOptions fast;
+  EXPECT_FALSE(SimRobot(testing::kitchen(), fast).streams_views());
+  SimOptions paced;
+  paced.pacing = 0.3;
+  SimRobot robot(testing::kitchen(), paced);
+  SimRobot unpaced(testing::kitchen(), fast);
+  ASSERT_TRUE(robot.streams_views());
+  EXPECT_FALSE(robot.next_view(0, 0.01)) << "nothing shown before the robot moves";
+  const Eigen::Vector3f start = object(robot, "wooden_cube_2").pose.translation();
+  const core::Action push = testing::action_at(robot, core::Primitive::push, start + Eigen::Vector3f(-0.023f, 0, 0.022f),
+                                               -Eigen::Vector3f::UnitX());
+  robot.observe();
+  unpaced.observe();
+  // A live map's thread takes the newest view while the robot pushes.
+  std::vector<std::uint64_t> sequences;
+  std::vector<float> depths;  // where the cube was seen, view by view
+  std::atomic<bool> done{false};
+  const auto pixel = robot.kinect().project(robot.world_from_camera().inverse(Eigen::Isometry) *
+                                            (start + Eigen::Vector3f(-0.021f, 0, 0.02f)));
+  ASSERT_TRUE(pixel);
+  std::thread live([&] {
+    std::uint64_t last = 0;
+    while (!done) {
+      const std::optional<Robot::View> view = robot.next_view(last, 0.05);
+      if (!view) continue;
+      EXPECT_GT(view->sequence, last);
+      last = view->sequence;
+      sequences.push_back(last);
+      EXPECT_FALSE(view->observation.cloud.has_labels());
+      depths.push_back(view->observation.cloud.points[static_cast<std::size_t>(pixel->y()) * 512 + pixel->x()].z);
+    }
+  });
+  const auto began = std::chrono::steady_clock::now();
+  const core::Outcome outcome = robot.execute(push);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  done = true;
+  live.join();
+  EXPECT_GE(took, 0.3 * outcome.duration * 0.9) << "paced: the motion's time";
+  EXPECT_GE(sequences.size(), 5u) << "views through the motion";
+  // The cube was pushed away from the camera's pixel on its front face.
+  ASSERT_GE(depths.size(), 2u);
+  EXPECT_NE(depths.front(), depths.back());
+  // What the run gets is the unpaced robot's, bit for bit.
+  const core::Outcome same = unpaced.execute(push);
+  EXPECT_EQ(outcome.status, same.status);
+  EXPECT_EQ(outcome.duration, same.duration);
+  const core::Observation a = robot.observe(), b = unpaced.observe();
+  ASSERT_EQ(a.cloud.size(), b.cloud.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.cloud.size(); ++i) {
+    const core::Point &p = a.cloud.points[i], &q = b.cloud.points[i];
+    const bool equal = (std::memcmp(&p.x, &q.x, 3 * sizeof(float)) == 0) && p.r == q.r && p.g == q.g && p.b == q.b;
+    differ += equal ? 0 : 1;
+  }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(robot.state(), unpaced.state());
+  // A wait shows the scene too.
+  const std::uint64_t before_wait = sequences.back();
+  robot.wait(0.1);
+  const std::optional<Robot::View> after_wait = robot.next_view(before_wait, 0.0);
+  ASSERT_TRUE(after_wait);
+  EXPECT_GT(after_wait->sequence, before_wait);
 }
 
 TEST(SimRobot, IsMadeFromASceneNameOrPath) {

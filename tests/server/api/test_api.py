@@ -28,7 +28,7 @@ except ImportError as e:  # pragma: no cover
     sys.exit(77)
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from affmap_server import Server, parse_map, receive_until, remove_temporary, temporary_dir  # noqa: E402
+from affmap_server import Server, map_frames, parse_map, receive_until, remove_temporary, temporary_dir  # noqa: E402
 
 AFFMAP = None
 SOURCE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
@@ -515,6 +515,21 @@ class RunLifecycleTest(ServerTest):
                     values = parse_map(seen[-1])
                     self.assertEqual((values["kind"], values["scene"]), ("values", newest["scene"]))
         run_async(go())
+
+    def test_a_paced_simulator_run_shows_its_motions_live(self):
+        # pacing 1: the simulator takes its motions' time and its camera
+        # streams them; the live map scores them between the iterations' maps.
+        # (metrics_every past the run's end: no truth to wait for, which on
+        # the kitchen's first frame takes seconds; the run is stopped before.)
+        s = self.server
+        run = self.create(iterations=50, start=True, metrics_every=1000, robot={"sim": {"options": {"pacing": 0.5}}})
+        frames = [parse_map(raw) for _, _, raw in run_async(map_frames(s, run["id"], 12, window=3))]
+        self.assertEqual(s.post("/api/runs/%d/stop" % run["id"]).status_code, 202)
+        live = [f for f in frames if f["kind"] == "values" and f["flags"] & 1]
+        self.assertGreaterEqual(len(live), 3, "live maps of a paced simulator run: %d of %d" % (len(live), len(frames)))
+        captures = [f["sequence"] for f in frames if f["kind"] == "values"]
+        self.assertEqual(captures, sorted(captures))  # one numbering with the iterations' maps
+        s.wait_for(run["id"], lambda x: x["status"] == "stopped", what="stopped")
 
     def test_several_runs_at_once_each_in_its_own_world(self):
         s = self.server
