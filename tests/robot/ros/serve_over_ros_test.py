@@ -32,19 +32,24 @@ def check_live_map(server, ros, rid):
     # The camera streams at 10 Hz; describing a view takes ~0.1 s on a quiet
     # machine, but the live map's thread runs at the lowest priority: on a
     # busy one it may wait long for a core, so the frames are collected
-    # until five live ones came (or 60 s went by), never timed.
+    # until five live ones came (or 90 s went by), never timed.
     frames = []
-    for _ in range(10):
+    for _ in range(15):
         frames += [f for f in (parse_map(raw) for _, _, raw in asyncio.run(map_frames(server, rid, 6)))
                    if f["kind"] == "values"]
         # (a new subscription gets the newest map again: one capture once)
         live = list({f["sequence"]: f for f in frames if f["flags"] & 1}.values())
-        if len(live) >= 5:
+        # The live map also runs while the robot moves: the first subscription's
+        # newest map may be one scored during the iteration the pause ended.
+        after = [f for f in live if f["iteration"] == paused["iteration"] + 1]
+        if len(after) >= 5:
             break
-    assert len(live) >= 5, [(f["sequence"], f["flags"]) for f in frames]
+    assert len(after) >= 5, [(f["sequence"], f["iteration"], f["flags"]) for f in frames]
     sequences = [f["sequence"] for f in live]
     assert sequences == sorted(sequences) and len(set(sequences)) == len(sequences), sequences
-    assert all(f["iteration"] == paused["iteration"] + 1 for f in live), [f["iteration"] for f in live]
+    iterations = [f["iteration"] for f in live]
+    assert iterations == sorted(iterations) and set(iterations) <= {paused["iteration"], paused["iteration"] + 1}, \
+        iterations
     assert all(f["target_segment"] == -1 and f["n"] > 50 for f in live), live[-1]
     topic = ros.run(["rostopic", "echo", "-n", "1", "--noarr", "/affmap/relevance/header"], timeout=30)
     assert topic.returncode == 0 and "frame_id" in topic.stdout, topic.stdout + topic.stderr

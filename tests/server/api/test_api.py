@@ -517,18 +517,28 @@ class RunLifecycleTest(ServerTest):
         run_async(go())
 
     def test_a_paced_simulator_run_shows_its_motions_live(self):
-        # pacing 1: the simulator takes its motions' time and its camera
+        # Paced, the simulator takes (half) its motions' time and its camera
         # streams them; the live map scores them between the iterations' maps.
         # (metrics_every past the run's end: no truth to wait for, which on
         # the kitchen's first frame takes seconds; the run is stopped before.)
         s = self.server
-        run = self.create(iterations=50, start=True, metrics_every=1000, robot={"sim": {"options": {"pacing": 0.5}}})
-        frames = [parse_map(raw) for _, _, raw in run_async(map_frames(s, run["id"], 12, window=3))]
+        run = self.create(iterations=1000, start=True, metrics_every=100000,
+                          robot={"sim": {"options": {"pacing": 0.5}}})
+        # The live map's thread runs at the lowest priority: on a busy machine
+        # it may wait long for a core, so frames are collected until three
+        # live ones came (or 90 s went by), never timed.
+        frames, live = [], []
+        deadline = time.time() + 90
+        while len(live) < 3 and time.time() < deadline:
+            frames += [parse_map(raw) for _, _, raw in run_async(map_frames(s, run["id"], 6, window=3))]
+            # (a new subscription gets the newest map again: one capture once)
+            live = list({f["sequence"]: f for f in frames if f["kind"] == "values" and f["flags"] & 1}.values())
         self.assertEqual(s.post("/api/runs/%d/stop" % run["id"]).status_code, 202)
-        live = [f for f in frames if f["kind"] == "values" and f["flags"] & 1]
         self.assertGreaterEqual(len(live), 3, "live maps of a paced simulator run: %d of %d" % (len(live), len(frames)))
+        # One numbering with the iterations' maps (a new subscription's first
+        # map is the newest, so the subscriptions' frames stay in order too).
         captures = [f["sequence"] for f in frames if f["kind"] == "values"]
-        self.assertEqual(captures, sorted(captures))  # one numbering with the iterations' maps
+        self.assertEqual(captures, sorted(captures))
         s.wait_for(run["id"], lambda x: x["status"] == "stopped", what="stopped")
 
     def test_several_runs_at_once_each_in_its_own_world(self):
