@@ -5,6 +5,7 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -54,9 +55,41 @@ struct NodeArgs {
 /// The simulator and its lock: the publishing loop and the action server's
 /// thread both use it (SimRobot is not thread-safe).
 struct Sim {
-  std::mutex mutex;
+  std::mutex mutex;  // guards robot's use (but for next_view(), which may run beside execute())
   std::unique_ptr<robot::sim::SimRobot> robot;
-  double opening = 0.0;  // guarded by mutex
+  /// The gripper's opening after the last primitive (the joint timer reads it
+  /// while a primitive runs).
+  std::atomic<double> opening{0.0};
+  /// While a paced primitive runs (the action server's thread holds `mutex`
+  /// through execute()), the publishing loop streams the motion from
+  /// next_view() instead of observing.
+  std::atomic<bool> moving{false};
+  /// The newest view shown before the motion began (set with moving): views
+  /// after it only, never a frame left over from an earlier motion.
+  std::atomic<std::uint64_t> motion_from{0};
+  /// Held while the loop publishes a view of the motion: the goal's result
+  /// waits for it, so that every such cloud is stamped before the action
+  /// ends and none is taken for the observation after it.
+  std::mutex view_mutex;
+};
+
+/// Marks the primitive's motion (Sim::moving) for its scope, under
+/// Sim::mutex; at its end waits for a view being published.
+class Moving {
+ public:
+  explicit Moving(Sim& sim) : sim_(sim) {
+    sim_.motion_from = sim_.robot->shown_sequence();
+    sim_.moving = true;
+  }
+  ~Moving() {
+    sim_.moving = false;
+    const std::lock_guard<std::mutex> fence(sim_.view_mutex);
+  }
+  Moving(const Moving&) = delete;
+  Moving& operator=(const Moving&) = delete;
+
+ private:
+  Sim& sim_;
 };
 
 geometry_msgs::TransformStamped camera_transform(const Eigen::Isometry3f& world_from_camera,
@@ -115,6 +148,7 @@ void serve_goal(Sim& sim, Server& server, const robot::ros::RosOptions& ros_opti
   affmap_msgs::PrimitiveResult result;
   {
     const std::lock_guard<std::mutex> lock(sim.mutex);
+    const Moving moving(sim);
     const Eigen::Isometry3f camera_from_base = sim.robot->world_from_camera().inverse();
     const Eigen::Vector3f p(goal->target.point.x, goal->target.point.y, goal->target.point.z);
     const Eigen::Vector3f n(goal->normal.vector.x, goal->normal.vector.y, goal->normal.vector.z);
@@ -164,7 +198,28 @@ void publish_frames(Sim& sim, const NodeArgs& args, const robot::ros::RosOptions
   }
   ros::WallRate rate(args.cloud_rate);
   ros::WallTime last_image;
+  std::uint64_t last_view = 0;
   while (ros::ok()) {
+    // A paced primitive's motion, as the camera sees it (cloud only; the
+    // image and the truth come again with the next observation).
+    if (sim.moving && sim.robot->streams_views()) {
+      std::unique_lock<std::mutex> viewing(sim.view_mutex);
+      if (sim.moving) {
+        if (auto view = sim.robot->next_view(std::max(last_view, sim.motion_from.load()), 1.0 / args.cloud_rate)) {
+          last_view = view->sequence;
+          if (cloud_pub.getNumSubscribers() > 0) {
+            core::Cloud& cloud = view->observation.cloud;
+            cloud.frame_id = args.camera_frame;
+            sensor_msgs::PointCloud2 message = robot::ros::cloud_to_message(cloud);
+            message.header.stamp = ros::Time::now();
+            cloud_pub.publish(message);
+          }
+        }
+        viewing.unlock();
+        rate.sleep();
+        continue;
+      }
+    }
     core::Observation observation;
     ros::Time stamp;
     const bool with_truth = truth_pub && truth_pub.getNumSubscribers() > 0;
@@ -234,10 +289,7 @@ int run(const NodeArgs& args) {
       sensor_msgs::JointState joints;
       joints.header.stamp = ros::Time::now();
       joints.name = {ros_options.gripper_joint};
-      {
-        const std::lock_guard<std::mutex> lock(sim.mutex);
-        joints.position = {sim.opening};
-      }
+      joints.position = {sim.opening.load()};
       joint_pub.publish(joints);
     });
   }

@@ -164,6 +164,11 @@ std::optional<Robot::View> SimRobot::next_view(std::uint64_t after, double timeo
   return view;
 }
 
+std::uint64_t SimRobot::shown_sequence() const {
+  const std::lock_guard<std::mutex> lock(shown_mutex_);
+  return shown_.sequence;
+}
+
 bool SimRobot::wait(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0.0) {
     throw Error("sim: a wait must be a finite, non-negative number of seconds, got " + std::to_string(seconds));

@@ -67,6 +67,9 @@ class SimRobot final : public Robot, public GroundTruth {
   /// with views taken or not). nullopt without pacing or when none came in
   /// time.
   std::optional<View> next_view(std::uint64_t after, double timeout_seconds) override;
+  /// The number of the newest scene shown to next_view() (0: none yet):
+  /// views of a motion about to start are numbered after it.
+  std::uint64_t shown_sequence() const;
 
   /// push: points where the robot's push moves the object they lie on, in
   /// the scene as it is; lift: points on objects the robot's lift holds;

@@ -4,7 +4,8 @@ started, then paused after its first iteration; for --seconds, the rate of
 /affmap/relevance (`rostopic hz`) and of the live value frames a WebSocket
 subscriber receives, and the live map's delivery latency (capture → received).
 
-    live_map_rate.py AFFMAP SIM_PR2_NODE SOURCE_DIR [--seconds S] [--cloud-rate HZ] [--supervoxels pcl|organised]"""
+    live_map_rate.py AFFMAP SIM_PR2_NODE SOURCE_DIR [--seconds S] [--cloud-rate HZ] [--supervoxels pcl|organised]
+                     [--running N [--pacing X]]"""
 import argparse
 import asyncio
 import os
@@ -44,11 +45,15 @@ def main():
                    help="instead: the wall time of this many iterations of a running run, and its live maps")
     p.add_argument("--live-map-hz", default="30", help="affmap serve --live-map-hz")
     p.add_argument("--no-subscriber", action="store_true", help="with --running: nobody watches the maps")
+    p.add_argument("--pacing", type=float, default=0,
+                   help="sim_pr2_node --pacing (with --running: the motions take this times their time, "
+                        "and the camera streams them)")
     p.add_argument("--supervoxels", default="", help="perception.supervoxels.method of the run (default: the preset's)")
     a = p.parse_args()
     config = os.path.join(a.root, "configs", "ros", "pr2.json")
     with RosSession() as ros:
-        ros.start([a.node, "--cloud-rate", str(a.cloud_rate), "--config", config], "node.log")
+        ros.start([a.node, "--cloud-rate", str(a.cloud_rate), "--config", config, "--pacing", str(a.pacing)],
+                  "node.log")
         os.environ.update(ros.env)
         server = Server(a.affmap, extra=["--robot", "ros:" + config, "--live-map-hz", a.live_map_hz]).start()
         try:
@@ -73,9 +78,9 @@ def main():
                     return seen
                 frames = asyncio.run(watch())
                 wall = time.monotonic() - start
-                print("running push run over ROS, live map %s Hz (%s supervoxels): %d iterations in %.1f s "
+                print("running push run over ROS, pacing %g, live map %s Hz (%s supervoxels): %d iterations in %.1f s "
                       "(%.2f s each), %d live maps meanwhile"
-                      % (a.live_map_hz, a.supervoxels or "the preset's", a.running, wall, wall / a.running,
+                      % (a.pacing, a.live_map_hz, a.supervoxels or "the preset's", a.running, wall, wall / a.running,
                          len(frames)))
                 return
             assert server.post("/api/runs/%d/pause" % rid).status_code in (200, 202)

@@ -3,9 +3,11 @@
 
 #include "robot/ros/ros_robot.h"
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <geometry_msgs/PointStamped.h>
@@ -281,6 +283,42 @@ TEST(RosRobot, CancelEndsTheGoalInFlightAsFailed) {
   EXPECT_EQ(outcome.reason.rfind("goal PREEMPTED", 0), 0u) << outcome.reason;
   // The robot goes on: the next observation shows the scene after the motion.
   EXPECT_NO_THROW(robot.observe());
+}
+
+TEST(RosRobot, APacedSimNodeStreamsItsCameraWhileThePrimitiveRuns) {
+  // The node's action server holds the simulator through the motion; its
+  // camera streams the motion meanwhile (for a live map), and every cloud of
+  // it is stamped before the action ends: none is taken for the observation
+  // after the action.
+  const core::Action action = reachable_push();
+  auto node = start_sim_node({"--pacing", "0.5"});  // the push takes a few seconds
+  RosOptions options = load_ros_options(default_ros_config_path());
+  options.observe_timeout = 20.0;
+  RosRobot robot(options);
+  robot.observe();
+  std::atomic<bool> done{false};
+  std::vector<double> stamps;  // of the clouds received while the primitive runs
+  std::thread watcher([&] {
+    std::uint64_t seen = 0;
+    while (!done) {
+      if (auto view = robot.next_view(seen, 0.1)) {
+        seen = view->sequence;
+        stamps.push_back(view->observation.stamp);
+      }
+    }
+  });
+  const double start = ::ros::Time::now().toSec();
+  const core::Outcome outcome = robot.execute(action);
+  const double end = ::ros::Time::now().toSec();
+  done = true;
+  watcher.join();
+  ASSERT_EQ(outcome.status, core::OutcomeStatus::executed) << outcome.reason;
+  ASSERT_GT(end - start, 1.0);
+  const auto inside = std::count_if(stamps.begin(), stamps.end(),
+                                    [&](double t) { return t > start + 0.2 && t < end - 0.2; });
+  EXPECT_GE(inside, 3) << "of " << stamps.size() << " clouds during a motion of " << end - start << " s";
+  const core::Observation after = robot.observe();
+  EXPECT_GE(after.stamp, end);
 }
 
 TEST(RosRobot, ExecuteWithoutAnActionServerIsAClearError) {
