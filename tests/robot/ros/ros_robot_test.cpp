@@ -177,6 +177,13 @@ TEST(RosRobot, KeepsOnlyTheLatestCloudUnder30HzOfFullClouds) {
   EXPECT_LT(rss_end, rss_start + 40u * 1024 * 1024) << "start " << rss_start << ", end " << rss_end;
 }
 
+/// The default robot options, with time for sim_pr2_node's first frames.
+RosOptions sim_node_options() {
+  RosOptions options = load_ros_options(default_ros_config_path());
+  options.observe_timeout = 20.0;
+  return options;
+}
+
 /// A push target on the table that the simulator's arms reach, in the camera frame.
 core::Action reachable_push() {
   auto sim = robot::sim::make_sim_robot("kitchen", {});
@@ -205,8 +212,7 @@ std::unique_ptr<testing::Child> start_sim_node(const std::vector<std::string>& e
 TEST(RosRobot, ObservesAndActsThroughSimPr2Node) {
   const core::Action action = reachable_push();
   auto node = start_sim_node();
-  RosOptions options = load_ros_options(default_ros_config_path());
-  options.observe_timeout = 20.0;
+  RosOptions options = sim_node_options();
   RosRobot robot(options);
   const core::Observation before = robot.observe();
   EXPECT_EQ(before.cloud.width, 512u);
@@ -229,8 +235,7 @@ TEST(RosRobot, ObservesAndActsThroughSimPr2Node) {
 TEST(RosRobot, AnActionServerDyingMidGoalGivesAFailedOutcomeAfterTheTimeout) {
   const core::Action action = reachable_push();
   auto node = start_sim_node({"--pacing", "10"});  // a push lasts tens of seconds
-  RosOptions options = load_ros_options(default_ros_config_path());
-  options.observe_timeout = 20.0;
+  RosOptions options = sim_node_options();
   options.action_timeout = 2.0;
   RosRobot robot(options);
   robot.observe();
@@ -249,8 +254,7 @@ TEST(RosRobot, KeepsObservingAndActingWhenTheMasterRestarts) {
   // find each other, not to talk.
   const core::Action action = reachable_push();
   auto node = start_sim_node();
-  RosOptions options = load_ros_options(default_ros_config_path());
-  options.observe_timeout = 20.0;
+  RosOptions options = sim_node_options();
   RosRobot robot(options);
   const core::Observation first = robot.observe();
   environment->kill_master();
@@ -269,8 +273,7 @@ TEST(RosRobot, KeepsObservingAndActingWhenTheMasterRestarts) {
 TEST(RosRobot, CancelEndsTheGoalInFlightAsFailed) {
   const core::Action action = reachable_push();
   auto node = start_sim_node({"--pacing", "0.5"});  // the push takes a few seconds
-  RosOptions options = load_ros_options(default_ros_config_path());
-  options.observe_timeout = 20.0;
+  RosOptions options = sim_node_options();
   RosRobot robot(options);
   robot.observe();
   std::thread canceller([&] {
@@ -292,8 +295,7 @@ TEST(RosRobot, APacedSimNodeStreamsItsCameraWhileThePrimitiveRuns) {
   // after the action.
   const core::Action action = reachable_push();
   auto node = start_sim_node({"--pacing", "0.5"});  // the push takes a few seconds
-  RosOptions options = load_ros_options(default_ros_config_path());
-  options.observe_timeout = 20.0;
+  RosOptions options = sim_node_options();
   RosRobot robot(options);
   robot.observe();
   std::atomic<bool> done{false};
