@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -146,6 +147,7 @@ void serve_goal(Sim& sim, Server& server, const robot::ros::RosOptions& ros_opti
   feedback.phase = "planning";
   server.publishFeedback(feedback);
   affmap_msgs::PrimitiveResult result;
+  std::optional<std::string> error;  // answered after the motion's scope, like a result
   {
     const std::lock_guard<std::mutex> lock(sim.mutex);
     const Moving moving(sim);
@@ -156,22 +158,24 @@ void serve_goal(Sim& sim, Server& server, const robot::ros::RosOptions& ros_opti
     action.normal = frame == camera_frame ? n : Eigen::Vector3f(camera_from_base.linear() * n);
     feedback.phase = "approach";
     server.publishFeedback(feedback);
-    core::Outcome outcome;
     try {
-      outcome = sim.robot->execute(action);
+      const core::Outcome outcome = sim.robot->execute(action);
+      sim.opening = sim.robot->last_effect().outcome.gripper_opening.value_or(0.0);
+      ROS_INFO("%s", robot::sim::to_string(action.primitive, sim.robot->last_effect()).c_str());
+      result.status = outcome.status == core::OutcomeStatus::executed      ? affmap_msgs::PrimitiveResult::EXECUTED
+                      : outcome.status == core::OutcomeStatus::unreachable ? affmap_msgs::PrimitiveResult::UNREACHABLE
+                                                                           : affmap_msgs::PrimitiveResult::FAILED;
+      result.reason = outcome.reason;
+      result.arm = std::string(core::to_string(outcome.arm));
+      result.gripper_opening = outcome.gripper_opening ? *outcome.gripper_opening : NAN;
+      result.duration = outcome.duration;
     } catch (const Error& e) {
-      server.setAborted(failed(e.what()), e.what());
-      return;
+      error = e.what();
     }
-    sim.opening = sim.robot->last_effect().outcome.gripper_opening.value_or(0.0);
-    ROS_INFO("%s", robot::sim::to_string(action.primitive, sim.robot->last_effect()).c_str());
-    result.status = outcome.status == core::OutcomeStatus::executed      ? affmap_msgs::PrimitiveResult::EXECUTED
-                    : outcome.status == core::OutcomeStatus::unreachable ? affmap_msgs::PrimitiveResult::UNREACHABLE
-                                                                         : affmap_msgs::PrimitiveResult::FAILED;
-    result.reason = outcome.reason;
-    result.arm = std::string(core::to_string(outcome.arm));
-    result.gripper_opening = outcome.gripper_opening ? *outcome.gripper_opening : NAN;
-    result.duration = outcome.duration;
+  }
+  if (error) {
+    server.setAborted(failed(*error), *error);
+    return;
   }
   feedback.phase = "retreat";
   server.publishFeedback(feedback);
