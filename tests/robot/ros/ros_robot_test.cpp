@@ -6,9 +6,12 @@
 #include <algorithm>
 #include <atomic>
 #include <fstream>
+#include <limits>
 #include <thread>
 #include <vector>
 
+#include <actionlib/client/simple_action_client.h>
+#include <affmap_msgs/PrimitiveAction.h>
 #include <gtest/gtest.h>
 #include <geometry_msgs/PointStamped.h>
 #include <ros/callback_queue.h>
@@ -321,6 +324,26 @@ TEST(RosRobot, APacedSimNodeStreamsItsCameraWhileThePrimitiveRuns) {
   EXPECT_GE(inside, 3) << "of " << stamps.size() << " clouds during a motion of " << end - start << " s";
   const core::Observation after = robot.observe();
   EXPECT_GE(after.stamp, end);
+}
+
+TEST(RosRobot, AGoalTheSimulatorRefusesIsAbortedWithItsReasonAndTheNodeGoesOn) {
+  // RosRobot never sends a target that is not finite; another client may.
+  auto node = start_sim_node({"--pacing", "0.5"});
+  RosOptions options = sim_node_options();
+  RosRobot robot(options);
+  robot.observe();
+  actionlib::SimpleActionClient<affmap_msgs::PrimitiveAction> client(options.action, true);
+  ASSERT_TRUE(client.waitForServer(::ros::Duration(10.0)));
+  affmap_msgs::PrimitiveGoal goal;
+  goal.primitive = "push";
+  goal.arm = "automatic";
+  goal.target.header.frame_id = goal.normal.header.frame_id = options.base_frame;
+  goal.target.point.x = std::numeric_limits<double>::quiet_NaN();
+  goal.normal.vector.z = 1.0;
+  ASSERT_EQ(client.sendGoalAndWait(goal, ::ros::Duration(20.0)).state_, actionlib::SimpleClientGoalState::ABORTED);
+  EXPECT_NE(client.getState().getText().find("finite"), std::string::npos) << client.getState().getText();
+  EXPECT_EQ(robot.execute(reachable_push()).status, core::OutcomeStatus::executed);
+  EXPECT_NO_THROW(robot.observe());
 }
 
 TEST(RosRobot, ExecuteWithoutAnActionServerIsAClearError) {
