@@ -19,7 +19,8 @@
 // (median, p95); for the live maps also the time from the map's capture on
 // the server (the frame's capture time, low 32 bits of Unix ms, same clock)
 // to its draw call, leaving out the maps that answer a subscription (they
-// may be old).
+// may be old), also split into maps drawn with a new scene and maps on the
+// scene already drawn (an iteration sends one of each).
 //
 //   node tests/web/bench.mjs --affmap BUILD/affmap --web REPO/web --out FILE.json
 
@@ -125,6 +126,8 @@ function summarise(samples, first) {
     points_drawn: last.pointsDrawn,
     receive_to_draw_ms: last.drawLatencyMs,
     capture_to_draw_ms: last.captureToDrawMs,
+    capture_to_draw_new_scene_ms: last.captureToDrawNewSceneMs,
+    capture_to_draw_same_scene_ms: last.captureToDrawSameSceneMs,
     capture_to_receive_ms: last.captureToReceiveMs,
   };
 }
@@ -201,6 +204,8 @@ try {
     result[key] = summarise(await watch(page, seconds), loadFirst);
     // The handed-over frames keep the real map's capture time.
     delete result[key].capture_to_draw_ms;
+    delete result[key].capture_to_draw_new_scene_ms;
+    delete result[key].capture_to_draw_same_scene_ms;
     delete result[key].capture_to_receive_ms;
     await page.evaluate(() => clearInterval(window.benchTimer));
   }
@@ -221,6 +226,11 @@ console.log(`live (simulator, every point: scenes of ${result.live.scene_points}
   `${result.live.frames_received} frames received (${result.live.scenes_received} scenes, the rest values), ${result.live.frames_drawn} relevance maps drawn, ${result.live.frames_skipped} skipped in ${2 * seconds} s; ` +
   `page ${result.live.fps_median} fps (min ${result.live.fps_min}); receive→draw median ${f(result.live.receive_to_draw_ms.median)} ms, p95 ${f(result.live.receive_to_draw_ms.p95)} ms; ` +
   `capture on the server→draw median ${f(result.live.capture_to_draw_ms.median)} ms, p95 ${f(result.live.capture_to_draw_ms.p95)} ms (target ≤ 150; ${result.live.capture_to_draw_ms.count} maps), of which capture→received median ${f(result.live.capture_to_receive_ms.median)} ms`);
+{
+  const a = result.live.capture_to_draw_new_scene_ms, b = result.live.capture_to_draw_same_scene_ms;
+  console.log(`  capture→draw of maps with a new scene median ${f(a.median)} ms, p95 ${f(a.p95)} ms (${a.count}); ` +
+    `of maps on the scene already drawn median ${f(b.median)} ms, p95 ${f(b.p95)} ms (${b.count})`);
+}
 for (const [key, what] of [['load', 'the same scene, new values'], ['load_scenes', 'a new scene and its values']]) {
   const r = result[key];
   console.log(`${points} points, ${what} at ${hz} Hz for ${seconds} s: page ${r.fps_median} fps (min ${r.fps_min}), ` +

@@ -139,6 +139,7 @@ export class PointView {
     this.requestDraw();
   }
 
+  /** Puts `frame` in the GPU buffers; true when its scene's positions went too. */
   upload(frame) {
     const n = frame.n;
     if (n > this.capacity) {
@@ -150,7 +151,8 @@ export class PointView {
       this.uploadedPositions = null;
     }
     // Maps of the same scene share its positions: uploaded once per scene.
-    if (frame.positions !== this.uploadedPositions) {
+    const newScene = frame.positions !== this.uploadedPositions;
+    if (newScene) {
       this.uploadedPositions = frame.positions;
       this.positions.array.set(frame.positions);
       this.positions.clearUpdateRanges();
@@ -164,6 +166,7 @@ export class PointView {
     this.geometry.setDrawRange(0, n);
     if (frame.target) { this.targetMarker.position.set(...frame.target); this.targetMarker.visible = true; }
     else this.targetMarker.visible = false;
+    return newScene;
   }
 
   loop(now) {
@@ -173,11 +176,11 @@ export class PointView {
     if (frame) {
       this.pending = null;
       const fresh = frame !== this.frame;
-      this.upload(frame);
+      const newScene = this.upload(frame);
       this.frame = frame;
       if (!this.viewSet && frame.n) { this.viewSet = true; this.resetView(); }
       this.dirty = true;
-      if (fresh) this.drawnFresh = frame;
+      if (fresh) this.drawnFresh = { frame, newScene };
     }
     if (!this.dirty) return;
     this.dirty = false;
@@ -186,13 +189,13 @@ export class PointView {
     this.renderer.render(this.scene, this.camera);
     pageStatus.pointsDrawn = this.renderer.info.render.points;
     if (this.drawnFresh) {
-      const f = this.drawnFresh;
+      const { frame: f, newScene } = this.drawnFresh;
       this.drawnFresh = null;
       pageStatus.framesDrawn += 1;
       pageStatus.lastFrame = { run: f.run, iteration: f.iteration, stream: f.stream, n: f.n,
         totalPoints: f.totalPoints, decimated: f.decimated };
       recordDrawLatency(performance.now() - f.receivedAt);
-      if (!f.replay) recordCaptureToDraw(f.capturedMs);
+      if (!f.replay) recordCaptureToDraw(f.capturedMs, newScene);
       countMapDraw(now);
     }
   }

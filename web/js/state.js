@@ -32,6 +32,10 @@ const status = {
   mapDrawsPerSecond: 0,
   drawLatencyMs: { last: null, median: null, p95: null, count: 0 },
   captureToDrawMs: { last: null, median: null, p95: null, count: 0 },
+  // The same, split: maps drawn with a scene new to the view (its positions
+  // uploaded), and maps on the scene already drawn (their values only).
+  captureToDrawNewSceneMs: { last: null, median: null, p95: null, count: 0 },
+  captureToDrawSameSceneMs: { last: null, median: null, p95: null, count: 0 },
   captureToReceiveMs: { last: null, median: null, p95: null, count: 0 },
   mapBacklogMs: null,
   maxPointsReduced: 0,
@@ -55,6 +59,8 @@ function stats(list, ms) {
 
 const latencies = [];
 const deliveries = [];
+const newSceneDeliveries = [];
+const sameSceneDeliveries = [];
 
 /** Records the time from a map frame's arrival to its draw call being issued. */
 export function recordDrawLatency(ms) { status.drawLatencyMs = stats(latencies, ms); }
@@ -64,9 +70,12 @@ export function recordDrawLatency(ms) { status.drawLatencyMs = stats(latencies, 
  * capturedMs, low 32 bits of Unix ms) to its draw call, on this machine's
  * clock: meaningful when the server runs on the same clock.
  */
-export function recordCaptureToDraw(capturedMs) {
+export function recordCaptureToDraw(capturedMs, newScene) {
   const ms = sinceCapture(capturedMs);
-  if (ms !== null) status.captureToDrawMs = stats(deliveries, ms);
+  if (ms === null) return;
+  status.captureToDrawMs = stats(deliveries, ms);
+  if (newScene) status.captureToDrawNewSceneMs = stats(newSceneDeliveries, ms);
+  else status.captureToDrawSameSceneMs = stats(sameSceneDeliveries, ms);
 }
 
 const arrivals = [];
