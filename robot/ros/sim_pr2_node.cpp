@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -92,6 +93,19 @@ class Moving {
  private:
   Sim& sim_;
 };
+
+/// Sim::mutex for the publishing loop, unless a paced motion holds it (then
+/// the lock returned does not own it, and the loop streams the motion
+/// instead of waiting for its end).
+std::unique_lock<std::mutex> lock_unless_moving(Sim& sim) {
+  if (!sim.robot->streams_views()) return std::unique_lock<std::mutex>(sim.mutex);  // an instant motion: wait
+  std::unique_lock<std::mutex> lock(sim.mutex, std::defer_lock);
+  while (!lock.try_lock()) {
+    if (sim.moving) return lock;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return lock;
+}
 
 geometry_msgs::TransformStamped camera_transform(const Eigen::Isometry3f& world_from_camera,
                                                  const std::string& base, const std::string& camera) {
@@ -228,7 +242,8 @@ void publish_frames(Sim& sim, const NodeArgs& args, const robot::ros::RosOptions
     ros::Time stamp;
     const bool with_truth = truth_pub && truth_pub.getNumSubscribers() > 0;
     {
-      const std::lock_guard<std::mutex> lock(sim.mutex);
+      const std::unique_lock<std::mutex> lock = lock_unless_moving(sim);
+      if (!lock.owns_lock()) continue;  // a motion began meanwhile
       stamp = ros::Time::now();
       observation = sim.robot->observe();
     }
@@ -252,7 +267,8 @@ void publish_frames(Sim& sim, const NodeArgs& args, const robot::ros::RosOptions
     if (with_truth) {
       robot::ros::TruthFields fields;
       {
-        const std::lock_guard<std::mutex> lock(sim.mutex);
+        const std::unique_lock<std::mutex> lock = lock_unless_moving(sim);
+        if (!lock.owns_lock()) continue;  // that cloud goes without its truth (no run observes it)
         for (const std::string& affordance : args.truth) {
           fields.emplace_back(affordance, sim.robot->ground_truth(affordance, observation.cloud));
         }
