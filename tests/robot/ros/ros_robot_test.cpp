@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <thread>
@@ -291,14 +292,15 @@ TEST(RosRobot, CancelEndsTheGoalInFlightAsFailed) {
   EXPECT_NO_THROW(robot.observe());
 }
 
-TEST(RosRobot, APacedSimNodeStreamsItsCameraWhileThePrimitiveRuns) {
-  // The node's action server holds the simulator through the motion; its
-  // camera streams the motion meanwhile (for a live map), and every cloud of
-  // it is stamped before the action ends: none is taken for the observation
-  // after the action.
+/// The node's action server holds the simulator through the motion; its
+/// camera streams the motion meanwhile (for a live map), and every cloud of
+/// it is stamped before the action ends: none is taken for the observation
+/// after the action. `config`: both sides' ROS options file.
+void expect_a_paced_motion_streamed(const std::string& config) {
   const core::Action action = reachable_push();
-  auto node = start_sim_node({"--pacing", "0.5"});  // the push takes a few seconds
-  RosOptions options = sim_node_options();
+  auto node = start_sim_node({"--pacing", "0.5", "--config", config});  // the push takes a few seconds
+  RosOptions options = load_ros_options(config);
+  options.observe_timeout = 20.0;
   RosRobot robot(options);
   robot.observe();
   std::atomic<bool> done{false};
@@ -324,6 +326,19 @@ TEST(RosRobot, APacedSimNodeStreamsItsCameraWhileThePrimitiveRuns) {
   EXPECT_GE(inside, 3) << "of " << stamps.size() << " clouds during a motion of " << end - start << " s";
   const core::Observation after = robot.observe();
   EXPECT_GE(after.stamp, end);
+}
+
+TEST(RosRobot, APacedSimNodeStreamsItsCameraWhileThePrimitiveRuns) {
+  expect_a_paced_motion_streamed(default_ros_config_path());
+}
+
+TEST(RosRobot, APacedSimNodeStreamsItsCameraWhileThePrimitiveRunsAlsoWithItsTruthTopic) {
+  // With configs/ros/sim_pr2.json the node also publishes each observed
+  // cloud's truth, under the simulator's lock too.
+  const std::string config =
+      (std::filesystem::path(default_ros_config_path()).parent_path() / "sim_pr2.json").string();
+  ASSERT_FALSE(load_ros_options(config).truth_topic.empty()) << config;
+  expect_a_paced_motion_streamed(config);
 }
 
 TEST(RosRobot, AGoalTheSimulatorRefusesIsAbortedWithItsReasonAndTheNodeGoesOn) {
