@@ -7,10 +7,8 @@ error; the robot stays its own while that run is
 live; once the camera is back, resume continues it and stop ends it.
 
     serve_over_ros_test.py AFFMAP SIM_PR2_NODE SOURCE_DIR"""
-import asyncio
 import os
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from ros_session import RosSession  # noqa: E402
@@ -18,7 +16,7 @@ from ros_session import RosSession  # noqa: E402
 ROOT = sys.argv[3] if len(sys.argv) > 3 else "."
 sys.path.insert(0, os.path.join(ROOT, "tests", "server", "api"))
 try:
-    from affmap_server import Server, map_frames, parse_map, remove_temporary  # noqa: E402
+    from affmap_server import Server, live_maps, remove_temporary  # noqa: E402
 except ImportError as e:
     print("skipped: %s (python3-requests and python3-websockets: scripts/setup)" % e)
     sys.exit(77)
@@ -29,22 +27,12 @@ def check_live_map(server, ros, rid):
     r = server.post("/api/runs/%d/pause" % rid)
     assert r.status_code in (200, 202), r.text
     paused = server.wait_for(rid, lambda s: s["status"] == "paused", timeout=90, what="paused by the operator")
-    # The camera streams at 10 Hz; describing a view takes ~0.1 s on a quiet
-    # machine, but the live map's thread runs at the lowest priority: on a
-    # busy one it may wait long for a core, so the frames are collected
-    # until five live ones came (or 90 s went by), never timed.
-    frames = []
-    for _ in range(15):
-        frames += [f for f in (parse_map(raw) for _, _, raw in asyncio.run(map_frames(server, rid, 6)))
-                   if f["kind"] == "values"]
-        # (a new subscription gets the newest map again: one capture once)
-        live = list({f["sequence"]: f for f in frames if f["flags"] & 1}.values())
-        # The live map also runs while the robot moves: the first subscription's
-        # newest map may be one scored during the iteration the pause ended.
-        after = [f for f in live if f["iteration"] == paused["iteration"] + 1]
-        if len(after) >= 5:
-            break
-    assert len(after) >= 5, [(f["sequence"], f["iteration"], f["flags"]) for f in frames]
+    # The live map also runs while the robot moves: the first subscription's
+    # newest map may be one scored during the iteration the pause ended.
+    def after(live):
+        return [f for f in live if f["iteration"] == paused["iteration"] + 1]
+    frames, live = live_maps(server, rid, lambda live: len(after(live)) >= 5)
+    assert len(after(live)) >= 5, [(f["sequence"], f["iteration"], f["flags"]) for f in frames]
     sequences = [f["sequence"] for f in live]
     assert sequences == sorted(sequences) and len(set(sequences)) == len(sequences), sequences
     iterations = [f["iteration"] for f in live]

@@ -208,6 +208,22 @@ async def map_frames(server, run, seconds, streams=("relevance",), max_points=20
     return frames
 
 
+def live_maps(server, run, enough, timeout=90, window=2):
+    """The value frames (parsed) a subscriber to `run`'s relevance gets, and
+    among them the distinct live captures (flag 1, by sequence), collected in
+    6 s subscriptions until enough(live) holds or `timeout` s went by: the
+    live map's thread runs at the lowest priority, and on a busy machine it
+    may wait long for a core (so never timed). A new subscription gets the
+    newest map again: a capture counts once. Returns (frames, live)."""
+    frames, live = [], []
+    deadline = time.time() + timeout
+    while not enough(live) and time.time() < deadline:
+        frames += [f for f in (parse_map(raw) for _, _, raw in asyncio.run(map_frames(server, run, 6, window=window)))
+                   if f["kind"] == "values"]
+        live = list({f["sequence"]: f for f in frames if f["flags"] & 1}.values())
+    return frames, live
+
+
 async def receive_until(ws, predicate, timeout=60):
     """Messages (dicts for text, bytes for binary) until predicate(message) holds."""
     seen = []

@@ -28,7 +28,7 @@ except ImportError as e:  # pragma: no cover
     sys.exit(77)
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from affmap_server import Server, map_frames, parse_map, receive_until, remove_temporary, temporary_dir  # noqa: E402
+from affmap_server import Server, live_maps, parse_map, receive_until, remove_temporary, temporary_dir  # noqa: E402
 
 AFFMAP = None
 SOURCE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
@@ -524,20 +524,12 @@ class RunLifecycleTest(ServerTest):
         s = self.server
         run = self.create(iterations=1000, start=True, metrics_every=100000,
                           robot={"sim": {"options": {"pacing": 0.5}}})
-        # The live map's thread runs at the lowest priority: on a busy machine
-        # it may wait long for a core, so frames are collected until three
-        # live ones came (or 90 s went by), never timed.
-        frames, live = [], []
-        deadline = time.time() + 90
-        while len(live) < 3 and time.time() < deadline:
-            frames += [parse_map(raw) for _, _, raw in run_async(map_frames(s, run["id"], 6, window=3))]
-            # (a new subscription gets the newest map again: one capture once)
-            live = list({f["sequence"]: f for f in frames if f["kind"] == "values" and f["flags"] & 1}.values())
+        frames, live = live_maps(s, run["id"], lambda live: len(live) >= 3, window=3)
         self.assertEqual(s.post("/api/runs/%d/stop" % run["id"]).status_code, 202)
         self.assertGreaterEqual(len(live), 3, "live maps of a paced simulator run: %d of %d" % (len(live), len(frames)))
         # One numbering with the iterations' maps (a new subscription's first
         # map is the newest, so the subscriptions' frames stay in order too).
-        captures = [f["sequence"] for f in frames if f["kind"] == "values"]
+        captures = [f["sequence"] for f in frames]
         self.assertEqual(captures, sorted(captures))
         s.wait_for(run["id"], lambda x: x["status"] == "stopped", what="stopped")
 
