@@ -225,8 +225,11 @@ std::map<RolloutTruth::Key, bool> RolloutTruth::ask(const World& world, const Sc
 constexpr std::size_t kLocalWorldsPerThread = 4;
 
 std::vector<bool> RolloutTruth::simulate(const World& world, const Scene& scene, const std::vector<Task>& tasks) {
-  std::vector<bool> results(tasks.size(), false);
-  if (tasks.empty()) return results;
+  if (tasks.empty()) return {};
+  // One byte per answer, not std::vector<bool>: the threads write their
+  // answers side by side, and bits packed into one word would be a
+  // read-modify-write race that can lose one of them.
+  std::vector<std::uint8_t> results(tasks.size(), 0);
   std::map<std::pair<std::size_t, bool>, ModelSubset> masks;
   for (const Task& task : tasks) {
     const auto key = std::make_pair(task.object, task.lift);
@@ -254,9 +257,9 @@ std::vector<bool> RolloutTruth::simulate(const World& world, const Scene& scene,
           return here;
         };
         try {
-          results[t] = tasks[t].run(fresh);
+          results[t] = tasks[t].run(fresh) ? 1 : 0;
         } catch (const PhysicsDiverged&) {
-          results[t] = false;  // a rollout MuJoCo could not integrate shows no effect
+          results[t] = 0;  // a rollout MuJoCo could not integrate shows no effect
         }
       }
     } catch (...) {
@@ -275,7 +278,7 @@ std::vector<bool> RolloutTruth::simulate(const World& world, const Scene& scene,
   for (std::thread& t : pool) t.join();
   rollouts_ += used;
   if (failure) std::rethrow_exception(failure);
-  return results;
+  return {results.begin(), results.end()};
 }
 
 std::vector<std::uint8_t> RolloutTruth::push(const World& world, const Scene& scene,
