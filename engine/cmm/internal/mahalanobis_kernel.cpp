@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "engine/core/target_clones.h"
+
 namespace affmap::engine::cmm::internal {
 namespace {
 
@@ -11,7 +13,7 @@ constexpr std::size_t kBlock = 64;
 
 // One block of at most kBlock points. The loops over j are elementwise, so
 // the vectoriser never reorders a floating-point sum.
-__attribute__((target_clones("avx2", "default")))
+AFFMAP_TARGET_CLONES
 void block(const double* __restrict w, const double* __restrict mean,
            const double* __restrict points, std::size_t p, std::size_t m, std::size_t begin,
            std::size_t count, double* __restrict centred, double* __restrict d2) {

@@ -7,6 +7,8 @@
 
 #include <pcl/features/pfh_tools.h>
 
+#include "engine/core/target_clones.h"
+
 #if __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
 #error "pair_bins packs PairBin's bytes little-endian"
 #endif
@@ -61,7 +63,7 @@ constexpr std::uint32_t kExactCode = 0xFFFFFFFFu;
 /// The vectorisable part: every float below is computed as PCL computes it,
 /// except θ (its bin is kept only away from the edges). Flags are combined
 /// with & and | so that the loop has no branch.
-__attribute__((target_clones("avx2", "default")))
+AFFMAP_TARGET_CLONES
 void kernel(const float* __restrict p1, const float* __restrict n1, const float* __restrict x,
             const float* __restrict y, const float* __restrict z, const float* __restrict nx,
             const float* __restrict ny, const float* __restrict nz, std::size_t m,
