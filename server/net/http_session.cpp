@@ -2,7 +2,29 @@
 
 #include "server/net/ws_session.h"
 
+#include <string>
+#include <string_view>
+
 namespace affmap::server::net {
+
+namespace {
+
+/// `query` without its `token=…` parameters, as it was written otherwise
+/// (the page's own options, such as `renderer=canvas`, survive the redirect).
+std::string query_without_token(std::string_view query) {
+  std::string rest;
+  while (!query.empty()) {
+    const std::size_t amp = query.find('&');
+    const std::string_view part = query.substr(0, amp);
+    query = amp == std::string_view::npos ? std::string_view{} : query.substr(amp + 1);
+    if (part.empty() || part == "token" || part.rfind("token=", 0) == 0) continue;
+    if (!rest.empty()) rest += '&';
+    rest += part;
+  }
+  return rest;
+}
+
+}  // namespace
 
 void HttpSession::do_read() {
   parser_.emplace();
@@ -63,13 +85,15 @@ void HttpSession::handle(Request req) {
       const auto params = api::parse_query(query);
       auto token = params.find("token");
       if (token != params.end()) {
-        // The token moves from the address into a cookie, then the page reloads without it.
+        // The token moves from the address into a cookie, then the page reloads without it
+        // (and with the rest of its query).
         Response res{http::status::found, version};
         res.set(http::field::server, "affmap");
         res.set(http::field::cache_control, "no-store");
         res.set("Referrer-Policy", "no-referrer");
         if (same_secret(token->second, server_.options.token)) {
-          res.set(http::field::location, "/");
+          const std::string rest = query_without_token(query);
+          res.set(http::field::location, rest.empty() ? "/" : "/?" + rest);
           res.set(http::field::set_cookie, std::string(kTokenCookie) + "=" + server_.options.token +
                                                 "; Path=/; HttpOnly; SameSite=Strict");
         } else {

@@ -102,6 +102,10 @@ class AccessTest(ServerTest):
         self.assertIn("HttpOnly", r.headers["Set-Cookie"])
         self.assertIn("SameSite=Strict", r.headers["Set-Cookie"])
         self.assertEqual(session.get(s.url + "/api/health", timeout=10).status_code, 200)
+        # The page's own options stay in the address it reloads.
+        r = requests.get(s.url + "/?renderer=canvas&token=" + s.token + "&x=1", allow_redirects=False, timeout=10)
+        self.assertEqual(r.status_code, 302)
+        self.assertEqual(r.headers["Location"], "/?renderer=canvas&x=1")
         bad = requests.get(s.url + "/?token=nope", allow_redirects=False, timeout=10)
         self.assertEqual(bad.status_code, 302)
         self.assertEqual(bad.headers["Location"], "/#token-rejected")
