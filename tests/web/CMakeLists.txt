@@ -11,12 +11,14 @@ if(AFFMAP_NODE)
       --out ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
   # Map-frame decoding and colouring, in node alone.
   add_test(NAME affmap_web_frame COMMAND ${AFFMAP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/frame_test.mjs)
+  # The canvas renderer's projection and depth test, in node alone.
+  add_test(NAME affmap_web_splat COMMAND ${AFFMAP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/splat_test.mjs)
 else()
-  foreach(name affmap_web_e2e affmap_web_frame)
+  foreach(name affmap_web_e2e affmap_web_frame affmap_web_splat)
     add_test(NAME ${name}
       COMMAND sh -c "echo 'skipped: node (Node.js >= 20) is not installed; run scripts/setup'; exit 77")
   endforeach()
 endif()
 set_tests_properties(affmap_web_e2e PROPERTIES
   LABELS web SKIP_RETURN_CODE 77 TIMEOUT 900 PROCESSORS 2)
-set_tests_properties(affmap_web_frame PROPERTIES LABELS web SKIP_RETURN_CODE 77 TIMEOUT 60)
+set_tests_properties(affmap_web_frame affmap_web_splat PROPERTIES LABELS web SKIP_RETURN_CODE 77 TIMEOUT 60)

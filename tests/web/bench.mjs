@@ -1,5 +1,8 @@
 // The dashboard's speed in headless chromium (software rendering), as the
-// page measures it itself (window.affmapState):
+// page measures it itself (window.affmapState), for each of the 3D view's
+// renderers asked for (--renderer: the page's own choice, `auto`, which is
+// the canvas one in this browser; `webgl`; `canvas`; or `both`, one after
+// the other on the same run):
 //
 //  1. live: a push run on the simulator, the run page subscribed to every
 //     point (no decimation); the scenes and maps the server sends while the
@@ -22,7 +25,7 @@
 // may be old), also split into maps drawn with a new scene and maps on the
 // scene already drawn (an iteration sends one of each).
 //
-//   node tests/web/bench.mjs --affmap BUILD/affmap --web REPO/web --out FILE.json
+//   node tests/web/bench.mjs --affmap BUILD/affmap --web REPO/web --out FILE.json [--renderer both]
 
 import fs from 'node:fs';
 import path from 'node:path';
@@ -37,10 +40,16 @@ const { values: args } = parseArgs({
     seconds: { type: 'string', default: '10' },
     points: { type: 'string', default: '100000' },
     hz: { type: 'string', default: '10' },
+    renderer: { type: 'string', default: 'both' },
   },
 });
+const RENDERERS = { auto: ['auto'], webgl: ['webgl'], canvas: ['canvas'], both: ['canvas', 'webgl'] }[args.renderer];
+if (!RENDERERS) {
+  console.error(`--renderer: expected auto, webgl, canvas or both, got ${args.renderer}`);
+  process.exit(2);
+}
 if (!args.affmap || !args.web) {
-  console.error('usage: node tests/web/bench.mjs --affmap PATH/affmap --web PATH/web [--out FILE.json] [--seconds 10] [--points 100000] [--hz 10]');
+  console.error('usage: node tests/web/bench.mjs --affmap PATH/affmap --web PATH/web [--out FILE.json] [--seconds 10] [--points 100000] [--hz 10] [--renderer auto|webgl|canvas|both]');
   process.exit(2);
 }
 const seconds = Number(args.seconds), points = Number(args.points), hz = Number(args.hz);
@@ -124,6 +133,7 @@ function summarise(samples, first) {
     frames_skipped: last.framesSkipped - first.framesSkipped,
     scenes_received: last.scenesReceived - first.scenesReceived,
     points_drawn: last.pointsDrawn,
+    renderer: last.renderer,
     receive_to_draw_ms: last.drawLatencyMs,
     capture_to_draw_ms: last.captureToDrawMs,
     capture_to_draw_new_scene_ms: last.captureToDrawNewSceneMs,
@@ -132,7 +142,7 @@ function summarise(samples, first) {
   };
 }
 
-const result = { chromium_flags: 'headless, --disable-gpu (SwiftShader WebGL)', points, hz, seconds };
+const result = { chromium_flags: 'headless, --disable-gpu (SwiftShader WebGL)', points, hz, seconds, renderers: {} };
 let context = null;
 try {
   await server.start();
@@ -151,16 +161,26 @@ try {
   await page.addInitScript((all) => sessionStorage.setItem('affmap.maxPoints', String(all)), MAX_POINTS);
 
   const run = await server.api('POST', '/api/runs', { preset: 'push', config: { iterations: 1000 }, name: 'bench', start: true });
-  await page.goto(`${server.base}/?token=${server.token}#/runs/${run.id}`);
-  await page.waitForFunction(() => window.affmapState.framesDrawn >= 1, null, { timeout: 120000 });
-  // Chosen by hand, the size stays (the page would otherwise ask for fewer
-  // points when maps arrive late).
-  await page.selectOption('#max-points', String(MAX_POINTS));
+  /** Opens the run's page with `renderer` and every point chosen. */
+  const open = async (renderer) => {
+    const query = renderer === 'auto' ? '' : `&renderer=${renderer}`;
+    await page.goto(`${server.base}/?token=${server.token}${query}#/runs/${run.id}`);
+    await page.waitForFunction(() => window.affmapState.connection === 'open' && window.affmapState.framesDrawn >= 1,
+      null, { timeout: 120000 });
+    // Chosen by hand, the size stays (the page would otherwise ask for fewer
+    // points when maps arrive late).
+    await page.selectOption('#max-points', String(MAX_POINTS));
+    await page.waitForTimeout(1000);
+  };
 
   // 1. live maps from the server, every point (no decimation).
-  const liveFirst = await page.evaluate(() => window.affmapState);
-  result.live = summarise(await watch(page, 2 * seconds), liveFirst);
-  result.live.scene_points = liveFirst.lastFrame.totalPoints;
+  for (const renderer of RENDERERS) {
+    await open(renderer);
+    const liveFirst = await page.evaluate(() => window.affmapState);
+    const live = summarise(await watch(page, 2 * seconds), liveFirst);
+    live.scene_points = liveFirst.lastFrame.totalPoints;
+    result.renderers[renderer] = { live };
+  }
 
   // 2. the run paused, a 100k-point map every 1/hz s.
   await server.api('POST', `/api/runs/${run.id}/pause`, {});
@@ -171,47 +191,47 @@ try {
   }
   const scene = tileScene(await server.mapFrame(run.id, 'scene', MAX_POINTS), points);
   const values = await server.mapFrame(run.id, 'relevance', MAX_POINTS);
-  await page.reload();
-  await page.waitForFunction(() => window.affmapState.connection === 'open' && window.affmapState.framesDrawn >= 1, null, { timeout: 60000 });
-  await page.selectOption('#max-points', String(MAX_POINTS));
-  await page.waitForTimeout(1000);
-  // 2a. the same scene, its values anew every 1/hz s (what a live map between
-  //     actions sends while nothing moves); 2b. a new scene and its values
-  //     every 1/hz s (a new cloud each time).
-  for (const [key, newScenes] of [['load', false], ['load_scenes', true]]) {
-    await page.evaluate(({ sceneB64, valuesB64, period, newScenes }) => {
-      const decode = (b64) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-      const sceneBytes = decode(sceneB64), valueBytes = decode(valuesB64);
-      const ws = window.benchSockets[window.benchSockets.length - 1];
-      let iteration = 1000000;
-      const hand = (bytes, scene) => {
-        const copy = bytes.slice().buffer;
-        const v = new DataView(copy);
-        v.setBigInt64(16, BigInt(iteration), true);
-        v.setBigUint64(24, BigInt(scene), true);
-        ws.onmessage(new MessageEvent('message', { data: copy }));
-      };
-      hand(sceneBytes, iteration);
-      const first = iteration;
-      window.benchTimer = setInterval(() => {
-        iteration += 1;
-        if (newScenes) hand(sceneBytes, iteration);
-        hand(valueBytes, newScenes ? iteration : first);
-      }, period);
-    }, { sceneB64: scene.toString('base64'), valuesB64: values.toString('base64'), period: 1000 / hz, newScenes });
-    await page.waitForTimeout(1000);
-    const loadFirst = await page.evaluate(() => window.affmapState);
-    result[key] = summarise(await watch(page, seconds), loadFirst);
-    // The handed-over frames keep the real map's capture time.
-    delete result[key].capture_to_draw_ms;
-    delete result[key].capture_to_draw_new_scene_ms;
-    delete result[key].capture_to_draw_same_scene_ms;
-    delete result[key].capture_to_receive_ms;
-    await page.evaluate(() => clearInterval(window.benchTimer));
+  for (const renderer of RENDERERS) {
+    await open(renderer);
+    // 2a. the same scene, its values anew every 1/hz s (what a live map between
+    //     actions sends while nothing moves); 2b. a new scene and its values
+    //     every 1/hz s (a new cloud each time).
+    for (const [key, newScenes] of [['load', false], ['load_scenes', true]]) {
+      await page.evaluate(({ sceneB64, valuesB64, period, newScenes }) => {
+        const decode = (b64) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+        const sceneBytes = decode(sceneB64), valueBytes = decode(valuesB64);
+        const ws = window.benchSockets[window.benchSockets.length - 1];
+        let iteration = 1000000;
+        const hand = (bytes, scene) => {
+          const copy = bytes.slice().buffer;
+          const v = new DataView(copy);
+          v.setBigInt64(16, BigInt(iteration), true);
+          v.setBigUint64(24, BigInt(scene), true);
+          ws.onmessage(new MessageEvent('message', { data: copy }));
+        };
+        hand(sceneBytes, iteration);
+        const first = iteration;
+        window.benchTimer = setInterval(() => {
+          iteration += 1;
+          if (newScenes) hand(sceneBytes, iteration);
+          hand(valueBytes, newScenes ? iteration : first);
+        }, period);
+      }, { sceneB64: scene.toString('base64'), valuesB64: values.toString('base64'), period: 1000 / hz, newScenes });
+      await page.waitForTimeout(1000);
+      const loadFirst = await page.evaluate(() => window.affmapState);
+      const r = summarise(await watch(page, seconds), loadFirst);
+      // The handed-over frames keep the real map's capture time.
+      delete r.capture_to_draw_ms;
+      delete r.capture_to_draw_new_scene_ms;
+      delete r.capture_to_draw_same_scene_ms;
+      delete r.capture_to_receive_ms;
+      result.renderers[renderer][key] = r;
+      await page.evaluate(() => clearInterval(window.benchTimer));
+    }
+    await page.screenshot({ path: path.join(tmp, `bench-${renderer}.png`) });
   }
   result.scene_frame_bytes = scene.length;
   result.value_frame_bytes = values.length;
-  await page.screenshot({ path: path.join(tmp, 'bench.png') });
   result.page_errors = errors;
 } catch (e) {
   console.error(`kept ${tmp} (the server's log and database)`);
@@ -222,20 +242,21 @@ try {
 }
 
 const f = (x) => (x === null || x === undefined ? '—' : Number(x).toFixed(1));
-console.log(`live (simulator, every point: scenes of ${result.live.scene_points} points): ` +
-  `${result.live.frames_received} frames received (${result.live.scenes_received} scenes, the rest values), ${result.live.frames_drawn} relevance maps drawn, ${result.live.frames_skipped} skipped in ${2 * seconds} s; ` +
-  `page ${result.live.fps_median} fps (min ${result.live.fps_min}); receive→draw median ${f(result.live.receive_to_draw_ms.median)} ms, p95 ${f(result.live.receive_to_draw_ms.p95)} ms; ` +
-  `capture on the server→draw median ${f(result.live.capture_to_draw_ms.median)} ms, p95 ${f(result.live.capture_to_draw_ms.p95)} ms (target ≤ 150; ${result.live.capture_to_draw_ms.count} maps), of which capture→received median ${f(result.live.capture_to_receive_ms.median)} ms`);
-{
-  const a = result.live.capture_to_draw_new_scene_ms, b = result.live.capture_to_draw_same_scene_ms;
+for (const [asked, { live, ...loads }] of Object.entries(result.renderers)) {
+  console.log(`renderer ${asked === 'auto' ? `the page's choice (${live.renderer})` : live.renderer}:`);
+  console.log(`live (simulator, every point: scenes of ${live.scene_points} points): ` +
+    `${live.frames_received} frames received (${live.scenes_received} scenes, the rest values), ${live.frames_drawn} relevance maps drawn, ${live.frames_skipped} skipped in ${2 * seconds} s; ` +
+    `page ${live.fps_median} fps (min ${live.fps_min}); receive→draw median ${f(live.receive_to_draw_ms.median)} ms, p95 ${f(live.receive_to_draw_ms.p95)} ms; ` +
+    `capture on the server→draw median ${f(live.capture_to_draw_ms.median)} ms, p95 ${f(live.capture_to_draw_ms.p95)} ms (target ≤ 150; ${live.capture_to_draw_ms.count} maps), of which capture→received median ${f(live.capture_to_receive_ms.median)} ms`);
+  const a = live.capture_to_draw_new_scene_ms, b = live.capture_to_draw_same_scene_ms;
   console.log(`  capture→draw of maps with a new scene median ${f(a.median)} ms, p95 ${f(a.p95)} ms (${a.count}); ` +
     `of maps on the scene already drawn median ${f(b.median)} ms, p95 ${f(b.p95)} ms (${b.count})`);
-}
-for (const [key, what] of [['load', 'the same scene, new values'], ['load_scenes', 'a new scene and its values']]) {
-  const r = result[key];
-  console.log(`${points} points, ${what} at ${hz} Hz for ${seconds} s: page ${r.fps_median} fps (min ${r.fps_min}), ` +
-    `${r.map_draws_per_s_median} maps drawn/s, ${r.frames_received} frames received, ${r.frames_drawn} drawn, ` +
-    `${r.frames_skipped} skipped; ${r.points_drawn} points drawn; receive→draw median ${f(r.receive_to_draw_ms.median)} ms, p95 ${f(r.receive_to_draw_ms.p95)} ms`);
+  for (const [key, what] of [['load', 'the same scene, new values'], ['load_scenes', 'a new scene and its values']]) {
+    const r = loads[key];
+    console.log(`${points} points, ${what} at ${hz} Hz for ${seconds} s: page ${r.fps_median} fps (min ${r.fps_min}), ` +
+      `${r.map_draws_per_s_median} maps drawn/s, ${r.frames_received} frames received, ${r.frames_drawn} drawn, ` +
+      `${r.frames_skipped} skipped; ${r.points_drawn} points drawn; receive→draw median ${f(r.receive_to_draw_ms.median)} ms, p95 ${f(r.receive_to_draw_ms.p95)} ms`);
+  }
 }
 console.log(`frames of that scene: ${(result.scene_frame_bytes / 1e6).toFixed(2)} MB the scene (${points} points), ${(result.value_frame_bytes / 1e3).toFixed(1)} kB a map`);
 if (result.page_errors.length) console.log(`page errors: ${result.page_errors.join('; ')}`);

@@ -41,6 +41,7 @@ let expectedStatuses = new Set();
 // expected (chromium reports them late, so they are not counted from then on).
 let refusalsExpected = false;
 let failed = false;
+let pushRunId = null;  // the push run of the live-run test, stopped at its end
 const api = (...a) => server.api(...a);
 
 async function openBrowser() {
@@ -172,11 +173,14 @@ test('a push run from the preset: maps, plots, pause, relabel, resume, stop', { 
 
   // Long enough to be still live when it is paused (it is stopped below).
   const id = await createPushRun({ name: 'e2e push', iterations: 300 });
+  pushRunId = id;
   assert.equal((await state()).runId, id);
   // The 3D view receives maps and draws their points.
   await until(() => window.affmapState.framesDrawn >= 1 && window.affmapState.pointsDrawn > 0);
   const first = await state();
   assert.equal(first.lastFrame.run, id);
+  // This browser's WebGL is SwiftShader (--disable-gpu): the page draws without it.
+  assert.equal(first.renderer, 'canvas');
   assert.ok((await canvasCoverage()) > 0.02, 'the 3D view is blank');
   assert.ok(first.cameraPixelsDrawn > 0, 'the camera view drew nothing');
   // More maps come, and the accuracy plot gains points.
@@ -266,6 +270,62 @@ test('a push run from the preset: maps, plots, pause, relabel, resume, stop', { 
   const patched = await api('GET', `/api/runs/${id}`);
   assert.deepEqual(patched.tags, ['e2e', 'rep1']);
   assert.equal(patched.notes, 'checked from the browser');
+});
+
+/**
+ * The 3D view's screenshot as a grid of 8 × 8-pixel cells, each lit when a
+ * quarter of its pixels differ from the clear colour; and the share lit.
+ */
+async function litCells() {
+  const png = await page.locator('#view3d canvas').screenshot();
+  return page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const probe = document.createElement('canvas');
+    probe.width = img.width;
+    probe.height = img.height;
+    const ctx = probe.getContext('2d');
+    ctx.drawImage(img, 0, 0);
+    const d = ctx.getImageData(0, 0, probe.width, probe.height).data;
+    const cw = Math.floor(img.width / 8), ch = Math.floor(img.height / 8);
+    const cells = new Array(cw * ch).fill(0);
+    let lit = 0;
+    for (let y = 0; y < ch * 8; y += 1) {
+      for (let x = 0; x < cw * 8; x += 1) {
+        const i = 4 * (y * img.width + x);
+        if (Math.abs(d[i] - 0x11) + Math.abs(d[i + 1] - 0x14) + Math.abs(d[i + 2] - 0x18) > 24) {
+          cells[Math.floor(y / 8) * cw + Math.floor(x / 8)] += 1;
+          lit += 1;
+        }
+      }
+    }
+    return { cells: cells.map((c) => c >= 16), share: lit / (cw * ch * 64) };
+  }, png.toString('base64'));
+}
+
+test('the canvas renderer draws a stored map as WebGL does', { timeout: 4 * WAIT }, async () => {
+  assert.ok(pushRunId, 'the push run test made no run');
+  const seen = {};
+  for (const renderer of ['webgl', 'canvas']) {
+    // The cookie holds the token: the address keeps the renderer's choice.
+    await page.goto(`${base}/?renderer=${renderer}#/runs/${pushRunId}`);
+    await until((r) => window.affmapState.renderer === r && window.affmapState.framesDrawn >= 1
+      && window.affmapState.pointsDrawn > 0, renderer);
+    await page.waitForTimeout(500);  // the stored maps of the run: drawn, and nothing after
+    const s = await state();
+    seen[renderer] = { ...(await litCells()), frame: s.lastFrame, points: s.pointsDrawn };
+    await shot(`09-renderer-${renderer}`);
+  }
+  const { webgl, canvas } = seen;
+  assert.deepEqual([canvas.frame.iteration, canvas.frame.stream], [webgl.frame.iteration, webgl.frame.stream]);
+  assert.equal(canvas.points, webgl.points);
+  assert.ok(webgl.share > 0.02, `the WebGL view is blank (${webgl.share})`);
+  assert.ok(Math.abs(canvas.share - webgl.share) < 0.15 * webgl.share,
+    `lit pixels: canvas ${canvas.share.toFixed(4)}, WebGL ${webgl.share.toFixed(4)}`);
+  let agree = 0;
+  for (let i = 0; i < webgl.cells.length; i += 1) if (webgl.cells[i] === canvas.cells[i]) agree += 1;
+  assert.ok(agree / webgl.cells.length > 0.95, `${agree} of ${webgl.cells.length} cells alike`);
 });
 
 test('an operator-labelled run is answered from the page', { timeout: 10 * WAIT }, async () => {

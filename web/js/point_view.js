@@ -2,11 +2,14 @@
 // layer's colours; the chosen target, the last action and a highlighted
 // sample marked. Maps are drawn at most once per animation frame, and only
 // the latest one: frames that arrive faster than the page draws are skipped.
+// Drawn by WebGL when the browser has it on a GPU, else by PointSplatter
+// (software WebGL is slower, and stalls the page reading its frames back).
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { colourPoints } from './colours.js';
 import { h } from './dom.js';
+import { PointSplatter } from './point_splatter.js';
 import { countMapDraw, pageStatus, recordCaptureToDraw, recordDrawLatency } from './state.js';
 
 export class PointView {
@@ -23,17 +26,21 @@ export class PointView {
     this.dirty = false;
     this.viewSet = false;
     this.disposed = false;
-    try {
-      this.renderer = new THREE.WebGLRenderer({ antialias: false });
-    } catch (err) {
-      this.renderer = null;
-      pageStatus.webgl = false;
-      root.append(h('p', { class: 'error' }, `The 3D view needs WebGL, which this browser does not give: ${err.message}`));
-      return;
+    this.arrow = null;      // the last action's arrow: {from, to} in the map's frame
+    this.renderer = null;
+    if (chooseRenderer() === 'webgl') {
+      try {
+        this.renderer = new THREE.WebGLRenderer({ antialias: false });
+      } catch (err) {
+        console.warn(`WebGL failed (${err.message}): the 3D view is drawn without it`);
+      }
     }
-    pageStatus.webgl = true;
+    if (!this.renderer) this.renderer = new PointSplatter();
+    this.splatter = this.renderer instanceof PointSplatter;
+    pageStatus.webgl = !this.splatter;
+    pageStatus.renderer = this.splatter ? 'canvas' : 'webgl';
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
-    this.renderer.setClearColor(0x111418);
+    this.renderer.setClearColor(CLEAR_COLOUR);
     this.renderer.domElement.setAttribute('aria-label', '3D view of the map: drag to orbit, wheel to zoom, arrow keys to pan');
     this.renderer.domElement.tabIndex = 0;
     root.append(this.renderer.domElement);
@@ -47,14 +54,15 @@ export class PointView {
     this.controls.addEventListener('change', () => this.requestDraw());
 
     this.geometry = new THREE.BufferGeometry();
-    this.material = new THREE.PointsMaterial({ size: 2, sizeAttenuation: false, vertexColors: true });
+    this.material = new THREE.PointsMaterial({ size: POINT_SIZE, sizeAttenuation: false, vertexColors: true });
     this.points = new THREE.Points(this.geometry, this.material);
     this.points.frustumCulled = false;
     this.scene.add(this.points);
 
-    this.targetMarker = ring(0x39ff14, 0.03);
-    this.sampleMarker = ring(0xff00ff, 0.035);
-    this.actionArrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 0.12, 0xffaa00, 0.03, 0.02);
+    this.targetMarker = ring(TARGET_RING);
+    this.sampleMarker = ring(SAMPLE_RING);
+    this.actionArrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), ARROW.length, ARROW.colour,
+      ARROW.headLength, ARROW.headWidth);
     for (const m of [this.targetMarker, this.sampleMarker, this.actionArrow]) { m.visible = false; this.scene.add(m); }
 
     this.resizeObserver = new ResizeObserver(() => this.resize());
@@ -66,7 +74,6 @@ export class PointView {
 
   destroy() {
     this.disposed = true;
-    if (!this.renderer) return;
     this.resizeObserver.disconnect();
     this.controls.dispose();
     this.geometry.dispose();
@@ -84,7 +91,6 @@ export class PointView {
 
   /** Takes a new map; it is drawn at the next animation frame unless a newer one comes first. */
   submit(frame) {
-    if (!this.renderer) return;
     if (this.pending && this.pending !== this.frame) pageStatus.framesSkipped += 1;
     this.pending = frame;
   }
@@ -95,7 +101,6 @@ export class PointView {
   /** Marks a sample: its supervoxel (when the map is of its scene) and its target point. */
   setHighlight(segment, target) {
     this.highlight = segment;
-    if (!this.renderer) return;
     if (target) { this.sampleMarker.position.set(...target); this.sampleMarker.visible = true; }
     else this.sampleMarker.visible = false;
     this.recolour();
@@ -103,13 +108,13 @@ export class PointView {
 
   /** The last action: an arrow onto its target along −normal. */
   setLastAction(action) {
-    if (!this.renderer) return;
-    if (!action || !action.target) { this.actionArrow.visible = false; this.requestDraw(); return; }
+    if (!action || !action.target) { this.actionArrow.visible = false; this.arrow = null; this.requestDraw(); return; }
     const normal = new THREE.Vector3(...(action.normal || [0, 0, -1])).normalize();
     const target = new THREE.Vector3(...action.target);
-    this.actionArrow.position.copy(target.clone().addScaledVector(normal, 0.12));
+    this.actionArrow.position.copy(target.clone().addScaledVector(normal, ARROW.length));
     this.actionArrow.setDirection(normal.clone().negate());
     this.actionArrow.visible = true;
+    this.arrow = { from: this.actionArrow.position.clone(), to: target };
     this.requestDraw();
   }
 
@@ -123,7 +128,6 @@ export class PointView {
   /** Points the camera from the sensor at the middle of the map. */
   resetView() {
     const f = this.frame;
-    if (!this.renderer) return;
     const box = new THREE.Box3();
     if (f && f.n) {
       this.geometry.computeBoundingBox();
@@ -184,9 +188,12 @@ export class PointView {
     }
     if (!this.dirty) return;
     this.dirty = false;
-    this.targetMarker.quaternion.copy(this.camera.quaternion);
-    this.sampleMarker.quaternion.copy(this.camera.quaternion);
-    this.renderer.render(this.scene, this.camera);
+    if (this.splatter) this.splat();
+    else {
+      this.targetMarker.quaternion.copy(this.camera.quaternion);
+      this.sampleMarker.quaternion.copy(this.camera.quaternion);
+      this.renderer.render(this.scene, this.camera);
+    }
     pageStatus.pointsDrawn = this.renderer.info.render.points;
     if (this.drawnFresh) {
       const { frame: f, newScene } = this.drawnFresh;
@@ -199,10 +206,45 @@ export class PointView {
       countMapDraw(now);
     }
   }
+
+  /** Draws the view with PointSplatter: the same points, rings and arrow as the WebGL scene. */
+  splat() {
+    const n = this.frame && this.positions ? this.geometry.drawRange.count : 0;
+    const rings = [];
+    if (this.targetMarker.visible) rings.push({ ...TARGET_RING, position: this.targetMarker.position });
+    if (this.sampleMarker.visible) rings.push({ ...SAMPLE_RING, position: this.sampleMarker.position });
+    const arrows = this.arrow && this.actionArrow.visible ? [{ ...ARROW, ...this.arrow }] : [];
+    this.renderer.render({ positions: this.positions?.array, colours: this.colours?.array, n: Number.isFinite(n) ? n : 0,
+      size: POINT_SIZE }, this.camera, rings, arrows);
+  }
+}
+
+const CLEAR_COLOUR = 0x111418;
+const POINT_SIZE = 2;  // pixels (CSS), whatever the distance
+const TARGET_RING = { colour: 0x39ff14, radius: 0.03 };
+const SAMPLE_RING = { colour: 0xff00ff, radius: 0.035 };
+const ARROW = { colour: 0xffaa00, length: 0.12, headLength: 0.03, headWidth: 0.02 };
+
+/**
+ * 'webgl' when the browser draws WebGL on a GPU, else 'canvas' (PointSplatter).
+ * `renderer=webgl` or `renderer=canvas` in the page's query overrides the choice.
+ */
+export function chooseRenderer(search = window.location.search) {
+  const asked = new URLSearchParams(search).get('renderer');
+  if (asked === 'webgl' || asked === 'canvas') return asked;
+  const probe = document.createElement('canvas');
+  // A software WebGL is a "major performance caveat": the context is refused.
+  const gl = probe.getContext('webgl2', { failIfMajorPerformanceCaveat: true })
+    || probe.getContext('webgl', { failIfMajorPerformanceCaveat: true });
+  if (!gl) return 'canvas';
+  const debug = gl.getExtension('WEBGL_debug_renderer_info');
+  const name = debug ? String(gl.getParameter(debug.UNMASKED_RENDERER_WEBGL)) : '';
+  gl.getExtension('WEBGL_lose_context')?.loseContext();
+  return /swiftshader|llvmpipe|softpipe|software/i.test(name) ? 'canvas' : 'webgl';
 }
 
 /** A flat ring facing the camera, marking a point. */
-function ring(colour, radius) {
+function ring({ colour, radius }) {
   const geometry = new THREE.RingGeometry(radius * 0.7, radius, 32);
   const material = new THREE.MeshBasicMaterial({ color: colour, side: THREE.DoubleSide, depthTest: false, transparent: true });
   const mesh = new THREE.Mesh(geometry, material);

@@ -19,6 +19,7 @@ const status = {
   pointsDrawn: 0,
   layer: null,
   webgl: null,
+  renderer: null,  // what draws the 3D view: 'webgl' or 'canvas' (PointSplatter)
   cameraPixelsDrawn: 0,
   qualityPoints: 0,
   countsPoints: 0,
