@@ -75,7 +75,9 @@ affmap_server_folder(live
     live/client_paths.cpp
     live/map_frame.cpp
     live/records_json.cpp
+    live/run_entry.cpp
     live/run_manager.cpp
+    live/stored_maps.cpp
     live/live_map.cpp
     live/run_worker.cpp
     live/rviz_maps.cpp

@@ -2,8 +2,8 @@
 
 #include "server/live/client_paths.h"
 #include "server/live/run_manager_parts.h"
+#include "server/live/stored_maps.h"
 #include "server/live/command_error.h"
-#include "server/live/rviz_maps.h"
 
 #include <chrono>
 #include <filesystem>
@@ -13,39 +13,12 @@
 
 #include "engine/cmm/model.h"
 #include "engine/explore/experiment_config.h"
-#include "engine/perception/affordances_map.h"
 #include "server/live/records_json.h"
 #include "server/run/open_run.h"
 #include "server/run/run_builder.h"
 #include "server/run/store_listener.h"
 
 namespace affmap::server::live {
-
-namespace {
-
-nlohmann::json count_value(const std::map<std::string, std::optional<double>>& m, const char* key) {
-  auto it = m.find(key);
-  if (it == m.end() || !it->second) return 0;
-  return static_cast<std::int64_t>(*it->second);
-}
-
-/// [{"name", "colour"}] of the affordances map of a stored run config:
-/// the required affordances, then the run's own.
-nlohmann::json affordance_layers(const nlohmann::json& stored) {
-  nlohmann::json out = nlohmann::json::array();
-  if (!stored.is_object() || !stored.contains("experiment")) return out;
-  const nlohmann::json a = stored["experiment"].value("affordance", nlohmann::json::object());
-  const nlohmann::json colours = stored.value("required_colours", nlohmann::json::object());
-  for (const auto& name : a.value("requires", nlohmann::json::array())) {
-    if (!name.is_string()) continue;
-    const std::string n = name.get<std::string>();
-    out.push_back({{"name", n}, {"colour", colours.is_object() ? colours.value(n, "") : ""}});
-  }
-  out.push_back({{"name", a.value("name", "")}, {"colour", a.value("colour", "")}});
-  return out;
-}
-
-}  // namespace
 
 // ---- construction ------------------------------------------------------------
 
@@ -79,28 +52,15 @@ RunManager::RunManager(ManagerOptions options, Hub& hub) : options_(std::move(op
                                    {"config", json}});
   }
   for (db::RunInfo& info : writer_->list_runs()) {
-    auto e = std::make_unique<Entry>();
     const db::RunId id = info.id;
-    const nlohmann::json& stored = info.config;
-    if (stored.is_object() && stored.contains("experiment")) {
-      e->experiment = stored["experiment"];
-      const nlohmann::json& a = e->experiment.value("affordance", nlohmann::json::object());
-      e->affordance = a.value("name", "");
-      e->primitive = a.value("primitive", "");
-      e->detector = a.value("detector", "");
-      e->iterations = e->experiment.value("iterations", 0);
-      e->robot = stored.value("robot", "");
-      e->affordances = affordance_layers(stored);
-    }
-    info.config = nullptr;
-    if (info.iteration_count > 0) {
-      for (const db::StoredMetric& m : writer_->metrics(id, info.iteration_count)) {
+    auto e = std::make_unique<Entry>(RunEntry::of_record(std::move(info)));
+    if (e->info.iteration_count > 0) {
+      for (const db::StoredMetric& m : writer_->metrics(id, e->info.iteration_count)) {
         e->metrics[m.metric.name] = m.metric.value;
       }
     }
     const auto events = writer_->events(id);
     if (!events.empty()) e->last_event = events.back().id;
-    e->info = std::move(info);
     entries_[id] = std::move(e);
   }
   if (options_.owner_check_s > 0) sweeper_ = std::thread([this] { sweep_owners_until_shutdown(); });
@@ -140,57 +100,21 @@ RunManager::Entry& RunManager::entry_locked(std::int64_t id) const {
 }
 
 nlohmann::json RunManager::summary_locked(const Entry& e) const {
-  const db::RunInfo& info = e.info;
-  std::string status(db::to_string(info.status));
-  nlohmann::json pending = nullptr;
-  nlohmann::json awaiting = nullptr;
-  bool live = false;
-  auto it = live_.find(info.id);
+  LiveStatus status;
+  auto it = live_.find(e.info.id);
   if (it != live_.end()) {
     Live& l = *it->second;
     std::lock_guard<std::mutex> lock(l.m);
-    live = l.state != Live::State::done &&
-           (info.status == RunStatus::running || info.status == RunStatus::paused);
-    if (live && l.awaiting && info.status == RunStatus::running) status = "awaiting_label";
-    if (live && l.awaiting) {
-      awaiting = {{"iteration", info.iteration_count + 1}, {"action", e.last_action}};
+    const bool running = e.info.status == RunStatus::running;
+    status.live = l.state != Live::State::done && (running || e.info.status == RunStatus::paused);
+    if (status.live && l.awaiting && running) status.status = "awaiting_label";
+    if (status.live && l.awaiting) {
+      status.awaiting = {{"iteration", e.info.iteration_count + 1}, {"action", e.last_action}};
     }
-    if (live && l.stop_requested) pending = "stop";
-    else if (live && l.pause_requested && info.status == RunStatus::running) pending = "pause";
+    if (status.live && l.stop_requested) status.pending = "stop";
+    else if (status.live && l.pause_requested && running) status.pending = "pause";
   }
-  auto opt = [](const std::optional<std::string>& s) { return s ? nlohmann::json(*s) : nlohmann::json(); };
-  auto metric = [&](const char* key) {
-    auto m = e.metrics.find(key);
-    return m == e.metrics.end() ? nlohmann::json() : metric_value(m->second);
-  };
-  return {{"id", info.id},
-          {"name", info.name},
-          {"status", status},
-          {"pending", pending},
-          {"awaiting", awaiting},
-          {"status_reason", info.status_reason},
-          {"live", live},
-          {"resumable", !live && info.status != RunStatus::created && db::can_begin(info.status)},
-          {"affordance", e.affordance},
-          {"primitive", e.primitive},
-          {"detector", e.detector},
-          {"robot", e.robot},
-          {"iteration", info.iteration_count},
-          {"iterations", e.iterations},
-          {"bootstrapping", e.bootstrapping},
-          {"samples", {{"effect", count_value(e.metrics, "samples_effect")},
-                       {"no_effect", count_value(e.metrics, "samples_no_effect")}}},
-          {"components", {{"effect", count_value(e.metrics, "components_effect")},
-                          {"no_effect", count_value(e.metrics, "components_no_effect")}}},
-          {"quality", {{"precision", metric("precision")},
-                       {"recall", metric("recall")},
-                       {"balanced_accuracy", metric("balanced_accuracy")}}},
-          {"tags", info.tags},
-          {"notes", info.notes},
-          {"created_at", info.created_at},
-          {"updated_at", info.updated_at},
-          {"started_at", opt(info.started_at)},
-          {"finished_at", opt(info.finished_at)}};
+  return run_summary(e, status);
 }
 
 void RunManager::changed_locked() { runs_body_.reset(); }
@@ -239,7 +163,7 @@ std::shared_ptr<const MapSource> RunManager::latest_maps(std::int64_t id) const 
   // scored by its last classifier (once; then cached like a live map).
   std::shared_ptr<const MapSource> maps;
   try {
-    maps = reconstruct_maps(id, iterations);
+    maps = stored_run_maps(options_.db_path, id, iterations);
   } catch (const std::exception& e) {
     spdlog::warn("run {}: no map from its stored scenes: {}", id, e.what());
   }
@@ -251,27 +175,6 @@ std::shared_ptr<const MapSource> RunManager::latest_maps(std::int64_t id) const 
     it->second->maps_unavailable = !maps;
   }
   return it->second->maps;
-}
-
-std::shared_ptr<const MapSource> RunManager::reconstruct_maps(std::int64_t id, std::int64_t iterations) const {
-  auto store = db::Store::open_reader(options_.db_path);
-  std::optional<core::Cloud> cloud;
-  std::int64_t at = iterations;
-  for (; at >= 1 && at > iterations - 1000 && !cloud; --at) cloud = store->scene(id, at);
-  if (!cloud) return nullptr;
-  ++at;
-  StoredRunOpening how;
-  how.restore_robot = false;
-  OpenedRun opened = open_stored_run(*store, id, how);
-  if (opened.next_iteration() == 1) return nullptr;
-  engine::explore::Explorer& explorer = opened.run().explorer();
-  core::Observation observation;
-  observation.cloud = std::move(*cloud);
-  observation.cloud.labels.clear();
-  explorer.observe(std::move(observation));
-  const std::vector<ExtraLayer> layers = requirement_layers(
-      opened.requirements(), explorer, required_colours(opened.stored_config(), opened.requirements()));
-  return MapSource::capture(id, at, explorer, std::nullopt, layers);
 }
 
 std::size_t RunManager::run_count() const {
@@ -438,19 +341,11 @@ nlohmann::json RunManager::create(const CreateRequest& request, const std::strin
     id = writer_->create_run(run, command_origin(origin));
     if (preset) writer_->add_event(id, {command_origin(origin), "command", {{"command", "create"}, {"preset", *preset}}, std::nullopt});
   }
-  auto e = std::make_unique<Entry>();
-  e->experiment = run.config["experiment"];
-  e->affordance = config.affordance.name;
-  e->primitive = std::string(core::to_string(config.affordance.primitive));
-  e->detector = e->experiment["affordance"].value("detector", "");
-  e->iterations = config.iterations;
-  e->robot = to_string(options_.robot);
-  e->affordances = affordance_layers(run.config);
+  std::unique_ptr<Entry> e;
   {
     std::lock_guard<std::mutex> wlock(writer_mutex_);
-    e->info = writer_->run(id);
+    e = std::make_unique<Entry>(RunEntry::of_record(writer_->run(id)));
   }
-  e->info.config = nullptr;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     entries_[id] = std::move(e);

@@ -36,6 +36,8 @@
 
 namespace affmap::server::live {
 
+struct RunEntry;
+
 /// A required affordance's model as a request names it: a run of this
 /// server (its model after its last iteration) or a model state.
 struct RequirementRef {
@@ -152,7 +154,7 @@ class RunManager {
 
  private:
   struct Live;
-  struct Entry;
+  using Entry = RunEntry;
   class Publisher;
 
   Entry& entry_locked(std::int64_t id) const;
@@ -164,7 +166,6 @@ class RunManager {
   /// The live run and its stored status.
   /// @throw CommandError 404; 409 "run N is STATUS" + not_live when it is not live
   std::pair<std::shared_ptr<Live>, std::string> live_run(std::int64_t id, const std::string& not_live) const;
-  std::shared_ptr<const MapSource> reconstruct_maps(std::int64_t id, std::int64_t iterations) const;
   /// @throw CommandError 409 when the robot is a physical one another live run drives
   void require_robot_free_locked(std::int64_t id) const;
   void begin(std::int64_t id, const std::string& who, const std::string& command, const std::string& reason);

@@ -1,8 +1,10 @@
 #pragma once
 /// @file
 /// The run manager's own parts, shared by its files (run_manager.cpp: the
-/// registry and the commands; run_publisher.cpp: what a live run shows;
-/// run_worker.cpp: the worker's loop). Not for use outside server/live.
+/// registry and the commands; run_publisher.h: what a live run shows;
+/// run_worker.cpp: the worker's loop; run_entry.h: a run's entry in the
+/// registry and its summary; stored_maps.cpp: the maps of a stored run).
+/// Not for use outside server/live.
 
 #include <chrono>
 #include <condition_variable>
@@ -21,6 +23,7 @@
 #include "engine/core/error.h"
 #include "engine/explore/experiment_config.h"
 #include "engine/perception/affordances_map.h"
+#include "server/live/run_entry.h"
 #include "server/live/run_manager.h"
 
 namespace affmap::server::live {
@@ -37,24 +40,6 @@ constexpr std::chrono::seconds kEndingWait{10};
 struct RequirementModel {
   engine::explore::Requirement requirement;
   std::string colour;
-};
-
-struct RunManager::Entry {
-  db::RunInfo info;  // config cleared: it is kept parsed below
-  nlohmann::json experiment;
-  std::string affordance, primitive, detector, robot;
-  std::int64_t iterations = 0;
-  std::map<std::string, std::optional<double>> metrics;  // of the last iteration
-  std::shared_ptr<const MapSource> maps;
-  nlohmann::json last_action = nullptr;
-  std::int64_t last_event = 0;
-  bool bootstrapping = false;
-  /// What the affordances map merges: [{"name", "colour"}], requirements first.
-  nlohmann::json affordances = nlohmann::json::array();
-  /// No map could be rebuilt from the stored scenes (tried once).
-  bool maps_unavailable = false;
-  /// An operation on the idle run is under way (relabel): start/resume wait.
-  bool busy = false;
 };
 
 struct RunManager::Live {
@@ -80,10 +65,6 @@ struct RunManager::Live {
   };
   std::deque<Command> commands;
 };
-
-inline nlohmann::json metric_value(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json();
-}
 
 inline std::string command_origin(const std::string& origin) { return origin.empty() ? "operator" : origin; }
 

@@ -40,7 +40,7 @@ add_test(NAME affmap_server_fuzz_short COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuz
 set_tests_properties(affmap_server_fuzz_short PROPERTIES LABELS "server;fuzz" TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 affmap_test(affmap_server_live_test
-  SOURCES live/map_frame_test.cpp live/client_paths_test.cpp live/live_map_test.cpp
+  SOURCES live/map_frame_test.cpp live/client_paths_test.cpp live/live_map_test.cpp live/run_entry_test.cpp
   LINKS affmap_server LABELS server)
 
 # The include-arrow check every server folder's build runs: it passes on the
