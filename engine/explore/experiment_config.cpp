@@ -14,8 +14,11 @@ auto section(const nlohmann::json& value, const std::string& key, Parse&& parse)
     return parse(value);
   } catch (const Error& e) {
     const std::string message = e.what();
-    // Messages of the sections already start with their key; add it otherwise.
-    if (message.rfind(key, 0) == 0 || message.rfind("unknown key " + key, 0) == 0) throw;
+    // Messages of the sections that already start with their key path
+    // ("affordance.name ...") stay; others get it ("exploration: exploration
+    // option min_points ...": the key, then the options' own message).
+    const bool named = message.rfind(key, 0) == 0 && message.rfind(key + " option", 0) != 0;
+    if (named || message.rfind("unknown key " + key, 0) == 0) throw;
     throw Error(key + ": " + message);
   }
 }

@@ -1,5 +1,6 @@
 #include "engine/explore/exploration_options.h"
 
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -8,44 +9,31 @@
 
 namespace affmap::engine::explore {
 
-namespace {
-
 using core::show;
 
-Coverage coverage_from_json(const nlohmann::json& json) {
-  if (!json.is_object()) throw Error("exploration.coverage must be an object");
-  Coverage c;
-  for (const auto& [key, value] : json.items()) {
-    double* field = key == "radius" ? &c.radius : key == "visits" ? &c.visits : key == "floor" ? &c.floor : nullptr;
-    if (field == nullptr) throw Error("unknown key exploration.coverage." + key + " (expected radius, visits, floor)");
-    if (!value.is_number()) throw Error("exploration.coverage." + key + " must be a number");
-    *field = value.get<double>();
-  }
-  return c;
+namespace {
+
+constexpr const char* kKind = "exploration";
+
+Strategy strategy_from_name(const std::string& name) {
+  if (name == "cmm") return Strategy::cmm;
+  if (name == "random") return Strategy::random;
+  throw Error("exploration option strategy must be \"cmm\" or \"random\", got \"" + name + "\"");
 }
 
 }  // namespace
 
 void ExplorationOptions::validate() const {
-  if (max_unreachable_per_scene < 1 || max_unreachable_per_scene > 10000) {
-    throw Error("exploration.max_unreachable_per_scene must be in [1, 10000], got " +
-                std::to_string(max_unreachable_per_scene));
-  }
+  core::check_range(kKind, "max_unreachable_per_scene", max_unreachable_per_scene, 1, 10000);
   if (!(max_thickness == 0.0 || (max_thickness >= 0.001 && max_thickness <= 0.5))) {
-    throw Error("exploration.max_thickness must be 0 or in [0.001, 0.5] m, got " + show(max_thickness));
+    throw Error("exploration option max_thickness must be 0 or in [0.001, 0.5] m, got " + show(max_thickness));
   }
-  if (min_points < 0 || min_points > 100000) {
-    throw Error("exploration.min_points must be 0 or in [1, 100000], got " + std::to_string(min_points));
-  }
+  core::check_range(kKind, "min_points", min_points, 0, 100000);
   if (!(coverage.radius == 0.0 || (coverage.radius >= 0.005 && coverage.radius <= 1.0))) {
-    throw Error("exploration.coverage.radius must be 0 or in [0.005, 1] m, got " + show(coverage.radius));
+    throw Error("exploration option coverage.radius must be 0 or in [0.005, 1] m, got " + show(coverage.radius));
   }
-  if (!(coverage.visits > 0.0 && coverage.visits <= 1000.0)) {
-    throw Error("exploration.coverage.visits must be in (0, 1000], got " + show(coverage.visits));
-  }
-  if (!(coverage.floor >= 0.0 && coverage.floor <= 10.0)) {
-    throw Error("exploration.coverage.floor must be in [0, 10], got " + show(coverage.floor));
-  }
+  core::check_range(kKind, "coverage.visits", coverage.visits, 0.0, 1000.0, core::LowerBound::open);
+  core::check_range(kKind, "coverage.floor", coverage.floor, 0.0, 10.0);
 }
 
 nlohmann::json to_json(const ExplorationOptions& options) {
@@ -58,46 +46,23 @@ nlohmann::json to_json(const ExplorationOptions& options) {
 }
 
 ExplorationOptions exploration_from_json(const nlohmann::json& json) {
-  if (!json.is_object()) throw Error("exploration must be an object");
-  ExplorationOptions options;
-  for (const auto& [key, value] : json.items()) {
-    if (key == "strategy") {
-      const std::string text = value.is_string() ? value.get<std::string>() : "";
-      if (text == "cmm") {
-        options.strategy = Strategy::cmm;
-      } else if (text == "random") {
-        options.strategy = Strategy::random;
-      } else {
-        throw Error("exploration.strategy must be \"cmm\" or \"random\"");
-      }
-    } else if (key == "max_unreachable_per_scene") {
-      if (!value.is_number_integer()) {
-        throw Error("exploration.max_unreachable_per_scene must be an integer");
-      }
-      const auto n = value.get<long long>();
-      if (n < 1 || n > 10000) {
-        throw Error("exploration.max_unreachable_per_scene must be in [1, 10000], got " +
-                    std::to_string(n));
-      }
-      options.max_unreachable_per_scene = static_cast<int>(n);
-    } else if (key == "max_thickness") {
-      if (!value.is_number()) throw Error("exploration.max_thickness must be a number");
-      options.max_thickness = value.get<double>();
-    } else if (key == "min_points") {
-      if (!value.is_number_integer()) throw Error("exploration.min_points must be an integer");
-      const auto n = value.get<long long>();
-      if (n < 0 || n > 100000) {
-        throw Error("exploration.min_points must be 0 or in [1, 100000], got " + std::to_string(n));
-      }
-      options.min_points = static_cast<int>(n);
-    } else if (key == "coverage") {
-      options.coverage = coverage_from_json(value);
-    } else {
-      throw Error("unknown key exploration." + key + " (expected strategy, max_unreachable_per_scene, max_thickness, min_points, coverage)");
-    }
-  }
-  options.validate();
-  return options;
+  ExplorationOptions o;
+  core::read_options(
+      json, kKind,
+      {{"strategy", core::OptionField::Named{[&o](const std::string& name) { o.strategy = strategy_from_name(name); }}},
+       {"max_unreachable_per_scene", core::OptionField::Integer{&o.max_unreachable_per_scene, 1, 10000}},
+       {"max_thickness", &o.max_thickness},
+       {"min_points", core::OptionField::Integer{&o.min_points, 0, 100000}}},
+      [&o](const std::string& key, const nlohmann::json& value) {
+        if (key != "coverage") return false;
+        core::read_options(value, kKind,
+                           {{"radius", &o.coverage.radius}, {"visits", &o.coverage.visits}, {"floor", &o.coverage.floor}},
+                           {}, "coverage.");
+        return true;
+      },
+      "", "strategy, max_unreachable_per_scene, max_thickness, min_points, coverage");
+  o.validate();
+  return o;
 }
 
 }  // namespace affmap::engine::explore

@@ -67,8 +67,25 @@ TEST(ExplorationOptions, ParsesAndRejects) {
     exploration_from_json({{"max_unreachable_per_scene", 0}});
     FAIL();
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "exploration.max_unreachable_per_scene must be in [1, 10000], got 0");
+    EXPECT_STREQ(e.what(), "exploration option max_unreachable_per_scene must be in [1, 10000], got 0");
   }
+  const auto message = [](const char* text) {
+    try {
+      exploration_from_json(nlohmann::json::parse(text));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message(R"({"strategy": "greedy"})"), "exploration option strategy must be \"cmm\" or \"random\", got \"greedy\"");
+  EXPECT_EQ(message(R"({"strategy": 1})"), "exploration option strategy must be a string");
+  EXPECT_EQ(message(R"({"max_unreachable_per_scene": 2.5})"), "exploration option max_unreachable_per_scene must be an integer");
+  EXPECT_EQ(message(R"({"coverage": 3})"), "exploration option coverage must be a JSON object");
+  EXPECT_EQ(message(R"({"coverage": {"floor": 11}})"), "exploration option coverage.floor must be in [0, 10], got 11");
+  EXPECT_EQ(message(R"({"reach": 1})"),
+            "unknown exploration option \"reach\" (expected strategy, max_unreachable_per_scene, max_thickness, "
+            "min_points, coverage)");
+  EXPECT_EQ(message(R"([1])"), "exploration options must be a JSON object");
 }
 
 }  // namespace

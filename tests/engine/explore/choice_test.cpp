@@ -38,13 +38,13 @@ TEST(Coverage, OptionsAreReadAndCheckedByName) {
   EXPECT_FALSE(ExplorationOptions{}.coverage.on());
   EXPECT_EQ(affmap::testing::message_of(
                 [] { exploration_from_json(nlohmann::json::parse(R"({"coverage": {"radius": 0.001}})")); }),
-            "exploration.coverage.radius must be 0 or in [0.005, 1] m, got 0.001");
+            "exploration option coverage.radius must be 0 or in [0.005, 1] m, got 0.001");
   EXPECT_EQ(affmap::testing::message_of(
                 [] { exploration_from_json(nlohmann::json::parse(R"({"coverage": {"reach": 1}})")); }),
-            "unknown key exploration.coverage.reach (expected radius, visits, floor)");
+            "unknown exploration option \"coverage.reach\" (expected radius, visits, floor)");
   EXPECT_EQ(affmap::testing::message_of(
                 [] { exploration_from_json(nlohmann::json::parse(R"({"coverage": {"visits": 0}})")); }),
-            "exploration.coverage.visits must be in (0, 1000], got 0");
+            "exploration option coverage.visits must be in (0, 1000], got 0");
 }
 
 TEST(Roulette, FrequenciesFollowTheWeights) {

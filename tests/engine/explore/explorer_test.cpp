@@ -513,7 +513,7 @@ TEST(Explorer, MinPointsIsReadAndChecked) {
       exploration_from_json(nlohmann::json::parse(bad));
       ADD_FAILURE() << "accepted " << bad;
     } catch (const Error& err) {
-      EXPECT_NE(std::string(err.what()).find("exploration.min_points must be"), std::string::npos) << err.what();
+      EXPECT_NE(std::string(err.what()).find("exploration option min_points must be"), std::string::npos) << err.what();
     }
   }
 }
@@ -525,7 +525,7 @@ TEST(Explorer, MaxThicknessIsReadAndChecked) {
     exploration_from_json(nlohmann::json::parse(R"({"max_thickness": 0.0001})"));
     ADD_FAILURE() << "accepted";
   } catch (const Error& err) {
-    EXPECT_STREQ(err.what(), "exploration.max_thickness must be 0 or in [0.001, 0.5] m, got 0.0001");
+    EXPECT_STREQ(err.what(), "exploration option max_thickness must be 0 or in [0.001, 0.5] m, got 0.0001");
   }
 }
 
