@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/options_json.h"
 #include "engine/perception/affordances_map.h"
 
 namespace affmap::engine::explore {
@@ -17,56 +18,35 @@ bool valid_name(const std::string& name) {
   });
 }
 
-std::string string_field(const nlohmann::json& value, const std::string& key) {
-  if (!value.is_string()) throw Error("affordance." + key + " must be a string");
-  return value.get<std::string>();
-}
+constexpr const char* kKind = "affordance";
 
 DetectorKind parse_detector(const std::string& text) {
   if (text == "change") return DetectorKind::change;
   if (text == "screen") return DetectorKind::screen;
   if (text == "gripper") return DetectorKind::gripper;
   if (text == "operator") return DetectorKind::operator_;
-  throw Error("affordance.detector must be \"change\", \"screen\", \"gripper\" or \"operator\", got \"" +
+  throw Error("affordance option detector must be \"change\", \"screen\", \"gripper\" or \"operator\", got \"" +
               text + "\"");
 }
 
-BootstrapRule parse_bootstrap(const nlohmann::json& json) {
-  if (!json.is_object()) throw Error("affordance.bootstrap must be an object");
-  BootstrapRule rule;
-  for (const auto& [key, value] : json.items()) {
-    if (key == "min_per_class") {
-      if (!value.is_number_integer()) {
-        throw Error("affordance.bootstrap.min_per_class must be an integer");
-      }
-      const auto n = value.get<long long>();
-      if (n < 0 || n > 1000) {
-        throw Error("affordance.bootstrap.min_per_class must be in [0, 1000], got " +
-                    std::to_string(n));
-      }
-      rule.min_per_class = static_cast<int>(n);
-    } else if (key == "choice") {
-      const std::string text = value.is_string() ? value.get<std::string>() : "";
-      if (text == "uniform") {
-        rule.choice = BootstrapChoice::uniform;
-      } else if (text == "required") {
-        rule.choice = BootstrapChoice::required;
-      } else {
-        throw Error("affordance.bootstrap.choice must be \"uniform\" or \"required\"");
-      }
-    } else if (key == "max_interactions") {
-      if (!value.is_number_integer()) throw Error("affordance.bootstrap.max_interactions must be an integer");
-      const auto n = value.get<long long>();
-      if (n < 0 || n > 100000) {
-        throw Error("affordance.bootstrap.max_interactions must be in [0, 100000], got " + std::to_string(n));
-      }
-      rule.max_interactions = static_cast<int>(n);
-    } else {
-      throw Error("unknown key affordance.bootstrap." + key +
-                  " (expected min_per_class, choice, max_interactions)");
+BootstrapChoice parse_bootstrap_choice(const std::string& text) {
+  if (text == "uniform") return BootstrapChoice::uniform;
+  if (text == "required") return BootstrapChoice::required;
+  throw Error("affordance option bootstrap.choice must be \"uniform\" or \"required\", got \"" + text + "\"");
+}
+
+/// A name read by `parse`, whose message names the option: "affordance option " + its own.
+template <typename Parse>
+core::OptionField::Named named(Parse parse) {
+  return {[parse](const std::string& text) {
+    try {
+      parse(text);
+    } catch (const Error& e) {
+      const std::string message = e.what();
+      if (message.rfind("affordance option ", 0) == 0) throw;
+      throw Error("affordance option " + message);
     }
-  }
-  return rule;
+  }};
 }
 
 }  // namespace
@@ -87,19 +67,17 @@ std::string_view to_string(BootstrapChoice choice) {
 
 void AffordanceSpec::validate() const {
   if (!valid_name(name)) {
-    throw Error("affordance.name must be 1-32 characters among a-z, 0-9, '_' and '-', got \"" +
+    throw Error("affordance option name must be 1-32 characters among a-z, 0-9, '_' and '-', got \"" +
                 name + "\"");
   }
   for (const std::string& r : requires_) {
-    if (!valid_name(r)) throw Error("affordance.requires has an invalid name \"" + r + "\"");
+    if (!valid_name(r)) throw Error("affordance option requires has an invalid name \"" + r + "\"");
     if (r == name) throw Error("affordance " + name + " cannot require itself");
   }
-  if (bootstrap.min_per_class < 0 || bootstrap.min_per_class > 1000) {
-    throw Error("affordance.bootstrap.min_per_class must be in [0, 1000], got " +
-                std::to_string(bootstrap.min_per_class));
-  }
+  core::check_range(kKind, "bootstrap.min_per_class", bootstrap.min_per_class, 0, 1000);
+  core::check_range(kKind, "bootstrap.max_interactions", bootstrap.max_interactions, 0, 100000);
   if (bootstrap.choice == BootstrapChoice::required && requires_.empty()) {
-    throw Error("affordance.bootstrap.choice \"required\" needs affordance.requires");
+    throw Error("affordance option bootstrap.choice \"required\" needs requires");
   }
 }
 
@@ -116,36 +94,33 @@ nlohmann::json to_json(const AffordanceSpec& spec) {
 }
 
 AffordanceSpec affordance_from_json(const nlohmann::json& json) {
-  if (!json.is_object()) throw Error("affordance must be an object");
-  if (!json.contains("name")) throw Error("affordance.name is missing");
+  if (json.is_object() && !json.contains("name")) throw Error("affordance option name is missing");
   AffordanceSpec spec;
-  for (const auto& [key, value] : json.items()) {
-    if (key == "name") {
-      spec.name = string_field(value, key);
-    } else if (key == "primitive") {
-      try {
-        spec.primitive = core::parse_primitive(string_field(value, key));
-      } catch (const Error& e) {
-        throw Error(std::string("affordance.") + e.what());
-      }
-    } else if (key == "detector") {
-      spec.detector = parse_detector(string_field(value, key));
-    } else if (key == "requires") {
-      if (!value.is_array()) throw Error("affordance.requires must be an array of names");
-      for (const auto& r : value) spec.requires_.push_back(string_field(r, "requires[]"));
-    } else if (key == "colour") {
-      try {
-        spec.colour = perception::parse_colour(string_field(value, key));
-      } catch (const Error& e) {
-        throw Error(std::string("affordance.") + e.what());
-      }
-    } else if (key == "bootstrap") {
-      spec.bootstrap = parse_bootstrap(value);
-    } else {
-      throw Error("unknown key affordance." + key +
-                  " (expected name, primitive, detector, requires, colour, bootstrap)");
-    }
-  }
+  BootstrapRule& boot = spec.bootstrap;
+  core::read_options(
+      json, kKind,
+      {{"name", &spec.name},
+       {"primitive", named([&spec](const std::string& t) { spec.primitive = core::parse_primitive(t); })},
+       {"detector", named([&spec](const std::string& t) { spec.detector = parse_detector(t); })},
+       {"colour", named([&spec](const std::string& t) { spec.colour = perception::parse_colour(t); })}},
+      [&](const std::string& key, const nlohmann::json& value) {
+        if (key == "requires") {
+          if (!value.is_array()) throw Error("affordance option requires must be an array of names");
+          for (const auto& r : value) {
+            if (!r.is_string()) throw Error("affordance option requires must be an array of names");
+            spec.requires_.push_back(r.get<std::string>());
+          }
+          return true;
+        }
+        if (key != "bootstrap") return false;
+        core::read_options(value, kKind,
+                           {{"min_per_class", core::OptionField::Integer{&boot.min_per_class, 0, 1000}},
+                            {"choice", named([&boot](const std::string& t) { boot.choice = parse_bootstrap_choice(t); })},
+                            {"max_interactions", core::OptionField::Integer{&boot.max_interactions, 0, 100000}}},
+                           {}, "bootstrap.");
+        return true;
+      },
+      "", "name, primitive, detector, requires, colour, bootstrap");
   spec.validate();
   return spec;
 }

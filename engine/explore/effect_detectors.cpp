@@ -13,13 +13,8 @@ namespace affmap::engine::explore {
 namespace {
 
 perception::GripperOptions gripper_from_json(const nlohmann::json& json) {
-  if (!json.is_object()) throw Error("must be an object");
   perception::GripperOptions options;
-  for (const auto& [key, value] : json.items()) {
-    if (key != "closed_opening") throw Error("unknown key " + key + " (expected closed_opening)");
-    if (!value.is_number()) throw Error("closed_opening must be a number");
-    options.closed_opening = value.get<double>();
-  }
+  core::read_options(json, "gripper detector", {{"closed_opening", &options.closed_opening}});
   options.validate();
   return options;
 }

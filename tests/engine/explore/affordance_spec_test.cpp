@@ -35,29 +35,36 @@ TEST(AffordanceSpec, ParsesAndRoundTrips) {
 }
 
 TEST(AffordanceSpec, ErrorsNameTheKey) {
-  EXPECT_EQ(error_of({{"primitive", "push"}}), "affordance.name is missing");
+  EXPECT_EQ(error_of({{"primitive", "push"}}), "affordance option name is missing");
   EXPECT_EQ(error_of({{"name", "push"}, {"primitve", "push"}}),
-            "unknown key affordance.primitve (expected name, primitive, detector, requires, "
+            "unknown affordance option \"primitve\" (expected name, primitive, detector, requires, "
             "colour, bootstrap)");
   EXPECT_EQ(error_of({{"name", "push"}, {"primitive", "kick"}}),
-            "affordance.primitive must be \"push\", \"press\" or \"lift\", got \"kick\"");
+            "affordance option primitive must be \"push\", \"press\" or \"lift\", got \"kick\"");
   EXPECT_EQ(error_of({{"name", "push"}, {"detector", "magic"}}),
-            "affordance.detector must be \"change\", \"screen\", \"gripper\" or \"operator\", got "
+            "affordance option detector must be \"change\", \"screen\", \"gripper\" or \"operator\", got "
             "\"magic\"");
   EXPECT_EQ(error_of({{"name", "Push!"}}),
-            "affordance.name must be 1-32 characters among a-z, 0-9, '_' and '-', got \"Push!\"");
+            "affordance option name must be 1-32 characters among a-z, 0-9, '_' and '-', got \"Push!\"");
   EXPECT_EQ(error_of({{"name", "push"}, {"colour", "red"}}),
-            "affordance.colour \"red\" must be \"#rrggbb\" (6 hex digits)");
+            "affordance option colour \"red\" must be \"#rrggbb\" (6 hex digits)");
   EXPECT_EQ(error_of({{"name", "push"}, {"bootstrap", {{"min_per_class", -1}}}}),
-            "affordance.bootstrap.min_per_class must be in [0, 1000], got -1");
+            "affordance option bootstrap.min_per_class must be in [0, 1000], got -1");
   EXPECT_EQ(error_of({{"name", "push"}, {"bootstrap", {{"max_interactions", -5}}}}),
-            "affordance.bootstrap.max_interactions must be in [0, 100000], got -5");
+            "affordance option bootstrap.max_interactions must be in [0, 100000], got -5");
   EXPECT_EQ(affordance_from_json({{"name", "press"}, {"bootstrap", {{"max_interactions", 60}}}}).bootstrap.max_interactions,
             60);
   EXPECT_EQ(error_of({{"name", "push"}, {"requires", {"push"}}}),
             "affordance push cannot require itself");
+  EXPECT_EQ(error_of({{"name", "push"}, {"requires", "lift"}}), "affordance option requires must be an array of names");
+  EXPECT_EQ(error_of({{"name", "push"}, {"requires", {3}}}), "affordance option requires must be an array of names");
+  EXPECT_EQ(error_of({{"name", 3}}), "affordance option name must be a string");
+  EXPECT_EQ(error_of({{"name", "push"}, {"bootstrap", {{"choice", "greedy"}}}}),
+            "affordance option bootstrap.choice must be \"uniform\" or \"required\", got \"greedy\"");
+  EXPECT_EQ(error_of({{"name", "push"}, {"bootstrap", {{"every", 1}}}}),
+            "unknown affordance option \"bootstrap.every\" (expected min_per_class, choice, max_interactions)");
   EXPECT_EQ(error_of({{"name", "push"}, {"bootstrap", {{"choice", "required"}}}}),
-            "affordance.bootstrap.choice \"required\" needs affordance.requires");
+            "affordance option bootstrap.choice \"required\" needs requires");
 }
 
 TEST(ExplorationOptions, ParsesAndRejects) {

@@ -239,7 +239,13 @@ TEST(DetectorOptions, ParseAndNameErrors) {
     detectors_from_json({{"gripper", {{"closed", 1}}}});
     FAIL();
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "detectors.gripper: unknown key closed (expected closed_opening)");
+    EXPECT_STREQ(e.what(), "detectors.gripper: unknown gripper detector option \"closed\" (expected closed_opening)");
+  }
+  try {
+    detectors_from_json({{"gripper", {{"closed_opening", "wide"}}}});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "detectors.gripper: gripper detector option closed_opening must be a number");
   }
   EXPECT_THROW(detectors_from_json({{"sonar", {}}}), Error);
   EXPECT_NE(dynamic_cast<OperatorDetector*>(make_detector(DetectorKind::operator_, o, {}).get()), nullptr);

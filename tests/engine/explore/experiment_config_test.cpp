@@ -71,7 +71,7 @@ TEST(ExperimentConfig, ErrorsNameTheKeyPath) {
   EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "classifier": {"seed": 2}})"),
             "classifier.seed is not set here: the run's \"seed\" seeds every generator");
   EXPECT_EQ(error_of(R"({"affordance": {"name": "push", "detector": "x"}})"),
-            "affordance.detector must be \"change\", \"screen\", \"gripper\" or \"operator\", got \"x\"");
+            "affordance: affordance option detector must be \"change\", \"screen\", \"gripper\" or \"operator\", got \"x\"");
   // The section's key first, so that a form can find the field.
   EXPECT_EQ(error_of(R"({"affordance": {"name": "push"}, "exploration": {"min_points": -1}})"),
             "exploration: exploration option min_points must be in [0, 100000], got -1");
