@@ -104,30 +104,23 @@ Eigen::Isometry3f KinectOptions::world_from_camera() const {
 }
 
 KinectOptions kinect_options_from_json(const nlohmann::json& json) {
-  if (!json.is_object()) throw Error("kinect options must be a JSON object");
   KinectOptions o;
-  for (const auto& [key, value] : json.items()) {
-    if (key == "width" || key == "height") {
-      if (!value.is_number_integer()) throw Error("kinect option " + key + " must be an integer");
-      (key == "width" ? o.width : o.height) = value.get<int>();
-    } else if (key == "fx") {
-      o.fx = number(value, key);
-    } else if (key == "fy") {
-      o.fy = number(value, key);
-    } else if (key == "cx") {
-      o.cx = number(value, key);
-    } else if (key == "cy") {
-      o.cy = number(value, key);
-    } else if (key == "position") {
-      o.position = vector3(value, key);
-    } else if (key == "look_at") {
-      o.look_at = vector3(value, key);
-    } else if (key == "noise") {
-      read_noise(value, o.noise);
-    } else {
-      throw Error("unknown kinect option \"" + key + "\"");
-    }
-  }
+  core::read_options(
+      json, "kinect",
+      {{"width", core::OptionField::Integer{&o.width, 8, 4096}},
+       {"height", core::OptionField::Integer{&o.height, 8, 4096}},
+       {"fx", &o.fx},
+       {"fy", &o.fy},
+       {"cx", &o.cx},
+       {"cy", &o.cy}},
+      [&o](const std::string& key, const nlohmann::json& value) {
+        if (key == "position") o.position = vector3(value, key);
+        else if (key == "look_at") o.look_at = vector3(value, key);
+        else if (key == "noise") read_noise(value, o.noise);
+        else return false;
+        return true;
+      },
+      "", "width, height, fx, fy, cx, cy, position, look_at, noise");
   o.validate();
   return o;
 }

@@ -81,6 +81,13 @@ TEST(SimOptions, JsonOverridesDefaultsAndRejectsUnknownKeys) {
             "overhead_seconds, left_shoulder, right_shoulder)");
   EXPECT_EQ(message_of([] { kinect_options_from_json(nlohmann::json::parse(R"({"width": 4})")); }),
             "kinect option width must be in [8, 4096], got 4");
+  EXPECT_EQ(message_of([] { kinect_options_from_json(nlohmann::json::parse(R"({"fx": "wide"})")); }),
+            "kinect option fx must be a number");
+  EXPECT_EQ(message_of([] { kinect_options_from_json(nlohmann::json::parse(R"({"position": [1, 2]})")); }),
+            "kinect option position must be [x, y, z]");
+  EXPECT_EQ(message_of([] { kinect_options_from_json(nlohmann::json::parse(R"({"zoom": 2})")); }),
+            "unknown kinect option \"zoom\" (expected width, height, fx, fy, cx, cy, position, look_at, noise)");
+  EXPECT_DOUBLE_EQ(kinect_options_from_json(nlohmann::json::parse(R"({"look_at": [0, 1, 0.5]})")).look_at.y(), 1.0);
 }
 
 }  // namespace
