@@ -68,10 +68,12 @@ async function openWithToken(hash = '') {
 }
 
 /**
- * Share of the 3D view's pixels that differ from its clear colour, read from
- * a screenshot of the canvas (what the page really shows).
+ * The 3D view as a screenshot of its canvas (what the page really shows):
+ * `share`, the share of its pixels that differ from the clear colour, and
+ * `cells`, a grid of 8 × 8-pixel cells, each lit when a quarter of its
+ * pixels do.
  */
-async function canvasCoverage() {
+async function litPixels() {
   const png = await page.locator('#view3d canvas').screenshot();
   return page.evaluate(async (b64) => {
     const img = new Image();
@@ -83,11 +85,18 @@ async function canvasCoverage() {
     const ctx = probe.getContext('2d');
     ctx.drawImage(img, 0, 0);
     const d = ctx.getImageData(0, 0, probe.width, probe.height).data;
+    const cw = Math.floor(img.width / 8), ch = Math.floor(img.height / 8);
+    const cells = new Array(cw * ch).fill(0);
     let lit = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      if (Math.abs(d[i] - 0x11) + Math.abs(d[i + 1] - 0x14) + Math.abs(d[i + 2] - 0x18) > 24) lit += 1;
+    for (let y = 0; y < img.height; y += 1) {
+      for (let x = 0; x < img.width; x += 1) {
+        const i = 4 * (y * img.width + x);
+        if (Math.abs(d[i] - 0x11) + Math.abs(d[i + 1] - 0x14) + Math.abs(d[i + 2] - 0x18) <= 24) continue;
+        lit += 1;
+        if (x < cw * 8 && y < ch * 8) cells[Math.floor(y / 8) * cw + Math.floor(x / 8)] += 1;
+      }
     }
-    return lit / (d.length / 4);
+    return { cells: cells.map((c) => c >= 16), share: lit / (img.width * img.height) };
   }, png.toString('base64'));
 }
 
@@ -181,7 +190,7 @@ test('a push run from the preset: maps, plots, pause, relabel, resume, stop', { 
   assert.equal(first.lastFrame.run, id);
   // This browser's WebGL is SwiftShader (--disable-gpu): the page draws without it.
   assert.equal(first.renderer, 'canvas');
-  assert.ok((await canvasCoverage()) > 0.02, 'the 3D view is blank');
+  assert.ok((await litPixels()).share > 0.02, 'the 3D view is blank');
   assert.ok(first.cameraPixelsDrawn > 0, 'the camera view drew nothing');
   // More maps come, and the accuracy plot gains points.
   await until((n) => window.affmapState.framesDrawn > n && window.affmapState.qualityPoints >= 2, first.framesDrawn);
@@ -272,38 +281,6 @@ test('a push run from the preset: maps, plots, pause, relabel, resume, stop', { 
   assert.equal(patched.notes, 'checked from the browser');
 });
 
-/**
- * The 3D view's screenshot as a grid of 8 × 8-pixel cells, each lit when a
- * quarter of its pixels differ from the clear colour; and the share lit.
- */
-async function litCells() {
-  const png = await page.locator('#view3d canvas').screenshot();
-  return page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const probe = document.createElement('canvas');
-    probe.width = img.width;
-    probe.height = img.height;
-    const ctx = probe.getContext('2d');
-    ctx.drawImage(img, 0, 0);
-    const d = ctx.getImageData(0, 0, probe.width, probe.height).data;
-    const cw = Math.floor(img.width / 8), ch = Math.floor(img.height / 8);
-    const cells = new Array(cw * ch).fill(0);
-    let lit = 0;
-    for (let y = 0; y < ch * 8; y += 1) {
-      for (let x = 0; x < cw * 8; x += 1) {
-        const i = 4 * (y * img.width + x);
-        if (Math.abs(d[i] - 0x11) + Math.abs(d[i + 1] - 0x14) + Math.abs(d[i + 2] - 0x18) > 24) {
-          cells[Math.floor(y / 8) * cw + Math.floor(x / 8)] += 1;
-          lit += 1;
-        }
-      }
-    }
-    return { cells: cells.map((c) => c >= 16), share: lit / (cw * ch * 64) };
-  }, png.toString('base64'));
-}
-
 test('the canvas renderer draws a stored map as WebGL does', { timeout: 4 * WAIT }, async () => {
   assert.ok(pushRunId, 'the push run test made no run');
   const seen = {};
@@ -314,7 +291,7 @@ test('the canvas renderer draws a stored map as WebGL does', { timeout: 4 * WAIT
       && window.affmapState.pointsDrawn > 0, renderer);
     await page.waitForTimeout(500);  // the stored maps of the run: drawn, and nothing after
     const s = await state();
-    seen[renderer] = { ...(await litCells()), frame: s.lastFrame, points: s.pointsDrawn };
+    seen[renderer] = { ...(await litPixels()), frame: s.lastFrame, points: s.pointsDrawn };
     await shot(`09-renderer-${renderer}`);
   }
   const { webgl, canvas } = seen;
