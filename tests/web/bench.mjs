@@ -41,6 +41,8 @@ const { values: args } = parseArgs({
     points: { type: 'string', default: '100000' },
     hz: { type: 'string', default: '10' },
     renderer: { type: 'string', default: 'both' },
+    pacing: { type: 'string', default: '0' },
+    supervoxels: { type: 'string', default: '' },
   },
 });
 const RENDERERS = { auto: ['auto'], webgl: ['webgl'], canvas: ['canvas'], both: ['canvas', 'webgl'] }[args.renderer];
@@ -49,10 +51,15 @@ if (!RENDERERS) {
   process.exit(2);
 }
 if (!args.affmap || !args.web) {
-  console.error('usage: node tests/web/bench.mjs --affmap PATH/affmap --web PATH/web [--out FILE.json] [--seconds 10] [--points 100000] [--hz 10] [--renderer auto|webgl|canvas|both]');
+  console.error('usage: node tests/web/bench.mjs --affmap PATH/affmap --web PATH/web [--out FILE.json] [--seconds 10] [--points 100000] [--hz 10] [--renderer auto|webgl|canvas|both] [--pacing X] [--supervoxels pcl|organised]');
   process.exit(2);
 }
 const seconds = Number(args.seconds), points = Number(args.points), hz = Number(args.hz);
+const pacing = Number(args.pacing);
+if (!(pacing >= 0)) {
+  console.error(`--pacing: expected a number >= 0, got ${args.pacing}`);
+  process.exit(2);
+}
 /** The server's largest point budget: no decimation. */
 const MAX_POINTS = 1000000;
 const webDir = path.resolve(args.web);
@@ -142,7 +149,8 @@ function summarise(samples, first) {
   };
 }
 
-const result = { chromium_flags: 'headless, --disable-gpu (SwiftShader WebGL)', points, hz, seconds, renderers: {} };
+const result = { chromium_flags: 'headless, --disable-gpu (SwiftShader WebGL)', points, hz, seconds, pacing,
+  supervoxels: args.supervoxels || 'the preset\'s', renderers: {} };
 let context = null;
 try {
   await server.start();
@@ -160,7 +168,12 @@ try {
   });
   await page.addInitScript((all) => sessionStorage.setItem('affmap.maxPoints', String(all)), MAX_POINTS);
 
-  const run = await server.api('POST', '/api/runs', { preset: 'push', config: { iterations: 1000 }, name: 'bench', start: true });
+  // With --pacing the simulator moves in (a multiple of) real time and its
+  // camera streams the motions: the live map scores them between actions.
+  const config = { iterations: 1000 };
+  if (pacing > 0) config.robot = { sim: { options: { pacing } } };
+  if (args.supervoxels) config.perception = { supervoxels: { method: args.supervoxels } };
+  const run = await server.api('POST', '/api/runs', { preset: 'push', config, name: 'bench', start: true });
   /** Opens the run's page with `renderer` and every point chosen. */
   const open = async (renderer) => {
     const query = renderer === 'auto' ? '' : `&renderer=${renderer}`;
@@ -248,6 +261,9 @@ for (const [asked, { live, ...loads }] of Object.entries(result.renderers)) {
     `${live.frames_received} frames received (${live.scenes_received} scenes, the rest values), ${live.frames_drawn} relevance maps drawn, ${live.frames_skipped} skipped in ${2 * seconds} s; ` +
     `page ${live.fps_median} fps (min ${live.fps_min}); receive→draw median ${f(live.receive_to_draw_ms.median)} ms, p95 ${f(live.receive_to_draw_ms.p95)} ms; ` +
     `capture on the server→draw median ${f(live.capture_to_draw_ms.median)} ms, p95 ${f(live.capture_to_draw_ms.p95)} ms (target ≤ 150; ${live.capture_to_draw_ms.count} maps), of which capture→received median ${f(live.capture_to_receive_ms.median)} ms`);
+  const per = (n) => (n / (2 * seconds)).toFixed(1);
+  console.log(`  per second: ${per(live.frames_received)} frames received, ${per(live.scenes_received)} of them scenes (new clouds), ` +
+    `${per(live.frames_drawn)} maps drawn${pacing > 0 ? ` (pacing ${pacing}, ${result.supervoxels} supervoxels: the live map between actions)` : ''}`);
   const a = live.capture_to_draw_new_scene_ms, b = live.capture_to_draw_same_scene_ms;
   console.log(`  capture→draw of maps with a new scene median ${f(a.median)} ms, p95 ${f(a.p95)} ms (${a.count}); ` +
     `of maps on the scene already drawn median ${f(b.median)} ms, p95 ${f(b.p95)} ms (${b.count})`);
