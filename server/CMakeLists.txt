@@ -75,6 +75,7 @@ affmap_server_folder(live
     live/client_paths.cpp
     live/map_frame.cpp
     live/records_json.cpp
+    live/requirements.cpp
     live/run_entry.cpp
     live/run_manager.cpp
     live/stored_maps.cpp

@@ -1,6 +1,7 @@
 #include "server/live/run_manager.h"
 
 #include "server/live/client_paths.h"
+#include "server/live/requirements.h"
 #include "server/live/run_manager_parts.h"
 #include "server/live/stored_maps.h"
 #include "server/live/command_error.h"
@@ -11,7 +12,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include "engine/cmm/model.h"
 #include "engine/explore/experiment_config.h"
 #include "server/live/records_json.h"
 #include "server/run/open_run.h"
@@ -233,56 +233,6 @@ void RunManager::publish_events(std::int64_t id, db::Store& store) {
 
 // ---- creating runs ----------------------------------------------------------------
 
-std::vector<RequirementModel> RunManager::resolve_requirements(const std::map<std::string, RequirementRef>& given,
-                                                              const std::vector<std::string>& requires_) {
-  std::vector<RequirementModel> out;
-  for (const std::string& name : requires_) {
-    const std::string field = "config.requirements." + name;
-    auto ref = given.find(name);
-    if (ref == given.end()) {
-      throw invalid_field(field, "affordance requires " + name + ": give {\"run\": ID} (a " + name +
-                                     " run of this server) or {\"model\": {model state}}");
-    }
-    const std::optional<std::int64_t>& run = ref->second.run;
-    const nlohmann::json* model = run ? nullptr : &ref->second.model;
-    std::optional<engine::cmm::Model> loaded;
-    std::string colour;
-    if (model) {
-      try {
-        loaded = engine::cmm::Model::from_json(*model);
-      } catch (const Error& e) {
-        throw invalid_field(field + ".model", e.what());
-      }
-      for (const auto& [preset, json] : preset_configs_) {
-        if (json["affordance"].value("name", "") == name) colour = json["affordance"].value("colour", "");
-      }
-    } else {
-      std::string affordance;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        auto it = entries_.find(*run);
-        if (it == entries_.end()) throw invalid_field(field + ".run", "no run " + std::to_string(*run));
-        affordance = it->second->affordance;
-        colour = it->second->experiment.value("affordance", nlohmann::json::object()).value("colour", "");
-      }
-      if (affordance != name) {
-        throw invalid_field(field + ".run", "run " + std::to_string(*run) + " explores " +
-                                                (affordance.empty() ? "no known affordance" : affordance) +
-                                                ", not " + name);
-      }
-      std::lock_guard<std::mutex> wlock(writer_mutex_);
-      db::ResumeState state = writer_->load_resume(*run);
-      if (!state.model) {
-        throw invalid_field(field + ".run", "run " + std::to_string(*run) + " has no iteration yet");
-      }
-      loaded = std::move(state.model);
-    }
-    RequirementModel r{{name, std::move(*loaded)}, colour};
-    out.push_back(std::move(r));
-  }
-  return out;
-}
-
 nlohmann::json RunManager::create(const CreateRequest& request, const std::string& origin) {
   const std::optional<std::string>& preset = request.preset;
   // The files the client's part of the config names, checked before any is read.
@@ -314,7 +264,21 @@ nlohmann::json RunManager::create(const CreateRequest& request, const std::strin
   } catch (const Error& e) {
     throw invalid_field("config", e.what());
   }
-  std::vector<RequirementModel> required = resolve_requirements(request.requirements, config.affordance.requires_);
+  RequirementSources sources;
+  sources.run = [this](std::int64_t run) -> std::optional<RequirementSources::RunFacts> {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = entries_.find(run);
+    if (it == entries_.end()) return std::nullopt;
+    return RequirementSources::RunFacts{
+        it->second->affordance, it->second->experiment.value("affordance", nlohmann::json::object()).value("colour", "")};
+  };
+  sources.model = [this](std::int64_t run) {
+    std::lock_guard<std::mutex> wlock(writer_mutex_);
+    return writer_->load_resume(run).model;
+  };
+  sources.presets = &preset_configs_;
+  std::vector<RequirementModel> required =
+      resolve_requirements(request.requirements, config.affordance.requires_, sources);
   std::vector<engine::explore::Requirement> requirements;
   nlohmann::json colours = nlohmann::json::object();
   for (const RequirementModel& r : required) {

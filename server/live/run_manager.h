@@ -175,8 +175,6 @@ class RunManager {
   /// (another server may have marked it).
   void recheck_owner(std::int64_t id);
   void sweep_owners_until_shutdown();
-  std::vector<struct RequirementModel> resolve_requirements(const std::map<std::string, RequirementRef>& given,
-                                                            const std::vector<std::string>& requires_);
 
   ManagerOptions options_;
   Hub& hub_;

@@ -3,7 +3,8 @@
 /// The run manager's own parts, shared by its files (run_manager.cpp: the
 /// registry and the commands; run_publisher.h: what a live run shows;
 /// run_worker.cpp: the worker's loop; run_entry.h: a run's entry in the
-/// registry and its summary; stored_maps.cpp: the maps of a stored run).
+/// registry and its summary; stored_maps.cpp: the maps of a stored run;
+/// requirements.cpp: the models a new run requires).
 /// Not for use outside server/live.
 
 #include <chrono>
@@ -36,11 +37,6 @@ constexpr int kWorkerNice = 5;
 
 /// How long a relabel waits for a run's worker to wind down once the run ended.
 constexpr std::chrono::seconds kEndingWait{10};
-
-struct RequirementModel {
-  engine::explore::Requirement requirement;
-  std::string colour;
-};
 
 struct RunManager::Live {
   enum class State { starting, running, paused, ending, done };
