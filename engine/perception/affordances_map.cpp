@@ -51,19 +51,10 @@ nlohmann::json to_json(const AffordancesMapOptions& o) {
 }
 
 AffordancesMapOptions affordances_map_options_from_json(const nlohmann::json& json) {
-  if (!json.is_object()) throw Error("affordances map options must be a JSON object");
   AffordancesMapOptions o;
-  for (const auto& [key, value] : json.items()) {
-    if (key == "threshold") {
-      if (!value.is_number()) throw Error("affordances map option threshold must be a number");
-      o.threshold = value.get<float>();
-    } else if (key == "none") {
-      if (!value.is_string()) throw Error("affordances map option none must be a \"#rrggbb\" string");
-      o.none = parse_colour(value.get<std::string>());
-    } else {
-      throw Error("unknown affordances map option \"" + key + "\" (expected threshold, none)");
-    }
-  }
+  core::read_options(json, "affordances map",
+                     {{"threshold", &o.threshold},
+                      {"none", core::OptionField::Named{[&o](const std::string& text) { o.none = parse_colour(text); }}}});
   o.validate();
   return o;
 }

@@ -1,6 +1,7 @@
 #include "engine/perception/workspace.h"
 
 #include <cmath>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -14,12 +15,12 @@ using core::show;
 
 Eigen::Vector3f vector_from_json(const nlohmann::json& value, const std::string& key) {
   if (!value.is_array() || value.size() != 3) {
-    throw Error("workspace key " + key + " must be an array of 3 numbers [x, y, z] in metres");
+    throw Error("workspace option " + key + " must be an array of 3 numbers [x, y, z] in metres");
   }
   Eigen::Vector3f v;
   for (int i = 0; i < 3; ++i) {
     if (!value[static_cast<std::size_t>(i)].is_number()) {
-      throw Error("workspace key " + key + " must be an array of 3 numbers [x, y, z] in metres");
+      throw Error("workspace option " + key + " must be an array of 3 numbers [x, y, z] in metres");
     }
     v[i] = value[static_cast<std::size_t>(i)].get<float>();
   }
@@ -44,17 +45,16 @@ nlohmann::json to_json(const WorkspaceBox& box) {
 }
 
 WorkspaceBox workspace_from_json(const nlohmann::json& json) {
-  if (!json.is_object()) throw Error("workspace must be a JSON object");
   WorkspaceBox box;
-  for (const auto& [key, value] : json.items()) {
-    if (key == "min") {
-      box.min = vector_from_json(value, key);
-    } else if (key == "max") {
-      box.max = vector_from_json(value, key);
-    } else {
-      throw Error("unknown workspace key \"" + key + "\" (expected min, max)");
-    }
-  }
+  core::read_options(
+      json, "workspace", {},
+      [&box](const std::string& key, const nlohmann::json& value) {
+        if (key == "min") box.min = vector_from_json(value, key);
+        else if (key == "max") box.max = vector_from_json(value, key);
+        else return false;
+        return true;
+      },
+      "", "min, max");
   box.validate();
   return box;
 }

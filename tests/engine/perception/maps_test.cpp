@@ -113,6 +113,10 @@ TEST(AffordancesMap, BadLayersAndOptionsAreNamed) {
   EXPECT_EQ(message_of([] { affordances_map_options_from_json({{"thresh", 2}}); }),
             "unknown affordances map option \"thresh\" (expected threshold, none)");
   EXPECT_EQ(to_string(affordances_map_options_from_json({{"none", "#0a0B0c"}}).none), "#0a0b0c");
+  EXPECT_EQ(message_of([] { affordances_map_options_from_json({{"none", 3}}); }),
+            "affordances map option none must be a string");
+  EXPECT_EQ(message_of([] { affordances_map_options_from_json({{"none", "grey"}}); }),
+            "colour \"grey\" must be \"#rrggbb\" (6 hex digits)");
   EXPECT_EQ(message_of([] { parse_colour("#12345g"); }), "colour \"#12345g\" must be \"#rrggbb\" (6 hex digits)");
 }
 

@@ -67,9 +67,10 @@ TEST(Workspace, JsonAndValidation) {
   EXPECT_EQ(message_of([] { workspace_from_json({{"min", {1, 0, 0}}, {"max", {0, 1, 1}}}); }),
             "workspace box on x must have finite min <= max, got [1, 0]");
   EXPECT_EQ(message_of([] { workspace_from_json({{"low", {0, 0, 0}}}); }),
-            "unknown workspace key \"low\" (expected min, max)");
+            "unknown workspace option \"low\" (expected min, max)");
   EXPECT_EQ(message_of([] { workspace_from_json({{"min", {0, 0}}}); }),
-            "workspace key min must be an array of 3 numbers [x, y, z] in metres");
+            "workspace option min must be an array of 3 numbers [x, y, z] in metres");
+  EXPECT_EQ(message_of([] { workspace_from_json(nlohmann::json::array()); }), "workspace options must be a JSON object");
 }
 
 }  // namespace
