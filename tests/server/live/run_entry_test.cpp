@@ -112,14 +112,16 @@ TEST(RunEntry, ASummaryShowsTheStoredStatusUnlessTheLiveStateSaysMore) {
   EXPECT_EQ(run_summary(e, LiveStatus{})["resumable"], false);  // started, not resumed
 }
 
+/// push_run() in a store of its own at `db`, closed afterwards.
+db::RunId stored_push_run(const std::string& db, std::int64_t iterations) {
+  auto store = db::Store::open(db);
+  return push_run(*store, iterations);
+}
+
 TEST(StoredMaps, AStoredRunsMapsAreOfItsLatestKeptScene) {
   testing::TempDir dir;
   const std::string db = dir.file("runs.db");
-  db::RunId id = 0;
-  {
-    auto store = db::Store::open(db);
-    id = push_run(*store, 7);
-  }
+  const db::RunId id = stored_push_run(db, 7);
   auto store = db::Store::open_reader(db);
   std::int64_t latest = 0;
   for (std::int64_t i = 1; i <= 7; ++i) {
@@ -137,11 +139,7 @@ TEST(StoredMaps, AStoredRunsMapsAreOfItsLatestKeptScene) {
 TEST(StoredMaps, ARunThatNeverIteratedHasNone) {
   testing::TempDir dir;
   const std::string db = dir.file("runs.db");
-  db::RunId id = 0;
-  {
-    auto store = db::Store::open(db);
-    id = push_run(*store, 0);
-  }
+  const db::RunId id = stored_push_run(db, 0);
   EXPECT_EQ(stored_run_maps(db, id, 0), nullptr);
 }
 
