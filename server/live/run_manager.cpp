@@ -517,7 +517,10 @@ void RunManager::resume(std::int64_t id, const std::string& origin, const std::s
 }
 
 std::pair<std::shared_ptr<RunManager::Live>, std::string> RunManager::live_run(std::int64_t id,
-                                                                             const std::string& not_live) const {
+                                                                             const std::string& not_live) {
+  // A `running` run this server does not drive: its owner is checked first,
+  // so that a refusal names what the run is (interrupted, when it is gone).
+  recheck_owner(id);
   std::lock_guard<std::mutex> lock(mutex_);
   const Entry& e = entry_locked(id);
   std::string status(db::to_string(e.info.status));
@@ -593,6 +596,7 @@ nlohmann::json RunManager::annotate(std::int64_t id, const std::optional<std::st
 }
 
 void RunManager::label(std::int64_t id, core::Label answer, const std::string& origin, Reply reply) {
+  recheck_owner(id);
   std::shared_ptr<Live> live;
   {
     std::lock_guard<std::mutex> lock(mutex_);

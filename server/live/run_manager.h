@@ -165,7 +165,8 @@ class RunManager {
   void spawn(std::int64_t id);
   /// The live run and its stored status.
   /// @throw CommandError 404; 409 "run N is STATUS" + not_live when it is not live
-  std::pair<std::shared_ptr<Live>, std::string> live_run(std::int64_t id, const std::string& not_live) const;
+  /// (The run's owner is re-checked first when this server does not drive it.)
+  std::pair<std::shared_ptr<Live>, std::string> live_run(std::int64_t id, const std::string& not_live);
   /// @throw CommandError 409 when the robot is a physical one another live run drives
   void require_robot_free_locked(std::int64_t id) const;
   void begin(std::int64_t id, const std::string& who, const std::string& command, const std::string& reason);

@@ -739,8 +739,13 @@ class RestartTest(unittest.TestCase):
             self.assertEqual(third.run(rid)["status"], "interrupted")
             third.stop()
             third = None
-            # B still holds what it read at its start, until it lists.
+            # B still holds what it read at its start, until it lists or is
+            # asked to act on the run: a refusal then names what the run is.
             self.assertEqual(second.run(rid)["status"], "running")
+            r = second.post("/api/runs/%d/pause" % rid)
+            self.assertEqual(r.status_code, 409, r.text)
+            self.assertIn("is interrupted", r.text)
+            self.assertEqual(second.run(rid)["status"], "interrupted")
             listed = {r["id"]: r for r in second.get("/api/runs").json()["runs"]}
             self.assertEqual(listed[rid]["status"], "interrupted")
             r = second.post("/api/runs/%d/resume" % rid)
