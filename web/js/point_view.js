@@ -8,7 +8,6 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { colourPoints } from './colours.js';
-import { h } from './dom.js';
 import { PointSplatter } from './point_splatter.js';
 import { countMapDraw, pageStatus, recordCaptureToDraw, recordDrawLatency } from './state.js';
 
