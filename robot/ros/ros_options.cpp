@@ -42,6 +42,7 @@ void RosOptions::validate() const {
   }
   require_positive("master_timeout", master_timeout);
   require_positive("observe_timeout", observe_timeout);
+  require_positive("truth_timeout", truth_timeout);
   require_positive("server_timeout", server_timeout);
   require_positive("action_timeout", action_timeout);
   require_positive("tf_timeout", tf_timeout);
@@ -78,6 +79,7 @@ RosOptions ros_options_from_json(const nlohmann::json& json, RosOptions o) {
                       {"truth_topic", &o.truth_topic},
                       {"master_timeout", &o.master_timeout},
                       {"observe_timeout", &o.observe_timeout},
+                      {"truth_timeout", &o.truth_timeout},
                       {"settle_time", &o.settle_time},
                       {"server_timeout", &o.server_timeout},
                       {"action_timeout", &o.action_timeout},

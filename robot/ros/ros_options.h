@@ -38,6 +38,10 @@ struct RosOptions {
   double master_timeout = 5.0;
   /// Seconds observe() waits for a cloud newer than the last action's end.
   double observe_timeout = 5.0;
+  /// Seconds observe() then waits for that cloud's truth on truth_topic. The
+  /// simulator's first truth of a scene is MuJoCo rollouts of every object
+  /// (seconds to tens of seconds); later ones are mostly remembered.
+  double truth_timeout = 120.0;
   /// Seconds after an action's end before a cloud counts as showing its effect.
   double settle_time = 0.5;
   /// Seconds for the action server to appear before a goal.

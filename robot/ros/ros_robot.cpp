@@ -164,21 +164,10 @@ core::Observation RosRobot::observe() {
     const auto image_fresh = [&] {
       return options_.image_topic.empty() || (i.image && i.image->header.stamp >= min_stamp);
     };
-    // With a truth topic, the latest cloud counts once its truth has come too
-    // (a newer cloud replaces it meanwhile: the match is by stamp).
-    const auto truth_found = [&] {
-      if (options_.truth_topic.empty()) return true;
-      i.truth = nullptr;
-      for (const auto& t : i.truths) {
-        if (t->header.stamp == i.cloud->header.stamp) i.truth = t;
-      }
-      return i.truth != nullptr;
-    };
     // The gripper's opening comes with the joint states: the first cloud can
     // come before the first of them.
     const auto joints_known = [&] { return options_.joint_states_topic.empty() || i.joints != nullptr; };
-    if (!i.fresh.wait_until(lock, deadline,
-                            [&] { return cloud_fresh() && image_fresh() && joints_known() && truth_found(); })) {
+    if (!i.fresh.wait_until(lock, deadline, [&] { return cloud_fresh() && image_fresh() && joints_known(); })) {
       const std::string after =
           i.last_action_end.isZero() ? "" : " stamped " + seconds(options_.settle_time) + " after the last action";
       if (!cloud_fresh()) {
@@ -187,18 +176,33 @@ core::Observation RosRobot::observe() {
                     std::to_string(i.cloud_sub.getNumPublishers()) +
                     " publishers): is the camera driver running? (rostopic hz " + options_.cloud_topic + ")");
       }
-      if (image_fresh() && !joints_known()) {
+      if (image_fresh()) {
         throw Error("no joint state naming " + options_.gripper_joint + " on " + options_.joint_states_topic +
                     " within " + seconds(options_.observe_timeout) +
                     "; set joint_states_topic to \"\" if the robot publishes none");
       }
-      if (image_fresh()) {
-        throw Error("no ground truth on " + options_.truth_topic + " for the latest cloud within " +
-                    seconds(options_.observe_timeout) + "; set truth_topic to \"\" when the robot publishes none");
-      }
       throw Error(std::string("no image on ") + options_.image_topic + after + " within " +
                   seconds(options_.observe_timeout) + " (" + std::to_string(i.image_sub.getNumPublishers()) +
                   " publishers); set image_topic to \"\" if the robot has none");
+    }
+    // With a truth topic, the latest cloud counts once its truth has come too
+    // (a newer cloud replaces it meanwhile: the match is by stamp). Its own
+    // timeout: the simulator's first truth of a scene takes long to compute.
+    if (!options_.truth_topic.empty()) {
+      const auto truth_found = [&] {
+        i.truth = nullptr;
+        for (const auto& t : i.truths) {
+          if (t->header.stamp == i.cloud->header.stamp) i.truth = t;
+        }
+        return i.truth != nullptr;
+      };
+      const auto truth_deadline =
+          std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.truth_timeout);
+      if (!i.fresh.wait_until(lock, truth_deadline, truth_found)) {
+        throw Error("no ground truth on " + options_.truth_topic + " for the latest cloud within " +
+                    seconds(options_.truth_timeout) +
+                    " (truth_timeout); set truth_topic to \"\" when the robot publishes none");
+      }
     }
     cloud = i.cloud;
     image = i.image;

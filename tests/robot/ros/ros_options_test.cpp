@@ -34,6 +34,8 @@ TEST(RosOptions, UnknownKeyIsNamed) {
 TEST(RosOptions, BadValuesAreNamed) {
   EXPECT_EQ(error_of({{"observe_timeout", 0}}),
             "ros option observe_timeout must be a positive number of seconds, got 0.000000");
+  EXPECT_EQ(error_of({{"truth_timeout", -1}}),
+            "ros option truth_timeout must be a positive number of seconds, got -1.000000");
   EXPECT_EQ(error_of({{"cloud_topic", 3}}), "ros option cloud_topic must be a string");
   EXPECT_EQ(error_of({{"base_frame", ""}}), "ros option base_frame must be a ROS name without spaces, got \"\"");
   EXPECT_EQ(error_of({{"max_tilt", 2}}), "ros option max_tilt must be in [0, pi/2] radians, got 2.000000");

@@ -384,6 +384,38 @@ TEST(RosRobot, ExecuteWithoutAnActionServerIsAClearError) {
   }
 }
 
+TEST(RosRobot, ACloudWaitsForItsTruthUpToTheTruthTimeout) {
+  start_node("affmap_test", 5.0);
+  ::ros::NodeHandle nh;
+  ::ros::Publisher clouds = nh.advertise<sensor_msgs::PointCloud2>("/untrue/points", 1, true);
+  ::ros::Publisher truths = nh.advertise<sensor_msgs::PointCloud2>("/untrue/truth", 1, true);
+  sensor_msgs::PointCloud2 m = cloud_to_message(small_cloud(10, "camera"));
+  m.header.stamp = ::ros::Time::now();
+  clouds.publish(m);
+  RosOptions options = quiet_options("/untrue/points");
+  options.base_frame = "camera";
+  options.truth_topic = "/untrue/truth";
+  options.truth_timeout = 0.5;
+  RosRobot robot(options);
+  // The cloud comes; its truth does not: the error names the truth's topic
+  // and timeout, not the camera's.
+  EXPECT_EQ(observe_error(robot),
+            "no ground truth on /untrue/truth for the latest cloud within 0.50 s (truth_timeout); set truth_topic "
+            "to \"\" when the robot publishes none");
+  // Its stamp's truth, once it has come, is taken with it (latched: a
+  // robot that subscribes later gets both).
+  TruthFields fields{{"push", std::vector<std::uint8_t>(10, 1)}};
+  sensor_msgs::PointCloud2 truth = truth_to_message(10, 1, fields);
+  truth.header.stamp = m.header.stamp;
+  truth.header.frame_id = "camera";
+  truths.publish(truth);
+  RosOptions patient = options;
+  patient.truth_timeout = 30.0;
+  RosRobot late(patient);
+  EXPECT_EQ(observe_error(late), "");
+  EXPECT_EQ(late.ground_truth("push"), std::vector<std::uint8_t>(10, 1));
+}
+
 TEST(RosMapPublisher, MapsAndTargetReachASubscriber) {
   RosMapPublisher maps("/affmap_test");
   ::ros::NodeHandle nh;
