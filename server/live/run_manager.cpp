@@ -490,7 +490,7 @@ void RunManager::resume(std::int64_t id, const std::string& origin, const std::s
       throw conflict("run " + std::to_string(id) + " is not paused");
     }
     Live* l = live.get();
-    live->commands.push_back({[this, id, who, reason, l](db::Store& store, Run&) -> nlohmann::json {
+    live->commands.push_back({[this, id, who, reason, l](db::Store& store, Run& run) -> nlohmann::json {
                                 std::unique_lock<std::mutex> state_lock(l->m);
                                 if (l->state == Live::State::paused) {
                                   state_lock.unlock();
@@ -498,8 +498,11 @@ void RunManager::resume(std::int64_t id, const std::string& origin, const std::s
                                   state_lock.lock();
                                   l->state = Live::State::running;
                                   l->awaiting_since = Clock::now();
+                                  const bool awaiting = l->awaiting;
                                   state_lock.unlock();
                                   refresh(id, store, true);
+                                  // Waiting for a label again: every session is asked again.
+                                  if (awaiting) announce_awaiting(id, run.explorer().iteration() + 1);
                                 } else if (l->pause_requested) {
                                   l->pause_requested = false;
                                   state_lock.unlock();

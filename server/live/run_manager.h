@@ -171,6 +171,10 @@ class RunManager {
   void require_robot_free_locked(std::int64_t id) const;
   void begin(std::int64_t id, const std::string& who, const std::string& command, const std::string& reason);
   void work(std::shared_ptr<Live> live);
+  /// Asks every session for run `id`'s label of `iteration` (with the action
+  /// it shows): when the run begins to wait for it, and again when a paused
+  /// run that waits for it resumes. Takes mutex_.
+  void announce_awaiting(std::int64_t id, std::int64_t iteration);
   void reap_locked();
   /// recheck_owners(), and run `id`'s record read again in any case
   /// (another server may have marked it).

@@ -40,6 +40,15 @@ class Computing {
 
 // ---- the worker ---------------------------------------------------------------------
 
+void RunManager::announce_awaiting(std::int64_t id, std::int64_t iteration) {
+  nlohmann::json action;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    action = entry_locked(id).last_action;
+  }
+  hub_.broadcast({{"op", "awaiting_label"}, {"run", id}, {"iteration", iteration}, {"action", action}});
+}
+
 void RunManager::work(std::shared_ptr<Live> live) {
   const std::int64_t id = live->id;
   // Exploration is batch work; the I/O threads that deliver its maps and
@@ -158,15 +167,7 @@ void RunManager::work(std::shared_ptr<Live> live) {
             live->awaiting_since = Clock::now();
             lock.unlock();
             refresh(id, *store, true);
-            nlohmann::json action;
-            {
-              std::lock_guard<std::mutex> m(mutex_);
-              action = entry_locked(id).last_action;
-            }
-            hub_.broadcast({{"op", "awaiting_label"},
-                            {"run", id},
-                            {"iteration", run.explorer().iteration() + 1},
-                            {"action", action}});
+            announce_awaiting(id, run.explorer().iteration() + 1);
             continue;
           }
           auto waiting = [&] {

@@ -14,91 +14,14 @@
 #include <gtest/gtest.h>
 
 #include "server/live/command_error.h"
+#include "tests/server/live/manager_support.h"
 #include "tests/support/temp_dir.h"
 
 namespace affmap::server::live {
 namespace {
 
 using namespace std::chrono_literals;
-
-const std::string kPresets = std::string(AFFMAP_SOURCE_DIR) + "/configs/experiments";
-
-/// What subscribers would have been sent, in order.
-class RecordingHub final : public Hub {
- public:
-  void state(std::int64_t run, const nlohmann::json& summary, bool to_everyone) override {
-    std::lock_guard<std::mutex> lock(m);
-    states.push_back({{"run", run}, {"summary", summary}, {"to_everyone", to_everyone}});
-  }
-  void metrics(std::int64_t run, const nlohmann::json& rows) override {
-    std::lock_guard<std::mutex> lock(m);
-    for (const auto& r : rows) metric_rows.push_back({{"run", run}, {"iteration", r.at("iteration")}});
-  }
-  void events(std::int64_t run, const nlohmann::json& events) override {
-    std::lock_guard<std::mutex> lock(m);
-    for (const auto& e : events) event_kinds.push_back(std::to_string(run) + ":" + e.at("kind").get<std::string>());
-  }
-  void maps(std::int64_t run, const std::shared_ptr<const MapSource>& maps) override {
-    std::lock_guard<std::mutex> lock(m);
-    if (maps) map_iterations.push_back({run, maps->iteration()});
-  }
-  void broadcast(const nlohmann::json& message) override {
-    std::lock_guard<std::mutex> lock(m);
-    broadcasts.push_back(message);
-  }
-
-  std::mutex m;
-  std::vector<nlohmann::json> states, metric_rows, broadcasts;
-  std::vector<std::string> event_kinds;
-  std::vector<std::pair<std::int64_t, std::int64_t>> map_iterations;
-};
-
-ManagerOptions options(const testing::TempDir& dir) {
-  ManagerOptions o;
-  o.db_path = dir.file("runs.db");
-  o.presets_dir = kPresets;
-  o.code_version = "test";
-  o.owner_check_s = 0;
-  return o;
-}
-
-/// A push run of the preset, `iterations` long, the ground truth only at its
-/// last (these tests read no metric).
-CreateRequest push(std::int64_t iterations, bool start) {
-  CreateRequest r;
-  r.preset = "push";
-  r.config = {{"iterations", iterations}, {"metrics_every", 1000}};
-  r.name = "push";
-  r.start = start;
-  return r;
-}
-
-/// Waits (up to 180 s) until `ok(summary)` holds; the last summary.
-template <typename Ok>
-nlohmann::json wait_for(const RunManager& manager, std::int64_t id, Ok ok) {
-  const auto deadline = std::chrono::steady_clock::now() + 180s;
-  nlohmann::json s = manager.summary(id);
-  while (!ok(s) && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(20ms);
-    s = manager.summary(id);
-  }
-  EXPECT_TRUE(ok(s)) << "gave up waiting; last summary " << s.dump();
-  return s;
-}
-
-std::string status_of(const nlohmann::json& s) { return s.at("status").get<std::string>(); }
-
-/// The CommandError `fn` throws (its kind and detail), or a failure.
-template <typename Fn>
-std::pair<CommandError::Kind, nlohmann::json> refusal(Fn fn) {
-  try {
-    fn();
-  } catch (const CommandError& e) {
-    return {e.kind(), e.detail()};
-  }
-  ADD_FAILURE() << "not refused";
-  return {CommandError::Kind::unavailable, nullptr};
-}
+using namespace manager_test;
 
 TEST(RunManager, ARunFromAPresetRunsToItsEndAndTheHubHearsEveryIteration) {
   testing::TempDir dir;
@@ -146,14 +69,9 @@ TEST(RunManager, PauseTakesEffectAfterAnIterationResumeGoesOnAndAStoppedRunIsRes
   EXPECT_EQ(manager.summary(id).at("iteration"), paused.at("iteration"));  // nothing runs while paused
   EXPECT_EQ(refusal([&] { manager.pause(id, "test", ""); }).first, CommandError::Kind::conflict);
 
-  std::promise<nlohmann::json> resumed;
-  manager.resume(id, "test", "", [&](nlohmann::json result, std::exception_ptr error) {
-    if (error) resumed.set_exception(error);
-    else resumed.set_value(std::move(result));
-  });
-  auto answer = resumed.get_future();
-  ASSERT_EQ(answer.wait_for(120s), std::future_status::ready);
-  EXPECT_EQ(status_of(answer.get()), "running");
+  Answer resumed;
+  manager.resume(id, "test", "", resumed.reply());
+  EXPECT_EQ(status_of(resumed.get()), "running");
   const std::int64_t at = paused.at("iteration");
   wait_for(manager, id, [at](const auto& s) { return s.at("iteration").template get<std::int64_t>() > at; });
 
