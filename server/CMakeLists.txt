@@ -3,8 +3,10 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/server/version.h @ONLY)
 
 # One target per folder of server/, linked so that the arrows run one way:
-#   cli ──► net ──► api ──► live ──► run ──► robot, db, engine
-# (cli, the entry points, may use any folder below it). Each folder's
+#   net ──► api ──► live ──► run ──► robot, db, engine
+#   cli ──► live, run
+# (net holds `affmap serve`, which assembles the server; cli the other
+# commands; main.cpp, the binary, both). Each folder's
 # includes are checked when it builds: an include of a folder it may not
 # use fails the build, naming the file and the arrow.
 function(affmap_server_folder folder)
@@ -104,11 +106,12 @@ affmap_server_folder(net
     net/ws_session.cpp
     net/http_session.cpp
     net/http_server.cpp
-  LINKS affmap_server_api Boost::headers)
+    net/serve_command.cpp
+  LINKS affmap_server_api Boost::headers CLI11::CLI11)
 
 # The command line.
 affmap_server_folder(cli
-  MAY_INCLUDE net api live run
+  MAY_INCLUDE live run
   SOURCES
     cli/cmm_command.cpp
     cli/csv.cpp
@@ -117,13 +120,12 @@ affmap_server_folder(cli
     cli/experiment_command.cpp
     cli/sim_command.cpp
     cli/perception_commands.cpp
-    cli/serve_command.cpp
     cli/bag_command.cpp
-  LINKS affmap_server_net CLI11::CLI11)
+  LINKS affmap_server_live CLI11::CLI11)
 
 # Everything of the server, for the binary and the tests.
 add_library(affmap_server INTERFACE)
-target_link_libraries(affmap_server INTERFACE affmap_server_cli)
+target_link_libraries(affmap_server INTERFACE affmap_server_cli affmap_server_net)
 
 add_executable(affmap main.cpp)
 target_link_libraries(affmap PRIVATE affmap_server affmap_warnings)

@@ -15,7 +15,7 @@
 #include "server/cli/cmm_command.h"
 #include "server/cli/runs_command.h"
 #include "server/cli/run_command.h"
-#include "server/cli/serve_command.h"
+#include "server/net/serve_command.h"
 #include "server/cli/sim_command.h"
 #include "server/cli/experiment_command.h"
 #include "server/cli/perception_commands.h"
@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   affmap::server::cli::add_experiment_command(app);
   affmap::server::cli::add_perception_commands(app);
   affmap::server::cli::add_sim_command(app);
-  affmap::server::cli::add_serve_command(app);
+  affmap::server::net::add_serve_command(app);
   affmap::server::cli::add_bag_command(app);
 
   try {

@@ -5,8 +5,8 @@
 
 #include <CLI/App.hpp>
 
-namespace affmap::server::cli {
+namespace affmap::server::net {
 
 void add_serve_command(CLI::App& app);
 
-}  // namespace affmap::server::cli
+}  // namespace affmap::server::net

@@ -1,4 +1,4 @@
-#include "server/cli/serve_command.h"
+#include "server/net/serve_command.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -16,7 +16,7 @@
 #include "server/run/robot_factory.h"
 #include "server/version.h"
 
-namespace affmap::server::cli {
+namespace affmap::server::net {
 namespace {
 
 struct ServeArgs {
@@ -140,4 +140,4 @@ void add_serve_command(CLI::App& app) {
   cmd->callback([args] { serve(*args); });
 }
 
-}  // namespace affmap::server::cli
+}  // namespace affmap::server::net
