@@ -1,5 +1,3 @@
-#include <algorithm>
-
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
@@ -21,11 +19,6 @@ std::string describe(const ScreenRegion& r) {
          std::to_string(r.height);
 }
 
-/// An integer clamped to [-1, hi] (a value past the range stays out of it).
-int clamped_int(const nlohmann::json& value, long long hi) {
-  return static_cast<int>(std::max<long long>(-1, std::min<long long>(value.get<long long>(), hi)));
-}
-
 ScreenRegion region_from_json(const nlohmann::json& json) {
   if (json.is_string()) {
     if (json.get<std::string>() != "auto") {
@@ -36,13 +29,13 @@ ScreenRegion region_from_json(const nlohmann::json& json) {
   }
   if (!json.is_object()) throw Error("screen detector option region must be \"auto\" or an object {x, y, width, height}");
   ScreenRegion r;
-  for (const auto& [key, value] : json.items()) {
-    int* target = key == "x" ? &r.x : key == "y" ? &r.y : key == "width" ? &r.width
-                : key == "height" ? &r.height : nullptr;
-    if (!target) throw Error("unknown screen region key \"" + key + "\" (expected x, y, width, height)");
-    if (!value.is_number_integer()) throw Error("screen region key " + key + " must be an integer");
-    *target = clamped_int(value, 1 << 20);
-  }
+  constexpr long long kMaxPixels = 1 << 20;
+  core::read_options(json, "screen detector",
+                     {{"x", core::OptionField::Integer{&r.x, 0, kMaxPixels}},
+                      {"y", core::OptionField::Integer{&r.y, 0, kMaxPixels}},
+                      {"width", core::OptionField::Integer{&r.width, 0, kMaxPixels}},
+                      {"height", core::OptionField::Integer{&r.height, 0, kMaxPixels}}},
+                     {}, "region.");
   return r;
 }
 

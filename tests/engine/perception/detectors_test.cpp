@@ -87,7 +87,13 @@ TEST(ScreenDetector, BadRegionAndOptionsAreNamed) {
   const ScreenOptions back = screen_options_from_json(to_json(options()));
   EXPECT_EQ(back.region.width, 50);
   EXPECT_EQ(message_of([] { screen_options_from_json({{"region", {{"x", 1}, {"w", 2}}}}); }),
-            "unknown screen region key \"w\" (expected x, y, width, height)");
+            "unknown screen detector option \"region.w\" (expected x, y, width, height)");
+  EXPECT_EQ(message_of([] { screen_options_from_json({{"region", {{"x", -5}, {"width", 2}, {"height", 2}}}}); }),
+            "screen detector option region.x must be in [0, 1048576], got -5");
+  EXPECT_EQ(message_of([] { screen_options_from_json({{"region", {{"width", 4000000000LL}, {"height", 2}}}}); }),
+            "screen detector option region.width must be in [0, 1048576], got 4000000000");
+  EXPECT_EQ(message_of([] { screen_options_from_json({{"region", {{"x", 1.5}}}}); }),
+            "screen detector option region.x must be an integer");
   EXPECT_EQ(message_of([] {
               screen_options_from_json({{"region", {{"x", 0}, {"y", 0}, {"width", 4}, {"height", 4}}},
                                         {"median_aperture", 4}});
