@@ -361,15 +361,30 @@ TEST(RosRobot, AGoalTheSimulatorRefusesIsAbortedWithItsReasonAndTheNodeGoesOn) {
   EXPECT_NO_THROW(robot.observe());
 }
 
+/// A latched 10-point cloud in the frame "camera", stamped now, on `topic`.
+struct LatchedCloud {
+  ::ros::Publisher publisher;
+  sensor_msgs::PointCloud2 message;
+};
+LatchedCloud publish_latched_cloud(::ros::NodeHandle& nh, const std::string& topic) {
+  LatchedCloud c{nh.advertise<sensor_msgs::PointCloud2>(topic, 1, true), cloud_to_message(small_cloud(10, "camera"))};
+  c.message.header.stamp = ::ros::Time::now();
+  c.publisher.publish(c.message);
+  return c;
+}
+
+/// quiet_options() for clouds in the frame "camera", taken as the base frame.
+RosOptions camera_options(const std::string& cloud_topic) {
+  RosOptions o = quiet_options(cloud_topic);
+  o.base_frame = "camera";
+  return o;
+}
+
 TEST(RosRobot, ExecuteWithoutAnActionServerIsAClearError) {
   start_node("affmap_test", 5.0);
   ::ros::NodeHandle nh;
-  ::ros::Publisher pub = nh.advertise<sensor_msgs::PointCloud2>("/alone/points", 1, true);
-  sensor_msgs::PointCloud2 m = cloud_to_message(small_cloud(10, "camera"));
-  m.header.stamp = ::ros::Time::now();
-  pub.publish(m);
-  RosOptions options = quiet_options("/alone/points");
-  options.base_frame = "camera";
+  const LatchedCloud cloud = publish_latched_cloud(nh, "/alone/points");
+  RosOptions options = camera_options("/alone/points");
   options.action = "/nobody/primitive";
   options.server_timeout = 0.5;
   RosRobot robot(options);
@@ -387,13 +402,9 @@ TEST(RosRobot, ExecuteWithoutAnActionServerIsAClearError) {
 TEST(RosRobot, ACloudWaitsForItsTruthUpToTheTruthTimeout) {
   start_node("affmap_test", 5.0);
   ::ros::NodeHandle nh;
-  ::ros::Publisher clouds = nh.advertise<sensor_msgs::PointCloud2>("/untrue/points", 1, true);
+  const LatchedCloud cloud = publish_latched_cloud(nh, "/untrue/points");
   ::ros::Publisher truths = nh.advertise<sensor_msgs::PointCloud2>("/untrue/truth", 1, true);
-  sensor_msgs::PointCloud2 m = cloud_to_message(small_cloud(10, "camera"));
-  m.header.stamp = ::ros::Time::now();
-  clouds.publish(m);
-  RosOptions options = quiet_options("/untrue/points");
-  options.base_frame = "camera";
+  RosOptions options = camera_options("/untrue/points");
   options.truth_topic = "/untrue/truth";
   options.truth_timeout = 0.5;
   RosRobot robot(options);
@@ -406,7 +417,7 @@ TEST(RosRobot, ACloudWaitsForItsTruthUpToTheTruthTimeout) {
   // robot that subscribes later gets both).
   TruthFields fields{{"push", std::vector<std::uint8_t>(10, 1)}};
   sensor_msgs::PointCloud2 truth = truth_to_message(10, 1, fields);
-  truth.header.stamp = m.header.stamp;
+  truth.header.stamp = cloud.message.header.stamp;
   truth.header.frame_id = "camera";
   truths.publish(truth);
   RosOptions patient = options;

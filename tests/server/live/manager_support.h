@@ -143,8 +143,21 @@ class Answer {
     }
     return future_.get();
   }
+  /// The refusal the answer is (its kind, what it says), or nothing when
+  /// it is a result (which this takes: result() has it).
+  std::optional<std::pair<CommandError::Kind, std::string>> refusal() {
+    try {
+      result_ = get();
+    } catch (const CommandError& e) {
+      return std::make_pair(e.kind(), std::string(e.what()));
+    }
+    return std::nullopt;
+  }
+  /// The result refusal() took.
+  const nlohmann::json& result() const { return result_; }
 
  private:
+  nlohmann::json result_;
   std::promise<nlohmann::json> promise_;
   std::future<nlohmann::json> future_ = promise_.get_future();
 };

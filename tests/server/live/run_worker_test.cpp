@@ -107,18 +107,18 @@ TEST(RunWorker, ARelabelOfALiveRunIsAppliedBetweenItsIterations) {
   const std::int64_t id = manager.create(push(200, true), "test").at("id");
   wait_for(manager, id, [](const auto& s) { return s.at("iteration").template get<int>() >= 2; });
   // Turn iteration 1's sample into the other label, whichever it was.
-  Answer first;
-  manager.relabel(id, 1, core::Label::effect, "ana", "seen on the video", first.reply());
-  nlohmann::json result;
   core::Label flipped = core::Label::effect;
-  try {
-    result = first.get();
-  } catch (const CommandError& e) {
-    ASSERT_EQ(e.kind(), CommandError::Kind::conflict) << e.what();  // already "effect"
+  Answer first;
+  manager.relabel(id, 1, flipped, "ana", "seen on the video", first.reply());
+  nlohmann::json result;
+  if (const auto refused = first.refusal()) {
+    ASSERT_EQ(refused->first, CommandError::Kind::conflict) << refused->second;  // already "effect"
     flipped = core::Label::no_effect;
     Answer second;
     manager.relabel(id, 1, flipped, "ana", "seen on the video", second.reply());
     result = second.get();
+  } else {
+    result = first.result();
   }
   ASSERT_TRUE(result.is_object());
   EXPECT_EQ(result.at("sample").at("iteration"), 1);
@@ -129,13 +129,10 @@ TEST(RunWorker, ARelabelOfALiveRunIsAppliedBetweenItsIterations) {
   // A correction of a missing iteration names it.
   Answer missing;
   manager.relabel(id, 10000, core::Label::effect, "ana", "", missing.reply());
-  try {
-    missing.get();
-    ADD_FAILURE() << "relabelled a sample that does not exist";
-  } catch (const CommandError& e) {
-    EXPECT_EQ(e.kind(), CommandError::Kind::not_found);
-    EXPECT_NE(std::string(e.what()).find("iteration 10000"), std::string::npos) << e.what();
-  }
+  const auto refused = missing.refusal();
+  ASSERT_TRUE(refused) << "relabelled a sample that does not exist: " << missing.result().dump();
+  EXPECT_EQ(refused->first, CommandError::Kind::not_found);
+  EXPECT_NE(refused->second.find("iteration 10000"), std::string::npos) << refused->second;
   manager.stop(id, "test", "enough");
   wait_for(manager, id, [](const auto& s) { return status_of(s) == "stopped"; });
 }
