@@ -52,6 +52,17 @@ struct ExplorationOptions {
   /// are noise the classifier is unsure of. A scene where it would leave
   /// nothing keeps every supervoxel. Range 0 or [1, 100000].
   int min_points = 0;
+  /// The CMM's choice weight times the density of the scene around x to
+  /// this power (0: off, the paper's weight alone): uncertainty sampling
+  /// weighted by information density, so that the choice goes to what is
+  /// both uncertain and like much of the scene, rather than to rare,
+  /// ambiguous features (a few mixed-depth points at a silhouette). The
+  /// density of x is the mean over the scene's supervoxels s, each counted
+  /// by its requirements' probability (what a composite affordance chooses
+  /// among), of exp(−‖f(x) − f(s)‖² / h²), h² the median squared distance
+  /// between the scene's features: independent of the features' scale.
+  /// Range [0, 4].
+  double density = 0.0;
 
   /// @throw affmap::Error naming the field and value
   void validate() const;

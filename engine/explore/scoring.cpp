@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 
@@ -17,7 +18,31 @@ ChoiceRule choice_rule(const AffordanceSpec& spec, const ExplorationOptions& exp
   rule.bootstrap = bootstrap;
   rule.bootstrap_choice = spec.bootstrap.choice;
   rule.coverage = exploration.coverage;
+  rule.density = exploration.density;
   return rule;
+}
+
+Eigen::VectorXd feature_density(const Eigen::MatrixXf& features, const Eigen::VectorXd& weights) {
+  const Eigen::Index n = features.cols();
+  if (n < 2 || !(weights.sum() > 0.0)) return Eigen::VectorXd::Ones(n);
+  // Squared distances from the norms: ‖a − b‖² = ‖a‖² + ‖b‖² − 2 a·b.
+  const Eigen::MatrixXd f = features.cast<double>();
+  const Eigen::VectorXd norms = f.colwise().squaredNorm().transpose();
+  Eigen::MatrixXd d2 = -2.0 * (f.transpose() * f);
+  d2.colwise() += norms;
+  d2.rowwise() += norms.transpose();
+  d2 = d2.cwiseMax(0.0);
+  std::vector<double> pairs;
+  pairs.reserve(static_cast<std::size_t>(n * (n - 1) / 2));
+  for (Eigen::Index j = 1; j < n; ++j) {
+    for (Eigen::Index i = 0; i < j; ++i) pairs.push_back(d2(i, j));
+  }
+  auto middle = pairs.begin() + static_cast<std::ptrdiff_t>(pairs.size() / 2);
+  std::nth_element(pairs.begin(), middle, pairs.end());
+  const double h2 = *middle > 0.0 ? *middle : 1.0;
+  const Eigen::VectorXd density = (-d2 / h2).array().exp().matrix() * weights / weights.sum();
+  const double top = density.maxCoeff();
+  return top > 0.0 ? Eigen::VectorXd(density / top) : Eigen::VectorXd::Ones(n);
 }
 
 SceneScores score_scene(const Scene& scene, const cmm::Model& model, const std::vector<Requirement>& requirements,
@@ -39,6 +64,9 @@ SceneScores score_scene(const Scene& scene, const cmm::Model& model, const std::
     out.choice_weights = rule.bootstrap_choice == BootstrapChoice::uniform ? Eigen::VectorXd::Ones(n) : required;
   } else {
     out.choice_weights = scores.choice_weight.cwiseProduct(required);
+    if (rule.density > 0.0) {
+      out.choice_weights.array() *= feature_density(scene.features, required).array().pow(rule.density);
+    }
     if (rule.coverage.on()) {
       std::vector<Eigen::Vector3f> centres;
       centres.reserve(scene.size());

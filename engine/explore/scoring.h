@@ -33,7 +33,16 @@ struct ChoiceRule {
   /// ...which draws this way.
   BootstrapChoice bootstrap_choice = BootstrapChoice::uniform;
   Coverage coverage;
+  /// ExplorationOptions::density.
+  double density = 0.0;
 };
+
+/// The density of the scene around each supervoxel (ExplorationOptions::density):
+/// the mean of exp(−‖f(x) − f(s)‖² / h²) over the supervoxels s, each weighted by
+/// `weights` (their requirements' probability), h² the median squared distance
+/// between features; divided by its largest value. Ones when the scene has
+/// fewer than two supervoxels or every weight is 0.
+Eigen::VectorXd feature_density(const Eigen::MatrixXf& features, const Eigen::VectorXd& weights);
 
 /// The choice rule of an affordance explored with these options, in or out
 /// of its bootstrap.

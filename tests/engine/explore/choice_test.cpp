@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/explore/scoring.h"
 #include "tests/support/error_message.h"
 
 namespace affmap::engine::explore {
@@ -45,6 +46,47 @@ TEST(Coverage, OptionsAreReadAndCheckedByName) {
   EXPECT_EQ(affmap::testing::message_of(
                 [] { exploration_from_json(nlohmann::json::parse(R"({"coverage": {"visits": 0}})")); }),
             "exploration option coverage.visits must be in (0, 1000], got 0");
+}
+
+/// Six 3-d features: four close together, one a little apart, one far.
+Eigen::MatrixXf clustered(float scale) {
+  Eigen::MatrixXf f(3, 6);
+  f << 0.0f, 0.1f, 0.0f, 0.1f, 0.5f, 4.0f,  //
+      0.0f, 0.0f, 0.1f, 0.1f, 0.5f, 4.0f,   //
+      0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f;
+  return f * scale;
+}
+
+TEST(Density, TheClusterIsDenserThanWhatStandsApartAtAnyScale) {
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(6);
+  const Eigen::VectorXd d = feature_density(clustered(1.0f), ones);
+  EXPECT_DOUBLE_EQ(d.maxCoeff(), 1.0);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_GT(d[i], d[4]) << i;
+    EXPECT_GT(d[4], d[5]);
+  }
+  // h² is the data's own: features ×100 give the same densities.
+  const Eigen::VectorXd scaled = feature_density(clustered(100.0f), ones);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(scaled[i], d[i], 1e-9) << i;
+  // Counted by the requirements' probability: with the cluster worth
+  // nothing, the far pair's own neighbourhood is what is dense.
+  Eigen::VectorXd far_only = Eigen::VectorXd::Zero(6);
+  far_only[4] = far_only[5] = 1.0;
+  const Eigen::VectorXd w = feature_density(clustered(1.0f), far_only);
+  EXPECT_GT(w[4], w[0]);
+  // Nothing to count: no density.
+  EXPECT_EQ(feature_density(clustered(1.0f), Eigen::VectorXd::Zero(6)), ones);
+  EXPECT_EQ(feature_density(Eigen::MatrixXf::Zero(3, 1), Eigen::VectorXd::Ones(1)), Eigen::VectorXd::Ones(1));
+}
+
+TEST(Density, IsReadCheckedAndOffByDefault) {
+  EXPECT_DOUBLE_EQ(exploration_from_json(nlohmann::json::parse(R"({"density": 1})")).density, 1.0);
+  EXPECT_EQ(to_json(ExplorationOptions{})["density"], 0.0);
+  EXPECT_EQ(testing::message_of([] { exploration_from_json(nlohmann::json::parse(R"({"density": 5})")); }),
+            "exploration option density must be in [0, 4], got 5");
+  ExplorationOptions e;
+  e.density = 2.0;
+  EXPECT_EQ(choice_rule(AffordanceSpec{}, e, false).density, 2.0);
 }
 
 TEST(Roulette, FrequenciesFollowTheWeights) {
