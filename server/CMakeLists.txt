@@ -76,10 +76,12 @@ affmap_server_folder(live
   SOURCES
     live/client_paths.cpp
     live/map_frame.cpp
+    live/presets.cpp
     live/records_json.cpp
     live/requirements.cpp
     live/run_entry.cpp
     live/run_manager.cpp
+    live/run_registry.cpp
     live/stored_maps.cpp
     live/live_map.cpp
     live/run_worker.cpp

@@ -1,7 +1,9 @@
 #include "server/live/run_manager.h"
 
 #include "server/live/client_paths.h"
+#include "server/live/presets.h"
 #include "server/live/requirements.h"
+#include "server/live/run_registry.h"
 #include "server/live/run_manager_parts.h"
 #include "server/live/stored_maps.h"
 #include "server/live/command_error.h"
@@ -30,39 +32,9 @@ RunManager::RunManager(ManagerOptions options, Hub& hub) : options_(std::move(op
   for (db::RunId id : writer_->interrupted_at_open()) {
     spdlog::warn("run {} was interrupted (its process is gone): resume it to continue", id);
   }
-  // Presets: every configs/experiments/*.json, with its defaults explicit.
-  presets_ = {{"presets", nlohmann::json::array()}};
-  std::vector<std::filesystem::path> files;
-  if (!options_.presets_dir.empty()) {
-    std::error_code ec;
-    for (const auto& f : std::filesystem::directory_iterator(options_.presets_dir, ec)) {
-      if (f.path().extension() == ".json") files.push_back(f.path());
-    }
-    if (ec) throw Error("cannot read the presets folder " + options_.presets_dir + ": " + ec.message());
-  }
-  std::sort(files.begin(), files.end());
-  for (const auto& file : files) {
-    const engine::explore::ExperimentConfig config = engine::explore::load_experiment(file.string());
-    const std::string name = file.stem().string();
-    nlohmann::json json = engine::explore::to_json(config);
-    preset_configs_[name] = json;
-    presets_["presets"].push_back({{"name", name},
-                                   {"affordance", config.affordance.name},
-                                   {"requires", config.affordance.requires_},
-                                   {"config", json}});
-  }
-  for (db::RunInfo& info : writer_->list_runs()) {
-    const db::RunId id = info.id;
-    auto e = std::make_unique<Entry>(RunEntry::of_record(std::move(info)));
-    if (e->info.iteration_count > 0) {
-      for (const db::StoredMetric& m : writer_->metrics(id, e->info.iteration_count)) {
-        e->metrics[m.metric.name] = m.metric.value;
-      }
-    }
-    const auto events = writer_->events(id);
-    if (!events.empty()) e->last_event = events.back().id;
-    entries_[id] = std::move(e);
-  }
+  presets_ = std::make_unique<const Presets>(options_.presets_dir);
+  registry_ = std::make_unique<RunRegistry>();
+  registry_->load(*writer_);
   if (options_.owner_check_s > 0) sweeper_ = std::thread([this] { sweep_owners_until_shutdown(); });
 }
 
@@ -93,11 +65,7 @@ void RunManager::shutdown() {
 
 // ---- reads ---------------------------------------------------------------------
 
-RunManager::Entry& RunManager::entry_locked(std::int64_t id) const {
-  auto it = entries_.find(id);
-  if (it == entries_.end()) throw not_found("no run " + std::to_string(id));
-  return *it->second;
-}
+const nlohmann::json& RunManager::presets() const { return presets_->listing(); }
 
 nlohmann::json RunManager::summary_locked(const Entry& e) const {
   LiveStatus status;
@@ -117,33 +85,24 @@ nlohmann::json RunManager::summary_locked(const Entry& e) const {
   return run_summary(e, status);
 }
 
-void RunManager::changed_locked() { runs_body_.reset(); }
-
 std::shared_ptr<const std::string> RunManager::runs_body() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!runs_body_) {
-    nlohmann::json runs = nlohmann::json::array();
-    for (auto it = entries_.rbegin(); it != entries_.rend(); ++it) runs.push_back(summary_locked(*it->second));
-    runs_body_ = std::make_shared<const std::string>(nlohmann::json{{"runs", std::move(runs)}}.dump());
-  }
-  return runs_body_;
+  return registry_->listing([this](const Entry& e) { return summary_locked(e); });
 }
 
 std::vector<nlohmann::json> RunManager::summaries() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  std::vector<nlohmann::json> out;
-  for (auto it = entries_.rbegin(); it != entries_.rend(); ++it) out.push_back(summary_locked(*it->second));
-  return out;
+  return registry_->summaries([this](const Entry& e) { return summary_locked(e); });
 }
 
 nlohmann::json RunManager::summary(std::int64_t id) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return summary_locked(entry_locked(id));
+  return summary_locked(registry_->at(id));
 }
 
 nlohmann::json RunManager::details(std::int64_t id) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  const Entry& e = entry_locked(id);
+  const Entry& e = registry_->at(id);
   nlohmann::json out = summary_locked(e);
   out["config"] = e.experiment;
   out["last_action"] = e.last_action;
@@ -155,7 +114,7 @@ std::shared_ptr<const MapSource> RunManager::latest_maps(std::int64_t id) const 
   std::int64_t iterations = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const Entry& e = entry_locked(id);
+    const Entry& e = registry_->at(id);
     if (e.maps || e.info.iteration_count == 0 || e.maps_unavailable) return e.maps;
     iterations = e.info.iteration_count;
   }
@@ -168,18 +127,18 @@ std::shared_ptr<const MapSource> RunManager::latest_maps(std::int64_t id) const 
     spdlog::warn("run {}: no map from its stored scenes: {}", id, e.what());
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  auto it = entries_.find(id);
-  if (it == entries_.end()) return nullptr;
-  if (!it->second->maps) {
-    it->second->maps = maps;
-    it->second->maps_unavailable = !maps;
+  Entry* e = registry_->find(id);
+  if (!e) return nullptr;
+  if (!e->maps) {
+    e->maps = maps;
+    e->maps_unavailable = !maps;
   }
-  return it->second->maps;
+  return e->maps;
 }
 
 std::size_t RunManager::run_count() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return entries_.size();
+  return registry_->size();
 }
 
 std::size_t RunManager::live_count() const {
@@ -200,11 +159,11 @@ void RunManager::refresh(std::int64_t id, db::Store& store, bool status_changed)
   nlohmann::json summary;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto it = entries_.find(id);
-    if (it == entries_.end()) return;  // deleted meanwhile
-    it->second->info = std::move(info);
-    changed_locked();
-    summary = summary_locked(*it->second);
+    Entry* e = registry_->find(id);
+    if (!e) return;  // deleted meanwhile
+    e->info = std::move(info);
+    registry_->changed();
+    summary = summary_locked(*e);
   }
   hub_.state(id, summary, status_changed);
   publish_events(id, store);
@@ -215,9 +174,9 @@ void RunManager::publish_events(std::int64_t id, db::Store& store) {
   std::int64_t after = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto it = entries_.find(id);
-    if (it == entries_.end()) return;
-    after = it->second->last_event;
+    const Entry* e = registry_->find(id);
+    if (!e) return;
+    after = e->last_event;
   }
   const auto events = store.events(id, after);
   if (events.empty()) return;
@@ -225,8 +184,7 @@ void RunManager::publish_events(std::int64_t id, db::Store& store) {
   for (const db::StoredEvent& e : events) out.push_back(event_json(e));
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto it = entries_.find(id);
-    if (it != entries_.end()) it->second->last_event = events.back().id;
+    if (Entry* e = registry_->find(id)) e->last_event = events.back().id;
   }
   hub_.events(id, out);
 }
@@ -245,13 +203,7 @@ nlohmann::json RunManager::create(const CreateRequest& request, const std::strin
   const bool start_now = request.start;
   nlohmann::json config_json;
   if (preset) {
-    auto it = preset_configs_.find(*preset);
-    if (it == preset_configs_.end()) {
-      std::string names;
-      for (const auto& [n, c] : preset_configs_) names += (names.empty() ? "" : ", ") + n;
-      throw invalid_field("preset", "no preset \"" + *preset + "\" (there are: " + names + ")");
-    }
-    config_json = it->second;
+    config_json = presets_->config(*preset);
     if (overrides) config_json.merge_patch(*overrides);
   } else if (overrides) {
     config_json = *overrides;
@@ -267,16 +219,16 @@ nlohmann::json RunManager::create(const CreateRequest& request, const std::strin
   RequirementSources sources;
   sources.run = [this](std::int64_t run) -> std::optional<RequirementSources::RunFacts> {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto it = entries_.find(run);
-    if (it == entries_.end()) return std::nullopt;
+    const Entry* e = registry_->find(run);
+    if (!e) return std::nullopt;
     return RequirementSources::RunFacts{
-        it->second->affordance, it->second->experiment.value("affordance", nlohmann::json::object()).value("colour", "")};
+        e->affordance, e->experiment.value("affordance", nlohmann::json::object()).value("colour", "")};
   };
   sources.model = [this](std::int64_t run) {
     std::lock_guard<std::mutex> wlock(writer_mutex_);
     return writer_->load_resume(run).model;
   };
-  sources.presets = &preset_configs_;
+  sources.presets = &presets_->configs();
   std::vector<RequirementModel> required =
       resolve_requirements(request.requirements, config.affordance.requires_, sources);
   std::vector<engine::explore::Requirement> requirements;
@@ -312,8 +264,7 @@ nlohmann::json RunManager::create(const CreateRequest& request, const std::strin
   }
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    entries_[id] = std::move(e);
-    changed_locked();
+    registry_->add(id, std::move(e));
   }
   {
     std::lock_guard<std::mutex> wlock(writer_mutex_);
@@ -346,7 +297,7 @@ void RunManager::spawn(std::int64_t id) {
   auto live = std::make_shared<Live>();
   live->id = id;
   live_[id] = live;
-  changed_locked();
+  registry_->changed();
   live->thread = std::thread([this, live] { work(live); });
 }
 
@@ -379,7 +330,7 @@ void RunManager::begin(std::int64_t id, const std::string& who, const std::strin
   }
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    entry_locked(id).busy = false;
+    registry_->at(id).busy = false;
     if (!error) spawn(id);
   }
   if (error) std::rethrow_exception(error);
@@ -392,7 +343,7 @@ nlohmann::json RunManager::start(std::int64_t id, const std::string& origin, con
     std::lock_guard<std::mutex> lock(mutex_);
     if (shut_down_) throw shutting_down();
     reap_locked();
-    Entry& e = entry_locked(id);
+    Entry& e = registry_->at(id);
     if (live_.count(id)) throw conflict("run " + std::to_string(id) + " is already live");
     if (e.busy) throw conflict("run " + std::to_string(id) + " is busy with another command; try again");
     if (e.info.status != RunStatus::created) {
@@ -410,9 +361,9 @@ void RunManager::recheck_owners() {
   std::vector<std::pair<std::int64_t, RunStatus>> foreign;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& [id, e] : entries_) {
-      if (!live_.count(id) && e->info.status == RunStatus::running) foreign.emplace_back(id, e->info.status);
-    }
+    registry_->for_each([&](std::int64_t id, const Entry& e) {
+      if (!live_.count(id) && e.info.status == RunStatus::running) foreign.emplace_back(id, e.info.status);
+    });
   }
   if (foreign.empty()) return;
   std::lock_guard<std::mutex> wlock(writer_mutex_);
@@ -429,8 +380,8 @@ void RunManager::recheck_owners() {
 void RunManager::recheck_owner(std::int64_t id) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto it = entries_.find(id);
-    if (it == entries_.end() || live_.count(id) || it->second->info.status != RunStatus::running) return;
+    const Entry* e = registry_->find(id);
+    if (!e || live_.count(id) || e->info.status != RunStatus::running) return;
   }
   recheck_owners();
   std::lock_guard<std::mutex> wlock(writer_mutex_);
@@ -459,7 +410,7 @@ void RunManager::resume(std::int64_t id, const std::string& origin, const std::s
     std::lock_guard<std::mutex> lock(mutex_);
     if (shut_down_) throw shutting_down();
     reap_locked();
-    Entry& e = entry_locked(id);
+    Entry& e = registry_->at(id);
     auto it = live_.find(id);
     if (it != live_.end()) {
       live = it->second;
@@ -525,7 +476,7 @@ std::pair<std::shared_ptr<RunManager::Live>, std::string> RunManager::live_run(s
   // so that a refusal names what the run is (interrupted, when it is gone).
   recheck_owner(id);
   std::lock_guard<std::mutex> lock(mutex_);
-  const Entry& e = entry_locked(id);
+  const Entry& e = registry_->at(id);
   std::string status(db::to_string(e.info.status));
   auto it = live_.find(id);
   // A run whose record says it ended is over even while its worker still
@@ -589,7 +540,7 @@ nlohmann::json RunManager::annotate(std::int64_t id, const std::optional<std::st
                                     const std::optional<std::string>& notes, const std::string& origin) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    entry_locked(id);
+    registry_->at(id);
   }
   std::lock_guard<std::mutex> wlock(writer_mutex_);
   if (name) writer_->rename_run(id, *name, command_origin(origin));
@@ -603,7 +554,7 @@ void RunManager::label(std::int64_t id, core::Label answer, const std::string& o
   std::shared_ptr<Live> live;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    Entry& e = entry_locked(id);
+    Entry& e = registry_->at(id);
     auto it = live_.find(id);
     if (it == live_.end()) {
       throw conflict("run " + std::to_string(id) + " is " + std::string(db::to_string(e.info.status)) +
@@ -671,7 +622,7 @@ void RunManager::relabel(std::int64_t id, std::int64_t iteration, core::Label la
     {
       std::lock_guard<std::mutex> lock(mutex_);
       reap_locked();
-      Entry& e = entry_locked(id);
+      Entry& e = registry_->at(id);
       ended = e.info.status == db::RunStatus::finished || e.info.status == db::RunStatus::stopped ||
               e.info.status == db::RunStatus::failed;
       auto it = live_.find(id);
@@ -704,7 +655,7 @@ void RunManager::relabel(std::int64_t id, std::int64_t iteration, core::Label la
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      entry_locked(id).busy = false;
+      registry_->at(id).busy = false;
     }
     reply(std::move(result), error);
     return;
@@ -728,7 +679,7 @@ void RunManager::remove(std::int64_t id, const std::string& origin) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     reap_locked();
-    Entry& e = entry_locked(id);
+    Entry& e = registry_->at(id);
     if (live_.count(id)) throw conflict("run " + std::to_string(id) + " is live: stop it first");
     if (e.busy) throw conflict("run " + std::to_string(id) + " is busy with another command; try again");
     e.busy = true;
@@ -743,10 +694,9 @@ void RunManager::remove(std::int64_t id, const std::string& origin) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (error) {
-      entry_locked(id).busy = false;
+      registry_->at(id).busy = false;
     } else {
-      entries_.erase(id);
-      changed_locked();
+      registry_->erase(id);
     }
   }
   if (error) std::rethrow_exception(error);

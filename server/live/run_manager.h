@@ -37,6 +37,8 @@
 namespace affmap::server::live {
 
 struct RunEntry;
+class RunRegistry;
+class Presets;
 
 /// A required affordance's model as a request names it: a run of this
 /// server (its model after its last iteration) or a model state.
@@ -111,7 +113,7 @@ class RunManager {
   /// The summary plus config and last action. @throw CommandError 404
   nlohmann::json details(std::int64_t id) const;
   /// {"presets": [...]}
-  const nlohmann::json& presets() const { return presets_; }
+  const nlohmann::json& presets() const;
   /// The run's newest maps: the live ones, or for a run that has not
   /// iterated in this server's life its last stored scene scored by its last
   /// classifier (rebuilt once, then kept); nullptr when none.
@@ -157,9 +159,7 @@ class RunManager {
   using Entry = RunEntry;
   class Publisher;
 
-  Entry& entry_locked(std::int64_t id) const;
   nlohmann::json summary_locked(const Entry& entry) const;
-  void changed_locked();
   void refresh(std::int64_t id, db::Store& store, bool status_changed);
   void publish_events(std::int64_t id, db::Store& store);
   void spawn(std::int64_t id);
@@ -183,15 +183,14 @@ class RunManager {
 
   ManagerOptions options_;
   Hub& hub_;
-  nlohmann::json presets_;
-  std::map<std::string, nlohmann::json> preset_configs_;
+  std::unique_ptr<const Presets> presets_;
 
-  /// Guards entries_, live_, runs_body_ and shut_down_. Lock order:
+  /// Guards registry_, live_ and shut_down_. Lock order:
   /// writer_mutex_, events_mutex_, mutex_, then a Live::m.
   mutable std::mutex mutex_;
-  std::map<std::int64_t, std::unique_ptr<Entry>> entries_;
+  /// The runs this server knows (run_registry.h).
+  std::unique_ptr<RunRegistry> registry_;
   std::map<std::int64_t, std::shared_ptr<Live>> live_;
-  mutable std::shared_ptr<const std::string> runs_body_;
   bool shut_down_ = false;
   /// Wakes the owners' sweep (with mutex_) when the manager shuts down.
   std::condition_variable sweep_cv_;

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// The run manager's own parts, shared by its files (run_manager.cpp: the
-/// registry and the commands; run_publisher.h: what a live run shows;
+/// commands; run_registry.cpp: the runs the server knows; presets.cpp: the
+/// presets it offers; run_publisher.h: what a live run shows;
 /// run_worker.cpp: the worker's loop; run_entry.h: a run's entry in the
 /// registry and its summary; stored_maps.cpp: the maps of a stored run;
 /// requirements.cpp: the models a new run requires).
@@ -25,6 +26,7 @@
 #include "engine/explore/experiment_config.h"
 #include "engine/perception/affordances_map.h"
 #include "server/live/run_entry.h"
+#include "server/live/run_registry.h"
 #include "server/live/run_manager.h"
 
 namespace affmap::server::live {

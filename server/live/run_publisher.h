@@ -49,7 +49,7 @@ class RunManager::Publisher final : public RunListener {
     }
     {
       std::lock_guard<std::mutex> lock(manager_.mutex_);
-      Entry& e = manager_.entry_locked(id_);
+      Entry& e = manager_.registry_->at(id_);
       e.metrics = std::move(values);
       e.bootstrapping = explorer.bootstrapping();
     }
@@ -109,7 +109,7 @@ class RunManager::Publisher final : public RunListener {
   /// The run's newest capture (numbers the next).
   std::shared_ptr<const MapSource> latest() const {
     std::lock_guard<std::mutex> lock(manager_.mutex_);
-    return manager_.entry_locked(id_).maps;
+    return manager_.registry_->at(id_).maps;
   }
 
   /// Makes `maps` the run's newest (with the action it shows, if new) and
@@ -117,7 +117,7 @@ class RunManager::Publisher final : public RunListener {
   void record(const std::shared_ptr<const MapSource>& maps, std::optional<nlohmann::json> action) {
     {
       std::lock_guard<std::mutex> lock(manager_.mutex_);
-      Entry& e = manager_.entry_locked(id_);
+      Entry& e = manager_.registry_->at(id_);
       e.maps = maps;
       if (action) e.last_action = std::move(*action);
     }

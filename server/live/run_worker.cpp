@@ -44,7 +44,7 @@ void RunManager::announce_awaiting(std::int64_t id, std::int64_t iteration) {
   nlohmann::json action;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    action = entry_locked(id).last_action;
+    action = registry_->at(id).last_action;
   }
   hub_.broadcast({{"op", "awaiting_label"}, {"run", id}, {"iteration", iteration}, {"action", action}});
 }

@@ -41,7 +41,7 @@ set_tests_properties(affmap_server_fuzz_short PROPERTIES LABELS "server;fuzz" TI
 
 affmap_test(affmap_server_live_test
   SOURCES live/map_frame_test.cpp live/client_paths_test.cpp live/live_map_test.cpp live/run_entry_test.cpp
-    live/run_manager_test.cpp live/run_worker_test.cpp live/requirements_test.cpp
+    live/run_manager_test.cpp live/run_worker_test.cpp live/requirements_test.cpp live/run_registry_test.cpp
   LINKS affmap_server LABELS server)
 
 # The include-arrow check every server folder's build runs: it passes on the
