@@ -24,6 +24,6 @@ foreach(path IN LISTS files)
 endforeach()
 if(wrong)
   message(FATAL_ERROR "include arrows of server/${FOLDER} run the wrong way:${wrong}\n"
-                      "(the arrows: cli -> net -> api -> live -> run; see server/CMakeLists.txt)")
+                      "(the arrows: net -> api -> live -> run, cli -> live, run; see server/CMakeLists.txt)")
 endif()
 file(WRITE "${STAMP}" "ok\n")

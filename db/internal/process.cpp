@@ -50,10 +50,10 @@ std::optional<ProcessStat> process_stat(long pid) {
 const std::string& this_process_token() {
   // Computed again in a forked child, which would otherwise inherit its
   // parent's token and write as if it were the parent.
-  static std::mutex mutex;
+  static std::mutex mutex;  // guards token and token_pid
   static std::string token;
   static pid_t token_pid = 0;
-  std::lock_guard<std::mutex> lock(mutex);  // guards token and token_pid
+  std::lock_guard<std::mutex> lock(mutex);
   const pid_t pid = getpid();
   if (pid != token_pid) {
     token = host_name() + ":" + std::to_string(pid) + ":" +
