@@ -30,6 +30,7 @@ void ExplorationOptions::validate() const {
   }
   core::check_range(kKind, "min_points", min_points, 0, 100000);
   core::check_range(kKind, "density", density, 0.0, 4.0);
+  core::check_range(kKind, "novelty", novelty, 0.0, 4.0);
   if (!(coverage.radius == 0.0 || (coverage.radius >= 0.005 && coverage.radius <= 1.0))) {
     throw Error("exploration option coverage.radius must be 0 or in [0.005, 1] m, got " + show(coverage.radius));
   }
@@ -43,6 +44,7 @@ nlohmann::json to_json(const ExplorationOptions& options) {
           {"max_thickness", core::as_written(options.max_thickness)},
           {"min_points", core::as_written(options.min_points)},
           {"density", core::as_written(options.density)},
+          {"novelty", core::as_written(options.novelty)},
           {"coverage",
            {{"radius", core::as_written(options.coverage.radius)}, {"visits", core::as_written(options.coverage.visits)}, {"floor", core::as_written(options.coverage.floor)}}}};
 }
@@ -55,7 +57,8 @@ ExplorationOptions exploration_from_json(const nlohmann::json& json) {
        {"max_unreachable_per_scene", core::OptionField::Integer{&o.max_unreachable_per_scene, 1, 10000}},
        {"max_thickness", &o.max_thickness},
        {"min_points", core::OptionField::Integer{&o.min_points, 0, 100000}},
-       {"density", &o.density}},
+       {"density", &o.density},
+       {"novelty", &o.novelty}},
       [&o](const std::string& key, const nlohmann::json& value) {
         if (key != "coverage") return false;
         core::read_options(value, kKind,
@@ -63,7 +66,7 @@ ExplorationOptions exploration_from_json(const nlohmann::json& json) {
                            {}, "coverage.");
         return true;
       },
-      "", "strategy, max_unreachable_per_scene, max_thickness, min_points, density, coverage");
+      "", "strategy, max_unreachable_per_scene, max_thickness, min_points, density, novelty, coverage");
   o.validate();
   return o;
 }

@@ -63,6 +63,15 @@ struct ExplorationOptions {
   /// between the scene's features: independent of the features' scale.
   /// Range [0, 4].
   double density = 0.0;
+  /// The CMM's choice weight (and its bootstrap's) times the novelty of x
+  /// to this power (0: off): min(d²(x) / h², 1), d²(x) the squared distance
+  /// from f(x) to the closest feature the classifier has learnt from, h² the
+  /// median squared distance between the scene's features. A supervoxel
+  /// like one already acted on is drawn less, one unlike any a full share:
+  /// diversity in feature space, where coverage is diversity in the scene.
+  /// Independent of the features' scale. The random strategy ignores it.
+  /// Range [0, 4].
+  double novelty = 0.0;
 
   /// @throw affmap::Error naming the field and value
   void validate() const;

@@ -135,7 +135,8 @@ std::optional<core::Action> Explorer::next_action() {
   require_phase(Phase::ready, "next_action()");
   const auto start = Clock::now();
   const bool uniform = (exploration_.strategy == Strategy::random && requirements_.empty()) ||
-                       (scene_bootstrap_ && spec_.bootstrap.choice == BootstrapChoice::uniform);
+                       (scene_bootstrap_ && spec_.bootstrap.choice == BootstrapChoice::uniform &&
+                        exploration_.novelty == 0.0);
   const std::optional<std::size_t> pick =
       uniform ? uniform_choice(allowed_, rng_) : roulette(choice_weights_, allowed_, rng_);
   times_.choose_ms = ms_since(start);

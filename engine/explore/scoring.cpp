@@ -19,19 +19,24 @@ ChoiceRule choice_rule(const AffordanceSpec& spec, const ExplorationOptions& exp
   rule.bootstrap_choice = spec.bootstrap.choice;
   rule.coverage = exploration.coverage;
   rule.density = exploration.density;
+  rule.novelty = exploration.novelty;
   return rule;
 }
 
-Eigen::VectorXd feature_density(const Eigen::MatrixXf& features, const Eigen::VectorXd& weights) {
-  const Eigen::Index n = features.cols();
-  if (n < 2 || !(weights.sum() > 0.0)) return Eigen::VectorXd::Ones(n);
-  // Squared distances from the norms: ‖a − b‖² = ‖a‖² + ‖b‖² − 2 a·b.
-  const Eigen::MatrixXd f = features.cast<double>();
-  const Eigen::VectorXd norms = f.colwise().squaredNorm().transpose();
-  Eigen::MatrixXd d2 = -2.0 * (f.transpose() * f);
-  d2.colwise() += norms;
-  d2.rowwise() += norms.transpose();
-  d2 = d2.cwiseMax(0.0);
+namespace {
+
+/// ‖a_i − b_j‖² for every column i of a and j of b, from the norms:
+/// ‖a − b‖² = ‖a‖² + ‖b‖² − 2 a·b.
+Eigen::MatrixXd squared_distances(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  Eigen::MatrixXd d2 = -2.0 * (a.transpose() * b);
+  d2.colwise() += a.colwise().squaredNorm().transpose();
+  d2.rowwise() += b.colwise().squaredNorm();
+  return d2.cwiseMax(0.0);
+}
+
+/// The median of the distinct pairs' values of a symmetric matrix (1 when it is 0).
+double median_pair(const Eigen::MatrixXd& d2) {
+  const Eigen::Index n = d2.cols();
   std::vector<double> pairs;
   pairs.reserve(static_cast<std::size_t>(n * (n - 1) / 2));
   for (Eigen::Index j = 1; j < n; ++j) {
@@ -39,10 +44,31 @@ Eigen::VectorXd feature_density(const Eigen::MatrixXf& features, const Eigen::Ve
   }
   auto middle = pairs.begin() + static_cast<std::ptrdiff_t>(pairs.size() / 2);
   std::nth_element(pairs.begin(), middle, pairs.end());
-  const double h2 = *middle > 0.0 ? *middle : 1.0;
+  return *middle > 0.0 ? *middle : 1.0;
+}
+
+}  // namespace
+
+Eigen::VectorXd feature_density(const Eigen::MatrixXf& features, const Eigen::VectorXd& weights) {
+  const Eigen::Index n = features.cols();
+  if (n < 2 || !(weights.sum() > 0.0)) return Eigen::VectorXd::Ones(n);
+  const Eigen::MatrixXd f = features.cast<double>();
+  const Eigen::MatrixXd d2 = squared_distances(f, f);
+  const double h2 = median_pair(d2);
   const Eigen::VectorXd density = (-d2 / h2).array().exp().matrix() * weights / weights.sum();
   const double top = density.maxCoeff();
   return top > 0.0 ? Eigen::VectorXd(density / top) : Eigen::VectorXd::Ones(n);
+}
+
+Eigen::VectorXd feature_novelty(const Eigen::MatrixXf& features, const std::vector<core::Feature>& learnt) {
+  const Eigen::Index n = features.cols();
+  if (n < 2 || learnt.empty()) return Eigen::VectorXd::Ones(n);
+  const Eigen::MatrixXd f = features.cast<double>();
+  Eigen::MatrixXd seen(features.rows(), static_cast<Eigen::Index>(learnt.size()));
+  for (std::size_t j = 0; j < learnt.size(); ++j) seen.col(static_cast<Eigen::Index>(j)) = learnt[j].cast<double>();
+  const double h2 = median_pair(squared_distances(f, f));
+  const Eigen::VectorXd closest = squared_distances(f, seen).rowwise().minCoeff();
+  return (closest / h2).cwiseMin(1.0);
 }
 
 SceneScores score_scene(const Scene& scene, const cmm::Model& model, const std::vector<Requirement>& requirements,
@@ -62,10 +88,16 @@ SceneScores score_scene(const Scene& scene, const cmm::Model& model, const std::
     out.choice_weights = requirements.empty() ? Eigen::VectorXd::Ones(n) : required;
   } else if (rule.bootstrap) {
     out.choice_weights = rule.bootstrap_choice == BootstrapChoice::uniform ? Eigen::VectorXd::Ones(n) : required;
+    if (rule.novelty > 0.0) {
+      out.choice_weights.array() *= feature_novelty(scene.features, model.features()).array().pow(rule.novelty);
+    }
   } else {
     out.choice_weights = scores.choice_weight.cwiseProduct(required);
     if (rule.density > 0.0) {
       out.choice_weights.array() *= feature_density(scene.features, required).array().pow(rule.density);
+    }
+    if (rule.novelty > 0.0) {
+      out.choice_weights.array() *= feature_novelty(scene.features, model.features()).array().pow(rule.novelty);
     }
     if (rule.coverage.on()) {
       std::vector<Eigen::Vector3f> centres;

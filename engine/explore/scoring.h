@@ -35,6 +35,8 @@ struct ChoiceRule {
   Coverage coverage;
   /// ExplorationOptions::density.
   double density = 0.0;
+  /// ExplorationOptions::novelty.
+  double novelty = 0.0;
 };
 
 /// The density of the scene around each supervoxel (ExplorationOptions::density):
@@ -43,6 +45,12 @@ struct ChoiceRule {
 /// between features; divided by its largest value. Ones when the scene has
 /// fewer than two supervoxels or every weight is 0.
 Eigen::VectorXd feature_density(const Eigen::MatrixXf& features, const Eigen::VectorXd& weights);
+
+/// The novelty of each supervoxel (ExplorationOptions::novelty): min(d² / h², 1),
+/// d² the squared distance from its feature to the closest of `learnt`, h²
+/// the median squared distance between the scene's features. Ones when
+/// nothing was learnt yet or the scene has fewer than two supervoxels.
+Eigen::VectorXd feature_novelty(const Eigen::MatrixXf& features, const std::vector<core::Feature>& learnt);
 
 /// The choice rule of an affordance explored with these options, in or out
 /// of its bootstrap.

@@ -89,6 +89,61 @@ TEST(Density, IsReadCheckedAndOffByDefault) {
   EXPECT_EQ(choice_rule(AffordanceSpec{}, e, false).density, 2.0);
 }
 
+TEST(Novelty, WhatIsLikeALearntFeatureIsDrawnLessAtAnyScale) {
+  // Learnt: the first of the cluster. Its twin is novelty 0, its neighbours
+  // a little more, what stands apart a full share.
+  std::vector<core::Feature> learnt = {clustered(1.0f).col(0)};
+  const Eigen::VectorXd v = feature_novelty(clustered(1.0f), learnt);
+  EXPECT_DOUBLE_EQ(v[0], 0.0);
+  for (int i = 1; i < 4; ++i) {
+    EXPECT_GT(v[i], 0.0) << i;
+    EXPECT_LT(v[i], v[4]) << i;
+  }
+  EXPECT_DOUBLE_EQ(v[5], 1.0);  // capped: far beyond the median distance
+  EXPECT_LE(v.maxCoeff(), 1.0);
+  // h² is the scene's own: features and what was learnt ×100 give the same.
+  const Eigen::VectorXd scaled = feature_novelty(clustered(100.0f), {clustered(100.0f).col(0)});
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(scaled[i], v[i], 1e-6) << i;  // float features
+  // The closest learnt feature counts: learning the far one too zeroes it.
+  learnt.push_back(clustered(1.0f).col(5));
+  EXPECT_DOUBLE_EQ(feature_novelty(clustered(1.0f), learnt)[5], 0.0);
+  // Nothing learnt yet: no novelty.
+  EXPECT_EQ(feature_novelty(clustered(1.0f), {}), Eigen::VectorXd::Ones(6));
+}
+
+TEST(Novelty, WeighsTheCmmsChoiceAndItsBootstrapButNotRandoms) {
+  cmm::Model model(3, cmm::Options{});
+  model.add(clustered(1.0f).col(0), core::Label::effect);
+  Scene scene;
+  scene.features = clustered(1.0f);
+  scene.segmentation.segments.resize(6);
+  ChoiceRule rule;
+  rule.novelty = 1.0;
+  rule.bootstrap = true;
+  rule.bootstrap_choice = BootstrapChoice::uniform;
+  const Eigen::VectorXd novelty = feature_novelty(scene.features, model.features());
+  EXPECT_EQ(score_scene(scene, model, {}, rule, {}).choice_weights, novelty);
+  rule.bootstrap = false;
+  const Eigen::VectorXd cmm = score_scene(scene, model, {}, rule, {}).choice_weights;
+  EXPECT_DOUBLE_EQ(cmm[0], 0.0);  // the learnt feature's twin
+  rule.novelty = 0.0;
+  const Eigen::VectorXd paper = score_scene(scene, model, {}, rule, {}).choice_weights;
+  for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(cmm[i], paper[i] * novelty[i]) << i;
+  rule.novelty = 1.0;
+  rule.strategy = Strategy::random;
+  EXPECT_EQ(score_scene(scene, model, {}, rule, {}).choice_weights, Eigen::VectorXd::Ones(6));
+}
+
+TEST(Novelty, IsReadCheckedAndOffByDefault) {
+  EXPECT_DOUBLE_EQ(exploration_from_json(nlohmann::json::parse(R"({"novelty": 1})")).novelty, 1.0);
+  EXPECT_EQ(to_json(ExplorationOptions{})["novelty"], 0.0);
+  EXPECT_EQ(testing::message_of([] { exploration_from_json(nlohmann::json::parse(R"({"novelty": -1})")); }),
+            "exploration option novelty must be in [0, 4], got -1");
+  ExplorationOptions e;
+  e.novelty = 2.0;
+  EXPECT_EQ(choice_rule(AffordanceSpec{}, e, true).novelty, 2.0);
+}
+
 TEST(Roulette, FrequenciesFollowTheWeights) {
   core::Rng rng(11);
   Eigen::VectorXd w(4);
