@@ -79,14 +79,26 @@ TEST(Density, TheClusterIsDenserThanWhatStandsApartAtAnyScale) {
   EXPECT_EQ(feature_density(Eigen::MatrixXf::Zero(3, 1), Eigen::VectorXd::Ones(1)), Eigen::VectorXd::Ones(1));
 }
 
-TEST(Density, IsReadCheckedAndOffByDefault) {
-  EXPECT_DOUBLE_EQ(exploration_from_json(nlohmann::json::parse(R"({"density": 1})")).density, 1.0);
-  EXPECT_EQ(to_json(ExplorationOptions{})["density"], 0.0);
-  EXPECT_EQ(testing::message_of([] { exploration_from_json(nlohmann::json::parse(R"({"density": 5})")); }),
-            "exploration option density must be in [0, 4], got 5");
-  ExplorationOptions e;
-  e.density = 2.0;
-  EXPECT_EQ(choice_rule(AffordanceSpec{}, e, false).density, 2.0);
+TEST(ChoiceWeights, DensityAndNoveltyAreReadCheckedAndOffByDefault) {
+  struct Option {
+    const char* key;
+    double ExplorationOptions::*option;
+    double ChoiceRule::*rule;
+  };
+  for (const Option& o : {Option{"density", &ExplorationOptions::density, &ChoiceRule::density},
+                          Option{"novelty", &ExplorationOptions::novelty, &ChoiceRule::novelty}}) {
+    const std::string key = o.key;
+    EXPECT_DOUBLE_EQ(exploration_from_json({{key, 1}}).*o.option, 1.0) << key;
+    EXPECT_EQ(to_json(ExplorationOptions{})[key], 0.0) << key;
+    EXPECT_EQ(testing::message_of([&] { exploration_from_json({{key, 5}}); }),
+              "exploration option " + key + " must be in [0, 4], got 5");
+    EXPECT_EQ(testing::message_of([&] { exploration_from_json({{key, -1}}); }),
+              "exploration option " + key + " must be in [0, 4], got -1");
+    ExplorationOptions e;
+    e.*o.option = 2.0;
+    EXPECT_EQ(choice_rule(AffordanceSpec{}, e, false).*o.rule, 2.0) << key;
+    EXPECT_EQ(choice_rule(AffordanceSpec{}, e, true).*o.rule, 2.0) << key;
+  }
 }
 
 TEST(Novelty, WhatIsLikeALearntFeatureIsDrawnLessAtAnyScale) {
@@ -132,16 +144,6 @@ TEST(Novelty, WeighsTheCmmsChoiceAndItsBootstrapButNotRandoms) {
   rule.novelty = 1.0;
   rule.strategy = Strategy::random;
   EXPECT_EQ(score_scene(scene, model, {}, rule, {}).choice_weights, Eigen::VectorXd::Ones(6));
-}
-
-TEST(Novelty, IsReadCheckedAndOffByDefault) {
-  EXPECT_DOUBLE_EQ(exploration_from_json(nlohmann::json::parse(R"({"novelty": 1})")).novelty, 1.0);
-  EXPECT_EQ(to_json(ExplorationOptions{})["novelty"], 0.0);
-  EXPECT_EQ(testing::message_of([] { exploration_from_json(nlohmann::json::parse(R"({"novelty": -1})")); }),
-            "exploration option novelty must be in [0, 4], got -1");
-  ExplorationOptions e;
-  e.novelty = 2.0;
-  EXPECT_EQ(choice_rule(AffordanceSpec{}, e, true).novelty, 2.0);
 }
 
 TEST(Roulette, FrequenciesFollowTheWeights) {
