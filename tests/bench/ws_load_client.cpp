@@ -5,6 +5,12 @@
 //
 //   affmap_ws_load --port P --token T --run ID [--clients 20] [--seconds 20]
 //                  [--max-points 5000] [--streams scene,relevance,choice,affordances]
+//                  [--threads 1]
+//
+// With --threads N the clients' reads run on N threads (each client keeps
+// one read in flight, so its own handlers never run concurrently): one
+// thread reads the twenty sockets in turn, which delays the last client's
+// frames by the time it takes to read the others' megabyte scenes.
 
 #include <algorithm>
 #include <chrono>
@@ -12,6 +18,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <boost/asio/connect.hpp>
@@ -40,6 +47,7 @@ struct Options {
   long long run = 0;
   double seconds = 20;
   int max_points = 5000;
+  int threads = 1;
 };
 
 class Client : public std::enable_shared_from_this<Client> {
@@ -96,7 +104,7 @@ class Client : public std::enable_shared_from_this<Client> {
         std::memcpy(&published, data + 36, 4);
         std::memcpy(&sequence, data + 60, 4);
         const auto stream = static_cast<unsigned char>(data[4]);
-        std::uint32_t& last = self->last_sequence[stream & 7];
+        std::uint32_t& previous = self->last_sequence[stream & 7];
         const double t = std::chrono::duration<double>(now.time_since_epoch()).count();
         if (self->first < 0) {
           self->first = t;  // the first maps were waiting already: the clock starts here
@@ -104,9 +112,9 @@ class Client : public std::enable_shared_from_this<Client> {
           self->latencies.push_back(now_ms32() - published);
           ++self->maps;
           self->last = t;
-          if (last && sequence > last + 1) self->skipped += sequence - last - 1;
+          if (previous && sequence > previous + 1) self->skipped += sequence - previous - 1;
         }
-        last = sequence;
+        previous = sequence;
       }
       self->buffer_.consume(self->buffer_.size());
       if (now >= self->stop_) {
@@ -137,6 +145,7 @@ int main(int argc, char** argv) {
     else if (key == "--seconds") o.seconds = std::stod(value);
     else if (key == "--max-points") o.max_points = std::stoi(value);
     else if (key == "--streams") o.streams = value;
+    else if (key == "--threads") o.threads = std::max(1, std::stoi(value));
     else {
       std::fprintf(stderr, "affmap_ws_load: unknown option %s\n", key.c_str());
       return 2;
@@ -156,7 +165,10 @@ int main(int argc, char** argv) {
   }
   asio::steady_timer timer(ioc, stop + std::chrono::seconds(2));
   timer.async_wait([&](beast::error_code) { ioc.stop(); });
+  std::vector<std::thread> readers;
+  for (int i = 1; i < o.threads; ++i) readers.emplace_back([&ioc] { ioc.run(); });
   ioc.run();
+  for (std::thread& t : readers) t.join();
   std::vector<double> rates;
   std::vector<std::uint32_t> all;
   std::size_t scenes = 0, scene_bytes = 0, skipped = 0;
