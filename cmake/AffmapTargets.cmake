@@ -6,11 +6,38 @@ add_library(affmap_warnings INTERFACE)
 target_compile_options(affmap_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
 
-# affmap_library(NAME SOURCES... LINKS ...): one library target per folder.
+# affmap_expose(TARGET SCOPE PATH...): the include path TARGET gives (SCOPE
+# PUBLIC or INTERFACE) holds only these folders or files of the source tree,
+# linked into a tree of its own in the build folder
+# (build/include/TARGET/PATH -> PATH). What a target may include is thus
+# what it links, its own folder and those of the targets it links, so an
+# include against the arrows of DESIGN.md does not build.
+function(affmap_expose target scope)
+  set(tree ${PROJECT_BINARY_DIR}/include/${target})
+  foreach(path IN LISTS ARGN)
+    if(NOT EXISTS ${PROJECT_SOURCE_DIR}/${path})
+      message(FATAL_ERROR "affmap_expose(${target}): no ${path} in the source tree")
+    endif()
+    get_filename_component(parent ${tree}/${path} DIRECTORY)
+    file(MAKE_DIRECTORY ${parent})
+    if(IS_SYMLINK ${tree}/${path})
+      file(REMOVE ${tree}/${path})
+    endif()
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${path} ${tree}/${path} SYMBOLIC)
+  endforeach()
+  target_include_directories(${target} ${scope} ${tree})
+endfunction()
+
+# affmap_library(NAME FOLDER DIR SOURCES... LINKS ...): one library target per
+# folder DIR (relative to the project's root), whose headers are all it
+# exposes.
 function(affmap_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LINKS" ${ARGN})
+  cmake_parse_arguments(ARG "" "FOLDER" "SOURCES;LINKS" ${ARGN})
+  if(NOT ARG_FOLDER)
+    message(FATAL_ERROR "affmap_library(${name}): FOLDER is required")
+  endif()
   add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  affmap_expose(${name} PUBLIC ${ARG_FOLDER})
   target_link_libraries(${name} PUBLIC ${ARG_LINKS} PRIVATE affmap_warnings)
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()

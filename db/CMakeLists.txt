@@ -7,7 +7,7 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/schema.sql AFFMAP_SCHEMA_SQL)
 configure_file(internal/schema_sql.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/schema_sql.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS schema.sql)
 
-affmap_library(affmap_db
+affmap_library(affmap_db FOLDER db
   SOURCES
     run_status.cpp
     store_options.cpp

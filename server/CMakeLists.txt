@@ -6,9 +6,10 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/server/version
 #   net ──► api ──► live ──► run ──► robot, db, engine
 #   cli ──► live, run
 # (net holds `affmap serve`, which assembles the server; cli the other
-# commands; main.cpp, the binary, both). Each folder's
-# includes are checked when it builds: an include of a folder it may not
-# use fails the build, naming the file and the arrow.
+# commands; main.cpp, the binary, both). A folder's include path holds only
+# its own folder and those it links (affmap_expose), and its includes are
+# checked when it builds: an include of a folder it may not use fails the
+# build, naming the file and the arrow.
 function(affmap_server_folder folder)
   cmake_parse_arguments(ARG "" "" "SOURCES;LINKS;MAY_INCLUDE" ${ARGN})
   set(name affmap_server_${folder})
@@ -24,7 +25,7 @@ function(affmap_server_folder folder)
     COMMENT "Checking the include arrows of server/${folder}"
     VERBATIM)
   add_custom_target(${name}_arrows DEPENDS ${stamp})
-  affmap_library(${name} SOURCES ${ARG_SOURCES} LINKS ${ARG_LINKS})
+  affmap_library(${name} FOLDER server/${folder} SOURCES ${ARG_SOURCES} LINKS ${ARG_LINKS})
   add_dependencies(${name} ${name}_arrows)
   target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
   target_compile_definitions(${name} PRIVATE AFFMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

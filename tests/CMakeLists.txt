@@ -1,10 +1,15 @@
 include(GoogleTest)
+# Tests and benchmarks may include anything of the project (their own
+# helpers under tests/, and the internals they test): the arrows bind the
+# product's targets, not its tests.
+include_directories(${PROJECT_SOURCE_DIR})
 add_subdirectory(engine)
 add_subdirectory(db)
 add_subdirectory(robot/replay)
 add_subdirectory(robot)
 add_subdirectory(server)
 add_subdirectory(web)
+add_subdirectory(include_path)
 if(AFFMAP_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

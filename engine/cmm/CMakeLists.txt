@@ -1,4 +1,4 @@
-affmap_library(affmap_engine_cmm
+affmap_library(affmap_engine_cmm FOLDER engine/cmm
   SOURCES
     options.cpp
     covariance_prior.cpp

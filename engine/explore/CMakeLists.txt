@@ -1,4 +1,4 @@
-affmap_library(affmap_engine_explore
+affmap_library(affmap_engine_explore FOLDER engine/explore
   SOURCES
     affordance_spec.cpp
     choice.cpp

@@ -3,7 +3,7 @@
 find_package(PCL 1.12 REQUIRED COMPONENTS common io octree kdtree search features segmentation filters)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
-affmap_library(affmap_engine_perception
+affmap_library(affmap_engine_perception FOLDER engine/perception
   SOURCES
     cloud_io.cpp
     workspace.cpp

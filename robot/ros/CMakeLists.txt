@@ -74,7 +74,7 @@ target_link_libraries(affmap_ros_deps INTERFACE
   roscpp_serialization rostime xmlrpcpp cpp_common console_bridge
   boost_system boost_filesystem boost_chrono boost_thread Threads::Threads)
 
-affmap_library(affmap_robot_ros
+affmap_library(affmap_robot_ros FOLDER robot/ros
   SOURCES
     ros_options.cpp
     message_conversion.cpp
@@ -92,7 +92,7 @@ target_include_directories(affmap_ros_bag_deps SYSTEM INTERFACE
   /usr/include/rcutils /usr/include/ament_index_cpp)
 target_link_libraries(affmap_ros_bag_deps INTERFACE rosbag_storage class_loader rcpputils rcutils)
 
-affmap_library(affmap_robot_ros_bag
+affmap_library(affmap_robot_ros_bag FOLDER robot/ros
   SOURCES bag_recorder.cpp bag_robot.cpp
   LINKS affmap_robot_ros affmap_ros_bag_deps)
 

@@ -2,7 +2,7 @@
 # primitives, ground truth). Depends on engine/core, Eigen, nlohmann_json
 # and MuJoCo (Debian's libmujoco-dev: the physics core, no OpenGL).
 find_package(mujoco 2.2 REQUIRED)
-affmap_library(affmap_robot_sim
+affmap_library(affmap_robot_sim FOLDER robot/sim
   SOURCES
     shape.cpp
     scene_object.cpp

@@ -1,0 +1,2 @@
+// db may include only engine/core and engine/cmm, not robot.
+#include "robot/robot.h"

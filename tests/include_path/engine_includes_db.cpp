@@ -1,0 +1,2 @@
+// engine never includes db.
+#include "db/store.h"

@@ -1,0 +1,2 @@
+// engine never includes robot.
+#include "robot/robot.h"

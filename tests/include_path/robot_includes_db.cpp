@@ -1,0 +1,2 @@
+// robot may include only engine/core, not db.
+#include "db/store.h"

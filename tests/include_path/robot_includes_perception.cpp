@@ -1,0 +1,2 @@
+// robot may include only engine/core, not engine/perception.
+#include "engine/perception/supervoxels.h"
