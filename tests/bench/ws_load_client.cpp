@@ -2,6 +2,8 @@
 // run's map streams, counting value frames (maps), the ones skipped (gaps in
 // their capture numbers), their delivery latency (the frame's capture time
 // against this machine's clock) and the scene frames. Prints one JSON object.
+// The maps a subscription brings were captured before it, waiting for a
+// subscriber: they count as received, not in the latencies or the rate.
 //
 //   affmap_ws_load --port P --token T --run ID [--clients 20] [--seconds 20]
 //                  [--max-points 5000] [--streams scene,relevance,choice,affordances]
@@ -18,6 +20,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -84,9 +87,19 @@ class Client : public std::enable_shared_from_this<Client> {
   }
 
   std::vector<std::uint32_t> latencies;
+  // The connection's first scene on its way (its first megabyte, while TCP
+  // grows the connection's windows) and the value frames on it, apart; after
+  // it, the value frames of a capture on a new scene (behind its scene frame)
+  // and of a capture on the scene of the one before; the scene frames' own
+  // latencies (their geometry's capture → received).
+  std::vector<std::uint32_t> first_scene_latencies, first_scene_map_latencies;
+  std::vector<std::uint32_t> new_scene_latencies, same_scene_latencies, scene_latencies;
+  std::uint64_t first_scene = 0;
+  std::uint64_t last_scene[8] = {};  // per stream
   std::size_t maps = 0, scenes = 0, scene_bytes = 0, skipped = 0;
   std::uint32_t last_sequence[8] = {};
-  double first = -1, last = -1;
+  double first = -1, last = -1;  // the subscription's and the last counted map's time
+  std::uint32_t subscribed_ms = 0;
 
  private:
   void read() {
@@ -94,9 +107,23 @@ class Client : public std::enable_shared_from_this<Client> {
       if (ec) return;
       const auto now = std::chrono::steady_clock::now();
       const char* data = static_cast<const char*>(self->buffer_.cdata().data());
-      if (!self->ws_.got_text() && self->buffer_.size() >= 64 && std::memcmp(data, "AFS2", 4) == 0) {
+      if (self->ws_.got_text() && self->first < 0 &&
+          std::string_view(data, self->buffer_.size()).find("\"op\":\"subscribed\"") != std::string_view::npos) {
+        // The clock starts at the subscription.
+        self->first = std::chrono::duration<double>(now.time_since_epoch()).count();
+        self->subscribed_ms = now_ms32();
+      } else if (!self->ws_.got_text() && self->buffer_.size() >= 80 && std::memcmp(data, "AFS2", 4) == 0) {
         ++self->scenes;
         self->scene_bytes += self->buffer_.size();
+        std::uint32_t published;
+        std::memcpy(&published, data + 36, 4);
+        if (self->first >= 0 && static_cast<std::int32_t>(published - self->subscribed_ms) >= 0) {
+          std::uint64_t scene;
+          std::memcpy(&scene, data + 24, 8);
+          if (!self->first_scene) self->first_scene = scene;
+          (scene == self->first_scene ? self->first_scene_latencies : self->scene_latencies)
+              .push_back(now_ms32() - published);
+        }
       } else if (!self->ws_.got_text() && self->buffer_.size() >= 64 && std::memcmp(data, "AFV2", 4) == 0) {
         // A value frame: its capture time, and its capture number (a gap
         // in a stream is maps this client skipped).
@@ -106,15 +133,24 @@ class Client : public std::enable_shared_from_this<Client> {
         const auto stream = static_cast<unsigned char>(data[4]);
         std::uint32_t& previous = self->last_sequence[stream & 7];
         const double t = std::chrono::duration<double>(now.time_since_epoch()).count();
-        if (self->first < 0) {
-          self->first = t;  // the first maps were waiting already: the clock starts here
-        } else {
+        // The maps the subscription sends were captured before it: they
+        // were waiting, not on their way.
+        if (self->first >= 0 && static_cast<std::int32_t>(published - self->subscribed_ms) >= 0) {
           self->latencies.push_back(now_ms32() - published);
+          std::uint64_t scene;
+          std::memcpy(&scene, data + 24, 8);
+          if (!self->first_scene || scene == self->first_scene) {
+            self->first_scene_map_latencies.push_back(self->latencies.back());
+          } else {
+            (scene != self->last_scene[stream & 7] ? self->new_scene_latencies : self->same_scene_latencies)
+                .push_back(self->latencies.back());
+          }
           ++self->maps;
           self->last = t;
           if (previous && sequence > previous + 1) self->skipped += sequence - previous - 1;
         }
         previous = sequence;
+        std::memcpy(&self->last_scene[stream & 7], data + 24, 8);
       }
       self->buffer_.consume(self->buffer_.size());
       if (now >= self->stop_) {
@@ -170,18 +206,29 @@ int main(int argc, char** argv) {
   ioc.run();
   for (std::thread& t : readers) t.join();
   std::vector<double> rates;
-  std::vector<std::uint32_t> all;
+  std::vector<std::uint32_t> all, first_scene, first_scene_maps, steady, new_scene, same_scene, scene_frames;
   std::size_t scenes = 0, scene_bytes = 0, skipped = 0;
   for (const auto& c : clients) {
     rates.push_back(c->last > c->first && c->first >= 0 ? c->maps / (c->last - c->first) : 0.0);
     all.insert(all.end(), c->latencies.begin(), c->latencies.end());
+    first_scene.insert(first_scene.end(), c->first_scene_latencies.begin(), c->first_scene_latencies.end());
+    first_scene_maps.insert(first_scene_maps.end(), c->first_scene_map_latencies.begin(),
+                            c->first_scene_map_latencies.end());
+    new_scene.insert(new_scene.end(), c->new_scene_latencies.begin(), c->new_scene_latencies.end());
+    steady.insert(steady.end(), c->new_scene_latencies.begin(), c->new_scene_latencies.end());
+    steady.insert(steady.end(), c->same_scene_latencies.begin(), c->same_scene_latencies.end());
+    same_scene.insert(same_scene.end(), c->same_scene_latencies.begin(), c->same_scene_latencies.end());
+    scene_frames.insert(scene_frames.end(), c->scene_latencies.begin(), c->scene_latencies.end());
     scenes += c->scenes;
     scene_bytes += c->scene_bytes;
     skipped += c->skipped;
   }
   std::sort(rates.begin(), rates.end());
-  std::sort(all.begin(), all.end());
-  auto at = [&](double q) { return all.empty() ? -1.0 : double(all[static_cast<std::size_t>(q * (all.size() - 1))]); };
+  auto quantile = [](std::vector<std::uint32_t>& v, double q) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? -1.0 : double(v[static_cast<std::size_t>(q * (v.size() - 1))]);
+  };
+  auto at = [&](double q) { return quantile(all, q); };
   std::printf("%s\n", nlohmann::json{{"rate_min", rates.empty() ? 0 : rates.front()},
                                      {"rate_median", rates.empty() ? 0 : rates[rates.size() / 2]},
                                      {"latency_median", at(0.5)},
@@ -189,7 +236,18 @@ int main(int argc, char** argv) {
                                      {"maps", all.size()},
                                      {"skipped", skipped},
                                      {"scenes", scenes},
-                                     {"scene_bytes", scene_bytes}}
+                                     {"scene_bytes", scene_bytes},
+                                     {"first_scene_maps", first_scene_maps.size()},
+                                     {"first_scene_maps_p95", quantile(first_scene_maps, 0.95)},
+                                     {"first_scene_p95", quantile(first_scene, 0.95)},
+                                     {"steady_maps", steady.size()},
+                                     {"steady_median", quantile(steady, 0.5)},
+                                     {"steady_p95", quantile(steady, 0.95)},
+                                     {"new_scene_maps", new_scene.size()},
+                                     {"new_scene_p95", quantile(new_scene, 0.95)},
+                                     {"same_scene_p95", quantile(same_scene, 0.95)},
+                                     {"scene_latency_median", quantile(scene_frames, 0.5)},
+                                     {"scene_latency_p95", quantile(scene_frames, 0.95)}}
                           .dump()
                           .c_str());
   return 0;
