@@ -29,6 +29,9 @@ void ExplorationOptions::validate() const {
     throw Error("exploration option max_thickness must be 0 or in [0.001, 0.5] m, got " + show(max_thickness));
   }
   core::check_range(kKind, "min_points", min_points, 0, 100000);
+  if (!(min_facing == 0.0 || (min_facing >= 0.01 && min_facing <= 0.9))) {
+    throw Error("exploration option min_facing must be 0 or in [0.01, 0.9] (a cosine), got " + show(min_facing));
+  }
   core::check_range(kKind, "density", density, 0.0, 4.0);
   core::check_range(kKind, "novelty", novelty, 0.0, 4.0);
   if (!(coverage.radius == 0.0 || (coverage.radius >= 0.005 && coverage.radius <= 1.0))) {
@@ -43,6 +46,7 @@ nlohmann::json to_json(const ExplorationOptions& options) {
           {"max_unreachable_per_scene", core::as_written(options.max_unreachable_per_scene)},
           {"max_thickness", core::as_written(options.max_thickness)},
           {"min_points", core::as_written(options.min_points)},
+          {"min_facing", core::as_written(options.min_facing)},
           {"density", core::as_written(options.density)},
           {"novelty", core::as_written(options.novelty)},
           {"coverage",
@@ -57,6 +61,7 @@ ExplorationOptions exploration_from_json(const nlohmann::json& json) {
        {"max_unreachable_per_scene", core::OptionField::Integer{&o.max_unreachable_per_scene, 1, 10000}},
        {"max_thickness", &o.max_thickness},
        {"min_points", core::OptionField::Integer{&o.min_points, 0, 100000}},
+       {"min_facing", &o.min_facing},
        {"density", &o.density},
        {"novelty", &o.novelty}},
       [&o](const std::string& key, const nlohmann::json& value) {
@@ -66,7 +71,7 @@ ExplorationOptions exploration_from_json(const nlohmann::json& json) {
                            {}, "coverage.");
         return true;
       },
-      "", "strategy, max_unreachable_per_scene, max_thickness, min_points, density, novelty, coverage");
+      "", "strategy, max_unreachable_per_scene, max_thickness, min_points, min_facing, density, novelty, coverage");
   o.validate();
   return o;
 }

@@ -52,6 +52,15 @@ struct ExplorationOptions {
   /// are noise the classifier is unsure of. A scene where it would leave
   /// nothing keeps every supervoxel. Range 0 or [1, 100000].
   int min_points = 0;
+  /// Cosine; 0 turns it off. A supervoxel whose normal makes with the
+  /// camera's ray to its centroid an angle whose cosine is below this (a
+  /// surface seen edge-on) is never chosen, by any strategy: on a depth
+  /// camera most such supervoxels are the veil of mixed depths between an
+  /// object's silhouette and what lies behind it, on no surface, where an
+  /// action meets nothing or the object's edge. The camera is at the origin
+  /// of the cloud's frame (its optical frame). A scene where it would leave
+  /// nothing keeps every supervoxel. Range 0 or [0.01, 0.9].
+  double min_facing = 0.0;
   /// The CMM's choice weight times the density of the scene around x to
   /// this power (0: off, the paper's weight alone): uncertainty sampling
   /// weighted by information density, so that the choice goes to what is

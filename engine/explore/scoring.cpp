@@ -113,12 +113,25 @@ std::vector<bool> surfaces(const Scene& scene, const ExplorationOptions& explora
   std::vector<bool> all(scene.size(), true);
   const double max_thickness = exploration.max_thickness;
   const auto min_points = static_cast<std::size_t>(std::max(exploration.min_points, 0));
-  if (max_thickness <= 0.0 && min_points == 0) return all;
+  const double min_facing = exploration.min_facing;
+  if (max_thickness <= 0.0 && min_points == 0 && min_facing <= 0.0) return all;
   const core::Cloud& cloud = scene.observation.cloud;
   std::vector<bool> allowed(scene.size(), true);
   bool any = false;
   for (std::size_t k = 0; k < scene.size(); ++k) {
     const core::Segment& s = scene.segmentation.segments[k];
+    if (min_facing > 0.0) {
+      // The camera at the origin: its ray to the centroid against the normal.
+      const double ray = s.centroid.norm(), normal = s.normal.norm();
+      if (ray > 0.0 && normal > 0.0 &&
+          std::abs(static_cast<double>(s.centroid.dot(s.normal))) < min_facing * ray * normal) {
+        allowed[k] = false;
+      }
+    }
+    if (max_thickness <= 0.0 && min_points == 0) {
+      any = any || allowed[k];
+      continue;
+    }
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
     std::size_t n = 0;

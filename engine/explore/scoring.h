@@ -72,8 +72,9 @@ SceneScores score_scene(const Scene& scene, const cmm::Model& model, const std::
                         const ChoiceRule& rule, const std::vector<Eigen::Vector3f>& visited);
 
 /// Which supervoxels may be chosen by their shape: no thicker than
-/// ExplorationOptions::max_thickness, with at least min_points valid points
-/// (each test off at 0); all when none would be left.
+/// ExplorationOptions::max_thickness, with at least min_points valid points,
+/// facing the camera at least min_facing (each test off at 0); all when none
+/// would be left.
 std::vector<bool> surfaces(const Scene& scene, const ExplorationOptions& exploration);
 
 /// The choice distribution: the weights over the allowed supervoxels,

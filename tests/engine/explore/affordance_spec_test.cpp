@@ -91,7 +91,7 @@ TEST(ExplorationOptions, ParsesAndRejects) {
   EXPECT_EQ(message(R"({"coverage": {"floor": 11}})"), "exploration option coverage.floor must be in [0, 10], got 11");
   EXPECT_EQ(message(R"({"reach": 1})"),
             "unknown exploration option \"reach\" (expected strategy, max_unreachable_per_scene, max_thickness, "
-            "min_points, density, novelty, coverage)");
+            "min_points, min_facing, density, novelty, coverage)");
   EXPECT_EQ(message(R"([1])"), "exploration options must be a JSON object");
 }
 

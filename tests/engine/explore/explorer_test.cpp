@@ -505,6 +505,65 @@ TEST(Explorer, NoStrategyChoosesASupervoxelOfTooFewPoints) {
   EXPECT_GT(chosen.count(8) + chosen.count(9) + chosen.count(1), 0u);
 }
 
+// The scripted scene with the camera at the origin: every supervoxel's
+// centroid at 1 m, its normal facing the camera, except those in `edge_on`,
+// whose normal is square to the camera's ray (a surface seen edge-on).
+SceneDescriber with_edge_on(std::set<std::uint32_t> edge_on) {
+  return [edge_on](core::Observation o) {
+    Scene scene = describe_scripted(std::move(o));
+    for (core::Segment& s : scene.segmentation.segments) {
+      s.centroid = Eigen::Vector3f(0.1f * float(s.id) - 0.5f, 0.05f, 1.0f);
+      const Eigen::Vector3f ray = s.centroid.normalized();
+      s.normal = edge_on.count(s.id) ? Eigen::Vector3f(ray.cross(Eigen::Vector3f::UnitY()).normalized()) : Eigen::Vector3f(-ray);
+    }
+    return scene;
+  };
+}
+
+TEST(Explorer, NoStrategyChoosesASupervoxelSeenEdgeOn) {
+  for (Strategy strategy : {Strategy::cmm, Strategy::random}) {
+    ExplorationOptions e;
+    e.strategy = strategy;
+    e.min_facing = 0.2;
+    Explorer explorer(spec(), e, classifier(), 2, with_edge_on({3, 4, 8}), std::make_unique<ScriptedDetector>(), {},
+                      3);
+    std::set<std::uint32_t> chosen;
+    for (const Interaction& i : run(explorer, 60)) chosen.insert(i.action.segment_id);
+    EXPECT_EQ(chosen.count(3) + chosen.count(4) + chosen.count(8), 0u);
+    EXPECT_GE(chosen.size(), 6u);  // the others are still chosen
+    EXPECT_EQ(explorer.choice_distribution()[4], 0.0);
+    EXPECT_EQ(explorer.scoring().score(explorer.scene()).choice, explorer.choice_distribution());
+  }
+  // Every supervoxel edge-on: none excluded (the scene is not given up).
+  std::set<std::uint32_t> all;
+  for (std::uint32_t i = 0; i < kSegments; ++i) all.insert(i);
+  ExplorationOptions e;
+  e.min_facing = 0.2;
+  Explorer every(spec(), e, classifier(), 2, with_edge_on(all), std::make_unique<ScriptedDetector>(), {}, 3);
+  EXPECT_EQ(run(every, 5).size(), 5u);
+  // Off (0), the edge-on ones are chosen too.
+  Explorer off(spec(), ExplorationOptions{}, classifier(), 2, with_edge_on({3, 4, 8}),
+               std::make_unique<ScriptedDetector>(), {}, 3);
+  std::set<std::uint32_t> chosen;
+  for (const Interaction& i : run(off, 60)) chosen.insert(i.action.segment_id);
+  EXPECT_GT(chosen.count(3) + chosen.count(4) + chosen.count(8), 0u);
+}
+
+TEST(Explorer, MinFacingIsReadAndChecked) {
+  EXPECT_EQ(exploration_from_json(nlohmann::json::parse(R"({"min_facing": 0.2})")).min_facing, 0.2);
+  EXPECT_EQ(to_json(ExplorationOptions{})["min_facing"], 0);
+  for (const char* bad : {R"({"min_facing": -0.1})", R"({"min_facing": 0.005})", R"({"min_facing": 0.95})"}) {
+    try {
+      exploration_from_json(nlohmann::json::parse(bad));
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const Error& err) {
+      EXPECT_NE(std::string(err.what()).find("exploration option min_facing must be 0 or in [0.01, 0.9]"),
+                std::string::npos)
+          << err.what();
+    }
+  }
+}
+
 TEST(Explorer, MinPointsIsReadAndChecked) {
   EXPECT_EQ(exploration_from_json(nlohmann::json::parse(R"({"min_points": 20})")).min_points, 20);
   EXPECT_EQ(to_json(ExplorationOptions{})["min_points"], 0);
