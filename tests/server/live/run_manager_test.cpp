@@ -31,7 +31,10 @@ TEST(RunManager, ARunFromAPresetRunsToItsEndAndTheHubHearsEveryIteration) {
   const std::int64_t id = created.at("id");
   EXPECT_EQ(created.at("affordance"), "push");
   EXPECT_EQ(created.at("iterations"), 3);
-  const nlohmann::json done = wait_for(manager, id, [](const auto& s) { return status_of(s) == "finished"; });
+  // The run says finished before its worker has let go of its robot and
+  // store: the worker is waited for too.
+  const nlohmann::json done =
+      wait_for(manager, id, [&](const auto& s) { return status_of(s) == "finished" && manager.live_count() == 0; });
   EXPECT_EQ(done.at("iteration"), 3);
   EXPECT_EQ(done.at("live"), false);
   EXPECT_EQ(done.at("resumable"), false);
