@@ -109,47 +109,55 @@ SceneScores score_scene(const Scene& scene, const cmm::Model& model, const std::
   return out;
 }
 
+namespace {
+
+/// Whether the camera, at the origin of the cloud's frame, sees `s` edge-on:
+/// the cosine between its normal and the ray to its centroid below `min_facing`.
+bool seen_edge_on(const core::Segment& s, double min_facing) {
+  const double ray = s.centroid.norm(), normal = s.normal.norm();
+  return ray > 0.0 && normal > 0.0 &&
+         std::abs(static_cast<double>(s.centroid.dot(s.normal))) < min_facing * ray * normal;
+}
+
+/// Whether `s` has a surface to act on: at least `min_points` valid points,
+/// lying no further than `max_thickness` from their plane (each test off at 0).
+bool has_surface(const core::Segment& s, const core::Cloud& cloud, double max_thickness, std::size_t min_points) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  std::size_t n = 0;
+  for (std::uint32_t i : s.point_indices) {
+    if (i >= cloud.size() || !cloud.points[i].valid()) continue;
+    const Eigen::Vector3d p(cloud.points[i].x, cloud.points[i].y, cloud.points[i].z);
+    mean += p;
+    second += p * p.transpose();
+    ++n;
+  }
+  if (n < min_points) return false;
+  if (max_thickness > 0.0 && n >= 3) {
+    mean /= static_cast<double>(n);
+    const Eigen::Matrix3d covariance = second / static_cast<double>(n) - mean * mean.transpose();
+    const double smallest =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance, Eigen::EigenvaluesOnly).eigenvalues()[0];
+    return std::sqrt(std::max(smallest, 0.0)) <= max_thickness;
+  }
+  return true;
+}
+
+}  // namespace
+
 std::vector<bool> surfaces(const Scene& scene, const ExplorationOptions& exploration) {
   std::vector<bool> all(scene.size(), true);
   const double max_thickness = exploration.max_thickness;
   const auto min_points = static_cast<std::size_t>(std::max(exploration.min_points, 0));
   const double min_facing = exploration.min_facing;
-  if (max_thickness <= 0.0 && min_points == 0 && min_facing <= 0.0) return all;
-  const core::Cloud& cloud = scene.observation.cloud;
+  const bool shape = max_thickness > 0.0 || min_points > 0;
+  if (!shape && min_facing <= 0.0) return all;
   std::vector<bool> allowed(scene.size(), true);
   bool any = false;
   for (std::size_t k = 0; k < scene.size(); ++k) {
     const core::Segment& s = scene.segmentation.segments[k];
-    if (min_facing > 0.0) {
-      // The camera at the origin: its ray to the centroid against the normal.
-      const double ray = s.centroid.norm(), normal = s.normal.norm();
-      if (ray > 0.0 && normal > 0.0 &&
-          std::abs(static_cast<double>(s.centroid.dot(s.normal))) < min_facing * ray * normal) {
-        allowed[k] = false;
-      }
-    }
-    if (max_thickness <= 0.0 && min_points == 0) {
-      any = any || allowed[k];
-      continue;
-    }
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
-    std::size_t n = 0;
-    for (std::uint32_t i : s.point_indices) {
-      if (i >= cloud.size() || !cloud.points[i].valid()) continue;
-      const Eigen::Vector3d p(cloud.points[i].x, cloud.points[i].y, cloud.points[i].z);
-      mean += p;
-      second += p * p.transpose();
-      ++n;
-    }
-    if (n < min_points) allowed[k] = false;
-    if (max_thickness > 0.0 && n >= 3) {
-      mean /= static_cast<double>(n);
-      const Eigen::Matrix3d covariance = second / static_cast<double>(n) - mean * mean.transpose();
-      const double smallest =
-          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance, Eigen::EigenvaluesOnly).eigenvalues()[0];
-      allowed[k] = allowed[k] && std::sqrt(std::max(smallest, 0.0)) <= max_thickness;
-    }
+    allowed[k] = !(min_facing > 0.0 && seen_edge_on(s, min_facing)) &&
+                 (!shape || has_surface(s, scene.observation.cloud, max_thickness, min_points));
     any = any || allowed[k];
   }
   return any ? allowed : all;
