@@ -208,17 +208,19 @@ int main(int argc, char** argv) {
   std::vector<double> rates;
   std::vector<std::uint32_t> all, first_scene, first_scene_maps, steady, new_scene, same_scene, scene_frames;
   std::size_t scenes = 0, scene_bytes = 0, skipped = 0;
+  auto append = [](std::vector<std::uint32_t>& to, const std::vector<std::uint32_t>& from) {
+    to.insert(to.end(), from.begin(), from.end());
+  };
   for (const auto& c : clients) {
     rates.push_back(c->last > c->first && c->first >= 0 ? c->maps / (c->last - c->first) : 0.0);
-    all.insert(all.end(), c->latencies.begin(), c->latencies.end());
-    first_scene.insert(first_scene.end(), c->first_scene_latencies.begin(), c->first_scene_latencies.end());
-    first_scene_maps.insert(first_scene_maps.end(), c->first_scene_map_latencies.begin(),
-                            c->first_scene_map_latencies.end());
-    new_scene.insert(new_scene.end(), c->new_scene_latencies.begin(), c->new_scene_latencies.end());
-    steady.insert(steady.end(), c->new_scene_latencies.begin(), c->new_scene_latencies.end());
-    steady.insert(steady.end(), c->same_scene_latencies.begin(), c->same_scene_latencies.end());
-    same_scene.insert(same_scene.end(), c->same_scene_latencies.begin(), c->same_scene_latencies.end());
-    scene_frames.insert(scene_frames.end(), c->scene_latencies.begin(), c->scene_latencies.end());
+    append(all, c->latencies);
+    append(first_scene, c->first_scene_latencies);
+    append(first_scene_maps, c->first_scene_map_latencies);
+    append(new_scene, c->new_scene_latencies);
+    append(same_scene, c->same_scene_latencies);
+    append(steady, c->new_scene_latencies);
+    append(steady, c->same_scene_latencies);
+    append(scene_frames, c->scene_latencies);
     scenes += c->scenes;
     scene_bytes += c->scene_bytes;
     skipped += c->skipped;
