@@ -47,6 +47,11 @@ struct Outcome {
   Arm arm = Arm::automatic;
   /// Gripper opening in metres after the primitive's grasp (lift), if any.
   std::optional<double> gripper_opening;
+  /// How far the end effector stayed short of where the primitive's motion
+  /// was to take it, metres, as the arm's joints read it (lift: below its
+  /// lift height, when the arm stalled under what it held); absent when the
+  /// robot did not measure it.
+  std::optional<double> shortfall;
   /// Duration of the execution, seconds (robot clock).
   double duration = 0.0;
 };

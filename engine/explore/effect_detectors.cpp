@@ -14,7 +14,8 @@ namespace {
 
 perception::GripperOptions gripper_from_json(const nlohmann::json& json) {
   perception::GripperOptions options;
-  core::read_options(json, "gripper detector", {{"closed_opening", &options.closed_opening}});
+  core::read_options(json, "gripper detector",
+                     {{"closed_opening", &options.closed_opening}, {"max_shortfall", &options.max_shortfall}});
   options.validate();
   return options;
 }
@@ -39,7 +40,8 @@ std::string percent(float v) {
 nlohmann::json to_json(const DetectorOptions& options) {
   return {{"change", perception::to_json(options.change)},
           {"screen", perception::to_json(options.screen)},
-          {"gripper", {{"closed_opening", core::as_written(options.gripper.closed_opening)}}}};
+          {"gripper", {{"closed_opening", core::as_written(options.gripper.closed_opening)},
+                       {"max_shortfall", core::as_written(options.gripper.max_shortfall)}}}};
 }
 
 DetectorOptions detectors_from_json(const nlohmann::json& json) {
@@ -144,7 +146,7 @@ Detection GripperEffectDetector::detect(const EffectEvidence& e) {
   const std::optional<double> opening =
       e.outcome.gripper_opening ? e.outcome.gripper_opening : e.after.gripper_opening;
   if (!opening) return Detection::undecided("the robot reported no gripper opening");
-  return Detection::of(perception::lifted(*opening, options_));
+  return Detection::of(perception::lifted(*opening, e.outcome.shortfall, options_));
 }
 
 std::unique_ptr<EffectDetector> make_detector(DetectorKind kind, const DetectorOptions& options,

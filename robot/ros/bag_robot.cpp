@@ -233,6 +233,7 @@ core::Outcome BagRobot::execute(const core::Action& action) {
     outcome.arm = core::Arm::automatic;
   }
   if (std::isfinite(r.gripper_opening)) outcome.gripper_opening = r.gripper_opening;
+  if (std::isfinite(r.shortfall) && r.shortfall >= 0.0) outcome.shortfall = r.shortfall;
   outcome.duration = r.duration;
   return outcome;
 }

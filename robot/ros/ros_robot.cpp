@@ -330,6 +330,7 @@ core::Outcome RosRobot::execute(const core::Action& action) {
         outcome.reason = "the action server named an unknown arm \"" + result->arm + "\"";
       }
       if (std::isfinite(result->gripper_opening)) outcome.gripper_opening = result->gripper_opening;
+      if (std::isfinite(result->shortfall) && result->shortfall >= 0.0) outcome.shortfall = result->shortfall;
       outcome.duration = result->duration;
     } else {
       outcome.status = core::OutcomeStatus::failed;

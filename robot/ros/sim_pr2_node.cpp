@@ -130,6 +130,7 @@ affmap_msgs::PrimitiveResult failed(const std::string& reason) {
   r.reason = reason;
   r.arm = "automatic";
   r.gripper_opening = NAN;
+  r.shortfall = NAN;
   return r;
 }
 
@@ -182,6 +183,7 @@ void serve_goal(Sim& sim, Server& server, const robot::ros::RosOptions& ros_opti
       result.reason = outcome.reason;
       result.arm = std::string(core::to_string(outcome.arm));
       result.gripper_opening = outcome.gripper_opening ? *outcome.gripper_opening : NAN;
+      result.shortfall = outcome.shortfall ? *outcome.shortfall : NAN;
       result.duration = outcome.duration;
     } catch (const Error& e) {
       error = e.what();

@@ -24,8 +24,8 @@ constexpr float kPinnedMargin = 0.006f;
 /// An object none of whose box corners moved this far did not move (soft
 /// contacts let resting objects tremble by a fraction of a millimetre). Metres.
 constexpr double kStill = 1e-3;
-/// A lift whose gripper stayed this far below its lift height failed (the
-/// arm could not raise what it held). Metres.
+/// A lift whose gripper stayed this far below its lift height did not lift
+/// what it held (the gripper detector's default `max_shortfall`). Metres.
 constexpr double kStalledBelow = 0.02;
 /// Fingers open less than this at the top hold nothing (the gripper
 /// detector's default `closed_opening`). Metres.
@@ -262,6 +262,10 @@ std::string to_string(core::Primitive primitive, const Effect& effect) {
   if (!o.reason.empty()) text += " (" + o.reason + ")";
   if (o.gripper_opening) {
     std::snprintf(buffer, sizeof buffer, "; gripper opening %.3f m", *o.gripper_opening);
+    text += buffer;
+  }
+  if (o.shortfall && *o.shortfall > kStalledBelow) {
+    std::snprintf(buffer, sizeof buffer, "; stalled %.0f cm short", 100.0 * *o.shortfall);
     text += buffer;
   }
   text += effect.contact.empty() ? "; touched nothing" : "; touched " + effect.contact;
@@ -550,13 +554,9 @@ Effect Physics::lift(World& world, const Scene& scene, const Eigen::Vector3f& ta
   const auto watch = first_contact(world, Effector::gripper, scene, effect.contact);
   const Raise raise = grasp_and_raise(world, scene, options_, grasp, false, watch);
   effect.outcome.gripper_opening = raise.opening;
-  if (raise.short_by > kStalledBelow) {
-    effect.outcome.status = core::OutcomeStatus::failed;
-    char text[96];
-    std::snprintf(text, sizeof text, "it stalled %.0f cm below its lift height", 100.0 * raise.short_by);
-    effect.outcome.reason = "the arm could not rise" +
-                            (effect.contact.empty() ? std::string() : " with \"" + effect.contact + "\"") + ": " + text;
-  }
+  // The arm's joints say how high the hand got: a lift that stalled under
+  // its load ran to its end, and what it held did not rise.
+  effect.outcome.shortfall = std::max(0.0, raise.short_by);
   // Put it back down where it was taken, and let go.
   Follower arm_motion(world, Effector::gripper, options_.arm_speed, grasp.yaw);
   const Eigen::Vector3d now = world.position(Effector::gripper);

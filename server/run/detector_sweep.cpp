@@ -182,7 +182,7 @@ std::string sweep_table(const SweepResult& result) {
 
 void write_sweep_csv(const std::string& path, const SweepResult& result) {
   std::ofstream out(path, std::ios::binary);
-  out << "segment,object,truth,truth_at_target,detected,undecided,outcome,reason,outcome_arm,gripper_opening,"
+  out << "segment,object,truth,truth_at_target,detected,undecided,outcome,reason,outcome_arm,gripper_opening,shortfall,"
          "target_x,target_y,target_z,normal_x,normal_y,normal_z,moved\n";
   for (const SweepRow& row : result.rows) {
     std::string moved;
@@ -197,6 +197,7 @@ void write_sweep_csv(const std::string& path, const SweepResult& result) {
         << core::to_string(row.outcome.status) << ',' << csv_field(row.outcome.reason) << ','
         << core::to_string(row.outcome.arm) << ','
         << (row.outcome.gripper_opening ? core::exact_text(*row.outcome.gripper_opening) : std::string()) << ','
+        << (row.outcome.shortfall ? core::exact_text(*row.outcome.shortfall) : std::string()) << ','
         << xyz(row.target) << ',' << xyz(row.normal) << ',' << csv_field(moved) << '\n';
   }
   if (!out.flush()) throw Error(path + ": cannot write the sweep's rows");

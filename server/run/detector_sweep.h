@@ -83,7 +83,7 @@ SweepResult sweep_detector(const engine::explore::ExperimentConfig& config, std:
 std::string sweep_table(const SweepResult& result);
 
 /// One row per action (segment, object, truth, truth_at_target, detected,
-/// undecided, outcome, reason, outcome_arm, gripper_opening, target, normal,
+/// undecided, outcome, reason, outcome_arm, gripper_opening, shortfall, target, normal,
 /// moved: "name:centimetres" separated by spaces).
 /// @throw affmap::Error naming the file when it cannot be written
 void write_sweep_csv(const std::string& path, const SweepResult& result);

@@ -31,6 +31,7 @@ void add_row_keys(json& out, const IterationReport& report) {
   out["choice_probability"] = i.choice_probability;
   out["unreachable_before"] = report.unreachable_before;
   out["target_object"] = report.target_object;
+  if (i.outcome.shortfall) out["shortfall"] = *i.outcome.shortfall;
 }
 
 void read_row_keys(const json& d, SampleRow& row) {
@@ -46,6 +47,7 @@ void read_row_keys(const json& d, SampleRow& row) {
   if (d.contains("target_object") && d["target_object"].is_string()) {
     row.target_object = d["target_object"].get<std::string>();
   }
+  if (d.contains("shortfall") && d["shortfall"].is_number()) row.outcome.shortfall = d["shortfall"].get<double>();
 }
 
 template <typename T>
@@ -150,7 +152,7 @@ std::string samples_csv_header(std::size_t dimension) {
   std::string out =
       "iteration,label,source,corrected,bootstrap,truth,choice_probability,unreachable_before,target_object,"
       "segment,primitive,arm,target_x,target_y,target_z,normal_x,normal_y,normal_z,outcome,reason,outcome_arm,"
-      "gripper_opening,duration";
+      "gripper_opening,shortfall,duration";
   for (std::size_t d = 0; d < dimension; ++d) out += ",f" + std::to_string(d);
   return out + "\n";
 }
@@ -180,6 +182,7 @@ std::string samples_csv_line(const SampleRow& row, std::size_t dimension) {
   add(csv_field(o.reason));
   add(std::string(core::to_string(o.arm)));
   add(optional_text(o.gripper_opening));
+  add(optional_text(o.shortfall));
   add(core::exact_text(o.duration));
   for (std::size_t d = 0; d < dimension; ++d) {
     const bool has = row.sample && static_cast<std::size_t>(row.sample->feature.size()) > d;
@@ -209,6 +212,7 @@ nlohmann::json sample_json(const SampleRow& row, bool with_feature) {
               {"reason", o.reason},
               {"outcome_arm", std::string(core::to_string(o.arm))},
               {"gripper_opening", o.gripper_opening ? json(*o.gripper_opening) : json()},
+              {"shortfall", o.shortfall ? json(*o.shortfall) : json()},
               {"duration", o.duration}};
   if (row.id) out["id"] = *row.id;
   if (!row.created_at.empty()) out["created_at"] = row.created_at;

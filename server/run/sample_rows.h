@@ -14,7 +14,8 @@
 ///   unreachable_before (targets found unreachable first), target_object
 ///   (simulator: the object the target lay on), segment, primitive, arm,
 ///   target_x/y/z, normal_x/y/z, outcome (executed, unreachable, failed),
-///   reason, outcome_arm, gripper_opening, duration, then f0 … f{n-1}, the
+///   reason, outcome_arm, gripper_opening, shortfall (lift: how far below its
+///   lift height the arm stalled, metres), duration, then f0 … f{n-1}, the
 ///   sample's feature. Numbers are written with the fewest digits that read
 ///   back exactly.
 ///

@@ -228,6 +228,22 @@ TEST(GripperEffectDetector, AnOpenGripperHoldsSomething) {
   EXPECT_EQ(run_detector(detector, before, target, after, outcome).kind, Detection::Kind::undecided);
 }
 
+TEST(GripperEffectDetector, AnArmThatStalledUnderItsLoadLiftedNothing) {
+  GripperEffectDetector detector({});
+  const Scene before;
+  const core::Segment target;
+  const core::Observation after;
+  core::Outcome outcome;
+  outcome.gripper_opening = 0.03;
+  outcome.shortfall = 0.07;  // the fingers hold it, the arm stopped 7 cm below its height
+  EXPECT_EQ(run_detector(detector, before, target, after, outcome).label, core::Label::no_effect);
+  outcome.shortfall = 0.004;
+  EXPECT_EQ(run_detector(detector, before, target, after, outcome).label, core::Label::effect);
+  GripperEffectDetector lenient(detectors_from_json({{"gripper", {{"max_shortfall", 0.1}}}}).gripper);
+  outcome.shortfall = 0.07;
+  EXPECT_EQ(run_detector(lenient, before, target, after, outcome).label, core::Label::effect);
+}
+
 TEST(DetectorOptions, ParseAndNameErrors) {
   DetectorOptions o = detectors_from_json(nlohmann::json::parse(
       R"({"change": {"resolution": 0.02, "distance": 0.02}, "gripper": {"closed_opening": 0.01}})"));
@@ -239,7 +255,7 @@ TEST(DetectorOptions, ParseAndNameErrors) {
     detectors_from_json({{"gripper", {{"closed", 1}}}});
     FAIL();
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "detectors.gripper: unknown gripper detector option \"closed\" (expected closed_opening)");
+    EXPECT_STREQ(e.what(), "detectors.gripper: unknown gripper detector option \"closed\" (expected closed_opening, max_shortfall)");
   }
   try {
     detectors_from_json({{"gripper", {{"closed_opening", "wide"}}}});

@@ -117,5 +117,28 @@ TEST(GripperDetector, OpeningAboveTheThresholdMeansLifted) {
             "gripper detector option closed_opening must be in (0, 0.2] m, got 0");
 }
 
+TEST(GripperDetector, ALiftThatStalledBelowItsHeightLiftedNothing) {
+  // The fingers hold something, and the arm rose as far as it was to.
+  EXPECT_TRUE(lifted(0.03, 0.0));
+  EXPECT_TRUE(lifted(0.03, 0.02));
+  // It stalled under what it held: too heavy, or fixed.
+  EXPECT_FALSE(lifted(0.03, 0.021));
+  EXPECT_FALSE(lifted(0.03, 0.07));
+  // Not measured: the opening alone decides.
+  EXPECT_TRUE(lifted(0.03, std::nullopt));
+  // Shut fingers hold nothing however high the arm rose.
+  EXPECT_FALSE(lifted(0.002, 0.0));
+  GripperOptions o;
+  o.max_shortfall = 0.08;
+  EXPECT_TRUE(lifted(0.03, 0.07, o));
+  EXPECT_EQ(message_of([] { lifted(0.03, -0.01); }),
+            "lift shortfall must be a finite non-negative number of metres, got -0.01");
+  EXPECT_EQ(message_of([] { lifted(0.03, std::nan("")); }),
+            "lift shortfall must be a finite non-negative number of metres, got nan");
+  o.max_shortfall = 0;
+  EXPECT_EQ(message_of([&] { lifted(0.03, 0.0, o); }),
+            "gripper detector option max_shortfall must be in (0, 0.5] m, got 0");
+}
+
 }  // namespace
 }  // namespace affmap::engine::perception

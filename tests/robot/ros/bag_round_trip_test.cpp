@@ -44,6 +44,7 @@ TEST_F(BagRoundTrip, PrimitiveGoalResultFeedbackAndActionGoal) {
   result.reason = "right arm: waypoint 2 is 0.93 m from the shoulder";
   result.arm = "automatic";
   result.gripper_opening = NAN;
+  result.shortfall = 0.065;
   result.duration = 0.25;
   affmap_msgs::PrimitiveFeedback feedback;
   feedback.phase = "approach";
@@ -74,6 +75,7 @@ TEST_F(BagRoundTrip, PrimitiveGoalResultFeedbackAndActionGoal) {
       EXPECT_EQ(back->status, affmap_msgs::PrimitiveResult::UNREACHABLE);
       EXPECT_EQ(back->reason, result.reason);
       EXPECT_TRUE(std::isnan(back->gripper_opening));
+      EXPECT_DOUBLE_EQ(back->shortfall, 0.065);
       EXPECT_DOUBLE_EQ(back->duration, 0.25);
     } else if (m.getTopic() == "/feedback") {
       const auto back = m.instantiate<affmap_msgs::PrimitiveFeedback>();

@@ -231,7 +231,7 @@ TEST(DetectorAgreement, GripperDetectorAgreesWithLiftabilityOnALiftSweep) {
     const bool truth = 2 * votes > target.point_indices.size();
     const core::Outcome outcome = robot.execute(camera_action(Primitive::lift, xyz(p), *normal));
     if (outcome.status != core::OutcomeStatus::executed) continue;
-    tally.add(perception::lifted(*robot.observe().gripper_opening), truth);
+    tally.add(perception::lifted(*robot.observe().gripper_opening, outcome.shortfall), truth);
   }
   std::printf("gripper detector vs ground truth: %d / %d lifts agree, %d on liftable objects\n", tally.agree,
               tally.total, tally.positives);

@@ -243,12 +243,20 @@ TEST(Physics, AHeavyObjectStallsThePushAndTheLiftWhereALightOneGoes) {
   }
   const core::Outcome heavy = robot.execute(
       action_at(robot, Primitive::lift, position(robot, "block") + Eigen::Vector3f(0, 0, 0.08f), Eigen::Vector3f::UnitZ()));
-  EXPECT_EQ(heavy.status, core::OutcomeStatus::failed);
-  EXPECT_NE(heavy.reason.find("the arm could not rise with \"block\""), std::string::npos) << heavy.reason;
+  // The lift under the heavy block runs to its end and says how far below
+  // its lift height the hand stalled: the fingers hold the block, which
+  // did not rise.
+  EXPECT_EQ(heavy.status, core::OutcomeStatus::executed) << heavy.reason;
+  EXPECT_GT(heavy.gripper_opening.value_or(0.0), kLiftedThreshold);
+  ASSERT_TRUE(heavy.shortfall);
+  EXPECT_GT(*heavy.shortfall, 0.02);
+  EXPECT_NE(to_string(Primitive::lift, robot.last_effect()).find("stalled"), std::string::npos);
   const core::Outcome light = robot.execute(
       action_at(robot, Primitive::lift, position(robot, "cube") + Eigen::Vector3f(0, 0, 0.08f), Eigen::Vector3f::UnitZ()));
   EXPECT_EQ(light.status, core::OutcomeStatus::executed) << light.reason;
   EXPECT_GT(light.gripper_opening.value_or(0.0), kLiftedThreshold);
+  ASSERT_TRUE(light.shortfall);
+  EXPECT_LE(*light.shortfall, 0.02);
 }
 
 TEST(Physics, FarTargetsAreUnreachableAndChangeNothing) {

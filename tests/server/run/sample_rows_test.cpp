@@ -28,6 +28,7 @@ IterationReport report(bool learnt) {
     s.label = core::Label::effect;
     i.sample = s;
     i.outcome.gripper_opening = 0.031;
+    i.outcome.shortfall = 0.067;
   } else {
     i.outcome.status = core::OutcomeStatus::unreachable;
     i.outcome.reason = "no plan, the arm \"left\" out";
@@ -45,13 +46,15 @@ TEST(SampleRows, AStoredSampleGivesBackTheRowItWasWrittenAs) {
   stored.iteration = 7;
   stored.record = db::SampleRecord{*r.interaction.sample, r.interaction.action, r.interaction.outcome,
                                    stored_details(r)};
+  // The store's columns hold no shortfall: it comes back from the details.
+  stored.record.outcome.shortfall.reset();
   EXPECT_EQ(samples_csv_line(sample_row(stored, false), 4), samples_csv_line(sample_row(r), 4));
   const std::string line = samples_csv_line(sample_row(r), 4);
   EXPECT_EQ(line,
             "7,1,detector,0,1,1,0.0123,2,\"red box, small\",42,push,automatic,0.1,-0.25,0.93,0,-1,0,executed,,"
-            "right,0.031,5.25,0.01,0.01,0.01,0.01\n");
+            "right,0.031,0.067,5.25,0.01,0.01,0.01,0.01\n");
   const std::string header = samples_csv_header(4);
-  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 23 + 4 - 1);  // 27 columns, as the line
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 24 + 4 - 1);  // 28 columns, as the line
   // Corrected: the stored label is already the operator's.
   EXPECT_EQ(samples_csv_line(sample_row(stored, true), 4).substr(0, 14), "7,1,detector,1");
 }
@@ -65,7 +68,7 @@ TEST(SampleRows, AnIterationWithoutASampleComesBackFromItsEvent) {
   EXPECT_EQ(samples_csv_line(*row, 3), samples_csv_line(sample_row(r), 3));
   EXPECT_EQ(samples_csv_line(*row, 3),
             "7,,,0,1,1,0.0123,2,\"red box, small\",42,push,automatic,0.1,-0.25,0.93,0,-1,0,unreachable,"
-            "\"no plan, the arm \"\"left\"\" out\",right,,5.25,,,\n");
+            "\"no plan, the arm \"\"left\"\" out\",right,,,5.25,,,\n");
   // Other events are not rows; an old store's not_learnt event (outcome,
   // reason and segment only) still is one.
   event.event.kind = "status";
@@ -83,10 +86,11 @@ TEST(SampleRows, TheJsonHasTheColumnsNames) {
   const nlohmann::json j = sample_json(sample_row(r), true);
   for (const char* key : {"iteration", "label", "source", "corrected", "bootstrap", "truth", "choice_probability",
                           "unreachable_before", "target_object", "segment", "primitive", "arm", "target", "normal",
-                          "outcome", "reason", "outcome_arm", "gripper_opening", "duration", "feature"}) {
+                          "outcome", "reason", "outcome_arm", "gripper_opening", "shortfall", "duration", "feature"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["label"], "effect");
+  EXPECT_EQ(j["shortfall"], 0.067);
   EXPECT_EQ(j["target"].dump(), "[0.1,-0.25,0.93]");
   EXPECT_EQ(j["feature"].dump(), "[0.01,0.01,0.01,0.01]");
   EXPECT_FALSE(sample_json(sample_row(r), false).contains("feature"));
