@@ -89,16 +89,17 @@ TEST_F(RunsCommand, CsvExportIsExact) {
   const auto stored = store_->samples(id_);
   ASSERT_EQ(samples.size(), stored.size() + 1);
   const auto header = split(samples[0]);
-  ASSERT_EQ(header.size(), 23u + 48u);
+  ASSERT_EQ(header.size(), 24u + 48u);
   EXPECT_EQ(header[1], "label");
-  EXPECT_EQ(header[23], "f0");
+  EXPECT_EQ(header[22], "shortfall");
+  EXPECT_EQ(header[24], "f0");
   for (std::size_t i = 0; i < stored.size(); ++i) {
     const auto cells = split(samples[i + 1]);
     ASSERT_EQ(cells.size(), header.size());
     EXPECT_EQ(cells[0], std::to_string(stored[i].iteration));
     EXPECT_EQ(cells[1], std::to_string(core::to_int(stored[i].record.sample.label)));
     for (int d = 0; d < 48; ++d) {
-      const float back = std::strtof(cells[23 + static_cast<std::size_t>(d)].c_str(), nullptr);
+      const float back = std::strtof(cells[24 + static_cast<std::size_t>(d)].c_str(), nullptr);
       ASSERT_EQ(std::memcmp(&back, &stored[i].record.sample.feature[d], 4), 0) << i << " " << d;
     }
   }
