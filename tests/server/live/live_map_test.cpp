@@ -146,6 +146,11 @@ TEST(LiveMap, ScoresTheNewestViewWithTheRunsClassifierWhileTheRunWaits) {
   EXPECT_EQ(frames[0].relevance, explorer->relevance());
   EXPECT_EQ(frames[0].choice, explorer->choice_distribution());
   EXPECT_FALSE(frames[0].target);
+  // The sink has the frame a moment before the live map counts it.
+  for (auto deadline = std::chrono::steady_clock::now() + 5s;
+       live.stats().published == 0 && std::chrono::steady_clock::now() < deadline;) {
+    std::this_thread::sleep_for(10ms);
+  }
   EXPECT_EQ(live.stats().published, 1u);
 }
 
