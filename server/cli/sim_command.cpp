@@ -6,6 +6,8 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 
@@ -16,7 +18,9 @@
 #include "robot/sim/scene_generator.h"
 #include "robot/sim/scene_json.h"
 #include "robot/sim/sim_robot.h"
+#include "db/store.h"
 #include "server/run/detector_sweep.h"
+#include "server/run/run_builder.h"
 
 namespace affmap::server::cli {
 namespace {
@@ -40,7 +44,8 @@ struct CheckArgs {
 };
 
 struct SweepArgs {
-  std::string config, csv;
+  std::string config, csv, db;
+  std::int64_t run = 0;
   std::vector<std::string> objects;
   int per_object = 0;
 };
@@ -113,9 +118,39 @@ void act(const SimArgs& sim, const ActArgs& args) {
   if (!args.out.empty()) engine::perception::save_cloud(args.out, after.cloud);
 }
 
+/// The preset and the state a sweep from stored run `id` starts from: the
+/// run's own config and its simulator after its last iteration.
+std::pair<engine::explore::ExperimentConfig, nlohmann::json> stored_start(const std::string& db_path,
+                                                                        std::int64_t id) {
+  const auto store = db::Store::open_reader(db_path);
+  const db::RunInfo info = store->run(id);
+  const StoredRunConfig stored = parse_stored_run_config(info.config, id);
+  if (stored.robot.kind != RobotChoice::Kind::sim) {
+    throw Error("--run " + std::to_string(id) + " ran on " + to_string(stored.robot) +
+                ": the sweep needs the simulator's state (its truth)");
+  }
+  const db::ResumeState resume = store->load_resume(id);
+  if (!resume.state.is_object() || !resume.state.contains("robot")) {
+    throw Error("--run " + std::to_string(id) + " has no iteration stored yet: sweep its preset with --config");
+  }
+  return {stored.config, resume.state.at("robot")};
+}
+
 void sweep(const SimArgs& sim, bool scene_given, bool seed_given, const SweepArgs& args) {
-  const engine::explore::ExperimentConfig config = engine::explore::load_experiment(args.config);
+  if (args.config.empty() == (args.run == 0)) {
+    throw Error("sim sweep takes --config PRESET or --db STORE --run ID (a stored run's state), one of them");
+  }
+  if ((args.run == 0) != args.db.empty()) throw Error("--db and --run go together");
   SweepOptions options;
+  engine::explore::ExperimentConfig config;
+  if (args.run != 0) {
+    // The run's scene and seed are in its state: another would not match it.
+    if (scene_given) throw Error("--scene: a stored run is swept on its own scene");
+    if (seed_given) throw Error("--seed: a stored run is swept with its own seed");
+    std::tie(config, options.start_state) = stored_start(args.db, args.run);
+  } else {
+    config = engine::explore::load_experiment(args.config);
+  }
   if (scene_given) options.scene = sim.scene;
   options.objects = args.objects;
   options.per_object = args.per_object;
@@ -242,10 +277,13 @@ void add_sim_command(CLI::App& app) {
       "sweep",
       "Check a run's effect detector against the simulator's ground truth: the preset's primitive at every "
       "supervoxel of the first frame, each from the same state, labelled by the preset's detector; prints the "
-      "agreement per object (the scene: --scene, else the preset's robot.sim.scene)");
+      "agreement per object (the scene: --scene, else the preset's robot.sim.scene; or, with --db and --run, "
+      "a stored run's scene as its last iteration left it, with its preset)");
   w->add_option("--config", sweep_args->config, "experiment preset (configs/experiments/*.json)")
-      ->required()
       ->check(CLI::ExistingFile);
+  w->add_option("--db", sweep_args->db, "the store of --run (affmap run --db)")->check(CLI::ExistingFile);
+  w->add_option("--run", sweep_args->run, "sweep from this stored sim run's state after its last iteration")
+      ->check(CLI::PositiveNumber);
   w->add_option("--objects", sweep_args->objects, "only the supervoxels on these objects (names, comma-separated)")
       ->delimiter(',');
   w->add_option("--per-object", sweep_args->per_object, "at most this many supervoxels per object (0: all)")

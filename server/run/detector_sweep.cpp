@@ -105,6 +105,10 @@ SweepResult sweep_detector(const engine::explore::ExperimentConfig& config, std:
   SweepResult result;
   result.affordance = c.affordance.name;
   result.scene = built.description.value("scene", "");
+  if (!options.start_state.is_null()) {
+    sim->restore_state(options.start_state);
+    result.from_state = true;
+  }
   core::Observation first = sim->observe();
   const PointObjects objects = built.objects(first.cloud);
   core::Cloud labelled = first.cloud;
@@ -163,8 +167,8 @@ std::string sweep_table(const SweepResult& result) {
     all.add(row);
   }
   std::string out = result.affordance + " on " + result.scene + ": " + std::to_string(result.rows.size()) +
-                    " of the first frame's " + std::to_string(result.supervoxels) +
-                    " supervoxels, each from the same state\n";
+                    (result.from_state ? " of the stored state's first frame's " : " of the first frame's ") +
+                    std::to_string(result.supervoxels) + " supervoxels, each from the same state\n";
   char header[256];
   std::snprintf(header, sizeof header, "%-22s %5s %8s %7s %6s %8s %6s %9s %7s %9s %10s\n", "object", "tried",
                 "executed", "decided", "truth", "detected", "agree", "agreement", "missed", "false_hit",

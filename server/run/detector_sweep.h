@@ -2,7 +2,8 @@
 /// @file
 /// How a run's effect detector agrees with the simulator's ground truth on
 /// one scene (`affmap sim sweep`): the run's primitive applied at every
-/// supervoxel of the first frame, each time from that same state, the
+/// supervoxel of the first frame (of the scene as it loads, or as a stored
+/// run left it), each time from that same state, the
 /// outcome labelled by the run's own detector from the observations, and
 /// the label set beside the supervoxel's truth as the metrics count it (more
 /// than half of its points afford it). A researcher checks this on a scene
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "engine/core/action.h"
 #include "engine/explore/experiment_config.h"
@@ -35,6 +37,10 @@ struct SweepOptions {
   /// At most this many supervoxels per object, spread over its supervoxel
   /// ids (0: all of them).
   int per_object = 0;
+  /// The simulator's state to start from (SimRobot::state(): a stored run's
+  /// robot after its last iteration, to check the detector where a run has
+  /// taken the scene); null: the scene as it loads.
+  nlohmann::json start_state;
 };
 
 /// One action of the sweep.
@@ -61,6 +67,8 @@ struct SweepRow {
 struct SweepResult {
   std::string affordance;
   std::string scene;  ///< the scene file
+  /// The sweep began from SweepOptions::start_state, not the scene as it loads.
+  bool from_state = false;
   std::size_t supervoxels = 0;  ///< in the first frame
   std::vector<SweepRow> rows;
 };

@@ -6,7 +6,7 @@ target_compile_definitions(affmap_server_cli_test PRIVATE AFFMAP_BINARY="$<TARGE
 add_dependencies(affmap_server_cli_test affmap)
 
 affmap_test(affmap_server_run_test
-  SOURCES run/run_test.cpp run/sample_rows_test.cpp
+  SOURCES run/run_test.cpp run/sample_rows_test.cpp run/detector_sweep_test.cpp
   LINKS affmap_server LABELS server)
 
 affmap_test(affmap_server_headless_test

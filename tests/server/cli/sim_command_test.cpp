@@ -111,5 +111,34 @@ TEST(SimCli, SweepSetsTheDetectorBesideTheTruthPerObject) {
       << unknown.err;
 }
 
+TEST(SimCli, SweepStartsFromAStoredRunsLastState) {
+  testing::TempDir dir;
+  const std::string push = std::string(AFFMAP_SOURCE_DIR) + "/configs/experiments/push.json";
+  const Result stored = run(dir, "run --config " + push + " --iterations 2 --db " + dir.file("s.db") + " --out " +
+                                     dir.file("run"));
+  ASSERT_EQ(stored.code, 0) << stored.err;
+  const Result r = run(dir, "sim sweep --db " + dir.file("s.db") + " --run 1 --objects wooden_cube_2 --per-object 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("push on "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" of the stored state's first frame's "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("wooden_cube_2"), std::string::npos) << r.out;
+
+  const Result neither = run(dir, "sim sweep --objects wooden_cube_2");
+  EXPECT_EQ(neither.code, 1);
+  EXPECT_NE(neither.err.find("sim sweep takes --config PRESET or --db STORE --run ID"), std::string::npos)
+      << neither.err;
+  const Result both = run(dir, "sim sweep --config " + push + " --db " + dir.file("s.db") + " --run 1");
+  EXPECT_EQ(both.code, 1);
+  const Result alone = run(dir, "sim sweep --config " + push + " --db " + dir.file("s.db"));
+  EXPECT_EQ(alone.code, 1);
+  EXPECT_NE(alone.err.find("--db and --run go together"), std::string::npos) << alone.err;
+  const Result scene = run(dir, "sim --scene kitchen sweep --db " + dir.file("s.db") + " --run 1");
+  EXPECT_EQ(scene.code, 1);
+  EXPECT_NE(scene.err.find("--scene: a stored run is swept on its own scene"), std::string::npos) << scene.err;
+  const Result missing = run(dir, "sim sweep --db " + dir.file("s.db") + " --run 7");
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find("7"), std::string::npos) << missing.err;
+}
+
 }  // namespace
 }  // namespace affmap
