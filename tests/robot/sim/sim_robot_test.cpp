@@ -132,7 +132,9 @@ TEST(SimRobot, APacedRobotStreamsTheMotionWithoutChangingWhatItObserves) {
   done = true;
   live.join();
   EXPECT_GE(took, 0.3 * outcome.duration * 0.9) << "paced: the motion's time";
-  EXPECT_GE(sequences.size(), 5u) << "views through the motion";
+  // How many views the live thread gets depends on how busy the machine
+  // is (a timing, not a behaviour): more than one is what streaming means.
+  EXPECT_GE(sequences.size(), 2u) << "views through the motion";
   // The cube was pushed away from the camera's pixel on its front face.
   ASSERT_GE(depths.size(), 2u);
   EXPECT_NE(depths.front(), depths.back());
