@@ -293,6 +293,10 @@ int run(const NodeArgs& args) {
     std::ifstream in(args.sim_options);
     if (!in) throw Error("cannot open --sim-options " + args.sim_options);
     sim_options = robot::sim::sim_options_from_json(nlohmann::json::parse(in));
+    if (sim_options.truth_at != robot::sim::TruthAt::points) {
+      throw Error("--sim-options: truth_at \"targets\" needs the run's supervoxels, which the node does not "
+                  "have; its truth topic carries the per-point truth (truth_at \"points\")");
+    }
   }
   sim_options.seed = args.seed;
   if (args.pacing >= 0.0) sim_options.pacing = args.pacing;

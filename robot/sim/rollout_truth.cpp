@@ -39,6 +39,13 @@ constexpr int kPushCellsPerAxis = 32;
 /// closes across (no cell of a wider object lies this far away).
 constexpr int kNarrowTop = std::numeric_limits<int>::min();
 constexpr int kNarrowSide = std::numeric_limits<int>::min() + 1;
+/// The second member of a lift_at() question's key.
+constexpr int kLiftTarget = std::numeric_limits<int>::min() + 2;
+/// push_at() keys add this to the top-face flag (0 or 1 for grouped pushes).
+constexpr int kPushTarget = 2;
+/// A target cell is counted from the object's box, at most this many along
+/// each axis (1.28 m at 2 cm: a farther cell shares the last one's).
+constexpr int kTargetCellsPerAxis = 64;
 /// A rollout about an object simulates it and the movable objects within this
 /// of it (and what touches those): what its push's approach and first
 /// centimetres, or its lift's fingers, can meet. Metres.
@@ -105,6 +112,17 @@ int push_cell(const SceneObject& object, const Eigen::Vector3f& world) {
   return c.x() + kPushCellsPerAxis * (c.y() + kPushCellsPerAxis * c.z());
 }
 
+/// Which target cell of an object a target lies in, one int (push_at, lift_at).
+int target_cell(const SceneObject& object, const Eigen::Vector3f& world) {
+  const Eigen::Vector3i c = ((world - object.world_box().min()) / RolloutTruth::kTargetCell)
+                                .array()
+                                .floor()
+                                .cast<int>()
+                                .cwiseMax(0)
+                                .cwiseMin(kTargetCellsPerAxis - 1);
+  return c.x() + kTargetCellsPerAxis * (c.y() + kTargetCellsPerAxis * c.z());
+}
+
 /// The member of a group nearest to the group's mean (where its rollout aims).
 std::size_t nearest_to_mean(const Group& g, const std::vector<SurfacePoint>& points) {
   const Eigen::Vector3f mean = g.sum / static_cast<float>(g.members.size());
@@ -115,6 +133,18 @@ std::size_t nearest_to_mean(const Group& g, const std::vector<SurfacePoint>& poi
     if (d < best) best = d, nearest = i;
   }
   return nearest;
+}
+
+/// Sets the truth of every member of the groups whose answer is yes: the
+/// stale answer waiting for its turn, else the one known.
+void mark(const std::map<std::tuple<int, int, int, int>, Group>& groups,
+          const std::map<std::tuple<int, int, int, int>, bool>& waiting,
+          const std::map<std::tuple<int, int, int, int>, bool>& known, std::vector<std::uint8_t>& truth) {
+  for (const auto& [key, g] : groups) {
+    const auto old = waiting.find(key);
+    if (!(old != waiting.end() ? old->second : known.at(key))) continue;
+    for (const std::size_t i : g.members) truth[i] = 1;
+  }
 }
 
 /// Moved enough to change what a primitive does near it: a box corner went
@@ -381,12 +411,70 @@ std::vector<std::uint8_t> RolloutTruth::lift(const World& world, const Scene& sc
     tasks.push_back({static_cast<std::size_t>(std::get<0>(key)), true,
                      [this, at, &scene](const Fresh& fresh) { return physics_.lift_holds(fresh(), scene, at); }});
   }
-  const std::map<Key, bool> waiting = ask(world, scene, std::move(asked), std::move(tasks), lift_, stale_lift_);
-  for (const auto& [key, g] : groups) {
-    const auto old = waiting.find(key);
-    if (!(old != waiting.end() ? old->second : lift_.at(key))) continue;
-    for (const std::size_t i : g.members) truth[i] = 1;
+  mark(groups, ask(world, scene, std::move(asked), std::move(tasks), lift_, stale_lift_), lift_, truth);
+  return truth;
+}
+
+std::vector<std::uint8_t> RolloutTruth::push_at(const World& world, const Scene& scene,
+                                                const std::vector<SurfacePoint>& targets,
+                                                const std::vector<Eigen::Vector3f>& normals) {
+  AFFMAP_CHECK(normals.size() == targets.size());
+  std::vector<std::uint8_t> truth(targets.size(), 0);
+  std::map<Key, Group> groups;
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const SurfacePoint& p = targets[i];
+    if (p.object < 0 || scene.objects[static_cast<std::size_t>(p.object)].fixed) continue;
+    const Eigen::Vector3f n = normals[i].norm() > 1e-6f ? Eigen::Vector3f(normals[i].normalized()) : Eigen::Vector3f::UnitZ();
+    const Eigen::Vector2f d = push_stroke_direction(p.world, n);
+    const int bin = static_cast<int>(std::floor(std::atan2(d.y(), d.x()) / kBinRadians));
+    const SceneObject& object = scene.objects[static_cast<std::size_t>(p.object)];
+    Group& g = groups[{p.object, kPushTarget + (push_is_on_top(n) ? 1 : 0), bin, target_cell(object, p.world)}];
+    g.members.push_back(i);
+    g.sum += p.world;
+    g.normal_sum += n;
   }
+  std::vector<Key> asked;
+  std::vector<Task> tasks;
+  for (const auto& [key, g] : groups) {
+    if (push_.count(key) > 0) continue;
+    // The robot's own push: at the target, along the target's normal.
+    const std::size_t at_member = nearest_to_mean(g, targets);
+    const Eigen::Vector3f at = targets[at_member].world;
+    const Eigen::Vector3f normal = normals[at_member].norm() > 1e-6f ? Eigen::Vector3f(normals[at_member].normalized())
+                                                                      : Eigen::Vector3f::UnitZ();
+    const auto object = static_cast<std::size_t>(std::get<0>(key));
+    asked.push_back(key);
+    tasks.push_back({object, false, [this, at, normal, object, &scene](const Fresh& fresh) {
+                       return physics_.push_displacement(fresh(), scene, at, normal, object, kVisibleMove) >=
+                              kVisibleMove;
+                     }});
+  }
+  mark(groups, ask(world, scene, std::move(asked), std::move(tasks), push_, stale_push_), push_, truth);
+  return truth;
+}
+
+std::vector<std::uint8_t> RolloutTruth::lift_at(const World& world, const Scene& scene,
+                                                const std::vector<SurfacePoint>& targets) {
+  std::vector<std::uint8_t> truth(targets.size(), 0);
+  std::map<Key, Group> groups;
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const SurfacePoint& p = targets[i];
+    if (p.object < 0 || scene.objects[static_cast<std::size_t>(p.object)].fixed) continue;
+    const SceneObject& object = scene.objects[static_cast<std::size_t>(p.object)];
+    Group& g = groups[{p.object, kLiftTarget, target_cell(object, p.world), 0}];
+    g.members.push_back(i);
+    g.sum += p.world;
+  }
+  std::vector<Key> asked;
+  std::vector<Task> tasks;
+  for (const auto& [key, g] : groups) {
+    if (lift_.count(key) > 0) continue;
+    const Eigen::Vector3f at = targets[nearest_to_mean(g, targets)].world;
+    asked.push_back(key);
+    tasks.push_back({static_cast<std::size_t>(std::get<0>(key)), true,
+                     [this, at, &scene](const Fresh& fresh) { return physics_.lift_holds(fresh(), scene, at); }});
+  }
+  mark(groups, ask(world, scene, std::move(asked), std::move(tasks), lift_, stale_lift_), lift_, truth);
   return truth;
 }
 

@@ -95,6 +95,21 @@ class RolloutTruth {
   /// switches (the screen would turn green); 0 elsewhere.
   std::vector<std::uint8_t> press(const World& world, const Scene& scene, const std::vector<SurfacePoint>& points);
 
+  /// The truth at the robot's own targets (a supervoxel's centroid, where it
+  /// aims), one value per target: a push along `normals` (world frame, the
+  /// target's, as the robot pushes) moves the object the target lies on by
+  /// kVisibleMove; a lift aimed at the target holds it. No grouping by face
+  /// or half: each target is its own question, and targets in one
+  /// kTargetCell cell of an object (and, for a push, of the same face kind
+  /// and 30° of stroke direction) share the rollout aimed at the one nearest
+  /// their mean, remembered and forgotten as the grouped answers are.
+  std::vector<std::uint8_t> push_at(const World& world, const Scene& scene, const std::vector<SurfacePoint>& targets,
+                                    const std::vector<Eigen::Vector3f>& normals);
+  std::vector<std::uint8_t> lift_at(const World& world, const Scene& scene, const std::vector<SurfacePoint>& targets);
+  /// The cell of push_at() and lift_at(): a supervoxel's centroid moves by
+  /// a few millimetres between two frames of an unchanged scene. Metres.
+  static constexpr float kTargetCell = 0.02f;
+
   /// Drops what may have changed between the poses of `before` and those of
   /// `after` (the same scene's objects).
   void forget(const Scene& before, const Scene& after);
@@ -109,9 +124,10 @@ class RolloutTruth {
 
  private:
   /// push: object, top face or not, stroke direction bin, cell (0 on an
-  /// object the gripper closes across); lift: object
-  /// and the cell's indices, or object, top face or side (the least ints),
-  /// which half, 0.
+  /// object the gripper closes across), or for push_at() object, 2 + top
+  /// face or not, bin, target cell; lift: object and the cell's indices, or
+  /// object, top face or side (the least ints), which half, 0, or for
+  /// lift_at() object, the least int + 2, target cell, 0.
   using Key = std::tuple<int, int, int, int>;
 
   /// A rollout's world, fresh from the state asked about, as often as it is called.

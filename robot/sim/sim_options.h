@@ -3,6 +3,7 @@
 /// Everything that configures a SimRobot besides its scene.
 
 #include <cstdint>
+#include <string>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -10,6 +11,22 @@
 #include "robot/sim/physics_options.h"
 
 namespace affmap::robot::sim {
+
+/// Where the ground truth of a supervoxel is asked (for the metrics only).
+enum class TruthAt {
+  /// At its points: it affords when most of its points do (the seed paper's
+  /// measure, over labelled points), each point answered by its group's
+  /// rollout (rollout_truth.h).
+  points,
+  /// At its centroid, where the robot aims: what the robot's own primitive
+  /// aimed there does (RolloutTruth::push_at, lift_at; press: the cap the
+  /// centroid lies on). The run asks it once the scene is segmented.
+  targets,
+};
+
+/// "points" or "targets". @throw affmap::Error naming the text otherwise
+TruthAt truth_at_from_string(const std::string& text);
+const char* to_string(TruthAt at);
 
 struct SimOptions {
   /// Seed of the sensor noise and of the physics' perturbations.
@@ -25,6 +42,7 @@ struct SimOptions {
   /// moved, serve as they were until their turn comes. 0: no limit.
   /// Range [0, 100000].
   int truth_budget = 24;
+  TruthAt truth_at = TruthAt::points;
   KinectOptions kinect;
   PhysicsOptions physics;
 
@@ -32,7 +50,7 @@ struct SimOptions {
   void validate() const;
 };
 
-/// Keys: seed, pacing, frame_period, truth_budget, kinect {…}, physics {…}.
+/// Keys: seed, pacing, frame_period, truth_budget, truth_at, kinect {…}, physics {…}.
 /// @throw affmap::Error on an unknown key, a wrong type or an out-of-range value
 SimOptions sim_options_from_json(const nlohmann::json& json);
 

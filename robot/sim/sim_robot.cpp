@@ -199,6 +199,20 @@ const std::vector<SurfacePoint>& SimRobot::nearest_parts(const core::Cloud& clou
       same_point(memo.last, cloud.points.back())) {
     return memo.parts;
   }
+  memo.data = nullptr;  // valid again once filled
+  memo.parts = parts_of(cloud);
+  if (n > 0) {
+    memo.data = cloud.points.data();
+    memo.size = n;
+    memo.world_version = world_version_;
+    memo.first = cloud.points.front();
+    memo.middle = cloud.points[n / 2];
+    memo.last = cloud.points.back();
+  }
+  return memo.parts;
+}
+
+std::vector<SurfacePoint> SimRobot::parts_of(const core::Cloud& cloud) const {
   // Per part: the inverse of its world pose and its box grown by the
   // tolerance. A point outside that box is farther than the tolerance from
   // the part, so the part cannot be the nearest one within it.
@@ -224,9 +238,7 @@ const std::vector<SurfacePoint>& SimRobot::nearest_parts(const core::Cloud& clou
     whole.max().array() += kTruthTolerance;
     object_boxes.push_back(whole);
   }
-  std::vector<SurfacePoint>& nearest = memo.parts;
-  nearest.assign(cloud.size(), SurfacePoint{});
-  memo.data = nullptr;  // valid again once filled
+  std::vector<SurfacePoint> nearest(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const core::Point& p = cloud.points[i];
     if (!p.valid()) continue;
@@ -257,14 +269,6 @@ const std::vector<SurfacePoint>& SimRobot::nearest_parts(const core::Cloud& clou
       }
     }
   }
-  if (n > 0) {
-    memo.data = cloud.points.data();
-    memo.size = n;
-    memo.world_version = world_version_;
-    memo.first = cloud.points.front();
-    memo.middle = cloud.points[n / 2];
-    memo.last = cloud.points.back();
-  }
   return nearest;
 }
 
@@ -278,6 +282,34 @@ std::vector<std::uint8_t> SimRobot::ground_truth(std::string_view affordance,
   if (affordance == "push") return truth_.push(world_, scene_, nearest);
   if (affordance == "lift") return truth_.lift(world_, scene_, nearest);
   return truth_.press(world_, scene_, nearest);
+}
+
+std::vector<std::uint8_t> SimRobot::target_truth(std::string_view affordance,
+                                                 const std::vector<Eigen::Vector3f>& targets,
+                                                 const std::vector<Eigen::Vector3f>& normals) const {
+  if (affordance != "push" && affordance != "press" && affordance != "lift") {
+    throw Error("ground truth: affordance must be \"push\", \"press\" or \"lift\", got \"" +
+                std::string(affordance) + "\"");
+  }
+  if (normals.size() != targets.size()) {
+    throw Error("target truth: " + std::to_string(targets.size()) + " targets but " +
+                std::to_string(normals.size()) + " normals");
+  }
+  core::Cloud cloud;
+  cloud.points.reserve(targets.size());
+  for (const Eigen::Vector3f& t : targets) {
+    core::Point p;
+    p.x = t.x(), p.y = t.y(), p.z = t.z();
+    cloud.points.push_back(p);
+  }
+  cloud.width = static_cast<std::uint32_t>(cloud.points.size());
+  const std::vector<SurfacePoint> parts = parts_of(cloud);
+  if (affordance == "press") return truth_.press(world_, scene_, parts);
+  if (affordance == "lift") return truth_.lift_at(world_, scene_, parts);
+  std::vector<Eigen::Vector3f> world_normals;
+  world_normals.reserve(normals.size());
+  for (const Eigen::Vector3f& n : normals) world_normals.push_back(world_from_camera().linear() * n);
+  return truth_.push_at(world_, scene_, parts, world_normals);
 }
 
 std::optional<bool> SimRobot::truth_at(core::Primitive primitive, const Eigen::Vector3f& target,

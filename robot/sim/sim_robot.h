@@ -79,6 +79,17 @@ class SimRobot final : public Robot, public GroundTruth {
   std::vector<std::uint8_t> ground_truth(std::string_view affordance,
                                          const core::Cloud& cloud) const override;
 
+  /// The truth at the robot's own targets (camera frame, with their unit
+  /// normals, as Action takes them): one value per target, what the
+  /// primitive aimed exactly there does (RolloutTruth::push_at, lift_at;
+  /// press: the cap the target lies on). A target belongs to the part
+  /// nearest to it within 1.5 cm. For the metrics with
+  /// SimOptions::truth_at targets.
+  /// @throw affmap::Error on an unknown affordance, or sizes that differ
+  std::vector<std::uint8_t> target_truth(std::string_view affordance, const std::vector<Eigen::Vector3f>& targets,
+                                         const std::vector<Eigen::Vector3f>& normals) const;
+  const SimOptions& options() const { return options_; }
+
   /// Ground truth too: the index in scene().objects of the object each point
   /// lies on (nearest part within 1.5 cm), -1 for none and missing points.
   std::vector<int> object_labels(const core::Cloud& cloud) const;
@@ -120,6 +131,8 @@ class SimRobot final : public Robot, public GroundTruth {
   /// while the world stays as it is (truth and object labels of one frame
   /// share one pass over its 217k points).
   const std::vector<SurfacePoint>& nearest_parts(const core::Cloud& cloud) const;
+  /// The same, computed afresh (no memo).
+  std::vector<SurfacePoint> parts_of(const core::Cloud& cloud) const;
 
   Scene scene_;
   SimOptions options_;

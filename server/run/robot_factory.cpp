@@ -55,6 +55,12 @@ BuiltRobot build_sim(const nlohmann::json& settings, const std::string& affordan
   built.truth = [truth_source, affordance](const core::Cloud& cloud, const std::vector<std::uint32_t>&) {
     return truth_source->ground_truth(affordance, cloud);
   };
+  if (options.truth_at == robot::sim::TruthAt::targets) {
+    built.target_truth = [truth_source, affordance](const std::vector<Eigen::Vector3f>& targets,
+                                                    const std::vector<Eigen::Vector3f>& normals) {
+      return truth_source->target_truth(affordance, targets, normals);
+    };
+  }
   built.objects = [truth_source](const core::Cloud& cloud) {
     PointObjects objects;
     for (const robot::sim::SceneObject& o : truth_source->scene().objects) objects.names.push_back(o.name);
@@ -62,6 +68,7 @@ BuiltRobot build_sim(const nlohmann::json& settings, const std::string& affordan
     return objects;
   };
   built.description = {{"kind", "sim"}, {"scene", path}, {"seed", seed}};
+  if (built.target_truth) built.description["truth_at"] = robot::sim::to_string(options.truth_at);
   built.robot = std::move(sim);
   return built;
 }

@@ -43,6 +43,9 @@ struct BuiltRobot {
   std::unique_ptr<robot::Robot> robot;
   /// Ground truth of `affordance` on observed clouds (metrics only).
   TruthFunction truth;
+  /// The same at the robot's targets, when the metrics are to ask it there
+  /// (the simulator's `truth_at` "targets"; empty otherwise).
+  TargetTruthFunction target_truth;
   /// The object each observed point lies on (simulator only; may be empty).
   ObjectFunction objects;
   /// What was built, for run.json (scene name, files, seed...).

@@ -79,6 +79,7 @@ std::optional<IterationReport> Run::step() {
       start_truth(observation.cloud);
       observation.cloud.labels.clear();
       explorer_->observe(std::move(observation));
+      if (measured_ && target_truth_) take_target_truth();
     }
     const std::optional<core::Action> action = explorer_->next_action();
     finish_truth();  // before the robot is called again, and before any listener
@@ -137,13 +138,14 @@ bool Run::wait(double seconds) {
 
 void Run::start_truth(const core::Cloud& cloud) {
   scene_truth_.clear();
-  measured_ = truth_ && measures(explorer_->iteration() + 1);
-  if (!measured_ && !objects_) return;
+  measured_ = (truth_ || target_truth_) && measures(explorer_->iteration() + 1);
+  const bool per_point = measured_ && !target_truth_;
+  if (!per_point && !objects_) return;
   // The truth's own copy: the explorer keeps the observation (without labels).
   auto observed = std::make_shared<const core::Cloud>(cloud);
-  pending_truth_ = std::async(std::launch::async, [this, observed] {
+  pending_truth_ = std::async(std::launch::async, [this, observed, per_point] {
     const auto start = Clock::now();
-    if (measured_) scene_truth_ = truth_(*observed, observed->labels);
+    if (per_point) scene_truth_ = truth_(*observed, observed->labels);
     if (objects_) scene_objects_ = objects_(*observed);
     return ms_since(start);
   });
@@ -151,6 +153,31 @@ void Run::start_truth(const core::Cloud& cloud) {
 
 void Run::finish_truth() {
   if (pending_truth_.valid()) truth_ms_ += pending_truth_.get();
+}
+
+void Run::take_target_truth() {
+  finish_truth();  // the object source reads the world too
+  const auto start = Clock::now();
+  const auto& segments = explorer_->scene().segmentation.segments;
+  std::vector<Eigen::Vector3f> targets, normals;
+  targets.reserve(segments.size());
+  normals.reserve(segments.size());
+  for (const core::Segment& s : segments) {
+    targets.push_back(s.centroid);
+    normals.push_back(s.normal);
+  }
+  std::vector<std::uint8_t> truth = target_truth_(targets, normals);
+  if (truth.size() != segments.size()) {
+    throw Error("the target truth gave " + std::to_string(truth.size()) + " values for " +
+                std::to_string(segments.size()) + " supervoxels");
+  }
+  scene_truth_ = std::move(truth);
+  truth_ms_ += ms_since(start);
+}
+
+double Run::segment_truth(const core::Segment& segment) const {
+  if (!target_truth_) return truth_fraction(segment.point_indices);
+  return segment.id < scene_truth_.size() && scene_truth_[segment.id] ? 1.0 : 0.0;
 }
 
 core::Observation Run::awaited(core::Observation observation) {
@@ -183,12 +210,17 @@ IterationReport Run::complete(const engine::explore::Interaction& interaction) {
   report.execute_ms = execute_ms_;
   report.truth_ms = truth_ms_;
   report.waited_seconds = waited_seconds_;
-  if (measured_) report.quality = explorer_->quality(scene_truth_);
+  if (measured_ && target_truth_) {
+    report.quality = engine::explore::soft_quality(explorer_->relevance(),
+                                                   std::vector<bool>(scene_truth_.begin(), scene_truth_.end()));
+  } else if (measured_) {
+    report.quality = explorer_->quality(scene_truth_);
+  }
   const auto& segments = explorer_->scene().segmentation.segments;
   if (interaction.action.segment_id < segments.size()) {
-    const auto& points = segments[interaction.action.segment_id].point_indices;
-    if (measured_) report.target_truth = truth_fraction(points) > 0.5;
-    if (objects_) report.target_object = scene_objects_.majority(points);
+    const core::Segment& target = segments[interaction.action.segment_id];
+    if (measured_) report.target_truth = segment_truth(target) > 0.5;
+    if (objects_) report.target_object = scene_objects_.majority(target.point_indices);
   }
   for (RunListener* listener : listeners_) listener->on_iteration(report, *explorer_);
   return report;

@@ -32,6 +32,14 @@ namespace affmap::server {
 using TruthFunction = std::function<std::vector<std::uint8_t>(
     const core::Cloud& cloud, const std::vector<std::uint32_t>& labels)>;
 
+/// Ground truth at the robot's own targets (the simulator's, with
+/// SimOptions::truth_at targets): one value per target, what the primitive
+/// aimed there does. The run asks it at every supervoxel's centroid and
+/// normal (camera frame) once the explorer has segmented the scene, before
+/// the robot is called again. Metrics only, as TruthFunction.
+using TargetTruthFunction = std::function<std::vector<std::uint8_t>(const std::vector<Eigen::Vector3f>& targets,
+                                                                    const std::vector<Eigen::Vector3f>& normals)>;
+
 /// The object each point of an observed cloud lies on, for diagnosis (the
 /// simulator's side door): `names[per_point[i]]`, or -1 for none.
 struct PointObjects {
@@ -53,8 +61,9 @@ struct IterationReport {
   std::size_t components_effect = 0, components_no_effect = 0;
   /// Targets found unreachable before this one was acted on.
   int unreachable_before = 0;
-  /// Ground truth of the target supervoxel (majority of its points), for
-  /// diagnosing the detector against the truth; absent without ground truth.
+  /// Ground truth of the target supervoxel (majority of its points, or at
+  /// its centroid with a target truth), for diagnosing the detector against
+  /// the truth; absent without ground truth.
   std::optional<bool> target_truth;
   /// The object the target lies on (simulator only; empty elsewhere).
   std::string target_object;
@@ -107,6 +116,11 @@ class Run {
   /// Where the objects of each observed scene are known (the simulator), the
   /// run takes them with the truth, for DIR/supervoxels.csv.
   void set_object_source(ObjectFunction objects) { objects_ = std::move(objects); }
+  /// Measures against the truth at each supervoxel's centroid (where the
+  /// robot aims) instead of the per-point truth: a supervoxel affords when
+  /// the primitive aimed at its centroid does. Asked once the scene is
+  /// segmented, on the run's thread, not beside the description.
+  void set_target_truth(TargetTruthFunction truth) { target_truth_ = std::move(truth); }
 
   /// Adds a listener (not owned; must outlive the run).
   void add_listener(RunListener* listener) { listeners_.push_back(listener); }
@@ -131,9 +145,13 @@ class Run {
   const engine::explore::Explorer& explorer() const { return *explorer_; }
   engine::explore::Explorer& explorer() { return *explorer_; }
   robot::Robot& robot() { return *robot_; }
-  /// Per-point ground truth of the scene the explorer acts on (empty without
-  /// a truth source): for metrics and diagnosis, never for the learner.
+  /// Ground truth of the scene the explorer acts on, per point (per
+  /// supervoxel with a target truth; empty without a truth source or at an
+  /// iteration not measured): for metrics and diagnosis, never for the learner.
   const std::vector<std::uint8_t>& scene_truth() const { return scene_truth_; }
+  /// A supervoxel's truth in that scene: the fraction of its points that
+  /// afford, or with a target truth 0 or 1 at its centroid (0 without truth).
+  double segment_truth(const core::Segment& segment) const;
   /// The fraction of these points of that scene that afford in truth (0
   /// without a truth source or for no points).
   double truth_fraction(const std::vector<std::uint32_t>& points) const;
@@ -149,6 +167,9 @@ class Run {
   /// while the explorer describes it (nothing changes the world until the
   /// robot is called again; finish_truth() comes before that).
   void start_truth(const core::Cloud& cloud);
+  /// With a target truth: asks it at the explorer's supervoxels (after
+  /// finish_truth(), which it calls).
+  void take_target_truth();
   /// Whether the truth is taken at this iteration (RunLimits::metrics_every).
   bool measures(std::int64_t iteration) const;
   /// The robot's execute() / wait(), the listeners told around it.
@@ -161,9 +182,11 @@ class Run {
   std::unique_ptr<robot::Robot> robot_;
   std::unique_ptr<engine::explore::Explorer> explorer_;
   TruthFunction truth_;
+  TargetTruthFunction target_truth_;
   RunLimits limits_;
   std::vector<RunListener*> listeners_;
-  /// Per-point truth of the scene the explorer acts on, taken when observed.
+  /// Truth of the scene the explorer acts on (per point, or per supervoxel
+  /// with target_truth_), taken when observed.
   std::vector<std::uint8_t> scene_truth_;
   /// Whether scene_truth_ was taken for the scene the explorer acts on.
   bool measured_ = false;

@@ -82,6 +82,7 @@ BuiltRun build_run(const engine::explore::ExperimentConfig& config, const RobotC
   limits.last_iteration = config.iterations;
   out.run = std::make_unique<Run>(std::move(built.robot), std::move(explorer), std::move(built.truth), limits);
   if (built.objects) out.run->set_object_source(std::move(built.objects));
+  if (built.target_truth) out.run->set_target_truth(std::move(built.target_truth));
   return out;
 }
 

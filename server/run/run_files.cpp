@@ -32,7 +32,7 @@ void write_supervoxels_csv(const std::string& path, const core::Segmentation& se
     out << s.id << ',' << s.point_indices.size() << ',' << s.centroid.x() << ',' << s.centroid.y() << ','
         << s.centroid.z() << ',' << s.normal.x() << ',' << s.normal.y() << ',' << s.normal.z() << ','
         << relevance(s.id) << ',';
-    if (!run.scene_truth().empty()) out << run.truth_fraction(s.point_indices);
+    if (!run.scene_truth().empty()) out << run.segment_truth(s);
     out << ',' << run.scene_objects().majority(s.point_indices) << '\n';
   }
   out.close();

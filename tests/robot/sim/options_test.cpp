@@ -51,7 +51,13 @@ TEST(SimOptions, JsonOverridesDefaultsAndRejectsUnknownKeys) {
   EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"truth_budget": -2})")); }),
             "sim option truth_budget must be in [0, 100000], got -2");
   EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"sed": 1})")); }),
-            "unknown sim option \"sed\" (expected seed, pacing, frame_period, truth_budget, kinect, physics)");
+            "unknown sim option \"sed\" (expected seed, pacing, frame_period, truth_budget, truth_at, kinect, physics)");
+  EXPECT_EQ(o.truth_at, TruthAt::points);
+  EXPECT_EQ(sim_options_from_json(nlohmann::json::parse(R"({"truth_at": "targets"})")).truth_at, TruthAt::targets);
+  EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"truth_at": "centre"})")); }),
+            "sim option truth_at must be \"points\" or \"targets\", got \"centre\"");
+  EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"truth_at": 1})")); }),
+            "sim option truth_at must be a string");
   EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"seed": -1})")); }),
             "sim option seed must be a non-negative integer");
   EXPECT_EQ(message_of([] { sim_options_from_json(nlohmann::json::parse(R"({"truth_budget": 1.5})")); }),

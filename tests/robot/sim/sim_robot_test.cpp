@@ -93,6 +93,62 @@ TEST(SimRobot, GroundTruthFollowsTheObjectsWhenTheyMove) {
   EXPECT_EQ(robot.ground_truth("push", one_point(before)), std::vector<std::uint8_t>{0});
 }
 
+/// Observed points on the movable objects (camera frame), every `stride`th,
+/// with a normal facing the camera.
+struct Targets {
+  std::vector<Eigen::Vector3f> points, normals;
+};
+
+Targets targets_on_movable_objects(const SimRobot& robot, const core::Observation& obs, std::size_t stride) {
+  const std::vector<int> labels = robot.object_labels(obs.cloud);
+  Targets t;
+  std::size_t seen = 0;
+  for (std::size_t i = 0; i < obs.cloud.size(); ++i) {
+    const core::Point& p = obs.cloud.points[i];
+    if (labels[i] < 0 || robot.scene().objects[static_cast<std::size_t>(labels[i])].fixed) continue;
+    if (seen++ % stride != 0) continue;
+    const Eigen::Vector3f at(p.x, p.y, p.z);
+    t.points.push_back(at);
+    t.normals.push_back(-at.normalized());
+  }
+  return t;
+}
+
+TEST(SimRobot, TheTruthAtATargetIsWhatThePrimitiveAimedThereDoes) {
+  SimRobot robot(testing::kitchen(), SimOptions{});
+  const core::Observation obs = robot.observe();
+  const Targets t = targets_on_movable_objects(robot, obs, 601);
+  ASSERT_GT(t.points.size(), 20u);
+  for (const char* affordance : {"push", "lift"}) {
+    SCOPED_TRACE(affordance);
+    const std::vector<std::uint8_t> truth = robot.target_truth(affordance, t.points, t.normals);
+    ASSERT_EQ(truth.size(), t.points.size());
+    const core::Primitive primitive = std::string(affordance) == "push" ? core::Primitive::push : core::Primitive::lift;
+    std::size_t yes = 0;
+    for (std::size_t k = 0; k < truth.size(); ++k) {
+      yes += truth[k];
+      EXPECT_EQ(truth[k] != 0, robot.truth_at(primitive, t.points[k], t.normals[k]).value_or(false)) << "target " << k;
+    }
+    EXPECT_GT(yes, 0u);  // both answers are met
+    EXPECT_LT(yes, truth.size());
+  }
+  // Remembered: asked again, nothing is simulated.
+  const std::size_t rollouts = robot.truth_rollouts();
+  robot.target_truth("lift", t.points, t.normals);
+  robot.target_truth("push", t.points, t.normals);
+  EXPECT_EQ(robot.truth_rollouts(), rollouts);
+  // Off every object, and on the panel's caps as the grouped truth says.
+  const core::Point on_table = observed_at(robot, obs, {0.45f, -0.40f, 0.72f});
+  const std::vector<Eigen::Vector3f> table{{on_table.x, on_table.y, on_table.z}}, up{{0, -1, 0}};
+  EXPECT_EQ(robot.target_truth("lift", table, up), std::vector<std::uint8_t>{0});
+  EXPECT_EQ(robot.target_truth("push", table, up), std::vector<std::uint8_t>{0});
+  EXPECT_EQ(robot.target_truth("press", t.points, t.normals), std::vector<std::uint8_t>(t.points.size(), 0));
+  EXPECT_EQ(testing::message_of([&] { robot.target_truth("lift", t.points, up); }),
+            "target truth: " + std::to_string(t.points.size()) + " targets but 1 normals");
+  EXPECT_EQ(testing::message_of([&] { robot.target_truth("grasp", table, up); }),
+            "ground truth: affordance must be \"push\", \"press\" or \"lift\", got \"grasp\"");
+}
+
 TEST(SimRobot, APacedRobotStreamsTheMotionWithoutChangingWhatItObserves) {
   SimOptions fast;
   EXPECT_FALSE(SimRobot(testing::kitchen(), fast).streams_views());

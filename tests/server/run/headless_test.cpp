@@ -109,6 +109,47 @@ TEST(HeadlessRun, SameSeedSameRun) {
   EXPECT_EQ(export_samples_csv(*store, 1), testing::read_text(dir.file("b/samples.csv")));
 }
 
+/// One comma-separated row's cells.
+std::vector<std::string> cells_of(const std::string& row) {
+  std::vector<std::string> cells;
+  for (std::size_t at = 0, next; at <= row.size(); at = next + 1) {
+    next = std::min(row.find(',', at), row.size());
+    cells.push_back(row.substr(at, next - at));
+  }
+  return cells;
+}
+
+TEST(HeadlessRun, MeasuredAtItsTargetsARunLearnsTheSame) {
+  testing::TempDir dir;
+  engine::explore::ExperimentConfig at_targets = preset("push", 4);
+  at_targets.robot["sim"]["options"]["truth_at"] = "targets";
+  run_to_folder(preset("push", 4), RobotChoice{}, kConfigs, dir.file("points"), quiet());
+  const auto result = run_to_folder(at_targets, RobotChoice{}, kConfigs, dir.file("targets"), quiet());
+  ASSERT_EQ(result.status, "finished") << result.error;
+  ASSERT_EQ(result.balanced_accuracy.size(), 4u);
+  EXPECT_TRUE(result.balanced_accuracy.back());
+  // The same actions and labels; only the truth column may differ.
+  const auto a = lines_of(dir.file("points/samples.csv")), b = lines_of(dir.file("targets/samples.csv"));
+  ASSERT_EQ(a.size(), 5u);
+  ASSERT_EQ(b.size(), 5u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    std::vector<std::string> x = cells_of(a[i]), y = cells_of(b[i]);
+    ASSERT_EQ(x.at(5), i == 0 ? "truth" : x.at(5));
+    x.erase(x.begin() + 5), y.erase(y.begin() + 5);
+    EXPECT_EQ(x, y) << "row " << i;
+  }
+  // A supervoxel's truth is its centroid's: 0 or 1, never a fraction.
+  const auto supervoxels = lines_of(dir.file("targets/supervoxels.csv"));
+  ASSERT_GT(supervoxels.size(), 1u);
+  int pushable = 0;
+  for (std::size_t i = 1; i < supervoxels.size(); ++i) {
+    const std::string truth = cells_of(supervoxels[i]).at(9);
+    EXPECT_TRUE(truth == "0" || truth == "1") << supervoxels[i];
+    pushable += truth == "1" ? 1 : 0;
+  }
+  EXPECT_GT(pushable, 0);
+}
+
 TEST(HeadlessRun, ReplayOnRealScenes) {
   const std::string mosd = std::string(AFFMAP_SHARED_DATA_DIR) + "/mosd";
   if (!std::filesystem::exists(mosd)) GTEST_SKIP() << "no shared data at " << mosd;

@@ -15,6 +15,7 @@
 
 #include "engine/core/error.h"
 #include "server/run/csv_outputs.h"
+#include "tests/support/error_message.h"
 #include "tests/support/temp_dir.h"
 
 namespace affmap::server {
@@ -227,6 +228,56 @@ TEST(Run, TruthIsTakenOffTheRunsThreadAndNeverWhileTheRobotIsCalled) {
   ASSERT_TRUE(report->quality->balanced_accuracy);
   EXPECT_GT(*report->quality->balanced_accuracy, 0.8);  // the truth taken is the one scored
   EXPECT_EQ(f.run->scene_truth().size(), kSegments);
+}
+
+TEST(Run, TheTruthAtTargetsIsAskedAtEverySupervoxelsCentroidOnceTheSceneIsSegmented) {
+  int per_point_asked = 0;
+  auto per_point = [&](const core::Cloud& cloud, const std::vector<std::uint32_t>& labels) {
+    ++per_point_asked;
+    return truth(cloud, labels);
+  };
+  Fixture at_targets = make(std::make_unique<ScriptedDetector>(), {}, per_point);
+  std::vector<Eigen::Vector3f> asked_at, asked_normals;
+  std::size_t answer_size = kSegments;
+  // Unlike the points' truth (segments 5..9): the targets at x >= 7.
+  at_targets.run->set_target_truth([&](const std::vector<Eigen::Vector3f>& targets,
+                                       const std::vector<Eigen::Vector3f>& normals) {
+    asked_at = targets, asked_normals = normals;
+    std::vector<std::uint8_t> out;
+    for (const Eigen::Vector3f& t : targets) out.push_back(t.x() >= 7.0f ? 1 : 0);
+    out.resize(answer_size);
+    return out;
+  });
+  Fixture at_points = make();
+  for (int i = 1; i <= 10; ++i) {
+    const auto a = at_targets.run->step();
+    const auto b = at_points.run->step();
+    ASSERT_TRUE(a && b);
+    // What the run does and learns does not depend on where it is measured.
+    EXPECT_EQ(a->interaction.action.segment_id, b->interaction.action.segment_id);
+    ASSERT_TRUE(a->interaction.sample && b->interaction.sample);
+    EXPECT_EQ(a->interaction.sample->label, b->interaction.sample->label);
+    ASSERT_TRUE(a->quality && a->target_truth);
+    EXPECT_EQ(*a->target_truth, a->interaction.action.segment_id >= 7);
+    std::vector<bool> expected;
+    for (std::size_t k = 0; k < kSegments; ++k) expected.push_back(k >= 7);
+    const auto quality = engine::explore::soft_quality(at_targets.run->explorer().relevance(), expected);
+    EXPECT_EQ(a->quality->balanced_accuracy, quality.balanced_accuracy);
+    EXPECT_NE(a->quality->balanced_accuracy, b->quality->balanced_accuracy);
+  }
+  EXPECT_EQ(per_point_asked, 0);
+  const auto& segments = at_targets.run->explorer().scene().segmentation.segments;
+  ASSERT_EQ(asked_at.size(), kSegments);
+  for (std::size_t k = 0; k < kSegments; ++k) {
+    EXPECT_EQ(asked_at[k], segments[k].centroid);
+    EXPECT_EQ(asked_normals[k], segments[k].normal);
+  }
+  EXPECT_EQ(at_targets.run->scene_truth().size(), kSegments);
+  EXPECT_EQ(at_targets.run->segment_truth(segments[8]), 1.0);
+  EXPECT_EQ(at_targets.run->segment_truth(segments[5]), 0.0);
+  EXPECT_EQ(at_points.run->segment_truth(segments[5]), 1.0);
+  answer_size = 3;
+  EXPECT_EQ(testing::message_of([&] { at_targets.run->step(); }), "the target truth gave 3 values for 10 supervoxels");
 }
 
 TEST(Run, TakesTheTruthEveryNIterationsAndAtTheLastLearningTheSame) {
