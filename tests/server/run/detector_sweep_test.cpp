@@ -7,6 +7,7 @@
 #include "engine/explore/experiment_config.h"
 #include "robot/sim/sim_robot.h"
 #include "server/run/detector_sweep.h"
+#include "tests/support/error_message.h"
 
 namespace affmap::server {
 namespace {
@@ -59,12 +60,8 @@ TEST(DetectorSweep, StartsWhereTheStateItIsGivenLeftTheScene) {
   nlohmann::json other = options.start_state;
   other["objects"][0] = "not_in_the_kitchen";
   options.start_state = other;
-  try {
-    sweep_detector(config, config.seed, options);
-    ADD_FAILURE() << "a state naming another object was taken";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("sim state: object 0 must be "), std::string::npos) << e.what();
-  }
+  const std::string refused = testing::message_of([&] { sweep_detector(config, config.seed, options); });
+  EXPECT_NE(refused.find("sim state: object 0 must be "), std::string::npos) << refused;
 }
 
 }  // namespace
