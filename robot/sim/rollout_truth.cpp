@@ -18,6 +18,13 @@
 #include "robot/sim/mjcf.h"
 
 namespace affmap::robot::sim {
+
+struct internal::TruthGroup {
+  std::vector<std::size_t> members;
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  Eigen::Vector3f normal_sum = Eigen::Vector3f::Zero();
+};
+
 namespace {
 
 constexpr float kBinRadians = 30.0f * 3.14159265f / 180.0f;
@@ -62,11 +69,7 @@ Eigen::Vector3f world_normal(const SceneObject& object, std::size_t part, const 
   return pose.linear() * object.parts[part].shape.normal_at(pose.inverse(Eigen::Isometry) * world);
 }
 
-struct Group {
-  std::vector<std::size_t> members;
-  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-  Eigen::Vector3f normal_sum = Eigen::Vector3f::Zero();
-};
+using Group = internal::TruthGroup;
 
 /// Where a lift's grasp on an object can differ: for an object the gripper
 /// closes across (its narrowest nearly horizontal side is narrower than the
@@ -110,6 +113,11 @@ int push_cell(const SceneObject& object, const Eigen::Vector3f& world) {
                                 .cwiseMax(0)
                                 .cwiseMin(kPushCellsPerAxis - 1);
   return c.x() + kPushCellsPerAxis * (c.y() + kPushCellsPerAxis * c.z());
+}
+
+/// `v` made a unit vector, or up when it has no direction.
+Eigen::Vector3f unit_or_up(const Eigen::Vector3f& v) {
+  return v.norm() > 1e-6f ? Eigen::Vector3f(v.normalized()) : Eigen::Vector3f::UnitZ();
 }
 
 /// Which target cell of an object a target lies in, one int (push_at, lift_at).
@@ -374,7 +382,6 @@ std::vector<std::uint8_t> RolloutTruth::push(const World& world, const Scene& sc
 
 std::vector<std::uint8_t> RolloutTruth::lift(const World& world, const Scene& scene,
                                              const std::vector<SurfacePoint>& points) {
-  std::vector<std::uint8_t> truth(points.size(), 0);
   std::map<Key, Group> groups;
   // An object the gripper can close across is grasped centred across it
   // wherever the lift aims (the grasp planner's choice), so only which half
@@ -402,17 +409,7 @@ std::vector<std::uint8_t> RolloutTruth::lift(const World& world, const Scene& sc
     g.members.push_back(i);
     g.sum += p.world;
   }
-  std::vector<Key> asked;
-  std::vector<Task> tasks;
-  for (const auto& [key, g] : groups) {
-    if (lift_.count(key) > 0) continue;
-    const Eigen::Vector3f at = points[nearest_to_mean(g, points)].world;
-    asked.push_back(key);
-    tasks.push_back({static_cast<std::size_t>(std::get<0>(key)), true,
-                     [this, at, &scene](const Fresh& fresh) { return physics_.lift_holds(fresh(), scene, at); }});
-  }
-  mark(groups, ask(world, scene, std::move(asked), std::move(tasks), lift_, stale_lift_), lift_, truth);
-  return truth;
+  return answer_lifts(world, scene, points, groups);
 }
 
 std::vector<std::uint8_t> RolloutTruth::push_at(const World& world, const Scene& scene,
@@ -424,7 +421,7 @@ std::vector<std::uint8_t> RolloutTruth::push_at(const World& world, const Scene&
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const SurfacePoint& p = targets[i];
     if (p.object < 0 || scene.objects[static_cast<std::size_t>(p.object)].fixed) continue;
-    const Eigen::Vector3f n = normals[i].norm() > 1e-6f ? Eigen::Vector3f(normals[i].normalized()) : Eigen::Vector3f::UnitZ();
+    const Eigen::Vector3f n = unit_or_up(normals[i]);
     const Eigen::Vector2f d = push_stroke_direction(p.world, n);
     const int bin = static_cast<int>(std::floor(std::atan2(d.y(), d.x()) / kBinRadians));
     const SceneObject& object = scene.objects[static_cast<std::size_t>(p.object)];
@@ -440,8 +437,7 @@ std::vector<std::uint8_t> RolloutTruth::push_at(const World& world, const Scene&
     // The robot's own push: at the target, along the target's normal.
     const std::size_t at_member = nearest_to_mean(g, targets);
     const Eigen::Vector3f at = targets[at_member].world;
-    const Eigen::Vector3f normal = normals[at_member].norm() > 1e-6f ? Eigen::Vector3f(normals[at_member].normalized())
-                                                                      : Eigen::Vector3f::UnitZ();
+    const Eigen::Vector3f normal = unit_or_up(normals[at_member]);
     const auto object = static_cast<std::size_t>(std::get<0>(key));
     asked.push_back(key);
     tasks.push_back({object, false, [this, at, normal, object, &scene](const Fresh& fresh) {
@@ -455,7 +451,6 @@ std::vector<std::uint8_t> RolloutTruth::push_at(const World& world, const Scene&
 
 std::vector<std::uint8_t> RolloutTruth::lift_at(const World& world, const Scene& scene,
                                                 const std::vector<SurfacePoint>& targets) {
-  std::vector<std::uint8_t> truth(targets.size(), 0);
   std::map<Key, Group> groups;
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const SurfacePoint& p = targets[i];
@@ -465,11 +460,18 @@ std::vector<std::uint8_t> RolloutTruth::lift_at(const World& world, const Scene&
     g.members.push_back(i);
     g.sum += p.world;
   }
+  return answer_lifts(world, scene, targets, groups);
+}
+
+std::vector<std::uint8_t> RolloutTruth::answer_lifts(const World& world, const Scene& scene,
+                                                     const std::vector<SurfacePoint>& points,
+                                                     const std::map<Key, internal::TruthGroup>& groups) {
+  std::vector<std::uint8_t> truth(points.size(), 0);
   std::vector<Key> asked;
   std::vector<Task> tasks;
   for (const auto& [key, g] : groups) {
     if (lift_.count(key) > 0) continue;
-    const Eigen::Vector3f at = targets[nearest_to_mean(g, targets)].world;
+    const Eigen::Vector3f at = points[nearest_to_mean(g, points)].world;
     asked.push_back(key);
     tasks.push_back({static_cast<std::size_t>(std::get<0>(key)), true,
                      [this, at, &scene](const Fresh& fresh) { return physics_.lift_holds(fresh(), scene, at); }});

@@ -68,6 +68,11 @@
 
 namespace affmap::robot::sim {
 
+namespace internal {
+/// Points decided together by one rollout (rollout_truth.cpp).
+struct TruthGroup;
+}  // namespace internal
+
 /// A world point (metres) on part `part` of object `object` (-1: on nothing).
 struct SurfacePoint {
   int object = -1;
@@ -153,6 +158,11 @@ class RolloutTruth {
   /// of the others, to use this time.
   std::map<Key, bool> settle_questions(std::vector<Key>& asked, std::vector<Task>& tasks,
                                        const std::map<Key, bool>& stale) const;
+  /// Asks a lift per group (at its member nearest the group's mean) that is
+  /// not known yet; one value per point: 1 where its group's lift holds.
+  std::vector<std::uint8_t> answer_lifts(const World& world, const Scene& scene,
+                                         const std::vector<SurfacePoint>& points,
+                                         const std::map<Key, internal::TruthGroup>& groups);
   /// Simulates what runs now of `asked` (one task each) into `known`,
   /// dropping those from `stale`; returns the stale answers of the others,
   /// to use this time.
