@@ -103,16 +103,18 @@ LiftAxes lift_axes(const SceneObject& object, const PhysicsOptions& options) {
   return axes;
 }
 
-/// Which cell of a wide object a push question's point lies in, one int:
-/// the indices of its 3 cm cell counted from the object's box corner.
+/// Which cell of `size` of an object a point lies in, one int: the cell's
+/// indices counted from the object's box corner, at most `per_axis` along
+/// each axis (a farther cell shares the last one's).
+int box_cell(const SceneObject& object, const Eigen::Vector3f& world, float size, int per_axis) {
+  const Eigen::Vector3i c =
+      ((world - object.world_box().min()) / size).array().floor().cast<int>().cwiseMax(0).cwiseMin(per_axis - 1);
+  return c.x() + per_axis * (c.y() + per_axis * c.z());
+}
+
+/// Which 3 cm cell of a wide object a push question's point lies in.
 int push_cell(const SceneObject& object, const Eigen::Vector3f& world) {
-  const Eigen::Vector3i c = ((world - object.world_box().min()) / kCell)
-                                .array()
-                                .floor()
-                                .cast<int>()
-                                .cwiseMax(0)
-                                .cwiseMin(kPushCellsPerAxis - 1);
-  return c.x() + kPushCellsPerAxis * (c.y() + kPushCellsPerAxis * c.z());
+  return box_cell(object, world, kCell, kPushCellsPerAxis);
 }
 
 /// `v` made a unit vector, or up when it has no direction.
@@ -120,15 +122,9 @@ Eigen::Vector3f unit_or_up(const Eigen::Vector3f& v) {
   return v.norm() > 1e-6f ? Eigen::Vector3f(v.normalized()) : Eigen::Vector3f::UnitZ();
 }
 
-/// Which target cell of an object a target lies in, one int (push_at, lift_at).
+/// Which target cell of an object a target lies in (push_at, lift_at).
 int target_cell(const SceneObject& object, const Eigen::Vector3f& world) {
-  const Eigen::Vector3i c = ((world - object.world_box().min()) / RolloutTruth::kTargetCell)
-                                .array()
-                                .floor()
-                                .cast<int>()
-                                .cwiseMax(0)
-                                .cwiseMin(kTargetCellsPerAxis - 1);
-  return c.x() + kTargetCellsPerAxis * (c.y() + kTargetCellsPerAxis * c.z());
+  return box_cell(object, world, RolloutTruth::kTargetCell, kTargetCellsPerAxis);
 }
 
 /// The member of a group nearest to the group's mean (where its rollout aims).
