@@ -30,9 +30,32 @@ double ms_since(Clock::time_point start) {
 
 }  // namespace
 
+const char* to_string(LiveSupervoxels supervoxels) {
+  return supervoxels == LiveSupervoxels::run ? "run" : "organised";
+}
+
+LiveSupervoxels live_supervoxels_from_string(const std::string& name) {
+  if (name == "organised") return LiveSupervoxels::organised;
+  if (name == "run") return LiveSupervoxels::run;
+  throw Error("live map supervoxels must be \"organised\" or \"run\", got \"" + name + "\"");
+}
+
+engine::explore::PerceptionOptions live_perception(const engine::explore::PerceptionOptions& run,
+                                                   const LiveMapOptions& options) {
+  engine::explore::PerceptionOptions live = run;
+  if (options.supervoxels == LiveSupervoxels::organised) {
+    live.supervoxels.method = engine::perception::SupervoxelMethod::organised;
+  }
+  return live;
+}
+
 void LiveMapOptions::validate() const {
   if (!(max_hz == 0.0 || (max_hz >= 0.1 && max_hz <= 120.0))) {
     throw Error("live map rate must be 0 (off) or in [0.1, 120] Hz, got " + std::to_string(max_hz));
+  }
+  if (supervoxels != LiveSupervoxels::organised && supervoxels != LiveSupervoxels::run) {
+    throw Error("live map supervoxels must be organised or run, got " +
+                std::to_string(static_cast<int>(supervoxels)));
   }
 }
 

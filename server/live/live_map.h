@@ -16,10 +16,12 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <thread>
 
 #include <Eigen/Core>
 
+#include "engine/explore/perception_pipeline.h"
 #include "engine/explore/scene.h"
 #include "engine/explore/scoring.h"
 #include "robot/robot.h"
@@ -27,13 +29,37 @@
 
 namespace affmap::server::live {
 
+/// Which supervoxels the live map describes its views with.
+enum class LiveSupervoxels {
+  /// The organised method (engine/perception/supervoxels.h) with the run's
+  /// resolutions and importances, whatever method the run segments with:
+  /// about three times faster than PCL's on a Kinect frame, of the same
+  /// quality on the real frames; an unorganised view falls back to PCL's.
+  /// The classifier scores the same features of much the same segments.
+  organised,
+  /// Exactly the run's own perception: the live map shows what the run's
+  /// next iteration would, at the rate its method allows.
+  run,
+};
+
+/// "organised" or "run".
+const char* to_string(LiveSupervoxels supervoxels);
+/// @throw affmap::Error naming the value and the two accepted
+LiveSupervoxels live_supervoxels_from_string(const std::string& name);
+
 struct LiveMapOptions {
   /// Views scored per second at most (0: the live map is off). Range 0 or
   /// [0.1, 120].
   double max_hz = 30;
+  LiveSupervoxels supervoxels = LiveSupervoxels::organised;
   /// @throw affmap::Error naming the value
   void validate() const;
 };
+
+/// The perception the live map describes views with: the run's, with its
+/// supervoxel method replaced as `options.supervoxels` says.
+engine::explore::PerceptionOptions live_perception(const engine::explore::PerceptionOptions& run,
+                                                   const LiveMapOptions& options);
 
 /// One view scored.
 struct LiveFrame {

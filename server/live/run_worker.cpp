@@ -79,11 +79,15 @@ void RunManager::work(std::shared_ptr<Live> live) {
       std::unique_ptr<LiveMap> live_map;
       if (options_.live_map.max_hz > 0 && run.robot().streams_views()) {
         live_map = std::make_unique<LiveMap>(
-            id, run.robot(), engine::explore::make_describer(opened.config().perception), run.explorer(),
+            id, run.robot(), engine::explore::make_describer(live_perception(opened.config().perception, options_.live_map)), run.explorer(),
             [&publisher](const LiveFrame& frame) { publisher.publish_live(frame); }, options_.live_map);
       }
       opened.listen(store.get(), {&publisher, live_map.get()});
-      if (live_map) live_map->busy(false);
+      if (live_map) {
+        spdlog::info("run {} live map: at most {} views a second, supervoxels: {}", id, options_.live_map.max_hz,
+                     to_string(options_.live_map.supervoxels));
+        live_map->busy(false);
+      }
       {
         std::lock_guard<std::mutex> lock(live->m);
         live->state = Live::State::running;

@@ -33,6 +33,7 @@ struct ServeArgs {
   double idle_timeout = 20;
   double owner_check = 5;
   double live_map_hz = 30;
+  std::string live_map_supervoxels = "organised";
 };
 
 std::string generated_token() {
@@ -63,6 +64,7 @@ void serve(const ServeArgs& args) {
   manager_options.label_timeout_s = args.label_timeout;
   manager_options.owner_check_s = args.owner_check;
   manager_options.live_map.max_hz = args.live_map_hz;
+  manager_options.live_map.supervoxels = live::live_supervoxels_from_string(args.live_map_supervoxels);
   manager_options.code_version = std::string(kVersion) + " (" + kRevision + ")";
 
   net::ServerOptions options;
@@ -128,6 +130,18 @@ void add_serve_command(CLI::App& app) {
           live::LiveMapOptions o;
           o.max_hz = std::stod(text);
           o.validate();
+          return std::string();
+        } catch (const std::exception& e) {
+          return std::string(e.what());
+        }
+      });
+  cmd->add_option("--live-map-supervoxels", args->live_map_supervoxels,
+                  "the live map's supervoxels: organised (the fast method with the run's resolutions, whatever "
+                  "the run segments with) or run (exactly the run's perception)")
+      ->capture_default_str()
+      ->check([](const std::string& text) {
+        try {
+          live::live_supervoxels_from_string(text);
           return std::string();
         } catch (const std::exception& e) {
           return std::string(e.what());

@@ -5,6 +5,7 @@ started, then paused after its first iteration; for --seconds, the rate of
 subscriber receives, and the live map's delivery latency (capture → received).
 
     live_map_rate.py AFFMAP SIM_PR2_NODE SOURCE_DIR [--seconds S] [--cloud-rate HZ] [--supervoxels pcl|organised]
+                     [--live-map-supervoxels organised|run]
                      [--running N [--pacing X]]"""
 import argparse
 import asyncio
@@ -49,15 +50,19 @@ def main():
                    help="sim_pr2_node --pacing (with --running: the motions take this times their time, "
                         "and the camera streams them)")
     p.add_argument("--supervoxels", default="", help="perception.supervoxels.method of the run (default: the preset's)")
+    p.add_argument("--live-map-supervoxels", default="organised",
+                   help="affmap serve --live-map-supervoxels: organised (the default) or run (the run's own)")
     a = p.parse_args()
     config = os.path.join(a.root, "configs", "ros", "pr2.json")
     with RosSession() as ros:
         ros.start([a.node, "--cloud-rate", str(a.cloud_rate), "--config", config, "--pacing", str(a.pacing)],
                   "node.log")
         os.environ.update(ros.env)
-        server = Server(a.affmap, extra=["--robot", "ros:" + config, "--live-map-hz", a.live_map_hz]).start()
+        server = Server(a.affmap, extra=["--robot", "ros:" + config, "--live-map-hz", a.live_map_hz,
+                                           "--live-map-supervoxels", a.live_map_supervoxels]).start()
         try:
             overrides = {"iterations": 300}
+            what = "run %s, live map %s" % (a.supervoxels or "the preset's", a.live_map_supervoxels)
             if a.supervoxels:
                 overrides["perception"] = {"supervoxels": {"method": a.supervoxels}}
             r = server.post("/api/runs", {"preset": "push", "config": overrides, "start": True})
@@ -78,9 +83,9 @@ def main():
                     return seen
                 frames = asyncio.run(watch())
                 wall = time.monotonic() - start
-                print("running push run over ROS, pacing %g, live map %s Hz (%s supervoxels): %d iterations in %.1f s "
+                print("running push run over ROS, pacing %g, live map %s Hz (supervoxels: %s): %d iterations in %.1f s "
                       "(%.2f s each), %d live maps meanwhile"
-                      % (a.pacing, a.live_map_hz, a.supervoxels or "the preset's", a.running, wall, wall / a.running,
+                      % (a.pacing, a.live_map_hz, what, a.running, wall, wall / a.running,
                          len(frames)))
                 return
             assert server.post("/api/runs/%d/pause" % rid).status_code in (200, 202)
@@ -96,9 +101,9 @@ def main():
                 ws_rate = (len(frames) - 1) / span if span > 0 else 0
                 latency = sorted(ms for _, ms in frames)
                 p95 = latency[min(len(latency) - 1, int(0.95 * len(latency)))]
-                print("live map (%s supervoxels), paused run, camera %.0f Hz, WebSocket at %s points: %.1f live maps/s "
+                print("live map (supervoxels: %s), paused run, camera %.0f Hz, WebSocket at %s points: %.1f live maps/s "
                       "(%d in %.0f s), capture -> received median %.0f ms, p95 %.0f ms"
-                      % (a.supervoxels or "the preset's", a.cloud_rate, "every" if a.max_points >= 1000000 else a.max_points, ws_rate,
+                      % (what, a.cloud_rate, "every" if a.max_points >= 1000000 else a.max_points, ws_rate,
                          len(frames), a.seconds, statistics.median(latency), p95))
             else:
                 print("live map: %d live maps in %.0f s" % (len(frames), a.seconds))

@@ -248,6 +248,37 @@ TEST(LiveMap, RefusesARateOutOfRange) {
   EXPECT_NO_THROW(o.validate());
 }
 
+TEST(LiveMap, DescribesWithTheOrganisedSupervoxelsUnlessToldToUseTheRunsOwn) {
+  engine::explore::PerceptionOptions run;
+  run.supervoxels.voxel_resolution = 0.01;
+  run.supervoxels.seed_resolution = 0.06;
+  run.supervoxels.colour_importance = 0.3;
+  run.features.fpfh_radius = 0.07;
+  run.workspace.min = Eigen::Vector3f(-0.5f, -0.4f, 0.6f);
+  ASSERT_EQ(run.supervoxels.method, engine::perception::SupervoxelMethod::pcl);
+
+  LiveMapOptions o;  // the default: organised
+  const engine::explore::PerceptionOptions live = live_perception(run, o);
+  EXPECT_EQ(live.supervoxels.method, engine::perception::SupervoxelMethod::organised);
+  // Everything else is the run's.
+  engine::explore::PerceptionOptions expected = run;
+  expected.supervoxels.method = engine::perception::SupervoxelMethod::organised;
+  EXPECT_EQ(engine::explore::to_json(live), engine::explore::to_json(expected));
+
+  o.supervoxels = live_supervoxels_from_string("run");
+  EXPECT_EQ(engine::explore::to_json(live_perception(run, o)), engine::explore::to_json(run));
+  run.supervoxels.method = engine::perception::SupervoxelMethod::organised;
+  EXPECT_EQ(live_perception(run, o).supervoxels.method, engine::perception::SupervoxelMethod::organised);
+
+  EXPECT_EQ(live_supervoxels_from_string(to_string(LiveSupervoxels::organised)), LiveSupervoxels::organised);
+  try {
+    live_supervoxels_from_string("pcl");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "live map supervoxels must be \"organised\" or \"run\", got \"pcl\"");
+  }
+}
+
 /// The samples a run learnt: target and label of each.
 std::vector<std::pair<std::uint32_t, int>> samples_of(server::Run& run, int iterations, LiveMap* live,
                                                       StreamingRobot& robot) {
