@@ -42,3 +42,8 @@ target_link_libraries(affmap_engine_perception PRIVATE
 # multiply-add in any of its clones. No errno and no trap semantics (neither
 # changes a value) let its branch-free loop vectorise.
 set_source_files_properties(internal/pair_bins.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
+# The organised supervoxels compute PCL's voxel normals, flow distances and
+# centroids in PCL's float operations: no fused multiply-add there either,
+# whatever flags a build adds.
+set_source_files_properties(internal/voxel_normals.cpp internal/vccs_flow.cpp internal/organised_supervoxels.cpp
+  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

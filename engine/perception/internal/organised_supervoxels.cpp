@@ -12,28 +12,33 @@ namespace affmap::engine::perception::internal {
 namespace {
 
 /// The segment of every voxel (−1: none), segments numbered densely in label
-/// order after dropping the supervoxels of fewer than min_voxels voxels.
-std::vector<std::int32_t> segment_of_voxels(const std::vector<std::int32_t>& owner, std::size_t supervoxels,
-                                            std::uint32_t min_voxels, std::size_t& segments) {
+/// order after dropping the supervoxels of fewer than min_voxels voxels
+/// (held ones count, as in PCL's voxel lists).
+std::vector<std::int32_t> segment_of_voxels(const Flow& flowed, std::uint32_t min_voxels, std::size_t& segments,
+                                            std::vector<std::int32_t>& id) {
+  const std::size_t supervoxels = flowed.held.size();
   std::vector<std::uint32_t> size(supervoxels, 0);
-  for (std::int32_t s : owner) {
+  for (std::int32_t s : flowed.owner) {
     if (s >= 0) ++size[s];
   }
-  std::vector<std::int32_t> id(supervoxels, -1);
+  for (std::size_t s = 0; s < supervoxels; ++s) size[s] += static_cast<std::uint32_t>(flowed.held[s].size());
+  id.assign(supervoxels, -1);
   std::int32_t next = 0;
   for (std::size_t s = 0; s < supervoxels; ++s) {
     if (size[s] > 0 && size[s] >= min_voxels) id[s] = next++;
   }
   segments = static_cast<std::size_t>(next);
-  std::vector<std::int32_t> segment(owner.size(), -1);
-  for (std::size_t v = 0; v < owner.size(); ++v) {
-    if (owner[v] >= 0) segment[v] = id[owner[v]];
+  std::vector<std::int32_t> segment(flowed.owner.size(), -1);
+  for (std::size_t v = 0; v < flowed.owner.size(); ++v) {
+    if (flowed.owner[v] >= 0) segment[v] = id[flowed.owner[v]];
   }
   return segment;
 }
 
-/// Each segment's voxels (indices of OrganisedVoxels), ascending.
-void group_voxels(const std::vector<std::int32_t>& segment_of, core::Segmentation& out) {
+/// Each segment's voxels (indices of OrganisedVoxels), ascending: those it
+/// owns and those it holds.
+void group_voxels(const std::vector<std::int32_t>& segment_of, const Flow& flowed, const std::vector<std::int32_t>& id,
+                  core::Segmentation& out) {
   std::vector<std::uint32_t> count(out.segments.size(), 0);
   for (std::int32_t s : segment_of) {
     if (s >= 0) ++count[s];
@@ -42,28 +47,47 @@ void group_voxels(const std::vector<std::int32_t>& segment_of, core::Segmentatio
   for (std::size_t v = 0; v < segment_of.size(); ++v) {
     if (segment_of[v] >= 0) out.segments[segment_of[v]].voxel_indices.push_back(static_cast<std::uint32_t>(v));
   }
+  for (std::size_t s = 0; s < flowed.held.size(); ++s) {
+    if (flowed.held[s].empty() || id[s] < 0) continue;
+    auto& list = out.segments[static_cast<std::size_t>(id[s])].voxel_indices;
+    list.insert(list.end(), flowed.held[s].begin(), flowed.held[s].end());
+    std::sort(list.begin(), list.end());
+  }
 }
 
-/// adjacency[a]: the segments owning a neighbour of one of a's voxels.
-/// Needs voxel_indices still in OrganisedVoxels' numbering.
+/// adjacency[a]: the segments owning a neighbour of one of a's voxels (or,
+/// for a voxel a holds, that voxel), made symmetric as the PCL route makes
+/// PCL's adjacency. Needs voxel_indices still in OrganisedVoxels' numbering.
 void add_adjacency(const OrganisedVoxels& v, const std::vector<std::int32_t>& segment_of,
                    core::Segmentation& out) {
   const std::size_t n = out.segments.size();
   out.adjacency.assign(n, {});
   std::vector<std::int32_t> seen(n, -1);
+  bool held = false;
   for (std::size_t a = 0; a < n; ++a) {
     auto& list = out.adjacency[a];
     const auto self = static_cast<std::int32_t>(a);
     seen[a] = self;
+    const auto meet = [&](std::uint32_t u) {
+      const std::int32_t b = segment_of[u];
+      if (b < 0 || seen[b] == self) return;
+      seen[b] = self;
+      list.push_back(static_cast<std::uint32_t>(b));
+    };
     for (std::uint32_t i : out.segments[a].voxel_indices) {
-      for (std::uint32_t e = v.neighbour_begin[i]; e < v.neighbour_begin[i + 1]; ++e) {
-        const std::int32_t b = segment_of[v.neighbours[e]];
-        if (b < 0 || seen[b] == self) continue;
-        seen[b] = self;
-        list.push_back(static_cast<std::uint32_t>(b));
-      }
+      if (segment_of[i] != self) held = true, meet(i);
+      for (std::uint32_t e = v.neighbour_begin[i]; e < v.neighbour_begin[i + 1]; ++e) meet(v.neighbours[e]);
     }
     std::sort(list.begin(), list.end());
+  }
+  if (!held) return;  // owned voxels only: already symmetric
+  for (std::size_t a = 0; a < n; ++a) {
+    for (const std::uint32_t b : std::vector<std::uint32_t>(out.adjacency[a])) {
+      auto& back = out.adjacency[b];
+      if (!std::binary_search(back.begin(), back.end(), static_cast<std::uint32_t>(a))) {
+        back.insert(std::upper_bound(back.begin(), back.end(), static_cast<std::uint32_t>(a)), static_cast<std::uint32_t>(a));
+      }
+    }
   }
 }
 
@@ -86,13 +110,16 @@ void add_voxels(const OrganisedVoxels& v, core::Segmentation& out) {
       p.g = static_cast<std::uint8_t>(v.rgb[index].y());
       p.b = static_cast<std::uint8_t>(v.rgb[index].z());
       out.voxels.points.push_back(p);
-      out.voxel_normals.push_back(v.normal[index]);
+      // As the PCL route turns PCL's voxel normals (supervoxels.cpp).
+      out.voxel_normals.push_back(facing_camera(v.normal[index], v.xyz[index]));
       sum += v.xyz[index];
       normal += v.normal[index];
       index = next++;
     }
     s.centroid = sum / static_cast<float>(s.voxel_indices.size());
-    s.normal = facing_camera(normal, s.centroid);
+    // PCL's supervoxel normal (its voxels' normals summed in their order,
+    // normalised as a 4-vector), turned as the PCL route turns it.
+    s.normal = facing_camera(normalised_as_pcl(normal), s.centroid);
   }
   out.voxels.width = next;
   out.voxels.height = 1;
@@ -124,12 +151,13 @@ std::optional<core::Segmentation> organised_supervoxels(const core::Cloud& cloud
   if (voxels.size() == 0) return out;
   voxel_normals(voxels, options.threads);
   const std::vector<std::uint32_t> seeds = select_seeds(voxels, options.voxel_resolution, options.seed_resolution);
-  const std::vector<std::int32_t> owner = flow(voxels, seeds, options);
+  const Flow flowed = flow(voxels, seeds, options);
   std::size_t segments = 0;
-  const std::vector<std::int32_t> segment_of = segment_of_voxels(owner, seeds.size(), options.min_voxels, segments);
+  std::vector<std::int32_t> id;
+  const std::vector<std::int32_t> segment_of = segment_of_voxels(flowed, options.min_voxels, segments, id);
   out.segments.resize(segments);
   for (std::size_t s = 0; s < segments; ++s) out.segments[s].id = static_cast<std::uint32_t>(s);
-  group_voxels(segment_of, out);
+  group_voxels(segment_of, flowed, id, out);
   add_adjacency(voxels, segment_of, out);
   add_voxels(voxels, out);
   add_points(voxels, segment_of, out);

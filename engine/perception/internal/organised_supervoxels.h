@@ -13,8 +13,8 @@
 namespace affmap::engine::perception::internal {
 
 /// The segmentation of an organised cloud (height > 1), with segment()'s
-/// layout and guarantees; segments are ordered by seed label. Voxels of a
-/// segment are in the order of their first point in the cloud.
+/// layout and guarantees: PCL's VCCS's, bit for bit (voxels, normals,
+/// seeds, flow, centroids); segments are ordered by seed label.
 /// @param options validated
 /// @return nullopt when the cloud spans more than 2^20 voxels on an axis
 std::optional<core::Segmentation> organised_supervoxels(const core::Cloud& cloud,

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/perception/internal/facing_camera.h"
+
 namespace affmap::engine::perception::internal {
 namespace {
 
@@ -48,22 +50,46 @@ float vccs_distance(const Centre& c, const Centre& v, const SupervoxelOptions& o
   return normal * o.normal_importance + colour * o.colour_importance + spatial * o.spatial_importance;
 }
 
-Centre mean_of(const std::vector<Centre>& data, const Members& members, std::int32_t s) {
-  Centre c{Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
-  for (std::int32_t v = members.head(s); v >= 0; v = members.next(static_cast<std::uint32_t>(v))) {
-    c.xyz += data[v].xyz, c.rgb += data[v].rgb, c.normal += data[v].normal;
+/// PCL's updateCentroid for every supervoxel: the sums over the voxels it
+/// holds (owned, and `held` ones it does not own) in ascending voxel order
+/// (its leaf set's order; one pass over the voxels gives every supervoxel
+/// its voxels in that order), the normal normalised as the 4-vector PCL
+/// keeps it in.
+void update_centres(const std::vector<Centre>& data, const std::vector<std::int32_t>& owner,
+                    const std::vector<std::vector<std::uint32_t>>& held, std::size_t holding,
+                    std::vector<Centre>& centre, std::vector<std::uint32_t>& count) {
+  const std::size_t supervoxels = centre.size();
+  count.assign(supervoxels, 0);
+  thread_local std::vector<Centre> sum_storage;
+  std::vector<Centre>& sum = sum_storage;
+  sum.assign(supervoxels, Centre{Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()});
+  const auto add = [&](std::size_t s, std::size_t v) {
+    sum[s].xyz += data[v].xyz, sum[s].rgb += data[v].rgb, sum[s].normal += data[v].normal;
+    ++count[s];
+  };
+  // Holders of a voxel by voxel, when any: (voxel, supervoxel) ascending.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> holders;
+  if (holding > 0) {
+    for (std::size_t s = 0; s < supervoxels; ++s) {
+      for (const std::uint32_t v : held[s]) holders.emplace_back(v, static_cast<std::uint32_t>(s));
+    }
+    std::sort(holders.begin(), holders.end());
   }
-  const float n = static_cast<float>(members.size(s));
-  c.xyz /= n, c.rgb /= n;
-  const float norm = c.normal.norm();
-  if (norm > 0.0f) c.normal /= norm;
-  return c;
+  auto next = holders.begin();
+  for (std::size_t v = 0; v < owner.size(); ++v) {
+    if (owner[v] >= 0) add(static_cast<std::size_t>(owner[v]), v);
+    for (; next != holders.end() && next->first == v; ++next) add(next->second, v);
+  }
+  for (std::size_t s = 0; s < supervoxels; ++s) {
+    if (count[s] == 0) continue;
+    const float n = static_cast<float>(count[s]);
+    centre[s] = {sum[s].xyz / n, sum[s].rgb / n, normalised_as_pcl(sum[s].normal)};
+  }
 }
 
 }  // namespace
 
-std::vector<std::int32_t> flow(const OrganisedVoxels& voxels, const std::vector<std::uint32_t>& seeds,
-                               const SupervoxelOptions& options) {
+Flow flow(const OrganisedVoxels& voxels, const std::vector<std::uint32_t>& seeds, const SupervoxelOptions& options) {
   const std::size_t n = voxels.size();
   std::vector<Centre> data(n);
   for (std::size_t v = 0; v < n; ++v) data[v] = {voxels.xyz[v], voxels.rgb[v], voxels.normal[v]};
@@ -71,8 +97,20 @@ std::vector<std::int32_t> flow(const OrganisedVoxels& voxels, const std::vector<
   std::vector<float> claim(n, std::numeric_limits<float>::max());
   Members members(n, seeds.size());
   std::vector<Centre> centre(seeds.size());
+  // held[s]: voxels s holds without owning them. As in PCL, where a voxel
+  // seeding several supervoxels is in each one's leaf set but owned by the
+  // last; the others keep holding it (they expand from it and count it in
+  // their centroid) until they take it back, which only a smaller distance
+  // than its claim does. Nearly always empty.
+  std::vector<std::vector<std::uint32_t>> held(seeds.size());
+  std::size_t holding = 0;
   for (std::size_t s = 0; s < seeds.size(); ++s) {
     const std::uint32_t v = seeds[s];
+    if (owner[v] >= 0) {
+      members.remove(owner[v], v);
+      held[static_cast<std::size_t>(owner[v])].push_back(v);
+      ++holding;
+    }
     owner[v] = static_cast<std::int32_t>(s);
     members.add(static_cast<std::int32_t>(s), v);
     // As PCL: the first iteration measures from an all-zero centroid, and a
@@ -84,14 +122,20 @@ std::vector<std::int32_t> flow(const OrganisedVoxels& voxels, const std::vector<
   // gives the same distance and the same decision.
   std::vector<std::uint32_t> seen(n, 0), candidates;
   std::vector<float> distance;
+  std::vector<std::uint32_t> count;
   std::uint32_t turn = 0;
   for (int iteration = 1; iteration < depth; ++iteration) {
     for (std::size_t si = 0; si < seeds.size(); ++si) {
       const auto s = static_cast<std::int32_t>(si);
-      if (members.size(s) == 0) continue;
+      if (members.size(s) == 0 && held[si].empty()) continue;
       ++turn;
       std::size_t found = 0;
-      for (std::int32_t v = members.head(s); v >= 0; v = members.next(static_cast<std::uint32_t>(v))) {
+      // A held voxel is its own neighbour in PCL's octree, and not s's.
+      for (const std::uint32_t v : held[si]) {
+        if (candidates.size() < found + 1) candidates.resize(2 * (found + 1));
+        if (seen[v] != turn) seen[v] = turn, candidates[found++] = v;
+      }
+      const auto expand_from = [&](std::uint32_t v) {
         const std::uint32_t first = voxels.neighbour_begin[v], last = voxels.neighbour_begin[v + 1];
         if (candidates.size() < found + (last - first)) candidates.resize(2 * (found + (last - first)));
         // Branch-free: whether a neighbour is s's own is a coin toss.
@@ -102,6 +146,10 @@ std::vector<std::int32_t> flow(const OrganisedVoxels& voxels, const std::vector<
           candidates[found] = u;
           found += fresh;
         }
+      };
+      for (const std::uint32_t v : held[si]) expand_from(v);
+      for (std::int32_t v = members.head(s); v >= 0; v = members.next(static_cast<std::uint32_t>(v))) {
+        expand_from(static_cast<std::uint32_t>(v));
       }
       const Centre& c = centre[si];
       distance.resize(found);
@@ -113,13 +161,16 @@ std::vector<std::int32_t> flow(const OrganisedVoxels& voxels, const std::vector<
         if (owner[u] >= 0) members.remove(owner[u], u);
         owner[u] = s;
         members.add(s, u);
+        if (holding > 0) {
+          auto& mine = held[si];
+          const auto it = std::find(mine.begin(), mine.end(), u);
+          if (it != mine.end()) mine.erase(it), --holding;
+        }
       }
     }
-    for (std::size_t s = 0; s < seeds.size(); ++s) {
-      if (members.size(static_cast<std::int32_t>(s)) > 0) centre[s] = mean_of(data, members, static_cast<std::int32_t>(s));
-    }
+    update_centres(data, owner, held, holding, centre, count);
   }
-  return owner;
+  return {std::move(owner), std::move(held)};
 }
 
 }  // namespace affmap::engine::perception::internal

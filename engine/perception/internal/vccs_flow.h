@@ -15,6 +15,9 @@
 /// measures from an all-zero centroid (so the seeds' first neighbours are
 /// taken at a large distance, easily taken again), a seed voxel is held at
 /// the "unclaimed" distance, and a supervoxel left without voxels is gone.
+/// A voxel that seeds several supervoxels is owned by the last and held by
+/// the others (in PCL: in each one's leaf set), which expand from it and
+/// count it in their centroids until one of them takes it back.
 
 #include <cstdint>
 #include <vector>
@@ -24,9 +27,17 @@
 
 namespace affmap::engine::perception::internal {
 
-/// The supervoxel (index into seeds) of every voxel, or −1 for voxels no
-/// supervoxel reached. Needs voxels' normals.
-std::vector<std::int32_t> flow(const OrganisedVoxels& voxels, const std::vector<std::uint32_t>& seeds,
-                               const SupervoxelOptions& options);
+struct Flow {
+  /// The supervoxel (index into seeds) of every voxel, or −1 for voxels no
+  /// supervoxel reached.
+  std::vector<std::int32_t> owner;
+  /// Per supervoxel, the voxels it holds without owning them (ascending;
+  /// nearly always none). PCL lists them among its voxels too: in its
+  /// centroid, its normal and its adjacency, not in its points.
+  std::vector<std::vector<std::uint32_t>> held;
+};
+
+/// Needs voxels' normals.
+Flow flow(const OrganisedVoxels& voxels, const std::vector<std::uint32_t>& seeds, const SupervoxelOptions& options);
 
 }  // namespace affmap::engine::perception::internal

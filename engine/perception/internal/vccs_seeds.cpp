@@ -158,15 +158,12 @@ std::vector<std::uint32_t> select_seeds(const OrganisedVoxels& voxels, float vox
   const float radius = 0.5f * seed_resolution;
   const float min_count = 0.05f * radius * radius * 3.1415926536f / (voxel_resolution * voxel_resolution);
   std::vector<std::uint32_t> seeds;
-  std::vector<bool> taken(voxels.size(), false);
   for (const KeyedIndex& leaf : leaves) {
     const Eigen::Vector3i& k = cells.key[leaf.second];
     Eigen::Vector3f centre;
     for (int a = 0; a < 3; ++a) centre[a] = static_cast<float>((static_cast<double>(k[a]) + 0.5f) * res + lo[a]);
     const std::uint32_t s = nearest(voxels, cells, k, centre);
-    if (taken[s] || !dense_enough(voxels, cells, lo, res, s, radius, min_count)) continue;
-    taken[s] = true;
-    seeds.push_back(s);
+    if (dense_enough(voxels, cells, lo, res, s, radius, min_count)) seeds.push_back(s);
   }
   return seeds;
 }

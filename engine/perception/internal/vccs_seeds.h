@@ -11,9 +11,9 @@
 /// lie closer than seed/2 to it. Seeds come in the seed octree's depth-first
 /// order, which numbers the supervoxels. The same lattice, the same cells
 /// and the same order here, from a hash of the cells and their neighbours
-/// instead of an octree and a k-d tree; a voxel nearest two cell centres
-/// seeds the first cell only (in PCL the second supervoxel loses it in the
-/// first iteration and vanishes).
+/// instead of an octree and a k-d tree. A voxel nearest several cell
+/// centres seeds each of them, as in PCL (the flow, vccs_flow.h, then
+/// shares it as PCL does).
 
 #include <cstdint>
 #include <vector>

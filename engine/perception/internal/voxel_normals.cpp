@@ -2,77 +2,79 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
+#include <limits>
 
-#include <Eigen/Geometry>
+#include <Eigen/Core>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+#include <pcl/features/normal_3d.h>
+#include <pcl/point_types.h>
 
 #include "engine/perception/internal/parallel.h"
 
 namespace affmap::engine::perception::internal {
 namespace {
 
-/// Raw moments 1, x, y, z, xx, xy, xz, yy, yz, zz of positions about an origin.
-using Moments = std::array<double, 10>;
+/// Rank of a key offset in PCL's neighbour search (computeNeighbors: dx,
+/// then dy, then dz, each from −1 to 1).
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
-void add_point(Moments& m, const Eigen::Vector3d& p) {
-  m[0] += 1.0;
-  m[1] += p.x(), m[2] += p.y(), m[3] += p.z();
-  m[4] += p.x() * p.x(), m[5] += p.x() * p.y(), m[6] += p.x() * p.z();
-  m[7] += p.y() * p.y(), m[8] += p.y() * p.z(), m[9] += p.z() * p.z();
-}
+int pcl_rank(const Eigen::Vector3i& offset) { return 9 * (offset.x() + 1) + 3 * (offset.y() + 1) + (offset.z() + 1); }
 
-void add(Moments& m, const Moments& o) {
-  for (std::size_t k = 0; k < m.size(); ++k) m[k] += o[k];
-}
-
-/// Eigenvector of the smallest eigenvalue of a symmetric 3 × 3 matrix:
-/// the eigenvalues from the trigonometric solution of the characteristic
-/// cubic, the vector as the longest cross product of two rows of A − λ₀I.
-/// @return false when the two smallest eigenvalues are (near) zero or equal
-bool smallest_eigenvector(Eigen::Matrix3d a, Eigen::Vector3d& out) {
-  const double scale = a.cwiseAbs().maxCoeff();
-  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
-  a /= scale;
-  const double m = a.trace() / 3.0;
-  Eigen::Matrix3d b = a - m * Eigen::Matrix3d::Identity();
-  const double p = std::max(b.squaredNorm() / 6.0, 0.0);
-  if (!(p > 0.0)) return false;
-  const double sp = std::sqrt(p);
-  const double det = b(0, 0) * (b(1, 1) * b(2, 2) - b(1, 2) * b(2, 1)) -
-                     b(0, 1) * (b(1, 0) * b(2, 2) - b(1, 2) * b(2, 0)) +
-                     b(0, 2) * (b(1, 0) * b(2, 1) - b(1, 1) * b(2, 0));
-  const double r = std::clamp(det / (2.0 * p * sp), -1.0, 1.0);
-  const double phi = std::acos(r) / 3.0;
-  constexpr double kThird = 2.0943951023931954923;  // 2π/3
-  const double largest = m + 2.0 * sp * std::cos(phi), smallest = m + 2.0 * sp * std::cos(phi + kThird);
-  const double middle = 3.0 * m - largest - smallest;
-  if (!(middle - smallest > 1e-12 * largest) || !(middle > 1e-12 * largest)) return false;
-  a.diagonal().array() -= smallest;
-  const Eigen::Vector3d r0 = a.row(0).transpose(), r1 = a.row(1).transpose(), r2 = a.row(2).transpose();
-  const Eigen::Vector3d c[3] = {r0.cross(r1), r0.cross(r2), r1.cross(r2)};
-  int best = 0;
-  for (int k = 1; k < 3; ++k) {
-    if (c[k].squaredNorm() > c[best].squaredNorm()) best = k;
+/// pcl::computeMeanAndCovarianceMatrix's sums (dense cloud), in its float
+/// operations and its order: shifted by the first position K, accu[0..8] +=
+/// xx, xy, xz, yy, yz, zz, x, y, z point by point. With SSE the nine running
+/// sums sit in the lanes of three registers, each lane doing exactly the
+/// scalar code's operations (x·1 is x).
+class Moments {
+ public:
+  explicit Moments(const float* k) {
+#ifdef __SSE2__
+    k_ = _mm_load_ps(k);
+#else
+    k_[0] = k[0], k_[1] = k[1], k_[2] = k[2];
+#endif
   }
-  const double norm = c[best].norm();
-  if (!(norm > 0.0)) return false;
-  out = c[best] / norm;
-  return true;
-}
+  /// p: x, y, z and a 4th float, 16-byte aligned.
+  void add(const float* p) {
+#ifdef __SSE2__
+    const __m128 d = _mm_sub_ps(_mm_load_ps(p), k_);
+    // [xx, xy, xz, yy], [yz, zz, x, y], [x, y, z, -]
+    a_ = _mm_add_ps(a_, _mm_mul_ps(_mm_shuffle_ps(d, d, _MM_SHUFFLE(1, 0, 0, 0)),
+                                   _mm_shuffle_ps(d, d, _MM_SHUFFLE(1, 2, 1, 0))));
+    b_ = _mm_add_ps(b_, _mm_mul_ps(_mm_shuffle_ps(d, d, _MM_SHUFFLE(1, 0, 2, 1)),
+                                   _mm_shuffle_ps(d, ones_, _MM_SHUFFLE(0, 0, 2, 2))));
+    c_ = _mm_add_ps(c_, d);
+#else
+    const float x = p[0] - k_[0], y = p[1] - k_[1], z = p[2] - k_[2];
+    accu_[0] += x * x, accu_[1] += x * y, accu_[2] += x * z, accu_[3] += y * y, accu_[4] += y * z;
+    accu_[5] += z * z, accu_[6] += x, accu_[7] += y, accu_[8] += z;
+#endif
+    ++count_;
+  }
+  /// accu[0..8].
+  void sums(float (&out)[9]) const {
+#ifdef __SSE2__
+    alignas(16) float a[4], b[4], c[4];
+    _mm_store_ps(a, a_), _mm_store_ps(b, b_), _mm_store_ps(c, c_);
+    for (int i = 0; i < 4; ++i) out[i] = a[i], out[4 + i] = b[i];
+    out[8] = c[2];
+#else
+    for (int i = 0; i < 9; ++i) out[i] = accu_[i];
+#endif
+  }
+  std::size_t count() const { return count_; }
 
-/// The plane normal of the moments, toward the camera at the origin from
-/// `at`; −at/|at| when the points span no plane.
-Eigen::Vector3f plane_normal(const Moments& m, const Eigen::Vector3f& at) {
-  const double n = m[0];
-  const Eigen::Vector3d mean(m[1] / n, m[2] / n, m[3] / n);
-  Eigen::Matrix3d cov;
-  cov << m[4] / n, m[5] / n, m[6] / n, m[5] / n, m[7] / n, m[8] / n, m[6] / n, m[8] / n, m[9] / n;
-  cov -= mean * mean.transpose();
-  Eigen::Vector3d normal;
-  if (!smallest_eigenvector(cov, normal)) return -at.normalized();
-  Eigen::Vector3f out = normal.cast<float>().normalized();
-  return out.dot(at) > 0.0f ? Eigen::Vector3f(-out) : out;
-}
+ private:
+#ifdef __SSE2__
+  __m128 k_, a_ = _mm_setzero_ps(), b_ = _mm_setzero_ps(), c_ = _mm_setzero_ps(), ones_ = _mm_set1_ps(1.0f);
+#else
+  float k_[3];
+  float accu_[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+#endif
+  std::size_t count_ = 0;
+};
 
 }  // namespace
 
@@ -80,32 +82,80 @@ void voxel_normals(OrganisedVoxels& voxels, int threads) {
   const std::size_t n = voxels.size();
   voxels.normal.assign(n, Eigen::Vector3f::Zero());
   if (n == 0) return;
-  const Eigen::Vector3d origin = voxels.xyz[0].cast<double>();
-  auto position = [&](std::uint32_t v) { return Eigen::Vector3d(voxels.xyz[v].cast<double>() - origin); };
+  // Each voxel's closed neighbourhood (itself included) in the order PCL's
+  // octree lists a leaf's neighbours: voxel v's at [neighbour_begin[v] + v,
+  // neighbour_begin[v + 1] + v + 1). Kept per calling thread; the workers
+  // reach it through a reference (a thread_local named in a worker would be
+  // the worker's own).
+  thread_local std::vector<std::uint32_t> closed_storage;
+  std::vector<std::uint32_t>& closed = closed_storage;
+  closed.resize(voxels.neighbours.size() + n);
   const std::uint32_t* begin = voxels.neighbour_begin.data();
-  const std::uint32_t* neighbours = voxels.neighbours.data();
-  // walk[u]: u itself plus u's closed neighbourhood (u and its neighbours) —
-  // what each u of v's closed neighbourhood adds to v's list.
-  // Kept per calling thread; the workers reach it through this reference.
-  thread_local std::vector<Moments> walk_storage;
-  std::vector<Moments>& walk = walk_storage;
-  walk.resize(n);
-  parallel_for(n, threads, [&] {
-    return [&](std::size_t u) {
-      Moments m{};
-      add_point(m, position(static_cast<std::uint32_t>(u)));
-      add_point(m, position(static_cast<std::uint32_t>(u)));
-      for (std::uint32_t e = begin[u]; e < begin[u + 1]; ++e) add_point(m, position(neighbours[e]));
-      walk[u] = m;
-    };
-  });
+  const auto closed_begin = [begin](std::size_t v) { return begin[v] + static_cast<std::uint32_t>(v); };
   parallel_for(n, threads, [&] {
     return [&](std::size_t v) {
-      Moments m{};
-      add_point(m, position(static_cast<std::uint32_t>(v)));
-      add(m, walk[v]);
-      for (std::uint32_t e = begin[v]; e < begin[v + 1]; ++e) add(m, walk[neighbours[e]]);
-      voxels.normal[v] = plane_normal(m, voxels.xyz[v]);
+      // Keys differ by at most 1 per axis: a slot per offset, read in order.
+      std::array<std::uint32_t, 27> slot;
+      slot.fill(kNone);
+      slot[static_cast<std::size_t>(pcl_rank(Eigen::Vector3i::Zero()))] = static_cast<std::uint32_t>(v);
+      for (std::uint32_t e = begin[v]; e < begin[v + 1]; ++e) {
+        const std::uint32_t u = voxels.neighbours[e];
+        slot[static_cast<std::size_t>(pcl_rank(voxels.key[u] - voxels.key[v]))] = u;
+      }
+      std::uint32_t* out = closed.data() + closed_begin(v);
+      for (const std::uint32_t u : slot) {
+        if (u != kNone) *out++ = u;
+      }
+    };
+  });
+  // The positions, four floats each (the 4th 0), 16-byte aligned.
+  thread_local std::vector<float, Eigen::aligned_allocator<float>> padded_storage;
+  std::vector<float, Eigen::aligned_allocator<float>>& padded = padded_storage;
+  padded.resize(4 * n);
+  for (std::size_t v = 0; v < n; ++v) {
+    padded[4 * v] = voxels.xyz[v].x(), padded[4 * v + 1] = voxels.xyz[v].y(), padded[4 * v + 2] = voxels.xyz[v].z();
+    padded[4 * v + 3] = 0.0f;
+  }
+  parallel_for(n, threads, [&] {
+    return [&](std::size_t v) {
+      // computeVoxelData's list: v, then for each u of v's closed
+      // neighbourhood, u and u's closed neighbourhood; K is v's position.
+      const Eigen::Vector3f& k = voxels.xyz[v];
+      const float* xyz = padded.data();
+      const std::uint32_t* list = closed.data();
+      Moments m(xyz + 4 * v);
+      m.add(xyz + 4 * v);
+      for (std::uint32_t e = closed_begin(v); e < closed_begin(v + 1); ++e) {
+        const std::uint32_t u = list[e];
+        m.add(xyz + 4 * u);
+        const std::uint32_t last = closed_begin(u + 1);
+        for (std::uint32_t f = closed_begin(u); f < last; ++f) m.add(xyz + 4 * list[f]);
+      }
+      // The rest of pcl::computePointNormal, as it is.
+      Eigen::Matrix<float, 1, 9, Eigen::RowMajor> accu;
+      float sums[9];
+      m.sums(sums);
+      accu << sums[0], sums[1], sums[2], sums[3], sums[4], sums[5], sums[6], sums[7], sums[8];
+      accu /= static_cast<float>(m.count());
+      Eigen::Vector4f centroid(accu[6] + k.x(), accu[7] + k.y(), accu[8] + k.z(), 1.0f);
+      EIGEN_ALIGN16 Eigen::Matrix3f covariance;
+      covariance.coeffRef(0) = accu[0] - accu[6] * accu[6];
+      covariance.coeffRef(1) = accu[1] - accu[6] * accu[7];
+      covariance.coeffRef(2) = accu[2] - accu[6] * accu[8];
+      covariance.coeffRef(4) = accu[3] - accu[7] * accu[7];
+      covariance.coeffRef(5) = accu[4] - accu[7] * accu[8];
+      covariance.coeffRef(8) = accu[5] - accu[8] * accu[8];
+      covariance.coeffRef(3) = covariance.coeff(1);
+      covariance.coeffRef(6) = covariance.coeff(2);
+      covariance.coeffRef(7) = covariance.coeff(5);
+      Eigen::Vector4f normal;
+      float curvature = 0.0f;
+      pcl::solvePlaneParameters(covariance, centroid, normal, curvature);
+      // computeVoxelData's last steps.
+      pcl::flipNormalTowardsViewpoint(pcl::PointXYZ(k.x(), k.y(), k.z()), 0.0f, 0.0f, 0.0f, normal);
+      normal[3] = 0.0f;
+      normal.normalize();
+      voxels.normal[v] = normal.head<3>();
     };
   });
 }

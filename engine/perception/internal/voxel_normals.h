@@ -6,14 +6,16 @@
 
 namespace affmap::engine::perception::internal {
 
-/// The normal of the plane fitted to the voxel positions PCL's
-/// computeVoxelData lists for voxel v — v, then for each u of v's closed
-/// neighbourhood (v and its neighbours), u and u's closed neighbourhood, a
-/// voxel counted once per path — flipped toward the camera at the origin.
-/// Moments are summed in double about the first voxel; the plane's normal is
-/// the eigenvector of the covariance's smallest eigenvalue. A voxel whose
-/// neighbourhood spans no plane (its two smallest eigenvalues below 10⁻¹²
-/// of the largest) faces the camera.
+/// VCCS's normal of voxel v, as PCL's computeVoxelData computes it and with
+/// its functions: the plane fitted (pcl::computePointNormal) to the voxel
+/// positions it lists — v, then for each u of v's closed neighbourhood (v
+/// and its neighbours, in the order of PCL's neighbour search: key offsets
+/// dx, then dy, then dz ascending), u and u's closed neighbourhood, a voxel
+/// counted once per path — flipped toward the camera at the origin with
+/// its 4th lane zeroed and normalised as a 4-vector. The moments are PCL's
+/// float sums in PCL's order, the
+/// plane PCL's solvePlaneParameters: each voxel's normal is PCL's bit for
+/// bit.
 /// @param threads worker threads (the result does not depend on it)
 void voxel_normals(OrganisedVoxels& voxels, int threads);
 

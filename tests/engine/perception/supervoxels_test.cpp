@@ -277,6 +277,8 @@ TEST(OrganisedSupervoxels, MatchPclsQualityOnTheMosdFrames) {
     const core::Segmentation ours = segment(c, organised(2));
     testing::expect_segmentation_invariants(c, ours, SupervoxelOptions{}.min_voxels);
     testing::expect_identical(ours, segment(c, organised(1)));
+    // PCL's own, bit for bit: the same voxels, normals, flow and segments.
+    testing::expect_identical(ours, ref);
     const SegmentationQuality a = segmentation_quality(ref, truth, c.width, c.height);
     const SegmentationQuality b = segmentation_quality(ours, truth, c.width, c.height);
     std::printf("[ measured ] %-8s pcl: %zu segments UE %.4f BR %.3f purity %.4f | organised: %zu segments UE %.4f "

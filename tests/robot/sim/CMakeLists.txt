@@ -14,4 +14,4 @@ affmap_test(affmap_robot_sim_test
 # The engine's effect detectors on simulator observations.
 affmap_test(affmap_robot_sim_detector_test
   SOURCES detector_agreement_test.cpp screen_locator_test.cpp detector_scenes_test.cpp supervoxel_methods_test.cpp
-  LINKS affmap_robot_sim affmap_engine_perception affmap_engine_explore affmap_engine_cmm LABELS robot)
+  LINKS affmap_robot_sim affmap_engine_perception affmap_engine_explore LABELS robot)

@@ -1,108 +1,92 @@
-// The two supervoxel methods on the simulator's frames: a classifier trained
-// on the features of PCL's supervoxels (what the presets segment with)
-// scores the organised method's supervoxels of the same frame alike. The
-// server's live map relies on it (server/live/live_map.h: it describes its
-// views with the organised method whatever the run segments with).
+// The two supervoxel methods on the simulator's frames: the organised one
+// gives PCL's supervoxels and features bit for bit (the kitchen, a generated
+// scene with objects of the held-out kinds, and a frame where voxels seed
+// several supervoxels and stay shared to the end of the flow), so a run
+// learns the same with either. The real frames' side of it:
+// OrganisedSupervoxels.MatchPclsQualityOnTheMosdFrames.
 
-#include <cstdio>
 #include <string>
-#include <vector>
 
 #include <gtest/gtest.h>
 
-#include "engine/cmm/model.h"
 #include "engine/explore/experiment_config.h"
 #include "engine/explore/perception_pipeline.h"
+#include "engine/perception/internal/organised_voxels.h"
+#include "engine/perception/internal/vccs_flow.h"
+#include "engine/perception/internal/vccs_seeds.h"
+#include "engine/perception/internal/voxel_normals.h"
+#include "engine/perception/workspace.h"
+#include "robot/sim/scene_generator.h"
 #include "sim_fixtures.h"
+#include "tests/engine/perception/segmentation_invariants.h"
 
 namespace affmap::robot::sim {
 namespace {
 
-using engine::explore::PerceptionOptions;
 using engine::explore::Scene;
+using engine::perception::SupervoxelMethod;
 
-/// Per point of the frame: P(e|x) of its supervoxel, or -1 outside every one.
-std::vector<double> per_point(const Scene& scene, const engine::cmm::Model& model) {
-  std::vector<double> map(scene.observation.cloud.points.size(), -1.0);
-  const Eigen::VectorXd p = model.evaluate(scene.features).probability;
-  for (std::size_t s = 0; s < scene.size(); ++s) {
-    for (const std::uint32_t i : scene.segmentation.segments[s].point_indices) map[i] = p[static_cast<Eigen::Index>(s)];
-  }
-  return map;
+engine::explore::PerceptionOptions preset_perception() {
+  return engine::explore::load_experiment(std::string(AFFMAP_SOURCE_DIR) + "/configs/experiments/push.json")
+      .perception;
 }
 
-struct Tally {
-  std::size_t tp = 0, fn = 0, tn = 0, fp = 0;
-  void add(bool truth, bool said) { (truth ? (said ? tp : fn) : (said ? fp : tn)) += 1; }
-  double balanced_accuracy() const {
-    return 0.5 * (static_cast<double>(tp) / static_cast<double>(tp + fn) +
-                  static_cast<double>(tn) / static_cast<double>(tn + fp));
-  }
-};
-
-TEST(SupervoxelMethodsOnTheSimulator, AClassifierTrainedOnPclsSupervoxelsScoresTheOrganisedOnesAlike) {
-  SimOptions options;
-  options.seed = 5;
-  SimRobot robot(testing::kitchen(), options);
-  const core::Observation view = robot.observe();
+void expect_the_same_scene(const core::Observation& view) {
   ASSERT_GT(view.cloud.width, 1u);  // organised: the method applies
-  const std::vector<int> objects = robot.object_labels(view.cloud);
-  // What the classifier learns here: "on an object that is not fixed", a
-  // label every point has (the test is about the two segmentations, not
-  // about learning an affordance).
-  const auto movable = [&](std::size_t point) {
-    const int o = objects[point];
-    return o >= 0 && !robot.scene().objects[static_cast<std::size_t>(o)].fixed;
-  };
-
-  const engine::explore::ExperimentConfig preset =
-      engine::explore::load_experiment(std::string(AFFMAP_SOURCE_DIR) + "/configs/experiments/push.json");
-  ASSERT_EQ(preset.perception.supervoxels.method, engine::perception::SupervoxelMethod::pcl);
-  PerceptionOptions organised = preset.perception;
-  organised.supervoxels.method = engine::perception::SupervoxelMethod::organised;
-  const Scene pcl_scene = engine::explore::make_describer(preset.perception)(view);
-  const Scene organised_scene = engine::explore::make_describer(organised)(view);
-  ASSERT_GT(pcl_scene.size(), 200u);
-
-  // Trained on PCL's supervoxels, each labelled by the majority of its points.
-  engine::cmm::Model model(static_cast<std::size_t>(pcl_scene.features.rows()), preset.classifier);
-  std::size_t positives = 0;
-  for (std::size_t s = 0; s < pcl_scene.size(); ++s) {
-    const auto& points = pcl_scene.segmentation.segments[s].point_indices;
-    std::size_t on = 0;
-    for (const std::uint32_t i : points) on += movable(i) ? 1 : 0;
-    const bool effect = 2 * on > points.size();
-    positives += effect ? 1 : 0;
-    model.add(pcl_scene.features.col(static_cast<Eigen::Index>(s)),
-              effect ? core::Label::effect : core::Label::no_effect);
+  engine::explore::PerceptionOptions pcl = preset_perception();
+  pcl.supervoxels.method = SupervoxelMethod::pcl;
+  engine::explore::PerceptionOptions organised = pcl;
+  organised.supervoxels.method = SupervoxelMethod::organised;
+  const Scene a = engine::explore::make_describer(pcl)(view);
+  const Scene b = engine::explore::make_describer(organised)(view);
+  ASSERT_GT(a.size(), 100u);
+  engine::perception::testing::expect_identical(a.segmentation, b.segmentation);
+  ASSERT_EQ(a.features.rows(), b.features.rows());
+  ASSERT_EQ(a.features.cols(), b.features.cols());
+  for (Eigen::Index s = 0; s < a.features.cols(); ++s) {
+    ASSERT_TRUE(a.features.col(s) == b.features.col(s)) << "features of supervoxel " << s;
   }
-  ASSERT_GT(positives, 20u);
+}
 
-  const std::vector<double> by_pcl = per_point(pcl_scene, model);
-  const std::vector<double> by_organised = per_point(organised_scene, model);
-  Tally pcl_tally, organised_tally;
-  std::size_t both = 0, agree = 0;
-  double difference = 0;
-  for (std::size_t i = 0; i < by_pcl.size(); ++i) {
-    if (by_pcl[i] < 0 || by_organised[i] < 0) continue;
-    both += 1;
-    agree += (by_pcl[i] > 0.5) == (by_organised[i] > 0.5) ? 1 : 0;
-    difference += std::abs(by_pcl[i] - by_organised[i]);
-    pcl_tally.add(movable(i), by_pcl[i] > 0.5);
-    organised_tally.add(movable(i), by_organised[i] > 0.5);
+TEST(SupervoxelMethodsOnTheSimulator, TheOrganisedOnesArePclsBitForBitOnTheKitchen) {
+  for (const std::uint64_t seed : {1u, 5u}) {
+    SCOPED_TRACE("sensor seed " + std::to_string(seed));
+    SimOptions options;
+    options.seed = seed;
+    SimRobot robot(testing::kitchen(), options);
+    expect_the_same_scene(robot.observe());
   }
-  ASSERT_GT(both, view.cloud.points.size() / 10);
-  const double agreement = static_cast<double>(agree) / static_cast<double>(both);
-  std::printf("[ measured ] %zu PCL supervoxels, %zu organised; on %zu points of both: the maps agree on %.1f %%, "
-              "mean |difference| %.3f; balanced accuracy against the label %.3f (PCL's, trained on) and %.3f "
-              "(organised)\n",
-              pcl_scene.size(), organised_scene.size(), both, 100.0 * agreement, difference / static_cast<double>(both),
-              pcl_tally.balanced_accuracy(), organised_tally.balanced_accuracy());
-  // A similar count of supervoxels, the same map on nearly every point.
-  EXPECT_GT(organised_scene.size(), pcl_scene.size() * 7 / 10);
-  EXPECT_LT(organised_scene.size(), pcl_scene.size() * 13 / 10);
-  EXPECT_GT(agreement, 0.95);
-  EXPECT_GT(organised_tally.balanced_accuracy(), pcl_tally.balanced_accuracy() - 0.05);
+}
+
+TEST(SupervoxelMethodsOnTheSimulator, TheOrganisedOnesArePclsBitForBitOnAGeneratedScene) {
+  const GeneratedScene generated = generate_scene("novel", 1004);
+  SimOptions options;
+  options.seed = 2;
+  SimRobot robot(generated.scene, options);
+  expect_the_same_scene(robot.observe());
+}
+
+// In PCL a voxel nearest the centres of two seed cells seeds both
+// supervoxels: the later owns it, the earlier keeps it in its voxel set (and
+// its centroid) until it takes it back, and lists it among its voxels if it
+// never does. On this frame several do not.
+TEST(SupervoxelMethodsOnTheSimulator, TheOrganisedOnesArePclsBitForBitWhereVoxelsSeedTwoSupervoxels) {
+  SimOptions options;
+  options.seed = 2;
+  SimRobot robot(generate_scene("tuning", 1).scene, options);
+  core::Observation view = robot.observe();
+  const engine::explore::PerceptionOptions perception = preset_perception();
+  namespace internal = engine::perception::internal;
+  internal::OrganisedVoxels voxels;
+  ASSERT_TRUE(internal::voxelise(engine::perception::crop(view.cloud, perception.workspace),
+                                 perception.supervoxels.voxel_resolution, false, voxels));
+  internal::voxel_normals(voxels, 1);
+  const auto seeds = internal::select_seeds(voxels, perception.supervoxels.voxel_resolution,
+                                            perception.supervoxels.seed_resolution);
+  std::size_t held = 0;
+  for (const auto& list : internal::flow(voxels, seeds, perception.supervoxels).held) held += list.size();
+  ASSERT_GT(held, 0u) << "the frame no longer has a voxel shared to the end: pick another";
+  expect_the_same_scene(view);
 }
 
 }  // namespace
