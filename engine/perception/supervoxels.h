@@ -14,13 +14,15 @@
 
 namespace affmap::engine::perception {
 
-/// Which implementation of VCCS segment() runs.
+/// Which implementation of VCCS segment() runs. Both give the same result,
+/// bit for bit (the organised route replays PCL's float operations in PCL's
+/// order).
 enum class SupervoxelMethod {
-  /// PCL's SupervoxelClustering (octree, k-d tree), any cloud.
+  /// PCL's SupervoxelClustering (octree, k-d tree), any cloud: the reference.
   pcl,
   /// The same method on an organised cloud's pixel grid: voxels in a hash of
   /// integer coordinates, their neighbours through the pixel grid, the flow
-  /// on flat arrays; about ten times faster on a Kinect frame. Unorganised
+  /// on flat arrays; about four times faster on a Kinect frame. Unorganised
   /// clouds (height 1) go to PCL's.
   organised,
 };
@@ -28,7 +30,7 @@ enum class SupervoxelMethod {
 /// VCCS parameters, DESIGN.md's defaults.
 struct SupervoxelOptions {
   /// JSON "pcl" or "organised".
-  SupervoxelMethod method = SupervoxelMethod::pcl;
+  SupervoxelMethod method = SupervoxelMethod::organised;
   /// Voxel edge, metres. Range [0.001, 0.1].
   float voxel_resolution = 0.008f;
   /// Seed spacing, metres; also the FPFH radius of the features.

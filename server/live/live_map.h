@@ -32,10 +32,9 @@ namespace affmap::server::live {
 /// Which supervoxels the live map describes its views with.
 enum class LiveSupervoxels {
   /// The organised method (engine/perception/supervoxels.h) with the run's
-  /// resolutions and importances, whatever method the run segments with:
-  /// about three times faster than PCL's on a Kinect frame, of the same
-  /// quality on the real frames; an unorganised view falls back to PCL's.
-  /// The classifier scores the same features of much the same segments.
+  /// resolutions and importances, whatever method the run's config names:
+  /// PCL's result bit for bit, about four times faster on a Kinect frame;
+  /// an unorganised view falls back to PCL's.
   organised,
   /// Exactly the run's own perception: the live map shows what the run's
   /// next iteration would, at the rate its method allows.

@@ -52,6 +52,8 @@ TEST(SupervoxelOptions, DefaultsAreDesignsAndValidate) {
   EXPECT_FLOAT_EQ(o.spatial_importance, 0.4f);
   EXPECT_FLOAT_EQ(o.normal_importance, 0.4f);
   EXPECT_EQ(o.min_voxels, 6u);
+  // The organised route by default: PCL's result, bit for bit, faster.
+  EXPECT_EQ(o.method, SupervoxelMethod::organised);
   EXPECT_NO_THROW(o.validate());
 }
 
@@ -197,6 +199,12 @@ TEST(Supervoxels, MosdSupervoxelsRespectObjectBoundaries) {
   }
 }
 
+SupervoxelOptions pcls() {
+  SupervoxelOptions o;
+  o.method = SupervoxelMethod::pcl;
+  return o;
+}
+
 SupervoxelOptions organised(int threads = 2) {
   SupervoxelOptions o;
   o.method = SupervoxelMethod::organised;
@@ -252,7 +260,7 @@ TEST(OrganisedSupervoxels, AreTheSameWhateverTheThreadsAndFromCallToCall) {
 
 TEST(OrganisedSupervoxels, AnUnorganisedCloudGoesToPcls) {
   const core::Cloud c = two_patches();  // height 1
-  testing::expect_identical(segment(c, SupervoxelOptions{}), segment(c, organised()));
+  testing::expect_identical(segment(c, pcls()), segment(c, organised()));
 }
 
 TEST(OrganisedSupervoxels, EmptyAndAllMissingCloudsGiveNoSegment) {
@@ -273,7 +281,7 @@ TEST(OrganisedSupervoxels, MatchPclsQualityOnTheMosdFrames) {
     const core::Cloud c = load_cloud(real_data(std::string("mosd/") + name + ".pcd"));
     std::vector<std::uint32_t> truth(c.size());
     for (std::size_t i = 0; i < c.size(); ++i) truth[i] = mosd_object(c.labels[i]);
-    const core::Segmentation ref = segment(c, SupervoxelOptions{});
+    const core::Segmentation ref = segment(c, pcls());
     const core::Segmentation ours = segment(c, organised(2));
     testing::expect_segmentation_invariants(c, ours, SupervoxelOptions{}.min_voxels);
     testing::expect_identical(ours, segment(c, organised(1)));

@@ -255,7 +255,7 @@ TEST(LiveMap, DescribesWithTheOrganisedSupervoxelsUnlessToldToUseTheRunsOwn) {
   run.supervoxels.colour_importance = 0.3;
   run.features.fpfh_radius = 0.07;
   run.workspace.min = Eigen::Vector3f(-0.5f, -0.4f, 0.6f);
-  ASSERT_EQ(run.supervoxels.method, engine::perception::SupervoxelMethod::pcl);
+  run.supervoxels.method = engine::perception::SupervoxelMethod::pcl;  // a run configured with PCL's
 
   LiveMapOptions o;  // the default: organised
   const engine::explore::PerceptionOptions live = live_perception(run, o);
