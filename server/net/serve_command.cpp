@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -35,6 +36,20 @@ struct ServeArgs {
   double live_map_hz = 30;
   std::string live_map_supervoxels = "organised";
 };
+
+/// A CLI11 validator from a check that throws: the empty string when it
+/// passes, else what it threw.
+template <typename Check>
+std::function<std::string(const std::string&)> reporting(Check check) {
+  return [check](const std::string& text) {
+    try {
+      check(text);
+      return std::string();
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+  };
+}
 
 std::string generated_token() {
   std::random_device device;
@@ -125,28 +140,16 @@ void add_serve_command(CLI::App& app) {
                   "the live relevance map between actions, for robots that stream their camera (ros): views "
                   "scored per second at most (0: off)")
       ->capture_default_str()
-      ->check([](const std::string& text) {
-        try {
-          live::LiveMapOptions o;
-          o.max_hz = std::stod(text);
-          o.validate();
-          return std::string();
-        } catch (const std::exception& e) {
-          return std::string(e.what());
-        }
-      });
+      ->check(reporting([](const std::string& text) {
+        live::LiveMapOptions o;
+        o.max_hz = std::stod(text);
+        o.validate();
+      }));
   cmd->add_option("--live-map-supervoxels", args->live_map_supervoxels,
-                  "the live map's supervoxels: organised (the fast method with the run's resolutions, whatever "
-                  "the run segments with) or run (exactly the run's perception)")
+                  "the live map's supervoxels: organised (PCL's VCCS bit for bit, fast, at the run's resolutions, "
+                  "whatever method the run's config names) or run (exactly the run's perception)")
       ->capture_default_str()
-      ->check([](const std::string& text) {
-        try {
-          live::live_supervoxels_from_string(text);
-          return std::string();
-        } catch (const std::exception& e) {
-          return std::string(e.what());
-        }
-      });
+      ->check(reporting([](const std::string& text) { live::live_supervoxels_from_string(text); }));
   cmd->add_option("--idle-timeout", args->idle_timeout,
                   "seconds of WebSocket silence before a client is dropped (pinged at half)")
       ->capture_default_str()
